@@ -1,0 +1,12 @@
+# kr::core — C++20, no heap, no exceptions, no RTTI, no OS headers, depends on nothing.
+add_library(kr_core STATIC
+    src/assert.cpp
+    src/number/fixed_math.cpp
+    src/geometry/rotation_matrix.cpp
+    src/geometry/axis_angle.cpp
+    src/geometry/euler.cpp
+)
+add_library(kr::core ALIAS kr_core)
+target_include_directories(kr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(kr_core PUBLIC cxx_std_20)
+kr_target_flags(kr_core CORE)

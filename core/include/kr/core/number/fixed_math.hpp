@@ -1,0 +1,51 @@
+// Elementary functions on fixed<Frac> with stated accuracy, no tables, no 64-bit division.
+//
+// Accuracy (error of the returned raw value against the exact function of the exact input,
+// in LSB of the result format, measured by tests/core/fixed_math_test.cpp against long double
+// over sweeps of the whole input domain):
+//   sqrt         correctly rounded (≤ 0.5 LSB, ties impossible)
+//   sin, cos     ≤ 2 LSB     (any input: reduction modulo π/2 uses a 62-bit π/2)
+//   atan2        ≤ 4 LSB     result in (−π, π]; atan2(0, 0) = 0
+//   acos         ≤ 8 LSB     input clamped to [−1, 1]; result in [0, π]
+//   asin         ≤ 8 LSB     input clamped to [−1, 1]; result in [−π/2, π/2]
+// Internally every function works in Q31 (units of 2^−31) on 64-bit integers: Taylor
+// polynomials on |r| ≤ π/4 (sin/cos) and |z| ≤ tan(π/8) (atan) whose truncation error is far
+// below 2^−31, so the only visible error is the final rounding to Frac bits.
+// Functions whose result can reach π need Frac ≤ 29 (π does not fit in Q2.30).
+#pragma once
+
+#include "kr/core/number/fixed.hpp"
+
+namespace kr::core {
+
+/// Square root, correctly rounded. Negative inputs return 0.
+template <int Frac>
+[[nodiscard]] fixed<Frac> sqrt(fixed<Frac> x) noexcept;
+
+/// Sine of an angle in radians (any representable angle).
+template <int Frac>
+[[nodiscard]] fixed<Frac> sin(fixed<Frac> x) noexcept;
+
+/// Cosine of an angle in radians (any representable angle).
+template <int Frac>
+[[nodiscard]] fixed<Frac> cos(fixed<Frac> x) noexcept;
+
+/// Angle of the point (x, y) in radians, in (−π, π]; atan2(0, 0) = 0.
+template <int Frac>
+[[nodiscard]] fixed<Frac> atan2(fixed<Frac> y, fixed<Frac> x) noexcept;
+
+/// Arc cosine in radians, [0, π]; inputs outside [−1, 1] are clamped.
+template <int Frac>
+[[nodiscard]] fixed<Frac> acos(fixed<Frac> x) noexcept;
+
+/// Arc sine in radians, [−π/2, π/2]; inputs outside [−1, 1] are clamped.
+template <int Frac>
+[[nodiscard]] fixed<Frac> asin(fixed<Frac> x) noexcept;
+
+/// |x|, saturating (|lowest| = max).
+template <int Frac>
+[[nodiscard]] constexpr fixed<Frac> abs(fixed<Frac> x) noexcept {
+    return x.raw() < 0 ? -x : x;
+}
+
+} // namespace kr::core

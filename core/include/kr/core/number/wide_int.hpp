@@ -1,0 +1,95 @@
+// Integer helpers for the fixed-point core that stay within what a Cortex-M0 does cheaply.
+//
+// Conventions: every routine here is exact or states its rounding. Nothing here divides a 64-bit
+// value with the compiler's '/' operator: on ARMv6-M/ARMv7-M that becomes a call to
+// __aeabi_uldivmod (hundreds of cycles, and a symbol the Cortex-M tests forbid). The
+// shift-subtract loops below use only 32-bit registers and a fixed 32 iterations instead.
+#pragma once
+
+#include <cstdint>
+
+namespace kr::core::detail {
+
+/// Quotient and remainder of a 64-by-32-bit unsigned division.
+struct udiv_result {
+    std::uint32_t quotient;
+    std::uint32_t remainder;
+    bool overflow; ///< true when the quotient does not fit 32 bits (or the divisor is 0)
+};
+
+/// n / d for n < d·2^32, by restoring division on 32-bit words (32 fixed iterations).
+/// Returns overflow = true, quotient = UINT32_MAX when the quotient needs more than 32 bits.
+constexpr udiv_result udiv64_32(std::uint64_t n, std::uint32_t d) noexcept {
+    std::uint32_t hi = static_cast<std::uint32_t>(n >> 32);
+    std::uint32_t lo = static_cast<std::uint32_t>(n);
+    if (d == 0 || hi >= d) {
+        return {UINT32_MAX, 0, true};
+    }
+    std::uint32_t q = 0;
+    for (int i = 0; i < 32; ++i) {
+        // Shift the 64-bit partial remainder (hi:lo) left by one; hi < d holds before the shift,
+        // so the bit shifted out of hi decides whether (hi:lo) >= d even when hi wrapped.
+        const std::uint32_t carry = hi >> 31;
+        hi = (hi << 1) | (lo >> 31);
+        lo <<= 1;
+        q <<= 1;
+        if (carry != 0 || hi >= d) {
+            hi -= d;
+            q |= 1u;
+        }
+    }
+    return {q, hi, false};
+}
+
+/// floor(sqrt(n)) and the remainder n − floor(sqrt(n))², digit by digit (no division, no tables).
+struct isqrt_result {
+    std::uint32_t root;
+    std::uint64_t remainder;
+};
+
+constexpr isqrt_result isqrt64(std::uint64_t n) noexcept {
+    std::uint64_t rem = n;
+    std::uint64_t root = 0;
+    std::uint64_t bit = std::uint64_t{1} << 62;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return {static_cast<std::uint32_t>(root), rem};
+}
+
+/// sqrt(n) rounded to the nearest integer (exact: a tie is impossible for integer n).
+constexpr std::uint32_t isqrt64_rounded(std::uint64_t n) noexcept {
+    const isqrt_result r = isqrt64(n);
+    // n >= (root + 1/2)^2  <=>  n - root^2 >= root + 1/4  <=>  remainder > root (integers)
+    return r.remainder > r.root ? r.root + 1 : r.root;
+}
+
+/// Arithmetic shift right of a signed 64-bit value with round-half-up (toward +infinity).
+constexpr std::int64_t shift_round(std::int64_t v, int shift) noexcept {
+    if (shift <= 0) {
+        return v * (std::int64_t{1} << -shift);
+    }
+    return (v + (std::int64_t{1} << (shift - 1))) >> shift;
+}
+
+/// Clamp a 64-bit value into int32.
+constexpr std::int32_t saturate32(std::int64_t v) noexcept {
+    if (v > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return static_cast<std::int32_t>(v);
+}
+
+} // namespace kr::core::detail

@@ -1,0 +1,5 @@
+add_subdirectory(portable)
+if(KR_HOST_TOOLS)
+    add_subdirectory(core)
+    add_subdirectory(cross)
+endif()

@@ -1,0 +1,21 @@
+# The dependency-free core tests: the same sources on the host, on ARM Linux under qemu-user
+# and on Cortex-M under qemu-system-arm (see firmware/baremetal for the start-up code).
+add_library(kr_test_runner STATIC kr_test.cpp)
+target_include_directories(kr_test_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+kr_target_flags(kr_test_runner CORE)
+
+set(KR_PORTABLE_TEST_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/fixed_arith_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/fixed_math_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.cpp
+    CACHE INTERNAL "")
+
+if(KR_BAREMETAL)
+    kr_add_baremetal_test(core_portable_tests ${KR_PORTABLE_TEST_SOURCES})
+else()
+    add_executable(core_portable_tests ${KR_PORTABLE_TEST_SOURCES} hosted_main.cpp)
+    target_link_libraries(core_portable_tests PRIVATE kr::core kr_test_runner)
+    kr_target_flags(core_portable_tests CORE)
+    add_test(NAME core.portable COMMAND core_portable_tests)
+    set_tests_properties(core.portable PROPERTIES TIMEOUT 120)
+endif()
