@@ -41,11 +41,14 @@ void check_vec(vec3<T> a, double x, double y, double z, double tol) {
     KR_CHECK_NEAR(to_double(a.z), z, tol);
 }
 
-// |dot| = 1 ⟺ same rotation (q and −q alike).
+// Same rotation (q or −q): the angle of a·b⁻¹, 2·atan2(|v|, |w|), is at most `tol` radians.
 template <typename T>
 void check_same_rotation(quat<T> a, quat<T> b, double tol) {
-    const double d = to_double(dot(normalized(a), normalized(b)));
-    KR_CHECK_NEAR(d < 0 ? -d : d, 1.0, tol);
+    const quat<double> ad{to_double(a.w), to_double(a.x), to_double(a.y), to_double(a.z)};
+    const quat<double> bd{to_double(b.w), to_double(b.x), to_double(b.y), to_double(b.z)};
+    const quat<double> d = normalized(ad) * conjugate(normalized(bd));
+    const double w = d.w < 0 ? -d.w : d.w;
+    KR_CHECK_NEAR(2 * kr::core::atan2(length(d.vec()), w), 0.0, tol);
 }
 
 template <typename T>

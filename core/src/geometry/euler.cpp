@@ -105,12 +105,12 @@ vec3<T> to_euler(const mat3<T>& r, euler_order order) noexcept {
     T a;
     T b;
     if (!is_proper(order)) {
-        const T cos_b = sqrt(m[i][i] * m[i][i] + m[i][j] * m[i][j]);
+        const T cos_b = hypot(m[i][i], m[i][j]);
         b = atan2(signed_by(s, m[i][k]), cos_b);
         a = cos_b > threshold ? atan2(signed_by(-s, m[j][k]), m[k][k])
                               : atan2(signed_by(s, m[k][j]), m[j][j]); // lock: put all into a
     } else {
-        const T sin_b = sqrt(m[j][i] * m[j][i] + m[k][i] * m[k][i]);
+        const T sin_b = hypot(m[j][i], m[k][i]);
         b = atan2(sin_b, m[i][i]);
         a = sin_b > threshold ? atan2(m[j][i], signed_by(-s, m[k][i]))
                               : atan2(signed_by(s, m[k][j]), m[j][j]); // lock: put all into a

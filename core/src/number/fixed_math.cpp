@@ -150,7 +150,39 @@ int32_t clamp_unit_raw(fixed<Frac> x) {
     return x.raw() > one ? one : (x.raw() < -one ? -one : x.raw());
 }
 
+// √(Σ raw²) in raw units, correctly rounded: the sum of squares is exact in 64 bits.
+int32_t hypot_raw(const int32_t* raw, int count) {
+    uint64_t sum = 0;
+    for (int n = 0; n < count; ++n) {
+        const uint64_t m = magnitude(raw[n]);
+        const uint64_t sq = m * m; // ≤ 2^62
+        if (sum > UINT64_MAX - sq) {
+            return INT32_MAX; // the root is ≥ 2^32 raw: saturate
+        }
+        sum += sq;
+    }
+    return detail::saturate32(detail::isqrt64_rounded(sum));
+}
+
 } // namespace
+
+template <int Frac>
+fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b) noexcept {
+    const int32_t raw[] = {a.raw(), b.raw()};
+    return fixed<Frac>::from_raw(hypot_raw(raw, 2));
+}
+
+template <int Frac>
+fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b, fixed<Frac> c) noexcept {
+    const int32_t raw[] = {a.raw(), b.raw(), c.raw()};
+    return fixed<Frac>::from_raw(hypot_raw(raw, 3));
+}
+
+template <int Frac>
+fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b, fixed<Frac> c, fixed<Frac> d) noexcept {
+    const int32_t raw[] = {a.raw(), b.raw(), c.raw(), d.raw()};
+    return fixed<Frac>::from_raw(hypot_raw(raw, 4));
+}
 
 template <int Frac>
 fixed<Frac> sqrt(fixed<Frac> x) noexcept {
@@ -198,7 +230,10 @@ fixed<Frac> asin(fixed<Frac> x) noexcept {
     template fixed<F> cos(fixed<F>) noexcept;                                                      \
     template fixed<F> atan2(fixed<F>, fixed<F>) noexcept;                                          \
     template fixed<F> acos(fixed<F>) noexcept;                                                     \
-    template fixed<F> asin(fixed<F>) noexcept;
+    template fixed<F> asin(fixed<F>) noexcept;                                                     \
+    template fixed<F> hypot(fixed<F>, fixed<F>) noexcept;                                          \
+    template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>) noexcept;                                \
+    template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>, fixed<F>) noexcept;
 
 KR_INSTANTIATE_FIXED_MATH(16)
 KR_INSTANTIATE_FIXED_MATH(29)

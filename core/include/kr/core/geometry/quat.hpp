@@ -58,7 +58,7 @@ template <typename T>
 
 template <typename T>
 [[nodiscard]] T norm(quat<T> q) noexcept {
-    return sqrt(norm_squared(q));
+    return hypot(q.w, q.x, q.y, q.z);
 }
 
 /// q / |q|. The zero quaternion has no direction and normalises to the identity.

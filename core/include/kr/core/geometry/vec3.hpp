@@ -30,10 +30,10 @@ template <typename T>
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
-/// Euclidean length.
+/// Euclidean length (exact sum of squares for fixed point; see hypot).
 template <typename T>
 [[nodiscard]] T length(vec3<T> a) noexcept {
-    return sqrt(dot(a, a));
+    return hypot(a.x, a.y, a.z);
 }
 
 } // namespace kr::core

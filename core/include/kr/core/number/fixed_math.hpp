@@ -8,6 +8,7 @@
 //   atan2        ≤ 4 LSB     result in (−π, π]; atan2(0, 0) = 0
 //   acos         ≤ 8 LSB     input clamped to [−1, 1]; result in [0, π]
 //   asin         ≤ 8 LSB     input clamped to [−1, 1]; result in [−π/2, π/2]
+//   hypot        correctly rounded (2, 3 or 4 arguments)
 // Internally every function works in Q31 (units of 2^−31) on 64-bit integers: Taylor
 // polynomials on |r| ≤ π/4 (sin/cos) and |z| ≤ tan(π/8) (atan) whose truncation error is far
 // below 2^−31, so the only visible error is the final rounding to Frac bits.
@@ -41,6 +42,16 @@ template <int Frac>
 /// Arc sine in radians, [−π/2, π/2]; inputs outside [−1, 1] are clamped.
 template <int Frac>
 [[nodiscard]] fixed<Frac> asin(fixed<Frac> x) noexcept;
+
+/// √(a² + b²), √(a² + b² + c²), √(a² + b² + c² + d²), correctly rounded and saturating. The
+/// squares are summed exactly in 64 bits: squaring in the Q format first would flush every
+/// component below 2^(−Frac/2) to zero (below 0.004 in Q16.16) and ruin lengths of short vectors.
+template <int Frac>
+[[nodiscard]] fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b) noexcept;
+template <int Frac>
+[[nodiscard]] fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b, fixed<Frac> c) noexcept;
+template <int Frac>
+[[nodiscard]] fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b, fixed<Frac> c, fixed<Frac> d) noexcept;
 
 /// |x|, saturating (|lowest| = max).
 template <int Frac>

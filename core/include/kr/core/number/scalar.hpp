@@ -24,7 +24,9 @@ struct scalar_traits<float> {
     /// Below this a vector is treated as zero length (direction undefined).
     static constexpr float tiny() noexcept { return 1e-30f; }
     /// Where an Euler extraction switches to its gimbal-lock branch (cos of the middle angle).
-    static constexpr float gimbal_threshold() noexcept { return 1e-6f; }
+    /// The branch is exact only at lock and costs an error up to this value, so it sits at the
+    /// rounding-noise level of the type.
+    static constexpr float gimbal_threshold() noexcept { return 4 * 1.1920929e-7f; } // 4 ε
 };
 
 template <>
@@ -33,7 +35,7 @@ struct scalar_traits<double> {
     static constexpr double to_double(double v) noexcept { return v; }
     static constexpr double pi() noexcept { return 3.14159265358979323846; }
     static constexpr double tiny() noexcept { return 1e-300; }
-    static constexpr double gimbal_threshold() noexcept { return 1e-12; }
+    static constexpr double gimbal_threshold() noexcept { return 4 * 2.220446049250313e-16; } // 4 ε
 };
 
 template <int Frac>
@@ -43,7 +45,7 @@ struct scalar_traits<fixed<Frac>> {
     static constexpr double to_double(type v) noexcept { return v.to_double(); }
     static constexpr type pi() noexcept { return type::from_double(3.14159265358979323846); }
     static constexpr type tiny() noexcept { return type::from_raw(0); }
-    static constexpr type gimbal_threshold() noexcept { return type::from_raw(16); }
+    static constexpr type gimbal_threshold() noexcept { return type::from_raw(4); } // 4 LSB
 };
 
 /// A constant of type T from a double literal (exact for double, rounded otherwise).
@@ -65,6 +67,17 @@ template <typename T>
 [[nodiscard]] inline double cos(double x) noexcept { return std::cos(x); }
 [[nodiscard]] inline float atan2(float y, float x) noexcept { return std::atan2(y, x); }
 [[nodiscard]] inline double atan2(double y, double x) noexcept { return std::atan2(y, x); }
+// Floating-point lengths: plain √Σ like GLM and Eigen (fast; fine at the magnitudes used here).
+[[nodiscard]] inline float hypot(float a, float b) noexcept { return std::sqrt(a * a + b * b); }
+[[nodiscard]] inline double hypot(double a, double b) noexcept { return std::sqrt(a * a + b * b); }
+[[nodiscard]] inline float hypot(float a, float b, float c) noexcept { return std::sqrt(a * a + b * b + c * c); }
+[[nodiscard]] inline double hypot(double a, double b, double c) noexcept { return std::sqrt(a * a + b * b + c * c); }
+[[nodiscard]] inline float hypot(float a, float b, float c, float d) noexcept {
+    return std::sqrt(a * a + b * b + c * c + d * d);
+}
+[[nodiscard]] inline double hypot(double a, double b, double c, double d) noexcept {
+    return std::sqrt(a * a + b * b + c * c + d * d);
+}
 [[nodiscard]] inline float abs(float x) noexcept { return std::fabs(x); }
 [[nodiscard]] inline double abs(double x) noexcept { return std::fabs(x); }
 
