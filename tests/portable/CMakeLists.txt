@@ -16,6 +16,17 @@ else()
     add_executable(core_portable_tests ${KR_PORTABLE_TEST_SOURCES} hosted_main.cpp)
     target_link_libraries(core_portable_tests PRIVATE kr::core kr_test_runner)
     kr_target_flags(core_portable_tests CORE)
+    if(KR_STATIC_TESTS)
+        target_link_options(core_portable_tests PRIVATE -static)
+    endif()
     add_test(NAME core.portable COMMAND core_portable_tests)
     set_tests_properties(core.portable PROPERTIES TIMEOUT 120)
+endif()
+
+if(KR_BAREMETAL)
+    # The core library itself: no heap, no exceptions, and no 64-bit integer division helper
+    # (__aeabi_uldivmod costs hundreds of cycles on a Cortex-M0 and has no place per sample).
+    add_test(NAME core.library_no_heap_no_64bit_division
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:kr_core> -DFORBID_DIVISION=ON
+                     -P ${KR_NO_HEAP_CHECK})
 endif()

@@ -1,0 +1,22 @@
+# Fails when an ELF image or archive references heap or exception allocation (or, with
+# FORBID_DIVISION, 64-bit integer division helpers). Run as: cmake -DNM=… -DFILE=… -P this.
+set(forbidden malloc free calloc realloc _malloc_r _free_r _sbrk _sbrk_r _Znwj _Znaj _Znwm _Znam
+    __cxa_allocate_exception)
+if(FORBID_DIVISION)
+    list(APPEND forbidden __aeabi_uldivmod __aeabi_ldivmod __udivdi3 __divdi3)
+endif()
+execute_process(COMMAND ${NM} ${FILE} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${NM} ${FILE} failed: ${err}")
+endif()
+set(found "")
+foreach(sym IN LISTS forbidden)
+    if(symbols MATCHES "[ \t\n]${sym}\n")
+        list(APPEND found ${sym})
+    endif()
+endforeach()
+if(found)
+    message(FATAL_ERROR "${FILE} references forbidden symbols: ${found}")
+endif()
+list(LENGTH forbidden n)
+message(STATUS "${FILE}: none of the ${n} forbidden symbols (${forbidden}) is referenced")
