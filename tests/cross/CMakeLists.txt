@@ -42,5 +42,5 @@ foreach(entry IN LISTS kr_cross_targets)
         USES_TERMINAL_BUILD ON)
     add_test(NAME cross.${target}
              COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${binary_dir} --output-on-failure --no-tests=error)
-    set_tests_properties(cross.${target} PROPERTIES TIMEOUT 600 LABELS cross)
+    set_tests_properties(cross.${target} PROPERTIES TIMEOUT 600)
 endforeach()
