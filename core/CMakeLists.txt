@@ -5,6 +5,10 @@ add_library(kr_core STATIC
     src/geometry/rotation_matrix.cpp
     src/geometry/axis_angle.cpp
     src/geometry/euler.cpp
+    src/curves/easing.cpp
+    src/curves/bezier.cpp
+    src/curves/slerp.cpp
+    src/tracks/clip.cpp
 )
 add_library(kr::core ALIAS kr_core)
 target_include_directories(kr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

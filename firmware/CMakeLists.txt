@@ -1,1 +1,21 @@
+# The player's host side: show loading and the `keyrig` command line.
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
 
+add_library(kr_show STATIC
+    show/json_positions.cpp
+    show/auto_handles.cpp
+    show/show_loader.cpp
+    show/clip_builder.cpp
+)
+target_include_directories(kr_show PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/show)
+target_link_libraries(kr_show PUBLIC kr::core PRIVATE nlohmann_json::nlohmann_json)
+kr_target_flags(kr_show)
+
+add_executable(keyrig
+    cli/main.cpp
+    cli/check_command.cpp
+    cli/sample_command.cpp
+)
+target_link_libraries(keyrig PRIVATE kr_show CLI11::CLI11)
+kr_target_flags(keyrig)

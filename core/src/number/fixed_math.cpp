@@ -164,7 +164,41 @@ int32_t hypot_raw(const int32_t* raw, int count) {
     return detail::saturate32(detail::isqrt64_rounded(sum));
 }
 
+constexpr int64_t ln2_q31 = 1488522236; // round(ln 2 · 2^31)
+
+// 2^f for f in [0, 1) given in Q31; result in Q31 (values in [1, 2)).
+int64_t exp2_fraction_q31(int64_t f) {
+    // e^y with y = f·ln 2 ≤ 0.694, Taylor to y^12: 1 + y(1 + y/2(1 + y/3(…))), written with the
+    // coefficients 1/k! so each step is one multiply-add.
+    const int64_t y = mul_q31(f, ln2_q31);
+    constexpr int64_t inv_factorial[] = {1073741824, 357913941, 89478485, 17895697, 2982616,
+                                         426088,     53261,     5918,     592,      54,     4};
+    int64_t h = inv_factorial[10];
+    for (int k = 9; k >= 0; --k) {
+        h = inv_factorial[k] + mul_q31(y, h);
+    }
+    // 2^f = 1 + y + y²·h
+    return (int64_t{1} << 31) + y + mul_q31(mul_q31(y, y), h);
+}
+
 } // namespace
+
+template <int Frac>
+fixed<Frac> exp2(fixed<Frac> x) noexcept {
+    const int32_t raw = x.raw();
+    const int32_t n = raw >> Frac; // floor
+    const int64_t f_q31 = static_cast<int64_t>(raw - (n << Frac)) << (31 - Frac);
+    const int64_t m = exp2_fraction_q31(f_q31); // Q31 in [1, 2)
+    // result raw = m · 2^(n + Frac − 31)
+    const int shift = n + Frac - 31;
+    if (shift >= 0) {
+        return fixed<Frac>::from_raw(shift >= 32 ? INT32_MAX : detail::saturate32(m << shift));
+    }
+    if (shift < -62) {
+        return fixed<Frac>{};
+    }
+    return fixed<Frac>::from_raw(detail::saturate32(shift_round(m, -shift)));
+}
 
 template <int Frac>
 fixed<Frac> hypot(fixed<Frac> a, fixed<Frac> b) noexcept {
@@ -231,6 +265,7 @@ fixed<Frac> asin(fixed<Frac> x) noexcept {
     template fixed<F> atan2(fixed<F>, fixed<F>) noexcept;                                          \
     template fixed<F> acos(fixed<F>) noexcept;                                                     \
     template fixed<F> asin(fixed<F>) noexcept;                                                     \
+    template fixed<F> exp2(fixed<F>) noexcept;                                                     \
     template fixed<F> hypot(fixed<F>, fixed<F>) noexcept;                                          \
     template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>) noexcept;                                \
     template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>, fixed<F>) noexcept;

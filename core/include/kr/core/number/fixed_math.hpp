@@ -43,6 +43,10 @@ template <int Frac>
 template <int Frac>
 [[nodiscard]] fixed<Frac> asin(fixed<Frac> x) noexcept;
 
+/// 2^x, rounded (≤ 2 LSB below 1; relative 2^−30 above), saturating; 0 once 2^x < ½ LSB.
+template <int Frac>
+[[nodiscard]] fixed<Frac> exp2(fixed<Frac> x) noexcept;
+
 /// √(a² + b²), √(a² + b² + c²), √(a² + b² + c² + d²), correctly rounded and saturating. The
 /// squares are summed exactly in 64 bits: squaring in the Q format first would flush every
 /// component below 2^(−Frac/2) to zero (below 0.004 in Q16.16) and ruin lengths of short vectors.

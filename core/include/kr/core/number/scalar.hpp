@@ -78,6 +78,8 @@ template <typename T>
 [[nodiscard]] inline double hypot(double a, double b, double c, double d) noexcept {
     return std::sqrt(a * a + b * b + c * c + d * d);
 }
+[[nodiscard]] inline float exp2(float x) noexcept { return std::exp2(x); }
+[[nodiscard]] inline double exp2(double x) noexcept { return std::exp2(x); }
 [[nodiscard]] inline float abs(float x) noexcept { return std::fabs(x); }
 [[nodiscard]] inline double abs(double x) noexcept { return std::fabs(x); }
 

@@ -1,0 +1,68 @@
+// Bézier curves.
+//
+// 1. Cubic Bézier TIME curves (animator handles). Between keys (t0, v0) and (t1, v1), the key's
+//    out handle (dt ≥ 0, dv) and the next key's in handle (dt ≤ 0, dv), relative to their keys,
+//    give the control points P0 = (t0, v0), P1 = P0 + out, P2 = (t1, v1) + in, P3 = (t1, v1).
+//    The curve is a function of time: x(u) = t is solved for u, then y(u) is the value, with
+//        B(u) = (1−u)³ P0 + 3(1−u)²u P1 + 3(1−u)u² P2 + u³ P3.
+//    Handles whose time lengths add up to more than the segment are both scaled toward their
+//    keys by len/(|out.dt| + |in.dt|), as Blender does, which keeps x(u) monotonic.
+// 2. Degree-n Bézier over a run of control points (the `bezier_n` channel): de Casteljau.
+#pragma once
+
+#include "kr/core/curves/point_ops.hpp"
+
+namespace kr::core {
+
+/// A cubic time curve normalised to the segment: x0 = 0, x3 = 1, x1, x2 ∈ [0, 1]; y in values.
+template <typename V>
+struct bezier_segment {
+    unit_t<V> x1{};
+    unit_t<V> x2{};
+    V y0{};
+    V y1{};
+    V y2{};
+    V y3{};
+};
+
+/// Builds the normalised segment, shortening handles that overreach (Blender's rule).
+/// Preconditions (validated by loaders): t1 > t0, out_dt ≥ 0, in_dt ≤ 0.
+template <typename V>
+[[nodiscard]] bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, micros t1, V v1,
+                                                    micros in_dt, V in_dv) noexcept;
+
+/// u ∈ [0, 1] with x(u) = s (s clamped to [0, 1]): Newton steps safeguarded by bisection on a
+/// bracket, so flat spots (x′(u) = 0, e.g. zero-length handles) and double roots cannot
+/// diverge or produce NaN; s = 0 and s = 1 give exactly 0 and 1.
+template <typename V>
+[[nodiscard]] unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept;
+
+/// y(u).
+template <typename V>
+[[nodiscard]] V bezier_y(const bezier_segment<V>& seg, unit_t<V> u) noexcept;
+
+/// The value at normalised time s: exactly y0 at s ≤ 0 and y3 at s ≥ 1.
+template <typename V>
+[[nodiscard]] V sample_bezier(const bezier_segment<V>& seg, unit_t<V> s) noexcept;
+
+/// The most control points a bezier_n curve may have (de Casteljau works in a stack buffer).
+inline constexpr int max_bezier_n = 64;
+
+/// The degree-(count−1) Bézier of `count` points at s ∈ [0, 1], by de Casteljau (stable for any
+/// degree: only convex combinations). count must be in [1, max_bezier_n]. `get(i)` returns point i.
+template <typename P, typename U, typename Get>
+[[nodiscard]] constexpr P de_casteljau(int count, U s, Get get) noexcept {
+    P work[max_bezier_n];
+    const int n = count < max_bezier_n ? count : max_bezier_n;
+    for (int i = 0; i < n; ++i) {
+        work[i] = get(i);
+    }
+    for (int level = n - 1; level > 0; --level) {
+        for (int i = 0; i < level; ++i) {
+            work[i] = lerp(work[i], work[i + 1], s);
+        }
+    }
+    return work[0];
+}
+
+} // namespace kr::core

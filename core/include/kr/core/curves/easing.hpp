@@ -1,0 +1,35 @@
+// Easing curves between two keys: progress f(s) for s ∈ [0, 1], f(0) = 0, f(1) = 1 (back and
+// elastic overshoot in between). Penner's equations:
+//   in      the named curve (sine: 1 − cos(sπ/2); quad…quint: s², s³, s⁴, s⁵; expo: 2^(10s − 10);
+//           circ: 1 − √(1 − s²); back: s²((c + 1)s − c) with c = overshoot; bounce: 1 − out(1 − s);
+//           elastic: −a·2^(10(s − 1))·sin((s − 1 − σ)·2π/p), σ = p/4 if a ≤ 1 else p/(2π)·asin(1/a))
+//   out     1 − in(1 − s)
+//   in_out  in(2s)/2 below s = ½, 1 − in(2 − 2s)/2 above (back's overshoot × 1.525 here, as
+//           Penner and Blender do, so the in_out dip matches the single-sided one)
+// expo is exactly 0 at s = 0 and 1 at s = 1 (the formula alone misses by 2^−10).
+#pragma once
+
+#include <cstdint>
+
+#include "kr/core/number/numeric.hpp"
+
+namespace kr::core {
+
+enum class ease_type : std::uint8_t { sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic };
+enum class ease_mode : std::uint8_t { in, out, in_out };
+
+template <typename U>
+struct ease_spec {
+    ease_type type = ease_type::sine;
+    ease_mode mode = ease_mode::in_out;
+    U back = from_double<U>(1.70158);  ///< back: overshoot (1.70158 ≈ 10 % dip)
+    U amplitude = from_double<U>(1.0); ///< elastic: peak amplitude (≤ 1 means 1)
+    U period = from_double<U>(0.3);    ///< elastic: period as a fraction of the segment
+};
+
+/// f(s) for the value family V (U = unit_t<V>; wide intermediates use V). s outside [0, 1] is
+/// clamped.
+template <typename V>
+[[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, unit_t<V> s) noexcept;
+
+} // namespace kr::core

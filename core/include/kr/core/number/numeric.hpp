@@ -1,0 +1,111 @@
+// The number family of a channel value type, and the mixed operations curves need.
+//
+// A curve is evaluated in two kinds of number: VALUES (what a channel carries: degrees, µs,
+// brightness) and UNIT quantities (curve parameters in [0, 1] and a little beyond, weights,
+// quaternion components). For float and double both are the same type. For fixed point the
+// value is Q16.16 (range ±32768) and the unit is Q3.29 (2^−29 steps), so a parameter keeps 13
+// more bits than a value; `scale(value, unit)` multiplies across the two formats.
+#pragma once
+
+#include <cstdint>
+
+#include "kr/core/number/fixed.hpp"
+#include "kr/core/number/scalar.hpp"
+#include "kr/core/time.hpp"
+
+namespace kr::core {
+
+template <typename V>
+struct numeric_family {
+    using value = V;
+    using unit = V;
+};
+template <>
+struct numeric_family<q16_16> {
+    using value = q16_16;
+    using unit = q3_29;
+};
+
+/// The unit (parameter/quaternion) type that goes with value type V.
+template <typename V>
+using unit_t = typename numeric_family<V>::unit;
+
+/// v · w for a value v and a unit-type weight w (round half up, saturating for fixed).
+template <typename V>
+[[nodiscard]] constexpr V scale(V v, unit_t<V> w) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        const std::int64_t p = static_cast<std::int64_t>(v.raw()) * w.raw();
+        return V::from_raw(detail::saturate32(detail::shift_round(p, unit_t<V>::frac_bits)));
+    } else {
+        return v * w;
+    }
+}
+
+namespace detail {
+
+/// round(x · num / den) for den > 0, |num| ≤ den·4 and |x| < 2^31, without 64-bit division.
+constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64_t den) noexcept {
+    // Reduce the time span to 32 bits first (keeps the ratio to ~2^−31 relative).
+    while (den > INT32_MAX || num > INT32_MAX || num < -INT32_MAX) {
+        den >>= 1;
+        num /= 2;
+    }
+    if (den <= 0) {
+        return x;
+    }
+    const std::int64_t p = static_cast<std::int64_t>(x) * num;
+    const bool negative = p < 0;
+    const std::uint64_t mag = negative ? 0 - static_cast<std::uint64_t>(p) : static_cast<std::uint64_t>(p);
+    const auto d = udiv64_32(mag, static_cast<std::uint32_t>(den));
+    if (d.overflow) {
+        return negative ? INT32_MIN : INT32_MAX;
+    }
+    std::int64_t q = d.quotient;
+    if (static_cast<std::uint64_t>(d.remainder) * 2 >= static_cast<std::uint64_t>(den)) {
+        ++q;
+    }
+    return saturate32(negative ? -q : q);
+}
+
+} // namespace detail
+
+/// num / den in the unit type U (den > 0); exact rounding (and saturation) for fixed.
+template <typename U>
+[[nodiscard]] constexpr U unit_ratio(micros num, micros den) noexcept {
+    if constexpr (is_fixed_v<U>) {
+        return U::from_raw(detail::muldiv_round(U::one_raw, num, den));
+    } else {
+        return static_cast<U>(static_cast<double>(num) / static_cast<double>(den));
+    }
+}
+
+/// num / den as the parameter type of value family V.
+template <typename V>
+[[nodiscard]] constexpr unit_t<V> time_ratio(micros num, micros den) noexcept {
+    return unit_ratio<unit_t<V>>(num, den);
+}
+
+/// The value on the line through (0, a) and (den, b) at num: a + (b − a)·num/den. For fixed
+/// point the product and quotient are exact before one final rounding; floating point uses
+/// (1 − s)·a + s·b, which is exact at both ends.
+template <typename V>
+[[nodiscard]] constexpr V lerp_time(V a, V b, micros num, micros den) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        return a + V::from_raw(detail::muldiv_round((b - a).raw(), num, den));
+    } else {
+        const V s = static_cast<V>(static_cast<double>(num) / static_cast<double>(den));
+        return (V(1) - s) * a + s * b;
+    }
+}
+
+/// (1 − s)·a + s·b for a unit-type parameter s.
+template <typename V>
+[[nodiscard]] constexpr V lerp(V a, V b, unit_t<V> s) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        return a + scale(b - a, s);
+    } else {
+        return (V(1) - s) * a + s * b;
+    }
+}
+
+} // namespace kr::core

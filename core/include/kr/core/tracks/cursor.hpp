@@ -1,0 +1,53 @@
+// Finding the segment for a time: O(1) amortised for forward playback through a per-track
+// cursor, O(log n) binary search for a seek; backwards and random access are always correct.
+#pragma once
+
+#include <cstdint>
+
+#include "kr/core/time.hpp"
+
+namespace kr::core {
+
+/// Per-track playback state: the segment used last. 4 bytes.
+struct track_cursor {
+    std::uint32_t segment = 0;
+};
+
+/// The index i of the key that starts the segment containing t: t_i ≤ t < t_{i+1}; 0 before
+/// the first key and count − 1 at or after the last. `time_of(i)` returns key i's time; keys
+/// are strictly increasing in time; count ≥ 1.
+template <typename TimeOf>
+[[nodiscard]] constexpr std::uint32_t find_segment(std::uint32_t count, micros t, track_cursor& cursor,
+                                                   TimeOf time_of) noexcept {
+    const std::uint32_t last = count - 1;
+    std::uint32_t i = cursor.segment < count ? cursor.segment : 0;
+    // The common cases: still in the same segment, or moved on to the next one.
+    if (time_of(i) <= t) {
+        if (i == last || t < time_of(i + 1)) {
+            return cursor.segment = i;
+        }
+        if (i + 1 == last || t < time_of(i + 2)) {
+            return cursor.segment = i + 1;
+        }
+    }
+    if (t < time_of(0)) {
+        return cursor.segment = 0;
+    }
+    if (t >= time_of(last)) {
+        return cursor.segment = last;
+    }
+    // Binary search for the last key with time ≤ t, in [0, last).
+    std::uint32_t lo = 0;
+    std::uint32_t hi = last;
+    while (hi - lo > 1) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        if (time_of(mid) <= t) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return cursor.segment = lo;
+}
+
+} // namespace kr::core

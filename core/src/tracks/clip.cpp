@@ -1,0 +1,170 @@
+#include "kr/core/tracks/clip.hpp"
+
+#include "kr/core/assert.hpp"
+#include "kr/core/curves/bezier.hpp"
+#include "kr/core/curves/catmull_rom.hpp"
+
+namespace kr::core {
+namespace {
+
+// The Catmull–Rom neighbours of segment i, with phantom keys mirrored at the ends.
+template <typename P, typename Keys, typename ValueOf, typename Mirror>
+P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value_of, Mirror mirror) {
+    const std::uint32_t n = static_cast<std::uint32_t>(keys.size());
+    const auto& k1 = keys[i];
+    const auto& k2 = keys[i + 1];
+    const P p1 = value_of(k1);
+    const P p2 = value_of(k2);
+    const bool has_before = i > 0;
+    const bool has_after = i + 2 < n;
+    const P p0 = has_before ? value_of(keys[i - 1]) : mirror(p1, p2);
+    const micros t0 = has_before ? keys[i - 1].t : k1.t - (k2.t - k1.t);
+    const P p3 = has_after ? value_of(keys[i + 2]) : mirror(p2, p1);
+    const micros t3 = has_after ? keys[i + 2].t : k2.t + (k2.t - k1.t);
+    if constexpr (requires { p1.w; }) {
+        return quat_catmull_rom(p0, p1, p2, p3, t0, k1.t, k2.t, t3, t);
+    } else {
+        return catmull_rom_time(p0, p1, p2, p3, t0, k1.t, k2.t, t3, t);
+    }
+}
+
+} // namespace
+
+template <typename V>
+V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, micros t,
+                      track_cursor& cursor) noexcept {
+    const auto n = static_cast<std::uint32_t>(keys.size());
+    if (n == 0) {
+        return V{};
+    }
+    if (channel_mode == interp::bezier_n) {
+        if (t <= keys[0].t) {
+            return keys[0].v;
+        }
+        if (t >= keys[n - 1].t) {
+            return keys[n - 1].v;
+        }
+        const unit_t<V> s = time_ratio<V>(t - keys[0].t, keys[n - 1].t - keys[0].t);
+        return de_casteljau<V>(static_cast<int>(n), s, [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
+    }
+    const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
+    const scalar_key<V>& k = keys[i];
+    if (t <= k.t || i + 1 == n) {
+        return k.v; // before the first key, exactly at a key, or after the last
+    }
+    const scalar_key<V>& k1 = keys[i + 1];
+    const micros span = k1.t - k.t;
+    const micros elapsed = t - k.t;
+    switch (k.mode) {
+    case interp::step: return k.v;
+    case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
+    case interp::bezier: {
+        const auto seg = make_bezier_segment(k.t, k.v, k.out_dt, k.out_dv, k1.t, k1.v, k1.in_dt, k1.in_dv);
+        return sample_bezier(seg, time_ratio<V>(elapsed, span));
+    }
+    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, time_ratio<V>(elapsed, span)));
+    case interp::catmull_rom:
+        return catmull_rom_segment<V>(keys, i, t, [](const scalar_key<V>& key) { return key.v; },
+                                      [](V a, V b) { return mirror_point(a, b); });
+    default: return lerp_time(k.v, k1.v, elapsed, span);
+    }
+}
+
+template <typename V>
+vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
+                          track_cursor& cursor) noexcept {
+    const auto n = static_cast<std::uint32_t>(keys.size());
+    if (n == 0) {
+        return {};
+    }
+    if (channel_mode == interp::bezier_n) {
+        if (t <= keys[0].t) {
+            return keys[0].v;
+        }
+        if (t >= keys[n - 1].t) {
+            return keys[n - 1].v;
+        }
+        const unit_t<V> s = time_ratio<V>(t - keys[0].t, keys[n - 1].t - keys[0].t);
+        return de_casteljau<vec3<V>>(static_cast<int>(n), s,
+                                     [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
+    }
+    const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
+    const vec3_key<V>& k = keys[i];
+    if (t <= k.t || i + 1 == n) {
+        return k.v;
+    }
+    const vec3_key<V>& k1 = keys[i + 1];
+    const micros span = k1.t - k.t;
+    const micros elapsed = t - k.t;
+    switch (k.mode) {
+    case interp::step: return k.v;
+    case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
+    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, time_ratio<V>(elapsed, span)));
+    case interp::catmull_rom:
+        return catmull_rom_segment<vec3<V>>(keys, i, t, [](const vec3_key<V>& key) { return key.v; },
+                                            [](vec3<V> a, vec3<V> b) { return mirror_point(a, b); });
+    default: return lerp_time(k.v, k1.v, elapsed, span);
+    }
+}
+
+template <typename U>
+quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cursor& cursor) noexcept {
+    const auto n = static_cast<std::uint32_t>(keys.size());
+    if (n == 0) {
+        return quat<U>::identity();
+    }
+    const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
+    const quat_key<U>& k = keys[i];
+    if (t <= k.t || i + 1 == n) {
+        return k.q;
+    }
+    const quat_key<U>& k1 = keys[i + 1];
+    const micros span = k1.t - k.t;
+    const micros elapsed = t - k.t;
+    switch (k.mode) {
+    case interp::step: return k.q;
+    case interp::nearest: return 2 * elapsed >= span ? k1.q : k.q;
+    case interp::nlerp: return nlerp(k.q, k1.q, unit_ratio<U>(elapsed, span));
+    case interp::catmull_rom:
+        return catmull_rom_segment<quat<U>>(keys, i, t, [](const quat_key<U>& key) { return key.q; },
+                                            [](quat<U> a, quat<U> b) { return mirror_rotation(a, b); });
+    default: return slerp(k.q, k1.q, k.arc, unit_ratio<U>(elapsed, span));
+    }
+}
+
+template <typename V>
+void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cursors,
+                 std::span<channel_sample<V>> out) noexcept {
+    KR_ASSERT(cursors.size() >= clip.tracks.size() && out.size() >= clip.tracks.size());
+    for (std::size_t c = 0; c < clip.tracks.size(); ++c) {
+        const track_desc& d = clip.tracks[c];
+        switch (d.type) {
+        case channel_type::scalar:
+            out[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count), d.channel_mode,
+                                                t, cursors[c]);
+            break;
+        case channel_type::vec3:
+            out[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t,
+                                           cursors[c]);
+            break;
+        case channel_type::quat:
+            out[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursors[c]);
+            break;
+        }
+    }
+}
+
+#define KR_INSTANTIATE(V)                                                                          \
+    template V sample_scalar_track(std::span<const scalar_key<V>>, interp, micros, track_cursor&) noexcept; \
+    template vec3<V> sample_vec3_track(std::span<const vec3_key<V>>, interp, micros, track_cursor&) noexcept; \
+    template void sample_clip(const clip_view<V>&, micros, std::span<track_cursor>,                \
+                              std::span<channel_sample<V>>) noexcept;
+KR_INSTANTIATE(float)
+KR_INSTANTIATE(double)
+KR_INSTANTIATE(q16_16)
+#undef KR_INSTANTIATE
+template quat<float> sample_quat_track(std::span<const quat_key<float>>, micros, track_cursor&) noexcept;
+template quat<double> sample_quat_track(std::span<const quat_key<double>>, micros, track_cursor&) noexcept;
+template quat<q3_29> sample_quat_track(std::span<const quat_key<q3_29>>, micros, track_cursor&) noexcept;
+
+} // namespace kr::core

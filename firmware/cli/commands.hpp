@@ -1,0 +1,17 @@
+// The keyrig subcommands. Each registers its options on the CLI11 app and runs when chosen.
+// Exit codes (docs/cli.md): 0 success, 2 bad input (show file or arguments).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace kr::cli {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_bad_input = 2;
+
+/// Adds the subcommand; `run` is set to the function that executes it once parsed.
+void add_check_command(CLI::App& app, std::function<int()>& run);
+void add_sample_command(CLI::App& app, std::function<int()>& run);
+
+} // namespace kr::cli

@@ -1,0 +1,84 @@
+#include "clip_builder.hpp"
+
+#include "kr/core/number/fixed.hpp"
+#include "kr/core/time.hpp"
+
+namespace kr::show {
+namespace {
+
+template <typename U>
+core::ease_spec<U> to_spec(const ease_model& e) {
+    core::ease_spec<U> s;
+    s.type = e.type;
+    s.mode = e.mode;
+    s.back = core::from_double<U>(e.back);
+    s.amplitude = core::from_double<U>(e.amplitude);
+    s.period = core::from_double<U>(e.period);
+    return s;
+}
+
+} // namespace
+
+template <typename V>
+clip_storage<V> build_clip(const show_model& show) {
+    using U = core::unit_t<V>;
+    using core::from_double;
+    using core::micros_from_seconds;
+    clip_storage<V> clip;
+    for (const channel_model& ch : show.channels) {
+        core::track_desc d;
+        d.type = ch.type;
+        d.channel_mode = ch.mode;
+        d.key_count = static_cast<std::uint32_t>(ch.keys.size());
+        switch (ch.type) {
+        case core::channel_type::scalar:
+            d.first_key = static_cast<std::uint32_t>(clip.scalar_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::scalar_key<V> key;
+                key.t = micros_from_seconds(k.t);
+                key.v = from_double<V>(k.v[0]);
+                key.mode = k.mode;
+                key.in_dt = micros_from_seconds(k.in[0]);
+                key.in_dv = from_double<V>(k.in[1]);
+                key.out_dt = micros_from_seconds(k.out[0]);
+                key.out_dv = from_double<V>(k.out[1]);
+                key.ease = to_spec<U>(k.ease);
+                clip.scalar_keys.push_back(key);
+            }
+            break;
+        case core::channel_type::vec3:
+            d.first_key = static_cast<std::uint32_t>(clip.vec3_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::vec3_key<V> key;
+                key.t = micros_from_seconds(k.t);
+                key.v = {from_double<V>(k.v[0]), from_double<V>(k.v[1]), from_double<V>(k.v[2])};
+                key.mode = k.mode;
+                key.ease = to_spec<U>(k.ease);
+                clip.vec3_keys.push_back(key);
+            }
+            break;
+        case core::channel_type::quat: {
+            d.first_key = static_cast<std::uint32_t>(clip.quat_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::quat_key<U> key;
+                key.t = micros_from_seconds(k.t);
+                key.q = core::normalized(core::quat<U>{from_double<U>(k.q[0]), from_double<U>(k.q[1]),
+                                                        from_double<U>(k.q[2]), from_double<U>(k.q[3])});
+                key.mode = k.mode;
+                clip.quat_keys.push_back(key);
+            }
+            core::prepare_quat_keys(clip.quat_keys.data() + d.first_key, d.key_count);
+            break;
+        }
+        }
+        clip.names.push_back(ch.name);
+        clip.tracks.push_back(d);
+    }
+    return clip;
+}
+
+template clip_storage<float> build_clip<float>(const show_model&);
+template clip_storage<double> build_clip<double>(const show_model&);
+template clip_storage<core::q16_16> build_clip<core::q16_16>(const show_model&);
+
+} // namespace kr::show

@@ -1,0 +1,626 @@
+#include "show_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "kr/core/curves/bezier.hpp"
+#include "kr/core/geometry/axis_angle.hpp"
+#include "kr/core/geometry/euler.hpp"
+#include "kr/core/time.hpp"
+
+namespace kr::show {
+namespace {
+
+using nlohmann::json;
+constexpr double deg = 3.14159265358979323846 / 180.0;
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) {
+        row[j] = j;
+    }
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+/// " (did you mean "x"?)" when one candidate is close, else "".
+std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates) {
+    std::string_view best;
+    std::size_t best_distance = 3;
+    for (std::string_view c : candidates) {
+        const std::size_t d = edit_distance(word, c);
+        if (d < best_distance) {
+            best_distance = d;
+            best = c;
+        }
+    }
+    return best.empty() ? "" : " (did you mean \"" + std::string(best) + "\"?)";
+}
+
+std::string list_of(const std::vector<std::string_view>& names) {
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        out += (i == 0 ? "" : ", ") + std::string(names[i]);
+    }
+    return out;
+}
+
+std::string type_name(const json& j) {
+    switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::string: return "a string";
+    case json::value_t::array: return "an array";
+    case json::value_t::object: return "an object";
+    case json::value_t::binary: return "binary data";
+    case json::value_t::discarded: return "nothing";
+    default: return "a number";
+    }
+}
+
+std::string number_text(double v) {
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+}
+
+const std::map<std::string_view, core::interp> interp_names = {
+    {"step", core::interp::step},       {"nearest", core::interp::nearest},
+    {"linear", core::interp::linear},   {"bezier", core::interp::bezier},
+    {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
+    {"ease", core::interp::ease},       {"slerp", core::interp::slerp},
+    {"nlerp", core::interp::nlerp},
+};
+const std::map<std::string_view, core::ease_type> ease_type_names = {
+    {"sine", core::ease_type::sine},   {"quad", core::ease_type::quad},     {"cubic", core::ease_type::cubic},
+    {"quart", core::ease_type::quart}, {"quint", core::ease_type::quint},   {"expo", core::ease_type::expo},
+    {"circ", core::ease_type::circ},   {"back", core::ease_type::back},     {"bounce", core::ease_type::bounce},
+    {"elastic", core::ease_type::elastic},
+};
+const std::map<std::string_view, core::ease_mode> ease_mode_names = {
+    {"in", core::ease_mode::in}, {"out", core::ease_mode::out}, {"in_out", core::ease_mode::in_out}};
+
+template <typename Map>
+std::vector<std::string_view> keys_of(const Map& m) {
+    std::vector<std::string_view> out;
+    for (const auto& [name, value] : m) {
+        out.push_back(name);
+    }
+    return out;
+}
+
+std::vector<std::string_view> interps_for(core::channel_type type) {
+    switch (type) {
+    case core::channel_type::scalar: return {"step", "nearest", "linear", "bezier", "bezier_n", "catmull_rom", "ease"};
+    case core::channel_type::vec3: return {"step", "nearest", "linear", "bezier_n", "catmull_rom", "ease"};
+    case core::channel_type::quat: return {"slerp", "nlerp", "catmull_rom", "step", "nearest"};
+    }
+    return {};
+}
+
+const char* type_word(core::channel_type type) {
+    switch (type) {
+    case core::channel_type::scalar: return "scalar";
+    case core::channel_type::vec3: return "vec3";
+    case core::channel_type::quat: return "quat";
+    }
+    return "?";
+}
+
+class show_parser {
+public:
+    show_parser(std::string file, std::string_view text) : m_file(std::move(file)), m_positions(text) {}
+
+    std::vector<diagnostic> take_problems() { return std::move(m_problems); }
+    [[nodiscard]] bool ok() const { return m_problems.empty(); }
+    const json_positions& positions() const { return m_positions; }
+
+    void error(const std::string& pointer, const std::string& message) {
+        m_problems.push_back({m_file, m_positions.value(pointer), pointer, message});
+    }
+    void error_at_name(const std::string& pointer, const std::string& message) {
+        m_problems.push_back({m_file, m_positions.member_name(pointer), pointer, message});
+    }
+
+    void report_scanner_findings() {
+        for (const auto& d : m_positions.duplicate_members()) {
+            m_problems.push_back({m_file, d.where, d.pointer, "duplicate member name (each may appear once)"});
+        }
+    }
+
+    show_model parse_show(const json& root) {
+        show_model show;
+        if (!root.is_object()) {
+            error("", "a show must be a JSON object, found " + type_name(root));
+            return show;
+        }
+        check_fields(root, "", {"keyrig", "name", "description", "channels"});
+        if (!root.contains("keyrig")) {
+            error("", "missing \"keyrig\": the format version, 1");
+        } else if (!root["keyrig"].is_number_integer() || root["keyrig"].get<long long>() != 1) {
+            error("/keyrig", "\"keyrig\" must be 1 (the only show format version), found " + root["keyrig"].dump());
+        }
+        if (root.contains("name")) {
+            if (root["name"].is_string()) {
+                show.name = root["name"].get<std::string>();
+            } else {
+                error("/name", "\"name\" must be a string, found " + type_name(root["name"]));
+            }
+        }
+        if (root.contains("description") && !root["description"].is_string()) {
+            error("/description", "\"description\" must be a string");
+        }
+        if (!root.contains("channels")) {
+            error("", "missing \"channels\": an array of channels");
+            return show;
+        }
+        const json& channels = root["channels"];
+        if (!channels.is_array()) {
+            error("/channels", "\"channels\" must be an array, found " + type_name(channels));
+            return show;
+        }
+        if (channels.empty()) {
+            error("/channels", "a show needs at least one channel");
+        }
+        std::map<std::string, std::string> names;
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+            const std::string ptr = "/channels/" + std::to_string(c);
+            channel_model ch = parse_channel(channels[c], ptr);
+            if (!ch.name.empty()) {
+                const auto [it, inserted] = names.emplace(ch.name, ptr);
+                if (!inserted) {
+                    error(ptr + "/name", "duplicate channel name \"" + ch.name + "\" (first used at " + it->second + ")");
+                }
+            }
+            show.channels.push_back(std::move(ch));
+        }
+        return show;
+    }
+
+private:
+    void check_fields(const json& obj, const std::string& ptr, const std::vector<std::string_view>& allowed) {
+        for (const auto& [name, value] : obj.items()) {
+            if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+                error_at_name(ptr + "/" + escape_pointer_token(name),
+                              "unknown field \"" + name + "\"" + did_you_mean(name, allowed) + "; allowed here: " +
+                                  list_of(allowed));
+            }
+        }
+    }
+
+    std::optional<double> number(const json& j, const std::string& ptr, const std::string& what, double lo,
+                                 double hi) {
+        if (!j.is_number()) {
+            error(ptr, what + " must be a number, found " + type_name(j));
+            return std::nullopt;
+        }
+        const double v = j.get<double>();
+        if (!std::isfinite(v)) {
+            error(ptr, what + " must be finite");
+            return std::nullopt;
+        }
+        if (v < lo || v > hi) {
+            error(ptr, what + " " + number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) + "]");
+            return std::nullopt;
+        }
+        return v;
+    }
+
+    template <std::size_t N>
+    std::optional<std::array<double, N>> numbers(const json& j, const std::string& ptr, const std::string& what,
+                                                 double lo, double hi) {
+        if (!j.is_array() || j.size() != N) {
+            error(ptr, what + " must be an array of " + std::to_string(N) + " numbers, found " +
+                           (j.is_array() ? "an array of " + std::to_string(j.size()) : type_name(j)));
+            return std::nullopt;
+        }
+        std::array<double, N> out{};
+        bool good = true;
+        for (std::size_t i = 0; i < N; ++i) {
+            const auto v = number(j[i], ptr + "/" + std::to_string(i), what + "[" + std::to_string(i) + "]", lo, hi);
+            good = good && v.has_value();
+            out[i] = v.value_or(0);
+        }
+        return good ? std::optional(out) : std::nullopt;
+    }
+
+    template <typename Map>
+    std::optional<typename Map::mapped_type> name_in(const json& j, const std::string& ptr, const std::string& what,
+                                                     const Map& names, const std::vector<std::string_view>& allowed) {
+        if (!j.is_string()) {
+            error(ptr, what + " must be a string, found " + type_name(j));
+            return std::nullopt;
+        }
+        const std::string s = j.get<std::string>();
+        const auto it = names.find(s);
+        if (it == names.end() || std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+            error(ptr, "unknown " + what + " \"" + s + "\"" + did_you_mean(s, allowed) + "; expected one of " +
+                           list_of(allowed));
+            return std::nullopt;
+        }
+        return it->second;
+    }
+
+    std::optional<ease_model> parse_ease(const json& j, const std::string& ptr) {
+        if (!j.is_object()) {
+            error(ptr, "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
+            return std::nullopt;
+        }
+        check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period"});
+        ease_model e;
+        bool good = true;
+        if (!j.contains("type")) {
+            error(ptr, "missing \"type\": one of " + list_of(keys_of(ease_type_names)));
+            good = false;
+        } else if (auto t = name_in(j["type"], ptr + "/type", "ease type", ease_type_names, keys_of(ease_type_names))) {
+            e.type = *t;
+        } else {
+            good = false;
+        }
+        if (j.contains("mode")) {
+            if (auto m = name_in(j["mode"], ptr + "/mode", "ease mode", ease_mode_names, {"in", "out", "in_out"})) {
+                e.mode = *m;
+            } else {
+                good = false;
+            }
+        }
+        auto param = [&](const char* name, double& out, double lo, double hi) {
+            if (j.contains(name)) {
+                if (auto v = number(j[name], ptr + "/" + name, std::string("\"") + name + "\"", lo, hi)) {
+                    out = *v;
+                } else {
+                    good = false;
+                }
+            }
+        };
+        param("back", e.back, 0, 3);
+        param("amplitude", e.amplitude, 0, 3);
+        param("period", e.period, 0.05, 3);
+        return good ? std::optional(e) : std::nullopt;
+    }
+
+    channel_model parse_channel(const json& j, const std::string& ptr) {
+        channel_model ch;
+        if (!j.is_object()) {
+            error(ptr, "a channel must be an object, found " + type_name(j));
+            return ch;
+        }
+        check_fields(j, ptr, {"name", "type", "interp", "ease", "keys", "description"});
+        if (!j.contains("name")) {
+            error(ptr, "missing \"name\"");
+        } else if (!j["name"].is_string() || j["name"].get<std::string>().empty()) {
+            error(ptr + "/name", "\"name\" must be a non-empty string");
+        } else {
+            ch.name = j["name"].get<std::string>();
+            if (ch.name.find_first_of(",\"\n\r") != std::string::npos) {
+                error(ptr + "/name", "a channel name may not contain a comma, quote or line break (it becomes a CSV column)");
+            }
+        }
+        bool type_known = false;
+        if (!j.contains("type")) {
+            error(ptr, "missing \"type\": scalar, vec3 or quat");
+        } else {
+            static const std::map<std::string_view, core::channel_type> types = {
+                {"scalar", core::channel_type::scalar}, {"vec3", core::channel_type::vec3}, {"quat", core::channel_type::quat}};
+            if (auto t = name_in(j["type"], ptr + "/type", "channel type", types, {"scalar", "vec3", "quat"})) {
+                ch.type = *t;
+                type_known = true;
+            }
+        }
+        if (!type_known) {
+            return ch;
+        }
+        const std::vector<std::string_view> allowed_interps = interps_for(ch.type);
+        ch.mode = ch.type == core::channel_type::quat ? core::interp::slerp : core::interp::linear;
+        if (j.contains("interp")) {
+            if (auto m = name_in(j["interp"], ptr + "/interp", std::string("interp for a ") + type_word(ch.type) + " channel",
+                                 interp_names, allowed_interps)) {
+                ch.mode = *m;
+            }
+        }
+        std::optional<ease_model> channel_ease;
+        if (j.contains("ease")) {
+            channel_ease = parse_ease(j["ease"], ptr + "/ease");
+        }
+        if (!j.contains("keys")) {
+            error(ptr, "missing \"keys\": an array of keys");
+            return ch;
+        }
+        const json& keys = j["keys"];
+        if (!keys.is_array()) {
+            error(ptr + "/keys", "\"keys\" must be an array, found " + type_name(keys));
+            return ch;
+        }
+        if (keys.empty()) {
+            error(ptr + "/keys", "a channel needs at least one key");
+            return ch;
+        }
+        if (ch.mode == core::interp::bezier_n && (keys.size() < 2 || keys.size() > static_cast<std::size_t>(core::max_bezier_n))) {
+            error(ptr + "/keys", "a bezier_n channel needs 2 to " + std::to_string(core::max_bezier_n) +
+                                     " keys (its control points), found " + std::to_string(keys.size()));
+        }
+        std::optional<double> previous_t;
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+            const std::string kp = ptr + "/keys/" + std::to_string(k);
+            key_model key = parse_key(keys[k], kp, ch, allowed_interps, channel_ease);
+            if (keys[k].is_object() && keys[k].contains("t") && keys[k]["t"].is_number()) {
+                if (previous_t && !(key.t > *previous_t)) {
+                    error(kp + "/t", "key times must increase strictly: " + number_text(key.t) +
+                                         (key.t == *previous_t ? " repeats" : " comes after") + " the previous key's " +
+                                         number_text(*previous_t));
+                } else if (previous_t && core::micros_from_seconds(key.t) == core::micros_from_seconds(*previous_t)) {
+                    error(kp + "/t", "key times must be at least 1 µs apart (keyrig's time resolution)");
+                }
+                previous_t = key.t;
+            }
+            ch.keys.push_back(key);
+        }
+        compute_auto_handles(ch);
+        return ch;
+    }
+
+    key_model parse_key(const json& j, const std::string& ptr, const channel_model& ch,
+                        const std::vector<std::string_view>& allowed_interps, const std::optional<ease_model>& channel_ease) {
+        key_model key;
+        key.mode = ch.mode;
+        if (!j.is_object()) {
+            error(ptr, "a key must be an object like {\"t\": 0, \"v\": 1}, found " + type_name(j));
+            return key;
+        }
+        const bool is_quat = ch.type == core::channel_type::quat;
+        if (ch.type != core::channel_type::scalar) {
+            for (const char* handle : {"in", "out"}) {
+                if (j.contains(handle)) {
+                    error_at_name(ptr + "/" + handle, std::string("Bézier handles (\"") + handle +
+                                                          "\") belong to scalar channels; a " + type_word(ch.type) +
+                                                          " channel has none");
+                }
+            }
+        }
+        if (is_quat) {
+            check_fields(j, ptr, {"t", "q", "euler", "axis_angle", "interp", "in", "out"});
+        } else if (ch.type == core::channel_type::vec3) {
+            check_fields(j, ptr, {"t", "v", "interp", "ease", "in", "out"});
+        } else {
+            check_fields(j, ptr, {"t", "v", "interp", "ease", "in", "out"});
+        }
+        if (!j.contains("t")) {
+            error(ptr, "missing \"t\": the key's time in seconds");
+        } else if (auto t = number(j["t"], ptr + "/t", "\"t\"", 0, max_time_seconds)) {
+            key.t = *t;
+        }
+        if (j.contains("interp")) {
+            if (ch.mode == core::interp::bezier_n) {
+                error(ptr + "/interp", "keys of a bezier_n channel are control points of one curve and take no interp");
+            } else if (auto m = name_in(j["interp"], ptr + "/interp", std::string("interp for a ") + type_word(ch.type) + " channel",
+                                        interp_names, allowed_interps)) {
+                if (*m == core::interp::bezier_n) {
+                    error(ptr + "/interp", "bezier_n applies to a whole channel; set it as the channel's interp");
+                } else {
+                    key.mode = *m;
+                }
+            }
+        }
+        if (!is_quat) {
+            if (j.contains("ease")) {
+                if (auto e = parse_ease(j["ease"], ptr + "/ease")) {
+                    key.ease = *e;
+                }
+            } else if (channel_ease) {
+                key.ease = *channel_ease;
+            } else if (key.mode == core::interp::ease) {
+                error(ptr, "interp \"ease\" needs an \"ease\" object here or on the channel, e.g. "
+                           "{\"type\": \"cubic\", \"mode\": \"in_out\"}");
+            }
+        }
+        switch (ch.type) {
+        case core::channel_type::scalar:
+            if (!j.contains("v")) {
+                error(ptr, "missing \"v\": the key's value");
+            } else if (auto v = number(j["v"], ptr + "/v", "\"v\"", -max_abs_value, max_abs_value)) {
+                key.v[0] = *v;
+            }
+            if (j.contains("out")) {
+                if (auto h = numbers<2>(j["out"], ptr + "/out", "\"out\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
+                    if ((*h)[0] < 0) {
+                        error(ptr + "/out/0", "an out handle points forward in time: dt must be ≥ 0, found " + number_text((*h)[0]));
+                    } else if ((*h)[0] > max_time_seconds) {
+                        error(ptr + "/out/0", "handle dt is longer than a show can be");
+                    }
+                    key.out = *h;
+                    key.auto_out = false;
+                }
+            }
+            if (j.contains("in")) {
+                if (auto h = numbers<2>(j["in"], ptr + "/in", "\"in\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
+                    if ((*h)[0] > 0) {
+                        error(ptr + "/in/0", "an in handle points back in time: dt must be ≤ 0, found " + number_text((*h)[0]));
+                    }
+                    key.in = *h;
+                    key.auto_in = false;
+                }
+            }
+            break;
+        case core::channel_type::vec3:
+            if (!j.contains("v")) {
+                error(ptr, "missing \"v\": the key's value [x, y, z]");
+            } else if (auto v = numbers<3>(j["v"], ptr + "/v", "\"v\"", -max_abs_value, max_abs_value)) {
+                key.v = *v;
+            }
+            break;
+        case core::channel_type::quat: parse_rotation(j, ptr, key); break;
+        }
+        return key;
+    }
+
+    void parse_rotation(const json& j, const std::string& ptr, key_model& key) {
+        const int forms = static_cast<int>(j.contains("q")) + static_cast<int>(j.contains("euler")) +
+                          static_cast<int>(j.contains("axis_angle"));
+        if (forms != 1) {
+            error(ptr, forms == 0 ? "missing rotation: give one of \"q\", \"euler\" or \"axis_angle\""
+                                  : "give only one of \"q\", \"euler\" and \"axis_angle\"");
+            return;
+        }
+        if (j.contains("q")) {
+            if (auto q = numbers<4>(j["q"], ptr + "/q", "\"q\" [w, x, y, z]", -1e6, 1e6)) {
+                const double n = std::sqrt((*q)[0] * (*q)[0] + (*q)[1] * (*q)[1] + (*q)[2] * (*q)[2] + (*q)[3] * (*q)[3]);
+                if (!(n > 1e-9)) {
+                    error(ptr + "/q", "a quaternion of zero norm is no rotation");
+                    return;
+                }
+                key.q = {(*q)[0] / n, (*q)[1] / n, (*q)[2] / n, (*q)[3] / n};
+            }
+            return;
+        }
+        const bool euler = j.contains("euler");
+        const std::string rp = ptr + (euler ? "/euler" : "/axis_angle");
+        const json& r = euler ? j["euler"] : j["axis_angle"];
+        if (!r.is_object()) {
+            error(rp, euler ? "\"euler\" must be an object like {\"order\": \"ZYX\", \"deg\": [30, 10, 0]}"
+                            : "\"axis_angle\" must be an object like {\"axis\": [0, 0, 1], \"deg\": 45}");
+            return;
+        }
+        check_fields(r, rp, euler ? std::vector<std::string_view>{"order", "deg", "rad"}
+                                  : std::vector<std::string_view>{"axis", "deg", "rad"});
+        if (r.contains("deg") == r.contains("rad")) {
+            error(rp, "give the angle" + std::string(euler ? "s" : "") + " as exactly one of \"deg\" and \"rad\"");
+            return;
+        }
+        const bool degrees = r.contains("deg");
+        const double unit = degrees ? deg : 1.0;
+        const double limit = degrees ? 36000.0 : 36000.0 * deg;
+        core::quat<double> q;
+        if (euler) {
+            core::euler_order order{};
+            if (!r.contains("order")) {
+                error(rp, "missing \"order\", e.g. \"ZYX\" (yaw, pitch, roll)");
+                return;
+            }
+            if (!r["order"].is_string() || !core::parse_euler_order(r["order"].get<std::string>().c_str(), order)) {
+                error(rp + "/order", "unknown Euler order " + r["order"].dump() +
+                                         "; expected one of XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ");
+                return;
+            }
+            const auto a = numbers<3>(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "Euler angles", -limit, limit);
+            if (!a) {
+                return;
+            }
+            q = core::from_euler(order, core::vec3<double>{(*a)[0] * unit, (*a)[1] * unit, (*a)[2] * unit});
+        } else {
+            if (!r.contains("axis")) {
+                error(rp, "missing \"axis\": [x, y, z]");
+                return;
+            }
+            const auto axis = numbers<3>(r["axis"], rp + "/axis", "\"axis\"", -1e6, 1e6);
+            const auto angle = number(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "the angle", -limit, limit);
+            if (!axis || !angle) {
+                return;
+            }
+            const core::vec3<double> a{(*axis)[0], (*axis)[1], (*axis)[2]};
+            if (!(core::length(a) > 1e-9)) {
+                error(rp + "/axis", "the rotation axis must not be zero");
+                return;
+            }
+            q = core::from_axis_angle(a, *angle * unit);
+        }
+        key.q = {q.w, q.x, q.y, q.z};
+    }
+
+    std::string m_file;
+    json_positions m_positions;
+    std::vector<diagnostic> m_problems;
+};
+
+} // namespace
+
+std::string diagnostic::to_string() const {
+    if (!has_position) {
+        return file + ": " + message;
+    }
+    return file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + ": " +
+           (pointer.empty() ? "/" : pointer) + ": " + message;
+}
+
+load_result load_show_text(std::string_view text, const std::string& file_name) {
+    load_result result;
+    show_parser parser(file_name, text);
+    json root;
+    try {
+        root = json::parse(text.begin(), text.end(), nullptr, true, false);
+    } catch (const json::parse_error& e) {
+        // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C: …".
+        std::string message = e.what();
+        const auto colon = message.find(": ", message.find("column"));
+        message = colon == std::string::npos ? message : message.substr(colon + 2);
+        const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+        result.problems.push_back({file_name, parser.positions().at_offset(offset), "", "invalid JSON: " + message});
+        return result;
+    } catch (const json::exception& e) {
+        for (const auto& f : parser.positions().overflowing_numbers()) {
+            result.problems.push_back({file_name, f.where, f.pointer, "number too large for a double"});
+        }
+        if (result.problems.empty()) {
+            result.problems.push_back({file_name, {1, 1}, "", std::string("invalid JSON: ") + e.what()});
+        }
+        return result;
+    }
+    parser.report_scanner_findings();
+    show_model show = parser.parse_show(root);
+    result.problems = parser.take_problems();
+    if (result.problems.empty()) {
+        result.show = std::move(show);
+    }
+    return result;
+}
+
+load_result load_show_file(const std::string& path) {
+    load_result result;
+    auto fail = [&](const std::string& message) {
+        diagnostic d;
+        d.file = path;
+        d.message = message;
+        d.has_position = false;
+        result.problems.push_back(d);
+        return result;
+    };
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) {
+        return fail("cannot read the show: no such file");
+    }
+    if (std::filesystem::is_directory(status)) {
+        return fail("cannot read the show: it is a directory, not a file");
+    }
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) {
+        return fail("cannot read the show: " + ec.message());
+    }
+    if (size > max_show_file_bytes) {
+        return fail("the show is " + std::to_string(size) + " bytes; the limit is " +
+                    std::to_string(max_show_file_bytes) + " bytes (16 MiB)");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return fail("cannot open the show for reading");
+    }
+    std::ostringstream content;
+    content << in.rdbuf();
+    return load_show_text(content.str(), path);
+}
+
+} // namespace kr::show

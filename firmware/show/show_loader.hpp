@@ -1,0 +1,45 @@
+// Loading and validating show files (JSON, docs/show-format.md).
+//
+// Validation collects every problem, not just the first, each with the file, line:column, the
+// JSON pointer of the offending value and the rule it breaks. A show with any problem is not
+// returned at all: nothing is half-applied.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "json_positions.hpp"
+#include "show_model.hpp"
+
+namespace kr::show {
+
+struct diagnostic {
+    std::string file;
+    text_position where;
+    std::string pointer; ///< JSON pointer; empty for the whole document
+    std::string message;
+    bool has_position = true; ///< false for file-level problems (missing file, too large)
+
+    /// "FILE:LINE:COL: POINTER: message" (or "FILE: message" without a position).
+    [[nodiscard]] std::string to_string() const;
+};
+
+struct load_result {
+    std::optional<show_model> show;
+    std::vector<diagnostic> problems;
+};
+
+/// Show files larger than this are refused before parsing.
+inline constexpr std::size_t max_show_file_bytes = 16u * 1024 * 1024;
+
+/// Limits that keep every show playable by every numeric core (the fixed-point one included).
+inline constexpr double max_abs_value = 30000.0;  ///< channel values and handle dv
+inline constexpr double max_time_seconds = 86400.0; ///< key times: 0 … 24 h
+
+[[nodiscard]] load_result load_show_file(const std::string& path);
+[[nodiscard]] load_result load_show_text(std::string_view text, const std::string& file_name);
+
+} // namespace kr::show

@@ -1,0 +1,53 @@
+// A show as loaded and validated: plain data in double precision and SI units (seconds,
+// radians), independent of the number type it will be sampled with. build_clip() turns it
+// into the core's key arrays for float, double or fixed point.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "kr/core/curves/easing.hpp"
+#include "kr/core/curves/interp.hpp"
+
+namespace kr::show {
+
+struct ease_model {
+    core::ease_type type = core::ease_type::sine;
+    core::ease_mode mode = core::ease_mode::in_out;
+    double back = 1.70158;
+    double amplitude = 1.0;
+    double period = 0.3;
+};
+
+struct key_model {
+    double t = 0;                          ///< seconds
+    std::array<double, 3> v{};             ///< scalar: v[0]; vec3: x, y, z
+    std::array<double, 4> q{1, 0, 0, 0};   ///< quat: unit, [w, x, y, z]
+    core::interp mode = core::interp::linear; ///< the segment starting at this key
+    std::array<double, 2> in{};            ///< Bézier in handle (dt ≤ 0 s, dv), relative
+    std::array<double, 2> out{};           ///< Bézier out handle (dt ≥ 0 s, dv), relative
+    bool auto_in = true;                   ///< handle computed (auto-clamped), not given
+    bool auto_out = true;
+    ease_model ease;
+};
+
+struct channel_model {
+    std::string name;
+    core::channel_type type = core::channel_type::scalar;
+    core::interp mode = core::interp::linear; ///< channel default (bezier_n: channel-wide)
+    std::vector<key_model> keys;
+};
+
+struct show_model {
+    std::string name;
+    std::vector<channel_model> channels;
+};
+
+/// Auto-clamped Bézier handles for every scalar key that was given none (see
+/// docs/show-format.md): smooth through the key, flat at local extremes and at the first and
+/// last key, never beyond a neighbouring key's value, handle length 1/2.5614 of the
+/// neighbouring interval — the rules of Blender's "Auto Clamped" handles.
+void compute_auto_handles(channel_model& channel);
+
+} // namespace kr::show
