@@ -10,6 +10,7 @@ set(kr_oracle_tests
     rotation_matrix_test
     axis_angle_test
     euler_test
+    curves_test
 )
 foreach(name IN LISTS kr_oracle_tests)
     add_executable(${name} ${name}.cpp)

@@ -1,13 +1,14 @@
 #include "kr/core/curves/easing.hpp"
 
+#include <type_traits>
+
 #include "kr/core/number/fixed_math.hpp"
 
 namespace kr::core {
 namespace {
 
-// Unit ↔ value conversions (identity for floating point; Q3.29 ↔ Q16.16 for fixed).
 template <typename V>
-V wide(unit_t<V> u) {
+V widen(unit_t<V> u) {
     if constexpr (is_fixed_v<V>) {
         return V::convert(u);
     } else {
@@ -20,6 +21,45 @@ unit_t<V> narrow(V v) {
         return unit_t<V>::convert(v);
     } else {
         return v;
+    }
+}
+
+// u·k in the value format, rounded once (k up to ~100: beyond the unit format's range).
+template <typename V>
+V times_int(unit_t<V> u, int k) {
+    if constexpr (is_fixed_v<V>) {
+        constexpr int shift = unit_t<V>::frac_bits - V::frac_bits;
+        return V::from_raw(detail::saturate32(detail::shift_round(static_cast<std::int64_t>(u.raw()) * k, shift)));
+    } else {
+        return u * static_cast<V>(k);
+    }
+}
+
+// a / b for a value a and a unit b, in the value format, rounded once.
+template <typename V>
+V value_over_unit(V a, unit_t<V> b) {
+    if constexpr (is_fixed_v<V>) {
+        return V::from_raw(detail::muldiv_round(a.raw(), unit_t<V>::one_raw, b.raw()));
+    } else {
+        return a / b;
+    }
+}
+
+// 2^x and sin x of a value-format argument, at unit-format precision.
+template <typename V>
+unit_t<V> exp2_unit(V x) {
+    if constexpr (is_fixed_v<V>) {
+        return exp2_as<unit_t<V>::frac_bits>(x);
+    } else {
+        return exp2(x);
+    }
+}
+template <typename V>
+unit_t<V> sin_unit(V x) {
+    if constexpr (is_fixed_v<V>) {
+        return sin_as<unit_t<V>::frac_bits>(x);
+    } else {
+        return sin(x);
     }
 }
 
@@ -44,37 +84,43 @@ unit_t<V> bounce_out(unit_t<V> s) {
     return piece(from_double<U>(2.625 / 2.75), from_double<U>(0.984375));
 }
 
+// The "in" curve at x, given also x − 1 (accurate even where x ≈ 1).
 template <typename V>
-unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> s, bool in_out) {
+unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_minus_1, bool in_out) {
     using U = unit_t<V>;
     const U one(1);
     switch (spec.type) {
-    case ease_type::sine: return one - cos(s * from_double<U>(1.5707963267948966));
-    case ease_type::quad: return s * s;
-    case ease_type::cubic: return s * s * s;
-    case ease_type::quart: return (s * s) * (s * s);
-    case ease_type::quint: return (s * s) * (s * s) * s;
+    case ease_type::sine: return one - cos(x * from_double<U>(1.5707963267948966));
+    case ease_type::quad: return x * x;
+    case ease_type::cubic: return x * x * x;
+    case ease_type::quart: return (x * x) * (x * x);
+    case ease_type::quint: return (x * x) * (x * x) * x;
     case ease_type::expo:
-        if (s <= U(0)) {
+        if (x <= U(0)) {
             return U(0);
         }
-        return narrow<V>(exp2(wide<V>(s) * V(10) - V(10)));
-    case ease_type::circ: return one - sqrt(one - s * s);
+        return exp2_unit<V>(times_int<V>(x_minus_1, 10));
+    case ease_type::circ: return one - sqrt(x_minus_1 * -(x + one)); // 1 − √((1 − x)(1 + x))
     case ease_type::back: {
-        const U c = in_out ? spec.back * from_double<U>(1.525) : spec.back;
-        return s * s * ((c + one) * s - c);
+        // x²((c + 1)x − c) = x³ + c·x²(x − 1); c (up to 4.6 for in_out) is a value, not a unit.
+        V c = widen<V>(spec.back);
+        if (in_out) {
+            c = c * from_double<V>(1.525);
+        }
+        return x * x * x + narrow<V>(scale(c, x * x * x_minus_1));
     }
-    case ease_type::bounce: return one - bounce_out<V>(one - s);
+    case ease_type::bounce: return one - bounce_out<V>(-x_minus_1);
     case ease_type::elastic: {
-        if (s <= U(0)) {
+        if (x <= U(0)) {
             return U(0);
         }
-        if (s >= one) {
+        if (!(x_minus_1 < U(0))) {
             return one;
         }
         U a = spec.amplitude;
         const U p = spec.period;
-        const U two_pi_over_p = narrow<V>(from_double<V>(6.283185307179586) / wide<V>(p));
+        // 2π/p and the angle reach beyond Q3.29's ±4 for short periods: both are values.
+        const V two_pi_over_p = value_over_unit<V>(from_double<V>(6.283185307179586), p);
         U shift;
         if (a <= one) {
             a = one;
@@ -82,10 +128,35 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> s, bool in_out) {
         } else {
             shift = p * from_double<U>(1 / 6.283185307179586) * asin(one / a);
         }
-        const U decay = narrow<V>(exp2(wide<V>(s - one) * V(10)));
-        // The angle reaches 2π/p, beyond Q3.29's range for short periods: compute it wide.
-        const V angle = wide<V>(s - one - shift) * wide<V>(two_pi_over_p);
-        return -(a * decay * narrow<V>(sin(angle)));
+        const U decay = exp2_unit<V>(times_int<V>(x_minus_1, 10));
+        const V angle = scale(two_pi_over_p, x_minus_1 - shift);
+        return -(a * decay * sin_unit<V>(angle));
+    }
+    }
+    return x;
+}
+
+template <typename V>
+unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) {
+    using U = unit_t<V>;
+    if (elapsed <= 0) {
+        return U(0);
+    }
+    if (elapsed >= span) {
+        return U(1);
+    }
+    const U one(1);
+    const U s = unit_ratio<U>(elapsed, span);
+    const U r = unit_ratio<U>(span - elapsed, span); // 1 − s, formed directly
+    switch (spec.mode) {
+    case ease_mode::in: return ease_in<V>(spec, s, -r, false);
+    case ease_mode::out: return one - ease_in<V>(spec, r, -s, false);
+    case ease_mode::in_out: {
+        const U half = from_double<U>(0.5);
+        if (2 * elapsed < span) {
+            return ease_in<V>(spec, s + s, s - r, true) * half;
+        }
+        return one - ease_in<V>(spec, r + r, r - s, true) * half;
     }
     }
     return s;
@@ -94,31 +165,17 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> s, bool in_out) {
 } // namespace
 
 template <typename V>
-unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, unit_t<V> s) noexcept {
-    using U = unit_t<V>;
-    const U one(1);
-    if (s <= U(0)) {
-        return U(0);
+unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) noexcept {
+    if constexpr (std::is_same_v<V, float>) {
+        const ease_spec<double> wide{spec.type, spec.mode, spec.back, spec.amplitude, spec.period};
+        return static_cast<float>(progress<double>(wide, elapsed, span));
+    } else {
+        return progress<V>(spec, elapsed, span);
     }
-    if (s >= one) {
-        return one;
-    }
-    const U half = from_double<U>(0.5);
-    const U two(2);
-    switch (spec.mode) {
-    case ease_mode::in: return ease_in<V>(spec, s, false);
-    case ease_mode::out: return one - ease_in<V>(spec, one - s, false);
-    case ease_mode::in_out:
-        if (s < half) {
-            return ease_in<V>(spec, two * s, true) * half;
-        }
-        return one - ease_in<V>(spec, two - two * s, true) * half;
-    }
-    return s;
 }
 
-template float ease_progress<float>(const ease_spec<float>&, float) noexcept;
-template double ease_progress<double>(const ease_spec<double>&, double) noexcept;
-template q3_29 ease_progress<q16_16>(const ease_spec<q3_29>&, q3_29) noexcept;
+template float ease_progress<float>(const ease_spec<float>&, micros, micros) noexcept;
+template double ease_progress<double>(const ease_spec<double>&, micros, micros) noexcept;
+template q3_29 ease_progress<q16_16>(const ease_spec<q3_29>&, micros, micros) noexcept;
 
 } // namespace kr::core

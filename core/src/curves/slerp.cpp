@@ -59,6 +59,33 @@ quat<U> nlerp(quat<U> a, quat<U> b, U s) noexcept {
 }
 
 template <typename U>
+quat<U> slerp_time(quat<U> a, quat<U> b, micros num, micros den) noexcept {
+    if constexpr (is_fixed_v<U>) {
+        const q16_16 wide_s = unit_ratio<q16_16>(num, den);
+        if (abs(wide_s) < q16_16::from_double(1.9)) {
+            return slerp(a, b, unit_ratio<U>(num, den));
+        }
+        if (dot(a, b) < U(0)) {
+            b = -b;
+        }
+        const quat<U> d = conjugate(a) * b; // the relative rotation, half-angle θ ∈ [0, π/2]
+        const U vn = hypot(d.x, d.y, d.z);
+        if (!(vn > U(0))) {
+            return a;
+        }
+        const U theta = atan2(vn, d.w);
+        // φ = s·θ in Q6.25 (±64 rad), rounded once from the exact θ·num/den.
+        const fixed<25> phi = fixed<25>::from_raw(detail::muldiv_round(theta.raw() >> 4, num, den));
+        const U c = cos_as<U::frac_bits>(phi);
+        const U s = sin_as<U::frac_bits>(phi);
+        const quat<U> power{c, d.x / vn * s, d.y / vn * s, d.z / vn * s};
+        return a * power;
+    } else {
+        return slerp(a, b, unit_ratio<U>(num, den));
+    }
+}
+
+template <typename U>
 quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
                          micros t3, micros t) noexcept {
     const quat<U> a1 = slerp_time(q0, q1, t - t0, t1 - t0);
@@ -74,6 +101,7 @@ quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros 
     template quat<U> slerp(quat<U>, quat<U>, const slerp_arc<U>&, U) noexcept;                    \
     template quat<U> slerp(quat<U>, quat<U>, U) noexcept;                                         \
     template quat<U> nlerp(quat<U>, quat<U>, U) noexcept;                                         \
+    template quat<U> slerp_time(quat<U>, quat<U>, micros, micros) noexcept;                       \
     template quat<U> quat_catmull_rom(quat<U>, quat<U>, quat<U>, quat<U>, micros, micros, micros, micros, \
                                       micros) noexcept;
 KR_INSTANTIATE(float)

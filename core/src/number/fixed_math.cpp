@@ -183,21 +183,36 @@ int64_t exp2_fraction_q31(int64_t f) {
 
 } // namespace
 
-template <int Frac>
-fixed<Frac> exp2(fixed<Frac> x) noexcept {
+template <int Out, int In>
+fixed<Out> exp2_as(fixed<In> x) noexcept {
     const int32_t raw = x.raw();
-    const int32_t n = raw >> Frac; // floor
-    const int64_t f_q31 = static_cast<int64_t>(raw - (n << Frac)) << (31 - Frac);
+    const int32_t n = raw >> In; // floor
+    const int64_t f_q31 = static_cast<int64_t>(raw - static_cast<int32_t>(static_cast<uint32_t>(n) << In)) << (31 - In);
     const int64_t m = exp2_fraction_q31(f_q31); // Q31 in [1, 2)
-    // result raw = m · 2^(n + Frac − 31)
-    const int shift = n + Frac - 31;
+    // result raw = m · 2^(n + Out − 31)
+    const int64_t shift = static_cast<int64_t>(n) + Out - 31;
     if (shift >= 0) {
-        return fixed<Frac>::from_raw(shift >= 32 ? INT32_MAX : detail::saturate32(m << shift));
+        return fixed<Out>::from_raw(shift >= 32 ? INT32_MAX : detail::saturate32(m << shift));
     }
     if (shift < -62) {
-        return fixed<Frac>{};
+        return fixed<Out>{};
     }
-    return fixed<Frac>::from_raw(detail::saturate32(shift_round(m, -shift)));
+    return fixed<Out>::from_raw(detail::saturate32(shift_round(m, static_cast<int>(-shift))));
+}
+
+template <int Frac>
+fixed<Frac> exp2(fixed<Frac> x) noexcept {
+    return exp2_as<Frac>(x);
+}
+
+template <int Out, int In>
+fixed<Out> sin_as(fixed<In> x) noexcept {
+    return from_q31<Out>(sin_cos_of_raw(x.raw(), In).sin);
+}
+
+template <int Out, int In>
+fixed<Out> cos_as(fixed<In> x) noexcept {
+    return from_q31<Out>(sin_cos_of_raw(x.raw(), In).cos);
 }
 
 template <int Frac>
@@ -272,6 +287,14 @@ fixed<Frac> asin(fixed<Frac> x) noexcept {
 
 KR_INSTANTIATE_FIXED_MATH(16)
 KR_INSTANTIATE_FIXED_MATH(29)
+
+template fixed<29> sin_as<29, 16>(fixed<16>) noexcept;
+template fixed<29> cos_as<29, 16>(fixed<16>) noexcept;
+template fixed<29> exp2_as<29, 16>(fixed<16>) noexcept;
+template fixed<29> sin_as<29, 25>(fixed<25>) noexcept;
+template fixed<29> cos_as<29, 25>(fixed<25>) noexcept;
+template fixed<16> exp2_as<16, 16>(fixed<16>) noexcept;
+template fixed<29> exp2_as<29, 29>(fixed<29>) noexcept;
 
 #undef KR_INSTANTIATE_FIXED_MATH
 

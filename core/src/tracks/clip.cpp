@@ -62,7 +62,7 @@ V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, 
         const auto seg = make_bezier_segment(k.t, k.v, k.out_dt, k.out_dv, k1.t, k1.v, k1.in_dt, k1.in_dv);
         return sample_bezier(seg, time_ratio<V>(elapsed, span));
     }
-    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, time_ratio<V>(elapsed, span)));
+    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
     case interp::catmull_rom:
         return catmull_rom_segment<V>(keys, i, t, [](const scalar_key<V>& key) { return key.v; },
                                       [](V a, V b) { return mirror_point(a, b); });
@@ -99,7 +99,7 @@ vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode
     switch (k.mode) {
     case interp::step: return k.v;
     case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
-    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, time_ratio<V>(elapsed, span)));
+    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
     case interp::catmull_rom:
         return catmull_rom_segment<vec3<V>>(keys, i, t, [](const vec3_key<V>& key) { return key.v; },
                                             [](vec3<V> a, vec3<V> b) { return mirror_point(a, b); });

@@ -27,9 +27,11 @@ struct ease_spec {
     U period = from_double<U>(0.3);    ///< elastic: period as a fraction of the segment
 };
 
-/// f(s) for the value family V (U = unit_t<V>; wide intermediates use V). s outside [0, 1] is
-/// clamped.
+/// f(s) at s = elapsed/span (span > 0; s is clamped to [0, 1]) for the value family V.
+/// Both s and 1 − s are formed from the times, so expo and elastic, which look at s − 1, keep
+/// full precision near the end of the segment. float is computed in double (elastic's angle
+/// reaches 2π/period and would otherwise lose float's last digits).
 template <typename V>
-[[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, unit_t<V> s) noexcept;
+[[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) noexcept;
 
 } // namespace kr::core

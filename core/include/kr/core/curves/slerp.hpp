@@ -39,11 +39,12 @@ template <typename U>
 template <typename U>
 [[nodiscard]] quat<U> slerp(quat<U> a, quat<U> b, const slerp_arc<U>& arc, U s) noexcept;
 
-/// slerp(a, b; (t − ta)/(tb − ta)), extrapolating outside [ta, tb].
+/// slerp(a, b; num/den), extrapolating outside [0, 1] (den > 0). In fixed point a ratio
+/// beyond ±1.9 (the Catmull–Rom pyramid across a much shorter neighbouring segment) is taken as
+/// a·(a⁻¹b)^s with the power's angle in Q6.25, since s itself may not fit Q3.29; ratios up to
+/// about ±40 are exact to rounding.
 template <typename U>
-[[nodiscard]] quat<U> slerp_time(quat<U> a, quat<U> b, micros num, micros den) noexcept {
-    return slerp(a, b, unit_ratio<U>(num, den));
-}
+[[nodiscard]] quat<U> slerp_time(quat<U> a, quat<U> b, micros num, micros den) noexcept;
 
 /// Quaternion Catmull–Rom: the Barry–Goldman pyramid of catmull_rom.hpp with slerp_time in
 /// place of lerp_time, knots at the key times. Evaluates the segment [t1, t2] at t.

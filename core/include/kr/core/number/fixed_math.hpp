@@ -47,6 +47,16 @@ template <int Frac>
 template <int Frac>
 [[nodiscard]] fixed<Frac> exp2(fixed<Frac> x) noexcept;
 
+/// sin, cos and 2^x of an argument in one Q format with the result in another: e.g. an angle
+/// beyond ±4 rad held in Q16.16 whose sine is wanted at Q3.29 precision. Same accuracy as
+/// above, in LSB of the result format.
+template <int Out, int In>
+[[nodiscard]] fixed<Out> sin_as(fixed<In> x) noexcept;
+template <int Out, int In>
+[[nodiscard]] fixed<Out> cos_as(fixed<In> x) noexcept;
+template <int Out, int In>
+[[nodiscard]] fixed<Out> exp2_as(fixed<In> x) noexcept;
+
 /// √(a² + b²), √(a² + b² + c²), √(a² + b² + c² + d²), correctly rounded and saturating. The
 /// squares are summed exactly in 64 bits: squaring in the Q format first would flush every
 /// component below 2^(−Frac/2) to zero (below 0.004 in Q16.16) and ruin lengths of short vectors.

@@ -1,0 +1,369 @@
+// Curve accuracy against the independent long double references (curve_reference.hpp) and,
+// for SLERP, against Eigen and GLM. Bounds (of the channel's value range): double 1e-12,
+// float 1e-6, fixed 2e-5; rotations in fixed within 1e-4 rad. Key values exact at key times.
+#include <gtest/gtest.h>
+
+#define GLM_ENABLE_EXPERIMENTAL
+#include <Eigen/Geometry>
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "curve_reference.hpp"
+#include "kr/core/curves/bezier.hpp"
+#include "kr/core/curves/slerp.hpp"
+#include "kr/core/tracks/clip.hpp"
+#include "../support/test_rng.hpp"
+
+namespace {
+using namespace kr::core;
+namespace ref = kr::test::reference;
+using kr::test::test_rng;
+
+template <typename V>
+constexpr double range_tolerance() {
+    if constexpr (is_fixed_v<V>) {
+        return 2e-5;
+    } else if constexpr (sizeof(V) == sizeof(float)) {
+        return 1e-6;
+    } else {
+        return 1e-12;
+    }
+}
+
+micros us(double seconds) { return micros_from_seconds(seconds); }
+
+struct key_spec {
+    double t, v;
+    interp mode = interp::linear;
+    double in_dt = 0, in_dv = 0, out_dt = 0, out_dv = 0;
+    ease_type ease = ease_type::sine;
+    ease_mode mode_e = ease_mode::in_out;
+    double back = 1.70158, amplitude = 1, period = 0.3;
+};
+
+template <typename V>
+std::vector<scalar_key<V>> make_keys(const std::vector<key_spec>& specs) {
+    using U = unit_t<V>;
+    std::vector<scalar_key<V>> keys;
+    for (const auto& s : specs) {
+        scalar_key<V> k;
+        k.t = us(s.t);
+        k.v = from_double<V>(s.v);
+        k.mode = s.mode;
+        k.in_dt = us(s.in_dt);
+        k.in_dv = from_double<V>(s.in_dv);
+        k.out_dt = us(s.out_dt);
+        k.out_dv = from_double<V>(s.out_dv);
+        k.ease.type = s.ease;
+        k.ease.mode = s.mode_e;
+        k.ease.back = from_double<U>(s.back);
+        k.ease.amplitude = from_double<U>(s.amplitude);
+        k.ease.period = from_double<U>(s.period);
+        keys.push_back(k);
+    }
+    return keys;
+}
+
+template <typename V>
+double sample_at(const std::vector<scalar_key<V>>& keys, micros t, interp channel = interp::linear) {
+    track_cursor cursor;
+    return to_double(sample_scalar_track<V>(keys, channel, t, cursor));
+}
+
+// ---- Bézier time curves ----------------------------------------------------------------
+
+template <typename V>
+void bezier_matches_reference() {
+    test_rng rng(101);
+    for (int n = 0; n < 300; ++n) {
+        const double t0 = rng.uniform(0, 5), len = rng.uniform(0.05, 3);
+        const double v0 = rng.uniform(-50, 50), v1 = rng.uniform(-50, 50);
+        // Handles up to 1.2 × the segment each: many overreach and get shortened.
+        const double out_dt = rng.uniform(0, 1.2) * len, in_dt = -rng.uniform(0, 1.2) * len;
+        const double out_dv = rng.uniform(-40, 40), in_dv = rng.uniform(-40, 40);
+        key_spec a{t0, v0, interp::bezier, 0, 0, out_dt, out_dv};
+        key_spec b{t0 + len, v1, interp::bezier, in_dt, in_dv, 0, 0};
+        const auto keys = make_keys<V>({a, b});
+        // Reference on the keys exactly as stored (times in µs, handles in µs).
+        const ref::point k0{ref::real(keys[0].t) / 1e6L, v0}, k1{ref::real(keys[1].t) / 1e6L, v1};
+        const ref::point out{ref::real(keys[0].out_dt) / 1e6L, out_dv}, in{ref::real(keys[1].in_dt) / 1e6L, in_dv};
+        const double range = std::max({v0, v1, v0 + out_dv, v1 + in_dv}) - std::min({v0, v1, v0 + out_dv, v1 + in_dv});
+        for (int i = 0; i <= 50; ++i) {
+            const micros t = keys[0].t + (keys[1].t - keys[0].t) * i / 50;
+            const double expected = static_cast<double>(ref::bezier(k0, out, k1, in, ref::real(t) / 1e6L));
+            ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * std::max(range, 1.0) + 1e-9)
+                << "case " << n << " at step " << i;
+        }
+    }
+}
+
+TEST(Bezier, DoubleMatchesReference) { bezier_matches_reference<double>(); }
+TEST(Bezier, FloatMatchesReference) { bezier_matches_reference<float>(); }
+TEST(Bezier, FixedMatchesReference) { bezier_matches_reference<q16_16>(); }
+
+template <typename V>
+void css_cases() {
+    // CSS cubic-bezier(x1, y1, x2, y2), including y outside the unit square.
+    const double cases[][4] = {{0, 0, 1.0 / 3, 1}, {1, 0, 0, 1},   {0, 0, 1, 0.5},     {0.42, 0, 0.58, 1},
+                               {0.25, 0.1, 0.25, 1}, {0.5, -0.6, 0.5, 1.6}, {0.1, 1.5, 0.9, -0.5}, {0, 0, 0, 0},
+                               {1, 1, 1, 1}};
+    for (const auto& c : cases) {
+        key_spec a{0, 0, interp::bezier, 0, 0, c[0], c[1]};
+        key_spec b{1, 1, interp::bezier, c[2] - 1, c[3] - 1, 0, 0};
+        const auto keys = make_keys<V>({a, b});
+        // The handles' times as stored (rounded to 1 µs), as in every other reference here.
+        const ref::real x1 = ref::real(keys[0].out_dt) / 1e6L, x2 = 1 + ref::real(keys[1].in_dt) / 1e6L;
+        for (int i = 0; i <= 200; ++i) {
+            const micros t = 1000000LL * i / 200;
+            const double expected = static_cast<double>(ref::css_bezier(x1, c[1], x2, c[3], ref::real(t) / 1e6L));
+            const double got = sample_at(keys, t);
+            ASSERT_TRUE(std::isfinite(got));
+            ASSERT_NEAR(got, expected, range_tolerance<V>() * 2)
+                << "cubic-bezier(" << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ") at " << t;
+        }
+    }
+}
+
+TEST(Bezier, CssCasesDouble) { css_cases<double>(); }
+TEST(Bezier, CssCasesFloat) { css_cases<float>(); }
+TEST(Bezier, CssCasesFixed) { css_cases<q16_16>(); }
+
+// ---- Catmull-Rom --------------------------------------------------------------------------
+
+template <typename V>
+void catmull_rom_matches_hermite_reference() {
+    test_rng rng(202);
+    for (int n = 0; n < 100; ++n) {
+        std::vector<key_spec> specs;
+        double t = rng.uniform(0, 1);
+        const int count = 2 + static_cast<int>(rng.next_u64() % 7);
+        for (int k = 0; k < count; ++k) {
+            specs.push_back({t, rng.uniform(-50, 50), interp::catmull_rom});
+            t += rng.uniform(0.01, 2); // very irregular spacing
+        }
+        const auto keys = make_keys<V>(specs);
+        // Reference points exactly as stored, with the phantom keys mirrored in time and value.
+        std::vector<ref::point> p;
+        for (const auto& s : specs) {
+            p.push_back({ref::real(us(s.t)) / 1e6L, s.v});
+        }
+        const ref::point before{2 * p[0].t - p[1].t, 2 * p[0].v - p[1].v};
+        const ref::point after{2 * p.back().t - p[p.size() - 2].t, 2 * p.back().v - p[p.size() - 2].v};
+        double lo = 1e9, hi = -1e9;
+        for (const auto& s : specs) {
+            lo = std::min(lo, s.v), hi = std::max(hi, s.v);
+        }
+        for (std::size_t seg = 0; seg + 1 < p.size(); ++seg) {
+            const ref::point p0 = seg == 0 ? before : p[seg - 1];
+            const ref::point p3 = seg + 2 < p.size() ? p[seg + 2] : after;
+            for (int i = 0; i <= 20; ++i) {
+                const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 20;
+                const double expected = static_cast<double>(ref::catmull_rom(p0, p[seg], p[seg + 1], p3, ref::real(tt) / 1e6L));
+                ASSERT_NEAR(sample_at(keys, tt), expected, range_tolerance<V>() * std::max(hi - lo, 1.0) * 4)
+                    << "case " << n << " segment " << seg << " step " << i;
+            }
+        }
+    }
+}
+
+TEST(CatmullRom, DoubleMatchesHermiteReference) { catmull_rom_matches_hermite_reference<double>(); }
+TEST(CatmullRom, FloatMatchesHermiteReference) { catmull_rom_matches_hermite_reference<float>(); }
+TEST(CatmullRom, FixedMatchesHermiteReference) { catmull_rom_matches_hermite_reference<q16_16>(); }
+
+TEST(CatmullRom, TwoKeysGiveTheStraightLine) {
+    const auto keys = make_keys<double>({{0, 1, interp::catmull_rom}, {2, 5, interp::catmull_rom}});
+    for (int i = 0; i <= 10; ++i) {
+        EXPECT_NEAR(sample_at(keys, 200000LL * i), 1 + 4 * (i / 10.0), 1e-12);
+    }
+}
+
+// ---- bezier_n -------------------------------------------------------------------------------
+
+template <typename V>
+void bezier_n_matches_bernstein() {
+    test_rng rng(303);
+    for (int count : {2, 3, 5, 8, 16, 32, 64}) {
+        std::vector<key_spec> specs;
+        std::vector<ref::real> points;
+        for (int k = 0; k < count; ++k) {
+            const double v = rng.uniform(-50, 50);
+            specs.push_back({0.1 * k + 0.5, v});
+            points.push_back(v);
+        }
+        const auto keys = make_keys<V>(specs);
+        for (int i = 0; i <= 100; ++i) {
+            const micros t = keys.front().t + (keys.back().t - keys.front().t) * i / 100;
+            const ref::real s = ref::real(t - keys.front().t) / ref::real(keys.back().t - keys.front().t);
+            ASSERT_NEAR(sample_at(keys, t, interp::bezier_n), static_cast<double>(ref::bezier_n(points, s)),
+                        range_tolerance<V>() * 100 + 1e-9)
+                << count << " control points, step " << i;
+        }
+    }
+}
+
+TEST(BezierN, DoubleMatchesBernsteinSum) { bezier_n_matches_bernstein<double>(); }
+TEST(BezierN, FloatMatchesBernsteinSum) { bezier_n_matches_bernstein<float>(); }
+TEST(BezierN, FixedMatchesBernsteinSum) { bezier_n_matches_bernstein<q16_16>(); }
+
+// ---- easing ----------------------------------------------------------------------------------
+
+template <typename V>
+void easing_matches_penner() {
+    const ease_type types[] = {ease_type::sine, ease_type::quad, ease_type::cubic, ease_type::quart, ease_type::quint,
+                               ease_type::expo, ease_type::circ, ease_type::back, ease_type::bounce, ease_type::elastic};
+    const ease_mode modes[] = {ease_mode::in, ease_mode::out, ease_mode::in_out};
+    const double params[][3] = {{1.70158, 1, 0.3}, {2.5, 1.4, 0.45}, {0.5, 0.5, 0.15}};
+    for (int ti = 0; ti < 10; ++ti) {
+        for (int mi = 0; mi < 3; ++mi) {
+            for (const auto& p : params) {
+                key_spec a{1, -20, interp::ease};
+                a.ease = types[ti], a.mode_e = modes[mi], a.back = p[0], a.amplitude = p[1], a.period = p[2];
+                const auto keys = make_keys<V>({a, {3, 40}});
+                for (int i = 0; i <= 400; ++i) {
+                    const micros t = us(1) + us(2) * i / 400;
+                    const ref::real s = ref::real(t - us(1)) / ref::real(us(2));
+                    const ref::real f = ref::ease_progress(static_cast<ref::ease>(ti), mi, s, p[0], p[1], p[2]);
+                    const double expected = static_cast<double>(-20 + 60 * f);
+                    ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * 60)
+                        << "type " << ti << " mode " << mi << " back " << p[0] << " step " << i;
+                }
+            }
+        }
+    }
+}
+
+TEST(Easing, DoubleMatchesPenner) { easing_matches_penner<double>(); }
+TEST(Easing, FloatMatchesPenner) { easing_matches_penner<float>(); }
+TEST(Easing, FixedMatchesPenner) { easing_matches_penner<q16_16>(); }
+
+// ---- step, nearest, linear, holds, exact keys ------------------------------------------------------
+
+TEST(Segments, StepNearestLinearAndEndHolds) {
+    const auto keys = make_keys<double>({{1, 10, interp::step}, {2, 20, interp::nearest}, {3, 30, interp::linear}, {5, 50}});
+    EXPECT_EQ(sample_at(keys, us(0)), 10);    // before the first key: hold
+    EXPECT_EQ(sample_at(keys, us(1.99)), 10); // step holds
+    EXPECT_EQ(sample_at(keys, us(2.49)), 20); // nearest: earlier half
+    EXPECT_EQ(sample_at(keys, us(2.5)), 30);  // exact midpoint: the later key
+    EXPECT_NEAR(sample_at(keys, us(4)), 40, 1e-12);
+    EXPECT_EQ(sample_at(keys, us(9)), 50); // after the last key: hold
+}
+
+template <typename V>
+void exact_at_keys() {
+    test_rng rng(404);
+    const interp modes[] = {interp::step, interp::nearest, interp::linear, interp::bezier, interp::catmull_rom, interp::ease};
+    std::vector<key_spec> specs;
+    double t = 0;
+    for (int k = 0; k < 40; ++k) {
+        key_spec s{t, rng.uniform(-1000, 1000), modes[k % 6], -rng.uniform(0, 0.2), rng.uniform(-50, 50), rng.uniform(0, 0.2),
+                   rng.uniform(-50, 50)};
+        s.ease = ease_type::elastic;
+        specs.push_back(s);
+        t += rng.uniform(0.001, 1);
+    }
+    const auto keys = make_keys<V>(specs);
+    track_cursor cursor;
+    for (const auto& k : keys) {
+        EXPECT_EQ(sample_scalar_track<V>(keys, interp::linear, k.t, cursor), k.v);
+    }
+}
+
+TEST(Segments, KeyValuesExactAtKeyTimesDouble) { exact_at_keys<double>(); }
+TEST(Segments, KeyValuesExactAtKeyTimesFloat) { exact_at_keys<float>(); }
+TEST(Segments, KeyValuesExactAtKeyTimesFixed) { exact_at_keys<q16_16>(); }
+
+// ---- rotations -----------------------------------------------------------------------------------
+
+quat<double> random_unit(test_rng& rng) {
+    return normalized(quat<double>{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
+}
+
+ref::lquat to_l(quat<double> q) { return {q.w, q.x, q.y, q.z}; }
+template <typename U>
+ref::lquat to_l(quat<U> q) { return {to_double(q.w), to_double(q.x), to_double(q.y), to_double(q.z)}; }
+
+TEST(Slerp, MatchesEigenAndGlm) {
+    test_rng rng(505);
+    for (int n = 0; n < 3000; ++n) {
+        const quat<double> a = random_unit(rng);
+        quat<double> b = random_unit(rng);
+        if (n % 10 == 0) {
+            b = normalized(a + quat<double>{1e-7, -2e-7, 1e-7, 3e-7}); // tiny angle
+        }
+        const double s = rng.uniform(0, 1);
+        const quat<double> ours = slerp(a, b, s);
+        const Eigen::Quaterniond e = Eigen::Quaterniond(a.w, a.x, a.y, a.z).slerp(s, Eigen::Quaterniond(b.w, b.x, b.y, b.z));
+        EXPECT_NEAR(std::abs(ours.w * e.w() + ours.x * e.x() + ours.y * e.y() + ours.z * e.z()), 1.0, 1e-13);
+        EXPECT_LE(static_cast<double>(ref::angle_between(to_l(ours), {e.w(), e.x(), e.y(), e.z()})), 1e-7);
+        const glm::dquat g = glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), s);
+        EXPECT_LE(static_cast<double>(ref::angle_between(to_l(ours), {g.w, g.x, g.y, g.z})), 1e-7);
+        EXPECT_LE(static_cast<double>(ref::angle_between(to_l(ours), ref::slerp(to_l(a), to_l(b), s))), 1e-12);
+        // Float and fixed within their bounds of the long double reference.
+        const auto qf = slerp(quat<float>{float(a.w), float(a.x), float(a.y), float(a.z)},
+                              quat<float>{float(b.w), float(b.x), float(b.y), float(b.z)}, float(s));
+        EXPECT_LE(static_cast<double>(ref::angle_between(to_l(qf), ref::slerp(to_l(a), to_l(b), s))), 1e-6);
+        auto fx = [](double v) { return q3_29::from_double(v); };
+        const auto q29 = slerp(quat<q3_29>{fx(a.w), fx(a.x), fx(a.y), fx(a.z)}, quat<q3_29>{fx(b.w), fx(b.x), fx(b.y), fx(b.z)},
+                               fx(s));
+        EXPECT_LE(static_cast<double>(ref::angle_between(to_l(q29), ref::slerp(to_l(a), to_l(b), s))), 1e-4);
+    }
+}
+
+TEST(Slerp, TakesTheShortestPath) {
+    // b and −b are the same rotation; the halfway point must be the same (the short arc).
+    const quat<double> a = quat<double>::identity();
+    const quat<double> b = normalized(quat<double>{0.2, 0, 0, 0.98});
+    const quat<double> h1 = slerp(a, b, 0.5), h2 = slerp(a, -b, 0.5);
+    EXPECT_NEAR(std::abs(dot(h1, h2)), 1.0, 1e-15);
+    const Eigen::Quaterniond e = Eigen::Quaterniond::Identity().slerp(0.5, Eigen::Quaterniond(-0.2, 0, 0, -0.98).normalized());
+    EXPECT_NEAR(std::abs(h2.w * e.w() + h2.z * e.z()), 1.0, 1e-15);
+}
+
+template <typename U>
+void quat_catmull_rom_matches_reference(double tolerance_rad) {
+    test_rng rng(606);
+    for (int n = 0; n < 100; ++n) {
+        std::vector<quat_key<U>> keys;
+        std::vector<ref::lquat> lq;
+        std::vector<ref::real> lt;
+        double t = 0;
+        const int count = 2 + static_cast<int>(rng.next_u64() % 5);
+        for (int k = 0; k < count; ++k) {
+            const quat<double> q = random_unit(rng);
+            quat_key<U> key;
+            key.t = us(t);
+            key.q = normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
+            key.mode = interp::catmull_rom;
+            keys.push_back(key);
+            lq.push_back(to_l(q));
+            lt.push_back(ref::real(key.t) / 1e6L);
+            t += rng.uniform(0.2, 2);
+        }
+        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
+        const auto n_keys = lq.size();
+        for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
+            const ref::lquat q0 = seg > 0 ? lq[seg - 1] : ref::slerp(lq[1], lq[0], 2);
+            const ref::real t0 = seg > 0 ? lt[seg - 1] : 2 * lt[0] - lt[1];
+            const ref::lquat q3 = seg + 2 < n_keys ? lq[seg + 2] : ref::slerp(lq[n_keys - 2], lq[n_keys - 1], 2);
+            const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
+            for (int i = 1; i < 20; ++i) {
+                const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 20;
+                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg], lt[seg + 1], t3,
+                                                                  ref::real(tt) / 1e6L);
+                track_cursor cursor;
+                const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
+                ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)
+                    << "case " << n << " segment " << seg << " step " << i;
+            }
+        }
+    }
+}
+
+TEST(QuatCatmullRom, DoubleMatchesReferencePyramid) { quat_catmull_rom_matches_reference<double>(1e-10); }
+TEST(QuatCatmullRom, FloatMatchesReferencePyramid) { quat_catmull_rom_matches_reference<float>(1e-5); }
+TEST(QuatCatmullRom, FixedMatchesReferencePyramid) { quat_catmull_rom_matches_reference<q3_29>(1e-4); }
+
+} // namespace
