@@ -11,6 +11,7 @@ set(kr_oracle_tests
     axis_angle_test
     euler_test
     curves_test
+    sampler_test
 )
 foreach(name IN LISTS kr_oracle_tests)
     add_executable(${name} ${name}.cpp)
@@ -20,3 +21,6 @@ foreach(name IN LISTS kr_oracle_tests)
     target_compile_options(${name} PRIVATE -Wno-conversion)
     gtest_discover_tests(${name} TEST_PREFIX "core." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The allocation counter also sees malloc called from the core (a C-level heap use).
+target_link_options(sampler_test PRIVATE -Wl,--wrap=malloc)

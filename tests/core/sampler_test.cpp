@@ -1,0 +1,192 @@
+// The sampler: cursors (forward O(1), seek, backwards, random access) agree with a fresh binary
+// search; ends hold; outputs are finite; and sampling allocates nothing (counted).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "kr/core/tracks/clip.hpp"
+#include "../support/mixed_clip.hpp"
+#include "../support/test_rng.hpp"
+
+// ---- allocation counting for this test program ---------------------------------------------
+// volatile: otherwise GCC may move the read of the counter past the sampled calls.
+static volatile long g_allocations = 0;
+void* operator new(std::size_t n) {
+    g_allocations = g_allocations + 1;
+    if (void* p = std::malloc(n ? n : 1)) {
+        return p;
+    }
+    std::abort();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+extern "C" {
+void* __real_malloc(std::size_t);
+void* __wrap_malloc(std::size_t n) {
+    g_allocations = g_allocations + 1;
+    return __real_malloc(n);
+}
+}
+
+namespace {
+using namespace kr::core;
+using kr::test::mixed_clip;
+
+static_assert(sizeof(track_cursor) <= 8, "cursor state must stay within 8 bytes per channel");
+
+template <typename V>
+std::vector<channel_sample<V>> sample_fresh(const clip_view<V>& view, micros t) {
+    std::vector<track_cursor> cursors(view.tracks.size());
+    std::vector<channel_sample<V>> out(view.tracks.size());
+    sample_clip(view, t, std::span(cursors), std::span(out));
+    return out;
+}
+
+template <typename V>
+void expect_same(const channel_sample<V>& a, const channel_sample<V>& b) {
+    EXPECT_EQ(a.scalar, b.scalar);
+    EXPECT_EQ(a.vec, b.vec);
+    EXPECT_EQ(a.rot, b.rot);
+}
+
+template <typename V>
+void cursor_orders_agree() {
+    const mixed_clip<V> clip;
+    const auto view = clip.view();
+    std::vector<track_cursor> cursors(view.tracks.size());
+    std::vector<channel_sample<V>> out(view.tracks.size());
+    std::vector<micros> times;
+    for (micros t = -200000; t <= 5000000; t += 10000) { // 100 Hz forward, past both ends
+        times.push_back(t);
+    }
+    for (micros t = 5000000; t >= -200000; t -= 37000) { // backwards
+        times.push_back(t);
+    }
+    kr::test::test_rng rng(9);
+    for (int i = 0; i < 500; ++i) { // random seeks
+        times.push_back(static_cast<micros>(rng.uniform(-1e6, 6e6)));
+    }
+    for (micros t : times) {
+        sample_clip(view, t, std::span(cursors), std::span(out));
+        const auto fresh = sample_fresh(view, t);
+        for (std::size_t c = 0; c < out.size(); ++c) {
+            expect_same(out[c], fresh[c]);
+        }
+    }
+}
+
+TEST(Sampler, CursorForwardBackwardRandomAgreeDouble) { cursor_orders_agree<double>(); }
+TEST(Sampler, CursorForwardBackwardRandomAgreeFloat) { cursor_orders_agree<float>(); }
+TEST(Sampler, CursorForwardBackwardRandomAgreeFixed) { cursor_orders_agree<q16_16>(); }
+
+TEST(Sampler, EndsHoldTheEndKeys) {
+    const mixed_clip<double> clip;
+    const auto view = clip.view();
+    const auto before = sample_fresh(view, -1000000);
+    const auto after = sample_fresh(view, 100000000);
+    EXPECT_EQ(before[0].scalar, clip.scalars[0].v);
+    EXPECT_EQ(after[0].scalar, clip.scalars[7].v);
+    EXPECT_EQ(before[1].scalar, clip.scalars[8].v);
+    EXPECT_EQ(after[1].scalar, clip.scalars[13].v);
+    EXPECT_EQ(after[2].vec, clip.vec3s[5].v);
+    EXPECT_EQ(before[3].rot, clip.quats[0].q);
+    EXPECT_EQ(after[3].rot, clip.quats[5].q);
+}
+
+TEST(Sampler, FindSegmentUsesTheCursorAndSeeks) {
+    const micros times[] = {0, 10, 20, 30, 40};
+    auto time_of = [&](std::uint32_t i) { return times[i]; };
+    track_cursor c;
+    EXPECT_EQ(find_segment(5, 15, c, time_of), 1u);
+    EXPECT_EQ(find_segment(5, 25, c, time_of), 2u);  // next segment
+    EXPECT_EQ(find_segment(5, 39, c, time_of), 3u);  // seek forward
+    EXPECT_EQ(find_segment(5, 40, c, time_of), 4u);  // at the last key
+    EXPECT_EQ(find_segment(5, 5, c, time_of), 0u);   // seek back
+    EXPECT_EQ(find_segment(5, -5, c, time_of), 0u);  // before the first
+    EXPECT_EQ(find_segment(5, 400, c, time_of), 4u); // after the last
+    EXPECT_EQ(find_segment(1, 400, c, time_of), 0u); // one key
+}
+
+template <typename V>
+void outputs_finite_on_random_clips() {
+    using U = unit_t<V>;
+    kr::test::test_rng rng(31);
+    const interp modes[] = {interp::step, interp::nearest, interp::linear, interp::bezier, interp::catmull_rom, interp::ease};
+    for (int n = 0; n < 200; ++n) {
+        std::vector<scalar_key<V>> keys;
+        std::vector<quat_key<U>> quats;
+        micros t = static_cast<micros>(rng.uniform(0, 1e6));
+        for (int k = 0; k < 12; ++k) {
+            scalar_key<V> key;
+            key.t = t;
+            key.v = from_double<V>(rng.uniform(-30000, 30000));
+            key.mode = modes[rng.next_u64() % 6];
+            key.in_dt = -static_cast<micros>(rng.uniform(0, 5e6));
+            key.in_dv = from_double<V>(rng.uniform(-30000, 30000));
+            key.out_dt = static_cast<micros>(rng.uniform(0, 5e6));
+            key.out_dv = from_double<V>(rng.uniform(-30000, 30000));
+            key.ease.type = static_cast<ease_type>(rng.next_u64() % 10);
+            key.ease.mode = static_cast<ease_mode>(rng.next_u64() % 3);
+            keys.push_back(key);
+            quat_key<U> q;
+            q.t = t;
+            q.q = normalized(quat<U>{from_double<U>(rng.uniform(-1, 1)), from_double<U>(rng.uniform(-1, 1)),
+                                     from_double<U>(rng.uniform(-1, 1)), from_double<U>(rng.uniform(-1, 1))});
+            q.mode = rng.next_u64() % 2 ? interp::catmull_rom : interp::slerp;
+            quats.push_back(q);
+            t += 1 + static_cast<micros>(rng.uniform(0, 1) * rng.uniform(0, 1) * 3e6); // 1 µs … 3 s
+        }
+        prepare_quat_keys(quats.data(), static_cast<unsigned>(quats.size()));
+        track_cursor c1, c2;
+        for (int i = 0; i < 300; ++i) {
+            const micros at = static_cast<micros>(rng.uniform(-1e6, static_cast<double>(t) + 1e6));
+            const double v = to_double(sample_scalar_track<V>(keys, interp::linear, at, c1));
+            ASSERT_TRUE(std::isfinite(v)) << "case " << n << " at " << at;
+            const quat<U> q = sample_quat_track<U>(quats, at, c2);
+            const double nq = to_double(norm(q));
+            ASSERT_TRUE(std::isfinite(nq));
+            ASSERT_NEAR(nq, 1.0, 1e-3);
+        }
+    }
+}
+
+TEST(Sampler, FiniteOnRandomFiniteInputDouble) { outputs_finite_on_random_clips<double>(); }
+TEST(Sampler, FiniteOnRandomFiniteInputFloat) { outputs_finite_on_random_clips<float>(); }
+TEST(Sampler, FiniteOnRandomFiniteInputFixed) { outputs_finite_on_random_clips<q16_16>(); }
+
+template <typename V>
+long allocations_for_a_million_samples() {
+    const mixed_clip<V> clip;
+    const auto view = clip.view();
+    track_cursor cursors[mixed_clip<V>::track_count];
+    channel_sample<V> out[mixed_clip<V>::track_count];
+    double checksum = 0;
+    const long before = g_allocations;
+    for (int i = 0; i < 1000000; ++i) {
+        // Forward at 1 kHz with a seek every 1000 samples.
+        const micros t = (i % 1000 == 999) ? (i * 7919LL) % 4500000 : (i * 1000LL) % 4500000;
+        sample_clip(view, t, std::span<track_cursor>(cursors), std::span<channel_sample<V>>(out));
+        checksum += to_double(out[0].scalar);
+    }
+    const long count = g_allocations - before;
+    EXPECT_TRUE(std::isfinite(checksum));
+    return count;
+}
+
+TEST(Sampler, NoHeapUseOverAMillionSamples) {
+    // The counter itself works: a vector allocates.
+    const long probe = g_allocations;
+    { std::vector<int> v(10); (void)v; }
+    ASSERT_GT(g_allocations, probe);
+    EXPECT_EQ(allocations_for_a_million_samples<double>(), 0);
+    EXPECT_EQ(allocations_for_a_million_samples<float>(), 0);
+    EXPECT_EQ(allocations_for_a_million_samples<q16_16>(), 0);
+}
+
+} // namespace
