@@ -1,5 +1,6 @@
 add_subdirectory(portable)
 if(KR_HOST_TOOLS)
     add_subdirectory(core)
+    add_subdirectory(show)
     add_subdirectory(cross)
 endif()

@@ -1,0 +1,12 @@
+# Show files and the keyrig command line.
+find_package(GTest REQUIRED)
+add_executable(show_loader_test loader_test.cpp)
+target_link_libraries(show_loader_test PRIVATE kr_show GTest::gtest_main)
+target_compile_definitions(show_loader_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(show_loader_test)
+gtest_discover_tests(show_loader_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
+
+# The command line as a user runs it: exit codes, stdout/stderr, CSV shape.
+add_test(NAME cli.keyrig
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(cli.keyrig PROPERTIES TIMEOUT 120)

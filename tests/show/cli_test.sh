@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# keyrig's command line as a user meets it: exit codes, what goes to stdout and stderr, the CSV.
+# Usage: cli_test.sh KEYRIG EXAMPLES_DIR
+set -u
+keyrig=$1
+examples=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+# run NAME EXPECTED_EXIT CMD...: runs CMD, keeps stdout/stderr in $work/out, $work/err
+run() {
+    local name=$1 expected=$2
+    shift 2
+    "$@" >"$work/out" 2>"$work/err"
+    local rc=$?
+    if [ "$rc" -eq "$expected" ]; then
+        ok=1
+    else
+        ok=0
+        echo "FAIL $name: exit $rc, expected $expected"
+        sed 's/^/  stderr: /' "$work/err" | head -5
+    fi
+    current=$name
+}
+check() { # check DESCRIPTION CONDITION...
+    local what=$1
+    shift
+    if [ "$ok" -eq 1 ] && "$@"; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1))
+        echo "FAIL $current: $what"
+    fi
+}
+empty_stdout() { [ ! -s "$work/out" ]; }
+stdout_has() { grep -qF -- "$1" "$work/out"; }
+stderr_has() { grep -qE -- "$1" "$work/err"; }
+line() { sed -n "$1p" "$work/out"; }
+
+demo=$examples/demo.json
+printf '{"keyrig": 1, "channels": [{"name": "c", "type": "scalar",\n "keys": [{"t": 0, "v": 1}, {"t": 0, "v": 2}]}]}\n' >"$work/bad.json"
+
+run help 0 "$keyrig" --help
+check "--help lists the subcommands" stdout_has "sample"
+run check-help 0 "$keyrig" check --help
+check "check --help shows SHOW" stdout_has "SHOW"
+run sample-help 0 "$keyrig" sample --help
+check "sample --help shows --numeric" stdout_has "--numeric"
+run no-subcommand 2 "$keyrig"
+check "usage error goes to stderr" stderr_has "keyrig"
+
+run check-valid 0 "$keyrig" check "$demo"
+check "valid show summary" stdout_has "ok: 3 channels, 9 keys"
+run check-invalid 2 "$keyrig" check "$work/bad.json"
+check "positioned problem FILE:LINE:COL: POINTER: message" stderr_has "bad.json:2:35: /channels/0/keys/1/t: key times must increase strictly"
+check "nothing on stdout" empty_stdout
+run check-missing 2 "$keyrig" check "$work/none.json"
+check "missing file named" stderr_has "none.json: cannot read the show: no such file"
+run check-directory 2 "$keyrig" check "$work"
+check "directory refused" stderr_has "is a directory"
+
+run sample-at 0 "$keyrig" sample "$demo" --at 0,0.5,1.0,2.75
+check "header in channel order" [ "$(line 1)" = "t,jaw,head.w,head.x,head.y,head.z,eye_rgb.x,eye_rgb.y,eye_rgb.z" ]
+check "times exactly as asked" [ "$(cut -d, -f1 "$work/out" | tr '\n' ' ')" = "t 0 0.5 1.0 2.75 " ]
+check "key value at a key time" [ "$(line 4 | cut -d, -f2)" = "30" ]
+check "at least 9 significant digits" [ "$(line 3 | cut -d, -f2)" = "18.482614050515576" ]
+run sample-range 0 "$keyrig" sample "$demo" --from 0 --to 1 --step 0.25 --channels eye_rgb
+check "range times" [ "$(cut -d, -f1 "$work/out" | tr '\n' ' ')" = "t 0 0.25 0.5 0.75 1 " ]
+check "selected channel only" [ "$(line 1)" = "t,eye_rgb.x,eye_rgb.y,eye_rgb.z" ]
+run sample-fixed 0 "$keyrig" sample "$demo" --at 1 --numeric fixed --channels jaw
+check "fixed point exact at a key" [ "$(line 2)" = "1,30" ]
+run sample-float 0 "$keyrig" sample "$demo" --at 0.5 --numeric float --channels jaw
+check "float within 1e-6 of the range of double" awk -F, 'NR==2 { d = $2 - 18.482614050515576; exit !(d < 3e-5 && d > -3e-5) }' "$work/out"
+
+run sample-invalid-show 2 "$keyrig" sample "$work/bad.json" --at 0
+check "no partial CSV" empty_stdout
+check "problem reported" stderr_has "bad.json:2:35"
+run sample-no-times 2 "$keyrig" sample "$demo"
+check "missing times explained" stderr_has "either --at"
+run sample-bad-time 2 "$keyrig" sample "$demo" --at 0,soon
+check "bad time named" stderr_has '"soon" is not a time'
+run sample-bad-channel 2 "$keyrig" sample "$demo" --at 0 --channels nose
+check "unknown channel named" stderr_has 'no channel "nose"'
+check "no CSV" empty_stdout
+run sample-bad-numeric 2 "$keyrig" sample "$demo" --at 0 --numeric half
+check "bad numeric named" stderr_has "numeric"
+run sample-zero-step 2 "$keyrig" sample "$demo" --from 0 --to 1 --step 0
+check "zero step refused" stderr_has "step"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,226 @@
+// Show files: the examples load, and every kind of bad input is rejected with a positioned,
+// specific message (one test per case). Nothing is returned for an invalid show.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "clip_builder.hpp"
+#include "show_loader.hpp"
+
+namespace {
+using kr::show::load_result;
+using kr::show::load_show_file;
+using kr::show::load_show_text;
+
+const std::string examples = KR_EXAMPLES_DIR;
+
+load_result load(const std::string& text) { return load_show_text(text, "t.json"); }
+
+// A valid show with one channel whose keys are `keys` (JSON), of `type`.
+std::string show_with(const std::string& channel_fields, const std::string& keys) {
+    return R"({"keyrig": 1, "channels": [{"name": "c", )" + channel_fields + R"(, "keys": )" + keys + "}]}";
+}
+
+// Asserts the show is rejected with a problem at `pointer` whose message contains `words`.
+void expect_problem(const load_result& r, const std::string& pointer, const std::string& words) {
+    ASSERT_FALSE(r.show.has_value()) << "the show was accepted";
+    bool found = false;
+    std::string all;
+    for (const auto& p : r.problems) {
+        all += p.to_string() + "\n";
+        found = found || (p.pointer == pointer && p.message.find(words) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "no problem at " << pointer << " saying \"" << words << "\"; got:\n" << all;
+}
+
+TEST(ShowFiles, ExamplesLoadAndBuildForEveryNumberType) {
+    for (const char* name : {"demo.json", "animatronic-head.json"}) {
+        const load_result r = load_show_file(examples + "/" + name);
+        ASSERT_TRUE(r.show.has_value()) << name << ": " << (r.problems.empty() ? "" : r.problems[0].to_string());
+        EXPECT_EQ(kr::show::build_clip<double>(*r.show).tracks.size(), r.show->channels.size());
+        EXPECT_EQ(kr::show::build_clip<float>(*r.show).tracks.size(), r.show->channels.size());
+        EXPECT_EQ(kr::show::build_clip<kr::core::q16_16>(*r.show).tracks.size(), r.show->channels.size());
+    }
+}
+
+TEST(ShowFiles, MalformedJsonGivesLineAndColumn) {
+    const load_result r = load("{\n  \"keyrig\": 1,\n  \"channels\": [ }\n");
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_EQ(r.problems[0].where.line, 3);
+    EXPECT_EQ(r.problems[0].where.column, 17);
+    EXPECT_NE(r.problems[0].message.find("invalid JSON"), std::string::npos);
+    EXPECT_EQ(r.problems[0].to_string().rfind("t.json:3:17: /: invalid JSON", 0), 0u) << r.problems[0].to_string();
+}
+
+TEST(ShowFiles, PositionsPointAtTheValue) {
+    const load_result r = load("{\"keyrig\": 1, \"channels\": [{\"name\": \"c\", \"type\": \"scalar\",\n"
+                               "  \"keys\": [{\"t\": 0, \"v\": 1},\n"
+                               "           {\"t\": \"soon\", \"v\": 2}]}]}");
+    expect_problem(r, "/channels/0/keys/1/t", "must be a number, found a string");
+    EXPECT_EQ(r.problems[0].where.line, 3);
+    EXPECT_EQ(r.problems[0].where.column, 18);
+}
+
+TEST(ShowFiles, WrongTypes) {
+    expect_problem(load(R"({"keyrig": 1, "channels": {}})"), "/channels", "must be an array");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": "high"}])")), "/channels/0/keys/0/v",
+                   "must be a number, found a string");
+    expect_problem(load(show_with(R"("type": "vec3")", R"([{"t": 0, "v": [1, 2]}])")), "/channels/0/keys/0/v",
+                   "array of 3 numbers");
+    expect_problem(load(R"([1, 2])"), "", "must be a JSON object");
+}
+
+TEST(ShowFiles, UnknownFieldSuggestsTheNearestName) {
+    const load_result r = load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "intrep": "step", "keys": [{"t": 0, "v": 1}]}]})");
+    expect_problem(r, "/channels/0/intrep", "unknown field \"intrep\" (did you mean \"interp\"?)");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "value": 1, "v": 1}])")), "/channels/0/keys/0/value",
+                   "unknown field \"value\"");
+}
+
+TEST(ShowFiles, MissingTimeOrValue) {
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"v": 1}])")), "/channels/0/keys/0", "missing \"t\"");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0}])")), "/channels/0/keys/0", "missing \"v\"");
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0}])")), "/channels/0/keys/0", "missing rotation");
+}
+
+TEST(ShowFiles, NonIncreasingTimes) {
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 0.5, "v": 2}])")), "/channels/0/keys/1/t",
+                   "must increase strictly");
+}
+
+TEST(ShowFiles, DuplicateTimes) {
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 1, "v": 2}])")), "/channels/0/keys/1/t",
+                   "repeats the previous key's 1");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 1.0000001, "v": 2}])")),
+                   "/channels/0/keys/1/t", "at least 1 µs apart");
+}
+
+TEST(ShowFiles, NanInfinityAndHugeNumbers) {
+    // JSON has no NaN or Infinity: the parser rejects them with a position.
+    const load_result nan = load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": NaN}])"));
+    ASSERT_FALSE(nan.show);
+    EXPECT_NE(nan.problems[0].message.find("invalid JSON"), std::string::npos);
+    EXPECT_FALSE(load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": Infinity}])")).show);
+    const load_result huge = load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": 1e400}])"));
+    expect_problem(huge, "/channels/0/keys/0/v", "too large");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": 1e9}])")), "/channels/0/keys/0/v",
+                   "out of range [-30000, 30000]");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1e12, "v": 0}])")), "/channels/0/keys/0/t",
+                   "out of range");
+}
+
+TEST(ShowFiles, EmptyChannelsAndKeys) {
+    expect_problem(load(R"({"keyrig": 1, "channels": []})"), "/channels", "at least one channel");
+    expect_problem(load(show_with(R"("type": "scalar")", "[]")), "/channels/0/keys", "at least one key");
+}
+
+TEST(ShowFiles, DuplicateChannelNames) {
+    expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "jaw", "type": "scalar", "keys": [{"t": 0, "v": 0}]},
+                                                    {"name": "jaw", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]})"),
+                   "/channels/1/name", "duplicate channel name \"jaw\"");
+}
+
+TEST(ShowFiles, DuplicateMemberNames) {
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": 1, "v": 2}])")), "/channels/0/keys/0/v",
+                   "duplicate member name");
+}
+
+TEST(ShowFiles, ZeroNormQuaternion) {
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [0, 0, 0, 0]}])")), "/channels/0/keys/0/q", "zero norm");
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "axis_angle": {"axis": [0, 0, 0], "deg": 10}}])")),
+                   "/channels/0/keys/0/axis_angle/axis", "must not be zero");
+}
+
+TEST(ShowFiles, UnknownInterpAndEaseNames) {
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "lienar")", R"([{"t": 0, "v": 1}])")), "/channels/0/interp",
+                   "unknown interp for a scalar channel \"lienar\" (did you mean \"linear\"?)");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1, "ease": {"type": "bounse"}}])")),
+                   "/channels/0/keys/0/ease/type", "unknown ease type \"bounse\" (did you mean \"bounce\"?)");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1, "ease": {"type": "back", "mode": "inout"}}])")),
+                   "/channels/0/keys/0/ease/mode", "unknown ease mode \"inout\"");
+    expect_problem(load(show_with(R"("type": "quat", "interp": "linear")", R"([{"t": 0, "q": [1, 0, 0, 0]}])")),
+                   "/channels/0/interp", "unknown interp for a quat channel");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1}, {"t": 1, "v": 2}])")),
+                   "/channels/0/keys/0", "needs an \"ease\" object");
+}
+
+TEST(ShowFiles, BezierHandlesOnAQuatChannel) {
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [1, 0, 0, 0], "out": [0.2, 0]}])")),
+                   "/channels/0/keys/0/out", "belong to scalar channels");
+    expect_problem(load(show_with(R"("type": "quat", "interp": "bezier")", R"([{"t": 0, "q": [1, 0, 0, 0]}])")),
+                   "/channels/0/interp", "unknown interp for a quat channel \"bezier\"");
+}
+
+TEST(ShowFiles, HandlesPointingTheWrongWay) {
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier")", R"([{"t": 0, "v": 1, "out": [-0.2, 0]}])")),
+                   "/channels/0/keys/0/out/0", "dt must be ≥ 0");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier")", R"([{"t": 0, "v": 1, "in": [0.2, 0]}])")),
+                   "/channels/0/keys/0/in/0", "dt must be ≤ 0");
+}
+
+TEST(ShowFiles, BezierNBeyondItsLimit) {
+    std::string keys = "[";
+    for (int i = 0; i < 65; ++i) {
+        keys += (i ? ", " : "") + std::string("{\"t\": ") + std::to_string(i) + ", \"v\": 0}";
+    }
+    keys += "]";
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier_n")", keys)), "/channels/0/keys",
+                   "2 to 64 keys (its control points), found 65");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier_n")", R"([{"t": 0, "v": 1}, {"t": 1, "v": 1, "interp": "step"}])")),
+                   "/channels/0/keys/1/interp", "take no interp");
+}
+
+TEST(ShowFiles, RotationForms) {
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [1, 0, 0, 0], "euler": {"order": "XYZ", "deg": [0, 0, 0]}}])")),
+                   "/channels/0/keys/0", "only one of");
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "euler": {"order": "XYW", "deg": [0, 0, 0]}}])")),
+                   "/channels/0/keys/0/euler/order", "unknown Euler order");
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "euler": {"order": "XYZ", "deg": [0, 0, 0], "rad": [0, 0, 0]}}])")),
+                   "/channels/0/keys/0/euler", "exactly one of \"deg\" and \"rad\"");
+}
+
+TEST(ShowFiles, VersionAndTopLevel) {
+    expect_problem(load(R"({"keyrig": 2, "channels": []})"), "/keyrig", "must be 1");
+    expect_problem(load(R"({"channels": [{"name": "c", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]})"), "", "missing \"keyrig\"");
+}
+
+TEST(ShowFiles, EveryProblemIsReportedNotJustTheFirst) {
+    const load_result r = load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": "a"}, {"t": -1, "v": 1}, {"t": 2, "vv": 1}])"));
+    EXPECT_GE(r.problems.size(), 3u);
+}
+
+class ShowFilesOnDisk : public ::testing::Test {
+protected:
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("keyrig-loader-test-" + std::to_string(::getpid()));
+    void SetUp() override { std::filesystem::create_directories(dir); }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+};
+
+TEST_F(ShowFilesOnDisk, MissingFile) {
+    const load_result r = load_show_file((dir / "nope.json").string());
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_FALSE(r.problems[0].has_position);
+    EXPECT_NE(r.problems[0].to_string().find("nope.json: cannot read the show: no such file"), std::string::npos);
+}
+
+TEST_F(ShowFilesOnDisk, DirectoryInsteadOfFile) {
+    const load_result r = load_show_file(dir.string());
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_NE(r.problems[0].message.find("is a directory"), std::string::npos);
+}
+
+TEST_F(ShowFilesOnDisk, FileOverTheSizeLimit) {
+    const auto path = dir / "big.json";
+    {
+        std::ofstream out(path);
+        out << "{\"keyrig\": 1, \"description\": \"";
+        out << std::string(kr::show::max_show_file_bytes, 'x') << "\"}";
+    }
+    const load_result r = load_show_file(path.string());
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_NE(r.problems[0].message.find("the limit is 16777216 bytes"), std::string::npos);
+}
+
+} // namespace
