@@ -8,3 +8,8 @@ add_executable(core_bench core_bench.cpp)
 target_link_libraries(core_bench PRIVATE kr::core benchmark::benchmark glm::glm Eigen3::Eigen)
 kr_target_flags(core_bench)
 target_compile_options(core_bench PRIVATE -Wno-conversion)
+
+add_executable(curves_bench curves_bench.cpp)
+target_link_libraries(curves_bench PRIVATE kr::core benchmark::benchmark Eigen3::Eigen)
+kr_target_flags(curves_bench)
+target_compile_options(curves_bench PRIVATE -Wno-conversion)

@@ -45,6 +45,7 @@ clip_storage<V> build_clip(const show_model& show) {
                 key.ease = to_spec<U>(k.ease);
                 clip.scalar_keys.push_back(key);
             }
+            core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, d.key_count);
             break;
         case core::channel_type::vec3:
             d.first_key = static_cast<std::uint32_t>(clip.vec3_keys.size());

@@ -24,3 +24,4 @@ endforeach()
 
 # The allocation counter also sees malloc called from the core (a C-level heap use).
 target_link_options(sampler_test PRIVATE -Wl,--wrap=malloc)
+target_compile_options(sampler_test PRIVATE -Wno-mismatched-new-delete)

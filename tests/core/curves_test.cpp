@@ -64,6 +64,7 @@ std::vector<scalar_key<V>> make_keys(const std::vector<key_spec>& specs) {
         k.ease.period = from_double<U>(s.period);
         keys.push_back(k);
     }
+    prepare_scalar_keys(keys.data(), static_cast<unsigned>(keys.size()));
     return keys;
 }
 

@@ -142,6 +142,7 @@ void outputs_finite_on_random_clips() {
             quats.push_back(q);
             t += 1 + static_cast<micros>(rng.uniform(0, 1) * rng.uniform(0, 1) * 3e6); // 1 µs … 3 s
         }
+        prepare_scalar_keys(keys.data(), static_cast<unsigned>(keys.size()));
         prepare_quat_keys(quats.data(), static_cast<unsigned>(quats.size()));
         track_cursor c1, c2;
         for (int i = 0; i < 300; ++i) {

@@ -65,14 +65,17 @@ run sample-at 0 "$keyrig" sample "$demo" --at 0,0.5,1.0,2.75
 check "header in channel order" [ "$(line 1)" = "t,jaw,head.w,head.x,head.y,head.z,eye_rgb.x,eye_rgb.y,eye_rgb.z" ]
 check "times exactly as asked" [ "$(cut -d, -f1 "$work/out" | tr '\n' ' ')" = "t 0 0.5 1.0 2.75 " ]
 check "key value at a key time" [ "$(line 4 | cut -d, -f2)" = "30" ]
-check "at least 9 significant digits" [ "$(line 3 | cut -d, -f2)" = "18.482614050515576" ]
+# jaw at 0.5 s: the Bézier (0,0) (0.2,0) (0.7,35) (1,30) solved independently by bisection
+# gives 18.482614050515572.
+check "Bézier value at 0.5 s" awk -F, 'NR==3 { d = $2 - 18.482614050515572; exit !(d < 1e-12 && d > -1e-12) }' "$work/out"
+check "at least 9 significant digits" [ "$(line 3 | cut -d, -f2 | tr -d '.-' | sed 's/^0*//' | wc -c)" -gt 9 ]
 run sample-range 0 "$keyrig" sample "$demo" --from 0 --to 1 --step 0.25 --channels eye_rgb
 check "range times" [ "$(cut -d, -f1 "$work/out" | tr '\n' ' ')" = "t 0 0.25 0.5 0.75 1 " ]
 check "selected channel only" [ "$(line 1)" = "t,eye_rgb.x,eye_rgb.y,eye_rgb.z" ]
 run sample-fixed 0 "$keyrig" sample "$demo" --at 1 --numeric fixed --channels jaw
 check "fixed point exact at a key" [ "$(line 2)" = "1,30" ]
 run sample-float 0 "$keyrig" sample "$demo" --at 0.5 --numeric float --channels jaw
-check "float within 1e-6 of the range of double" awk -F, 'NR==2 { d = $2 - 18.482614050515576; exit !(d < 3e-5 && d > -3e-5) }' "$work/out"
+check "float within 1e-6 of the range (30)" awk -F, 'NR==2 { d = $2 - 18.482614050515572; exit !(d < 3e-5 && d > -3e-5) }' "$work/out"
 
 run sample-invalid-show 2 "$keyrig" sample "$work/bad.json" --at 0
 check "no partial CSV" empty_stdout

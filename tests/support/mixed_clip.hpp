@@ -65,6 +65,8 @@ struct mixed_clip {
                                                  from_double<U>(axes[i][2]), from_double<U>(axes[i][3])});
             k.mode = quat_modes[i];
         }
+        core::prepare_scalar_keys(scalars, 8);
+        core::prepare_scalar_keys(scalars + 8, 6);
         core::prepare_quat_keys(quats, quat_count);
         tracks[0] = {core::channel_type::scalar, interp::linear, 0, 8};
         tracks[1] = {core::channel_type::scalar, interp::bezier_n, 8, 6};

@@ -7,19 +7,11 @@ template <typename U>
 struct x_curve {
     U x1;
     U x2;
-    // Floating point: power basis, x(u) = ((a u + b) u + c) u, fast and exact enough.
-    // Fixed point: Bernstein form, whose terms all stay within Q3.29's range.
+    // Bernstein form (fixed point), whose terms all stay within Q3.29's range.
     U value(U u) const {
-        if constexpr (is_fixed_v<U>) {
-            const U one(1), three(3);
-            const U v = one - u;
-            return three * (v * v * u * x1 + v * u * u * x2) + u * u * u;
-        } else {
-            const U c = U(3) * x1;
-            const U b = U(3) * (x2 - x1) - c;
-            const U a = U(1) - c - b;
-            return ((a * u + b) * u + c) * u;
-        }
+        const U one(1), three(3);
+        const U v = one - u;
+        return three * (v * v * u * x1 + v * u * u * x2) + u * u * u;
     }
     U slope(U u) const {
         const U one(1), three(3);
@@ -65,6 +57,18 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         seg.y1 = v0 + out_dv;
         seg.y2 = v1 + in_dv;
     }
+    if constexpr (!is_fixed_v<V>) {
+        seg.cx = U(3) * seg.x1;
+        seg.bx = U(3) * (seg.x2 - seg.x1) - seg.cx;
+        seg.ax = U(1) - seg.cx - seg.bx;
+        seg.cy = V(3) * (seg.y1 - seg.y0);
+        seg.by = V(3) * (seg.y2 - seg.y1) - seg.cy;
+        seg.ay = seg.y3 - seg.y0 - seg.cy - seg.by;
+        for (int k = 1; k < 16; ++k) {
+            const U u = static_cast<U>(k) / U(16);
+            seg.x_at_sixteenths[k - 1] = ((seg.ax * u + seg.bx) * u + seg.cx) * u;
+        }
+    }
     return seg;
 }
 
@@ -78,8 +82,48 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     if (!(s < one)) {
         return one;
     }
-    const x_curve<U> x{seg.x1, seg.x2};
     const U tol = solve_tolerance<U>();
+    if constexpr (!is_fixed_v<U>) {
+        // Which sixteenth of the curve holds s (four comparisons): x(k/16) ≤ s < x((k+1)/16).
+        const U* xs = seg.x_at_sixteenths; // xs[j] = x((j+1)/16)
+        int k = s < xs[7] ? 0 : 8;
+        k += s < xs[k + 3] ? 0 : 4;
+        k += s < xs[k + 1] ? 0 : 2;
+        k += s < xs[k] ? 0 : 1;
+        const U x_lo = k == 0 ? zero : xs[k - 1];
+        const U x_hi = k == 15 ? one : xs[k];
+        U lo = static_cast<U>(k) * U(0.0625);
+        U hi = lo + U(0.0625);
+        U u = x_hi > x_lo ? lo + U(0.0625) * (s - x_lo) / (x_hi - x_lo) : lo;
+        auto x_of = [&](U v) { return ((seg.ax * v + seg.bx) * v + seg.cx) * v; };
+        auto slope_of = [&](U v) { return (U(3) * seg.ax * v + U(2) * seg.bx) * v + seg.cx; };
+        // From a guess this close, two plain Newton steps reach full precision on every curve
+        // whose slope is not ~0 here; they run without branches. Check, and fall back if not.
+        U fast = u;
+        for (int step = 0; step < 3; ++step) {
+            const U d = slope_of(fast);
+            fast = fast - (x_of(fast) - s) / (d > U(1e-6) ? d : U(1e-6));
+        }
+        if (fast > lo && fast < hi && abs(x_of(fast) - s) <= tol) {
+            return fast;
+        }
+        for (int iteration = 0; iteration < 60; ++iteration) {
+            const U err = x_of(u) - s;
+            if (abs(err) <= tol) {
+                break;
+            }
+            (err < zero ? lo : hi) = u;
+            const U d = slope_of(u);
+            const U newton = d > zero ? u - err / d : lo;
+            // Stay inside the bracket: where x′ ≈ 0 (a flat handle) bisect instead.
+            u = (newton > lo && newton < hi) ? newton : (lo + hi) * U(0.5);
+            if (!(hi > lo)) {
+                break;
+            }
+        }
+        return u;
+    }
+    const x_curve<U> x{seg.x1, seg.x2};
     U lo = zero, hi = one;
     U u = s; // x(u) ≈ u for the default one-third handles: a good first guess
     for (int iteration = 0; iteration < 48; ++iteration) {
@@ -111,6 +155,9 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
 template <typename V>
 V bezier_y(const bezier_segment<V>& seg, unit_t<V> u) noexcept {
     using U = unit_t<V>;
+    if constexpr (!is_fixed_v<V>) {
+        return seg.y0 + ((seg.ay * u + seg.by) * u + seg.cy) * u;
+    }
     const U one(1), three(3);
     const U v = one - u;
     const U b0 = v * v * v;

@@ -53,15 +53,19 @@ V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, 
         return k.v; // before the first key, exactly at a key, or after the last
     }
     const scalar_key<V>& k1 = keys[i + 1];
-    const micros span = k1.t - k.t;
     const micros elapsed = t - k.t;
+    if constexpr (!is_fixed_v<V>) {
+        // The common case first: a multiply by the prepared 1/span instead of a division.
+        if (k.mode == interp::linear && k.inv_span != V(0)) {
+            const V s = static_cast<V>(elapsed) * k.inv_span;
+            return (V(1) - s) * k.v + s * k1.v;
+        }
+    }
+    const micros span = k1.t - k.t;
     switch (k.mode) {
     case interp::step: return k.v;
     case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
-    case interp::bezier: {
-        const auto seg = make_bezier_segment(k.t, k.v, k.out_dt, k.out_dv, k1.t, k1.v, k1.in_dt, k1.in_dv);
-        return sample_bezier(seg, time_ratio<V>(elapsed, span));
-    }
+    case interp::bezier: return sample_bezier(k.bez, time_ratio<V>(elapsed, span));
     case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
     case interp::catmull_rom:
         return catmull_rom_segment<V>(keys, i, t, [](const scalar_key<V>& key) { return key.v; },
@@ -139,10 +143,25 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     for (std::size_t c = 0; c < clip.tracks.size(); ++c) {
         const track_desc& d = clip.tracks[c];
         switch (d.type) {
-        case channel_type::scalar:
+        case channel_type::scalar: {
+            if constexpr (!is_fixed_v<V>) {
+                // Forward playback mostly stays inside one linear segment: answer that without
+                // the general search and dispatch.
+                const std::uint32_t seg = cursors[c].segment;
+                if (seg + 1 < d.key_count && d.channel_mode != interp::bezier_n) {
+                    const scalar_key<V>& k = clip.scalar_keys[d.first_key + seg];
+                    const scalar_key<V>& k1 = clip.scalar_keys[d.first_key + seg + 1];
+                    if (k.mode == interp::linear && k.t < t && t < k1.t && k.inv_span != V(0)) {
+                        const V s = static_cast<V>(t - k.t) * k.inv_span;
+                        out[c].scalar = (V(1) - s) * k.v + s * k1.v;
+                        break;
+                    }
+                }
+            }
             out[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count), d.channel_mode,
                                                 t, cursors[c]);
             break;
+        }
         case channel_type::vec3:
             out[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t,
                                            cursors[c]);

@@ -15,6 +15,9 @@
 namespace kr::core {
 
 /// A cubic time curve normalised to the segment: x0 = 0, x3 = 1, x1, x2 ∈ [0, 1]; y in values.
+/// Floating point also keeps the power form and x at u = 1/16 … 15/16, computed once here, so a
+/// sample starts Newton's method inside a known sixteenth of the curve (fixed point uses the
+/// Bernstein form, whose terms stay within Q3.29's range, and bisects from [0, 1]).
 template <typename V>
 struct bezier_segment {
     unit_t<V> x1{};
@@ -23,6 +26,10 @@ struct bezier_segment {
     V y1{};
     V y2{};
     V y3{};
+    // floating point only
+    unit_t<V> ax{}, bx{}, cx{}; ///< x(u) = ((ax u + bx) u + cx) u
+    V ay{}, by{}, cy{};         ///< y(u) = y0 + ((ay u + by) u + cy) u
+    unit_t<V> x_at_sixteenths[15]{}; ///< x(k/16), k = 1 … 15
 };
 
 /// Builds the normalised segment, shortening handles that overreach (Blender's rule).

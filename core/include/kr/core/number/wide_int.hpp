@@ -21,10 +21,14 @@ struct udiv_result {
 /// Returns overflow = true, quotient = UINT32_MAX when the quotient needs more than 32 bits.
 constexpr udiv_result udiv64_32(std::uint64_t n, std::uint32_t d) noexcept {
     std::uint32_t hi = static_cast<std::uint32_t>(n >> 32);
-    std::uint32_t lo = static_cast<std::uint32_t>(n);
     if (d == 0 || hi >= d) {
         return {UINT32_MAX, 0, true};
     }
+#if defined(__x86_64__) || defined(__aarch64__)
+    // 64-bit CPUs divide 64 by 64 bits in hardware: the same exact quotient, many times faster.
+    return {static_cast<std::uint32_t>(n / d), static_cast<std::uint32_t>(n % d), false};
+#else
+    std::uint32_t lo = static_cast<std::uint32_t>(n);
     std::uint32_t q = 0;
     for (int i = 0; i < 32; ++i) {
         // Shift the 64-bit partial remainder (hi:lo) left by one; hi < d holds before the shift,
@@ -39,6 +43,7 @@ constexpr udiv_result udiv64_32(std::uint64_t n, std::uint32_t d) noexcept {
         }
     }
     return {q, hi, false};
+#endif
 }
 
 /// floor(sqrt(n)) and the remainder n − floor(sqrt(n))², digit by digit (no division, no tables).

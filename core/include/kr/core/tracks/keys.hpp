@@ -3,6 +3,7 @@
 // describe the segment that STARTS at that key; the last key's mode is unused.
 #pragma once
 
+#include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
 #include "kr/core/curves/slerp.hpp"
@@ -14,15 +15,37 @@ namespace kr::core {
 /// A scalar key. Bézier handles are relative to the key: in_dt ≤ 0 ≤ out_dt (µs), dv in values.
 template <typename V>
 struct scalar_key {
+    // The fields every sample reads come first, so a key pair costs as few cache lines as possible.
     micros t = 0;
     V v{};
+    /// 1 / (t_next − t) in 1/µs, filled by prepare_scalar_keys (floating point only: fixed point
+    /// divides exactly per sample instead). Lets linear segments multiply instead of divide.
+    V inv_span{};
     interp mode = interp::linear;
     micros in_dt = 0;
     V in_dv{};
     micros out_dt = 0;
     V out_dv{};
     ease_spec<unit_t<V>> ease{};
+    /// The Bézier segment to the next key (mode bezier), filled by prepare_scalar_keys.
+    bezier_segment<V> bez{};
 };
+
+/// Fills each key's derived data (inv_span, the Bézier segment). Call once after the keys are
+/// final; sampling assumes it.
+template <typename V>
+void prepare_scalar_keys(scalar_key<V>* keys, unsigned count) noexcept {
+    for (unsigned i = 0; i + 1 < count; ++i) {
+        scalar_key<V>& k = keys[i];
+        const scalar_key<V>& next = keys[i + 1];
+        if constexpr (!is_fixed_v<V>) {
+            k.inv_span = static_cast<V>(1.0 / static_cast<double>(next.t - k.t));
+        }
+        if (k.mode == interp::bezier) {
+            k.bez = make_bezier_segment(k.t, k.v, k.out_dt, k.out_dv, next.t, next.v, next.in_dt, next.in_dv);
+        }
+    }
+}
 
 /// A vec3 key (componentwise curves; no Bézier handles).
 template <typename V>
