@@ -4,6 +4,8 @@
 #define GLM_ENABLE_EXPERIMENTAL
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
+
+#include "ratio_reporter.hpp"
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -250,7 +252,7 @@ BENCHMARK(BM_to_euler_keyrig);
 BENCHMARK(BM_to_euler_eigen);
 
 // Which benchmark is compared with which baseline.
-const std::vector<std::pair<std::string, std::string>> comparisons = {
+const std::vector<kr::bench::comparison> comparisons = {
     {"BM_mul_q16_16", "BM_mul_float"},
     {"BM_sqrt_q16_16", "BM_sqrt_float"},
     {"BM_sin_q16_16", "BM_sin_float"},
@@ -267,41 +269,6 @@ const std::vector<std::pair<std::string, std::string>> comparisons = {
     {"BM_to_euler_keyrig", "BM_to_euler_eigen"},
 };
 
-// The console table as usual, then the ratios.
-class ratio_reporter : public benchmark::ConsoleReporter {
-public:
-    void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
-        for (const Run& r : runs) {
-            if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
-                m_ns[r.run_name.function_name] = r.GetAdjustedRealTime();
-            }
-        }
-    }
-    void Finalize() override {
-        ConsoleReporter::Finalize();
-        std::printf("\n%-28s %10s   %-22s %10s   %s\n", "operation", "ns/op", "baseline", "ns/op", "ratio");
-        for (const auto& [subject, baseline] : comparisons) {
-            const auto s = m_ns.find(subject);
-            const auto b = m_ns.find(baseline);
-            if (s == m_ns.end() || b == m_ns.end() || b->second <= 0) {
-                continue;
-            }
-            std::printf("%-28s %10.2f   %-22s %10.2f   %.2fx\n", subject.c_str(), s->second, baseline.c_str(),
-                        b->second, s->second / b->second);
-        }
-    }
-
-private:
-    std::map<std::string, double> m_ns;
-};
-
 } // namespace
 
-int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    ratio_reporter reporter;
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-    benchmark::Shutdown();
-    return 0;
-}
+int main(int argc, char** argv) { return kr::bench::run_with_ratios(argc, argv, comparisons); }

@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
+#include "ratio_reporter.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -278,12 +280,7 @@ BENCHMARK(BM_quat_catmull_rom<double>);
 BENCHMARK(BM_quat_catmull_rom<float>);
 BENCHMARK(BM_quat_catmull_rom<q3_29>);
 
-struct comparison {
-    const char* subject;
-    const char* baseline;
-    const char* goal;
-};
-const comparison comparisons[] = {
+const std::vector<kr::bench::comparison> comparisons = {
     {"BM_bezier_keyrig<double>", "BM_bezier_chromium", "<= 0.75x"},
     {"BM_bezier_keyrig<float>", "BM_bezier_chromium", ""},
     {"BM_bezier_keyrig<q16_16>", "BM_bezier_chromium", ""},
@@ -291,52 +288,13 @@ const comparison comparisons[] = {
     {"BM_slerp_track_keyrig<float>", "BM_slerp_eigen", ""},
     {"BM_slerp_track_keyrig<q3_29>", "BM_slerp_eigen", ""},
     {"BM_slerp_keyrig_general", "BM_slerp_eigen", ""},
-    {"BM_forward_linear<double>", "BM_forward_linear_plain_arrays", ""},
+    {"BM_forward_linear<double>", "BM_forward_linear_plain_arrays", "ns/item <= 1 (absolute goal)"},
     {"BM_forward_linear<float>", "BM_forward_linear_plain_arrays", ""},
     {"BM_forward_linear<q16_16>", "BM_forward_linear_plain_arrays", ""},
     {"BM_random_seek_linear<double>", "BM_forward_linear<double>", ""},
     {"BM_random_seek_linear<q16_16>", "BM_forward_linear<q16_16>", ""},
 };
 
-class ratio_reporter : public benchmark::ConsoleReporter {
-public:
-    void ReportRuns(const std::vector<Run>& runs) override {
-        ConsoleReporter::ReportRuns(runs);
-        for (const Run& r : runs) {
-            if (r.run_type != Run::RT_Iteration || r.iterations <= 0) continue;
-            double ns = r.GetAdjustedRealTime();
-            const auto items = r.counters.find("items_per_second");
-            if (items != r.counters.end() && items->second.value > 0) {
-                ns = 1e9 / items->second.value; // per channel-sample
-            }
-            m_ns[r.run_name.function_name] = ns;
-        }
-    }
-    void Finalize() override {
-        ConsoleReporter::Finalize();
-        std::printf("\n%-32s %9s   %-32s %9s   %7s  %s\n", "operation", "ns/item", "baseline", "ns/item", "ratio", "goal");
-        for (const comparison& c : comparisons) {
-            const auto s = m_ns.find(c.subject), b = m_ns.find(c.baseline);
-            if (s == m_ns.end() || b == m_ns.end()) continue;
-            std::printf("%-32s %9.3f   %-32s %9.3f   %6.2fx  %s\n", c.subject, s->second, c.baseline, b->second,
-                        s->second / b->second, c.goal);
-        }
-        const auto f = m_ns.find("BM_forward_linear<double>");
-        if (f != m_ns.end()) {
-            std::printf("forward linear (double): %.3f ns per channel-sample (goal <= 1 ns)\n", f->second);
-        }
-    }
-
-private:
-    std::map<std::string, double> m_ns;
-};
-
 } // namespace
 
-int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    ratio_reporter reporter;
-    benchmark::RunSpecifiedBenchmarks(&reporter);
-    benchmark::Shutdown();
-    return 0;
-}
+int main(int argc, char** argv) { return kr::bench::run_with_ratios(argc, argv, comparisons); }

@@ -1,5 +1,7 @@
 #include "kr/core/tracks/clip.hpp"
 
+#include <type_traits>
+
 #include "kr/core/assert.hpp"
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/catmull_rom.hpp"
@@ -28,14 +30,13 @@ P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value
     }
 }
 
-} // namespace
-
-template <typename V>
-V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, micros t,
-                      track_cursor& cursor) noexcept {
+// Scalar and vec3 tracks share everything but Bézier handles (scalar only) and the prepared
+// 1/span fast path: P is the point type (V or vec3<V>), Key its key type.
+template <typename V, typename P, typename Key>
+P sample_point_track(std::span<const Key> keys, interp channel_mode, micros t, track_cursor& cursor) {
     const auto n = static_cast<std::uint32_t>(keys.size());
     if (n == 0) {
-        return V{};
+        return P{};
     }
     if (channel_mode == interp::bezier_n) {
         if (t <= keys[0].t) {
@@ -45,16 +46,17 @@ V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, 
             return keys[n - 1].v;
         }
         const unit_t<V> s = time_ratio<V>(t - keys[0].t, keys[n - 1].t - keys[0].t);
-        return de_casteljau<V>(static_cast<int>(n), s, [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
+        return de_casteljau<P>(static_cast<int>(n), s, [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
     }
     const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
-    const scalar_key<V>& k = keys[i];
+    const Key& k = keys[i];
     if (t <= k.t || i + 1 == n) {
         return k.v; // before the first key, exactly at a key, or after the last
     }
-    const scalar_key<V>& k1 = keys[i + 1];
+    const Key& k1 = keys[i + 1];
     const micros elapsed = t - k.t;
-    if constexpr (!is_fixed_v<V>) {
+    constexpr bool is_scalar = std::is_same_v<P, V>;
+    if constexpr (is_scalar && !is_fixed_v<V>) {
         // The common case first: a multiply by the prepared 1/span instead of a division.
         if (k.mode == interp::linear && k.inv_span != V(0)) {
             const V s = static_cast<V>(elapsed) * k.inv_span;
@@ -65,50 +67,32 @@ V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, 
     switch (k.mode) {
     case interp::step: return k.v;
     case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
-    case interp::bezier: return sample_bezier(k.bez, time_ratio<V>(elapsed, span));
+    case interp::bezier:
+        if constexpr (is_scalar) {
+            return sample_bezier(k.bez, time_ratio<V>(elapsed, span));
+        } else {
+            return lerp_time(k.v, k1.v, elapsed, span); // not valid for vec3; loaders reject it
+        }
     case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
     case interp::catmull_rom:
-        return catmull_rom_segment<V>(keys, i, t, [](const scalar_key<V>& key) { return key.v; },
-                                      [](V a, V b) { return mirror_point(a, b); });
+        return catmull_rom_segment<P>(keys, i, t, [](const Key& key) { return key.v; },
+                                      [](P a, P b) { return mirror_point(a, b); });
     default: return lerp_time(k.v, k1.v, elapsed, span);
     }
+}
+
+} // namespace
+
+template <typename V>
+V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, micros t,
+                      track_cursor& cursor) noexcept {
+    return sample_point_track<V, V>(keys, channel_mode, t, cursor);
 }
 
 template <typename V>
 vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
                           track_cursor& cursor) noexcept {
-    const auto n = static_cast<std::uint32_t>(keys.size());
-    if (n == 0) {
-        return {};
-    }
-    if (channel_mode == interp::bezier_n) {
-        if (t <= keys[0].t) {
-            return keys[0].v;
-        }
-        if (t >= keys[n - 1].t) {
-            return keys[n - 1].v;
-        }
-        const unit_t<V> s = time_ratio<V>(t - keys[0].t, keys[n - 1].t - keys[0].t);
-        return de_casteljau<vec3<V>>(static_cast<int>(n), s,
-                                     [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
-    }
-    const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
-    const vec3_key<V>& k = keys[i];
-    if (t <= k.t || i + 1 == n) {
-        return k.v;
-    }
-    const vec3_key<V>& k1 = keys[i + 1];
-    const micros span = k1.t - k.t;
-    const micros elapsed = t - k.t;
-    switch (k.mode) {
-    case interp::step: return k.v;
-    case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
-    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
-    case interp::catmull_rom:
-        return catmull_rom_segment<vec3<V>>(keys, i, t, [](const vec3_key<V>& key) { return key.v; },
-                                            [](vec3<V> a, vec3<V> b) { return mirror_point(a, b); });
-    default: return lerp_time(k.v, k1.v, elapsed, span);
-    }
+    return sample_point_track<V, vec3<V>>(keys, channel_mode, t, cursor);
 }
 
 template <typename U>
