@@ -191,6 +191,78 @@ TEST(ShowFiles, EveryProblemIsReportedNotJustTheFirst) {
     EXPECT_GE(r.problems.size(), 3u);
 }
 
+// ---- automatic (auto-clamped) Bézier handles -----------------------------------------------
+
+kr::show::show_model load_ok(const std::string& text) {
+    const load_result r = load(text);
+    EXPECT_TRUE(r.show.has_value()) << (r.problems.empty() ? "" : r.problems[0].to_string());
+    return r.show.value_or(kr::show::show_model{});
+}
+
+double sample(const kr::show::show_model& show, double seconds) {
+    const auto clip = kr::show::build_clip<double>(show);
+    kr::core::track_cursor c;
+    return kr::core::sample_scalar_track<double>(clip.scalar_keys, clip.tracks[0].channel_mode,
+                                                 kr::core::micros_from_seconds(seconds), c);
+}
+
+TEST(AutoHandles, MonotoneKeysNeverOvershoot) {
+    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                                        R"([{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 1.5, "v": 30}, {"t": 3, "v": 31}, {"t": 3.2, "v": 80}])"));
+    const auto& keys = show.channels[0].keys;
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+        double previous = keys[i].v[0];
+        for (int step = 0; step <= 100; ++step) {
+            const double t = keys[i].t + (keys[i + 1].t - keys[i].t) * step / 100;
+            const double v = sample(show, t);
+            EXPECT_GE(v, keys[i].v[0] - 1e-9) << "at " << t;
+            EXPECT_LE(v, keys[i + 1].v[0] + 1e-9) << "at " << t;
+            EXPECT_GE(v, previous - 1e-9) << "monotone data, monotone curve, at " << t;
+            previous = v;
+        }
+    }
+}
+
+TEST(AutoHandles, FlatAtExtremesAndAtTheEnds) {
+    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                                        R"([{"t": 0, "v": 5}, {"t": 1, "v": 20}, {"t": 2, "v": 0}, {"t": 4, "v": 0}])"));
+    const auto& keys = show.channels[0].keys;
+    for (const auto& k : keys) {
+        if (&k == &keys[0] || &k == &keys[1] || &k == &keys.back()) {
+            EXPECT_EQ(k.in[1], 0.0);
+            EXPECT_EQ(k.out[1], 0.0);
+        }
+    }
+    // The maximum at t = 1 is the key itself: no bump above 20 around it.
+    for (double t = 0.9; t <= 1.1; t += 0.01) {
+        EXPECT_LE(sample(show, t), 20.0 + 1e-9) << t;
+    }
+}
+
+TEST(AutoHandles, SmoothThroughAKeyWithBlenderLengths) {
+    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                                        R"([{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 3, "v": 30}])"));
+    const auto& k = show.channels[0].keys[1];
+    // Slope = mean of the neighbouring slopes (10/1 and 20/2) = 10; lengths = interval / 2.5614.
+    EXPECT_NEAR(k.in[0], -1 / 2.5614, 1e-12);
+    EXPECT_NEAR(k.out[0], 2 / 2.5614, 1e-12);
+    EXPECT_NEAR(k.in[1], -10 / 2.5614, 1e-9);
+    EXPECT_NEAR(k.out[1], 20 / 2.5614, 1e-9);
+    // A handle that would pass its neighbour is clamped to it, and the other kept in line.
+    const auto clamped = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                                           R"([{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 1.1, "v": 10.5}])"));
+    const auto& c = clamped.channels[0].keys[1];
+    EXPECT_LE(10 + c.out[1], 10.5 + 1e-12);
+    EXPECT_NEAR(c.in[1] / c.in[0], c.out[1] / c.out[0], 1e-9);
+}
+
+TEST(AutoHandles, GivenHandlesAreKept) {
+    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                                        R"([{"t": 0, "v": 0, "out": [0.25, 7]}, {"t": 1, "v": 10}])"));
+    EXPECT_EQ(show.channels[0].keys[0].out[0], 0.25);
+    EXPECT_EQ(show.channels[0].keys[0].out[1], 7.0);
+}
+
 class ShowFilesOnDisk : public ::testing::Test {
 protected:
     std::filesystem::path dir = std::filesystem::temp_directory_path() / ("keyrig-loader-test-" + std::to_string(::getpid()));
