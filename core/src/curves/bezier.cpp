@@ -58,15 +58,20 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         seg.y2 = v1 + in_dv;
     }
     if constexpr (!is_fixed_v<V>) {
-        seg.cx = U(3) * seg.x1;
-        seg.bx = U(3) * (seg.x2 - seg.x1) - seg.cx;
-        seg.ax = U(1) - seg.cx - seg.bx;
-        seg.cy = V(3) * (seg.y1 - seg.y0);
-        seg.by = V(3) * (seg.y2 - seg.y1) - seg.cy;
-        seg.ay = seg.y3 - seg.y0 - seg.cy - seg.by;
-        for (int k = 1; k < 16; ++k) {
+        auto& f = seg.fast;
+        f.cx = U(3) * seg.x1;
+        f.bx = U(3) * (seg.x2 - seg.x1) - f.cx;
+        f.ax = U(1) - f.cx - f.bx;
+        f.cy = V(3) * (seg.y1 - seg.y0);
+        f.by = V(3) * (seg.y2 - seg.y1) - f.cy;
+        f.ay = seg.y3 - seg.y0 - f.cy - f.by;
+        for (int k = 0; k <= 16; ++k) {
             const U u = static_cast<U>(k) / U(16);
-            seg.x_at_sixteenths[k - 1] = ((seg.ax * u + seg.bx) * u + seg.cx) * u;
+            f.x_at[k] = k == 16 ? U(1) : ((f.ax * u + f.bx) * u + f.cx) * u;
+        }
+        for (int k = 0; k < 16; ++k) {
+            const U w = f.x_at[k + 1] - f.x_at[k];
+            f.inv_width[k] = w > U(0) ? U(1) / w : U(0);
         }
     }
     return seg;
@@ -85,24 +90,26 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     const U tol = solve_tolerance<U>();
     if constexpr (!is_fixed_v<U>) {
         // Which sixteenth of the curve holds s (four comparisons): x(k/16) ≤ s < x((k+1)/16).
-        const U* xs = seg.x_at_sixteenths; // xs[j] = x((j+1)/16)
-        int k = s < xs[7] ? 0 : 8;
-        k += s < xs[k + 3] ? 0 : 4;
-        k += s < xs[k + 1] ? 0 : 2;
-        k += s < xs[k] ? 0 : 1;
-        const U x_lo = k == 0 ? zero : xs[k - 1];
-        const U x_hi = k == 15 ? one : xs[k];
+        const auto& f = seg.fast;
+        int k = s < f.x_at[8] ? 0 : 8;
+        k += s < f.x_at[k + 4] ? 0 : 4;
+        k += s < f.x_at[k + 2] ? 0 : 2;
+        k += s < f.x_at[k + 1] ? 0 : 1;
         U lo = static_cast<U>(k) * U(0.0625);
         U hi = lo + U(0.0625);
-        U u = x_hi > x_lo ? lo + U(0.0625) * (s - x_lo) / (x_hi - x_lo) : lo;
-        auto x_of = [&](U v) { return ((seg.ax * v + seg.bx) * v + seg.cx) * v; };
-        auto slope_of = [&](U v) { return (U(3) * seg.ax * v + U(2) * seg.bx) * v + seg.cx; };
-        // From a guess this close, two plain Newton steps reach full precision on every curve
-        // whose slope is not ~0 here; they run without branches. Check, and fall back if not.
+        U u = lo + U(0.0625) * (s - f.x_at[k]) * f.inv_width[k];
+        auto x_of = [&](U v) { return ((f.ax * v + f.bx) * v + f.cx) * v; };
+        auto slope_of = [&](U v) { return (U(3) * f.ax * v + U(2) * f.bx) * v + f.cx; };
+        // From a guess this close (error ~1e-3 of u), two Halley steps (cubic convergence) reach
+        // full precision wherever the slope is not ~0; they run without branches. Check the
+        // result, and fall back to the bracketed Newton loop if it is not there.
         U fast = u;
-        for (int step = 0; step < 3; ++step) {
+        for (int step = 0; step < 2; ++step) {
+            const U e = x_of(fast) - s;
             const U d = slope_of(fast);
-            fast = fast - (x_of(fast) - s) / (d > U(1e-6) ? d : U(1e-6));
+            const U dd = U(6) * f.ax * fast + U(2) * f.bx;
+            const U denominator = U(2) * d * d - e * dd;
+            fast = fast - (denominator > U(0) ? U(2) * e * d / denominator : U(0));
         }
         if (fast > lo && fast < hi && abs(x_of(fast) - s) <= tol) {
             return fast;
@@ -156,7 +163,8 @@ template <typename V>
 V bezier_y(const bezier_segment<V>& seg, unit_t<V> u) noexcept {
     using U = unit_t<V>;
     if constexpr (!is_fixed_v<V>) {
-        return seg.y0 + ((seg.ay * u + seg.by) * u + seg.cy) * u;
+        const auto& f = seg.fast;
+        return seg.y0 + ((f.ay * u + f.by) * u + f.cy) * u;
     }
     const U one(1), three(3);
     const U v = one - u;

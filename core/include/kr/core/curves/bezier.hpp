@@ -14,10 +14,21 @@
 
 namespace kr::core {
 
+/// What floating point precomputes per segment for a fast solve: the power form and a table of
+/// x at u = k/16 with the reciprocal widths, so a sample starts within a known sixteenth of the
+/// curve without a division. (Fixed point carries none of it: it uses the Bernstein form, whose
+/// terms stay within Q3.29's range.)
+template <typename V, bool = is_fixed_v<V>>
+struct bezier_fast_form {
+    unit_t<V> ax{}, bx{}, cx{};          ///< x(u) = ((ax u + bx) u + cx) u
+    V ay{}, by{}, cy{};                  ///< y(u) = y0 + ((ay u + by) u + cy) u
+    unit_t<V> x_at[17]{};                ///< x(k/16), k = 0 … 16
+    unit_t<V> inv_width[16]{};           ///< 1 / (x((k+1)/16) − x(k/16)), 0 where flat
+};
+template <typename V>
+struct bezier_fast_form<V, true> {};
+
 /// A cubic time curve normalised to the segment: x0 = 0, x3 = 1, x1, x2 ∈ [0, 1]; y in values.
-/// Floating point also keeps the power form and x at u = 1/16 … 15/16, computed once here, so a
-/// sample starts Newton's method inside a known sixteenth of the curve (fixed point uses the
-/// Bernstein form, whose terms stay within Q3.29's range, and bisects from [0, 1]).
 template <typename V>
 struct bezier_segment {
     unit_t<V> x1{};
@@ -26,10 +37,7 @@ struct bezier_segment {
     V y1{};
     V y2{};
     V y3{};
-    // floating point only
-    unit_t<V> ax{}, bx{}, cx{}; ///< x(u) = ((ax u + bx) u + cx) u
-    V ay{}, by{}, cy{};         ///< y(u) = y0 + ((ay u + by) u + cy) u
-    unit_t<V> x_at_sixteenths[15]{}; ///< x(k/16), k = 1 … 15
+    [[no_unique_address]] bezier_fast_form<V> fast{};
 };
 
 /// Builds the normalised segment, shortening handles that overreach (Blender's rule).
