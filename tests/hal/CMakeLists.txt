@@ -1,0 +1,5 @@
+find_package(GTest REQUIRED)
+add_executable(hal_sim_test sim_test.cpp)
+target_link_libraries(hal_sim_test PRIVATE kr::hal_sim GTest::gtest_main)
+kr_target_flags(hal_sim_test)
+gtest_discover_tests(hal_sim_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
