@@ -169,6 +169,7 @@ constexpr int n_keys = 200;
 template <typename V>
 struct linear_clip {
     std::vector<scalar_key<V>> keys;
+    std::vector<scalar_shape<V>> shapes;
     std::vector<track_desc> tracks;
     linear_clip(interp mode = interp::linear) {
         for (int c = 0; c < n_channels; ++c) {
@@ -179,11 +180,12 @@ struct linear_clip {
                 key.v = from_double<V>(std::sin(k * 0.3 + c));
                 key.mode = mode;
                 keys.push_back(key);
+                shapes.emplace_back();
             }
-            prepare_scalar_keys(keys.data() + c * n_keys, n_keys);
+            prepare_scalar_keys(keys.data() + c * n_keys, shapes.data() + c * n_keys, n_keys);
         }
     }
-    clip_view<V> view() const { return {tracks, keys, {}, {}}; }
+    clip_view<V> view() const { return {tracks, keys, shapes, {}, {}}; }
 };
 
 // Forward playback at 1 kHz through all channels; time per channel-sample.

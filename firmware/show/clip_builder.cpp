@@ -38,14 +38,17 @@ clip_storage<V> build_clip(const show_model& show) {
                 key.t = micros_from_seconds(k.t);
                 key.v = from_double<V>(k.v[0]);
                 key.mode = k.mode;
-                key.in_dt = micros_from_seconds(k.in[0]);
-                key.in_dv = from_double<V>(k.in[1]);
-                key.out_dt = micros_from_seconds(k.out[0]);
-                key.out_dv = from_double<V>(k.out[1]);
-                key.ease = to_spec<U>(k.ease);
+                core::scalar_shape<V> shape;
+                shape.in_dt = micros_from_seconds(k.in[0]);
+                shape.in_dv = from_double<V>(k.in[1]);
+                shape.out_dt = micros_from_seconds(k.out[0]);
+                shape.out_dv = from_double<V>(k.out[1]);
+                shape.ease = to_spec<U>(k.ease);
                 clip.scalar_keys.push_back(key);
+                clip.scalar_shapes.push_back(shape);
             }
-            core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, d.key_count);
+            core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
+                                      d.key_count);
             break;
         case core::channel_type::vec3:
             d.first_key = static_cast<std::uint32_t>(clip.vec3_keys.size());

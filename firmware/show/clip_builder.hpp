@@ -15,11 +15,12 @@ struct clip_storage {
     std::vector<std::string> names;
     std::vector<core::track_desc> tracks;
     std::vector<core::scalar_key<V>> scalar_keys;
+    std::vector<core::scalar_shape<V>> scalar_shapes;
     std::vector<core::vec3_key<V>> vec3_keys;
     std::vector<core::quat_key<core::unit_t<V>>> quat_keys;
 
     [[nodiscard]] core::clip_view<V> view() const {
-        return {tracks, scalar_keys, vec3_keys, quat_keys};
+        return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys};
     }
 };
 

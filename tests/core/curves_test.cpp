@@ -44,34 +44,46 @@ struct key_spec {
     double back = 1.70158, amplitude = 1, period = 0.3;
 };
 
+// Keys and their parallel shapes, as a track stores them.
 template <typename V>
-std::vector<scalar_key<V>> make_keys(const std::vector<key_spec>& specs) {
-    using U = unit_t<V>;
+struct scalar_track_data {
     std::vector<scalar_key<V>> keys;
+    std::vector<scalar_shape<V>> shapes;
+    const scalar_key<V>& operator[](std::size_t i) const { return keys[i]; }
+    const scalar_key<V>& front() const { return keys.front(); }
+    const scalar_key<V>& back() const { return keys.back(); }
+};
+
+template <typename V>
+scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
+    using U = unit_t<V>;
+    scalar_track_data<V> d;
     for (const auto& s : specs) {
         scalar_key<V> k;
         k.t = us(s.t);
         k.v = from_double<V>(s.v);
         k.mode = s.mode;
-        k.in_dt = us(s.in_dt);
-        k.in_dv = from_double<V>(s.in_dv);
-        k.out_dt = us(s.out_dt);
-        k.out_dv = from_double<V>(s.out_dv);
-        k.ease.type = s.ease;
-        k.ease.mode = s.mode_e;
-        k.ease.back = from_double<U>(s.back);
-        k.ease.amplitude = from_double<U>(s.amplitude);
-        k.ease.period = from_double<U>(s.period);
-        keys.push_back(k);
+        scalar_shape<V> sh;
+        sh.in_dt = us(s.in_dt);
+        sh.in_dv = from_double<V>(s.in_dv);
+        sh.out_dt = us(s.out_dt);
+        sh.out_dv = from_double<V>(s.out_dv);
+        sh.ease.type = s.ease;
+        sh.ease.mode = s.mode_e;
+        sh.ease.back = from_double<U>(s.back);
+        sh.ease.amplitude = from_double<U>(s.amplitude);
+        sh.ease.period = from_double<U>(s.period);
+        d.keys.push_back(k);
+        d.shapes.push_back(sh);
     }
-    prepare_scalar_keys(keys.data(), static_cast<unsigned>(keys.size()));
-    return keys;
+    prepare_scalar_keys(d.keys.data(), d.shapes.data(), static_cast<unsigned>(d.keys.size()));
+    return d;
 }
 
 template <typename V>
-double sample_at(const std::vector<scalar_key<V>>& keys, micros t, interp channel = interp::linear) {
+double sample_at(const scalar_track_data<V>& d, micros t, interp channel = interp::linear) {
     track_cursor cursor;
-    return to_double(sample_scalar_track<V>(keys, channel, t, cursor));
+    return to_double(sample_scalar_track<V>(d.keys, d.shapes, channel, t, cursor));
 }
 
 // ---- Bézier time curves ----------------------------------------------------------------
@@ -90,7 +102,7 @@ void bezier_matches_reference() {
         const auto keys = make_keys<V>({a, b});
         // Reference on the keys exactly as stored (times in µs, handles in µs).
         const ref::point k0{ref::real(keys[0].t) / 1e6L, v0}, k1{ref::real(keys[1].t) / 1e6L, v1};
-        const ref::point out{ref::real(keys[0].out_dt) / 1e6L, out_dv}, in{ref::real(keys[1].in_dt) / 1e6L, in_dv};
+        const ref::point out{ref::real(keys.shapes[0].out_dt) / 1e6L, out_dv}, in{ref::real(keys.shapes[1].in_dt) / 1e6L, in_dv};
         const double range = std::max({v0, v1, v0 + out_dv, v1 + in_dv}) - std::min({v0, v1, v0 + out_dv, v1 + in_dv});
         for (int i = 0; i <= 50; ++i) {
             const micros t = keys[0].t + (keys[1].t - keys[0].t) * i / 50;
@@ -116,7 +128,7 @@ void css_cases() {
         key_spec b{1, 1, interp::bezier, c[2] - 1, c[3] - 1, 0, 0};
         const auto keys = make_keys<V>({a, b});
         // The handles' times as stored (rounded to 1 µs), as in every other reference here.
-        const ref::real x1 = ref::real(keys[0].out_dt) / 1e6L, x2 = 1 + ref::real(keys[1].in_dt) / 1e6L;
+        const ref::real x1 = ref::real(keys.shapes[0].out_dt) / 1e6L, x2 = 1 + ref::real(keys.shapes[1].in_dt) / 1e6L;
         for (int i = 0; i <= 200; ++i) {
             const micros t = 1000000LL * i / 200;
             const double expected = static_cast<double>(ref::css_bezier(x1, c[1], x2, c[3], ref::real(t) / 1e6L));
@@ -265,10 +277,10 @@ void exact_at_keys() {
         specs.push_back(s);
         t += rng.uniform(0.001, 1);
     }
-    const auto keys = make_keys<V>(specs);
+    const auto d = make_keys<V>(specs);
     track_cursor cursor;
-    for (const auto& k : keys) {
-        EXPECT_EQ(sample_scalar_track<V>(keys, interp::linear, k.t, cursor), k.v);
+    for (const auto& k : d.keys) {
+        EXPECT_EQ(sample_scalar_track<V>(d.keys, d.shapes, interp::linear, k.t, cursor), k.v);
     }
 }
 

@@ -120,6 +120,7 @@ void outputs_finite_on_random_clips() {
     const interp modes[] = {interp::step, interp::nearest, interp::linear, interp::bezier, interp::catmull_rom, interp::ease};
     for (int n = 0; n < 200; ++n) {
         std::vector<scalar_key<V>> keys;
+        std::vector<scalar_shape<V>> shapes;
         std::vector<quat_key<U>> quats;
         micros t = static_cast<micros>(rng.uniform(0, 1e6));
         for (int k = 0; k < 12; ++k) {
@@ -127,13 +128,15 @@ void outputs_finite_on_random_clips() {
             key.t = t;
             key.v = from_double<V>(rng.uniform(-30000, 30000));
             key.mode = modes[rng.next_u64() % 6];
-            key.in_dt = -static_cast<micros>(rng.uniform(0, 5e6));
-            key.in_dv = from_double<V>(rng.uniform(-30000, 30000));
-            key.out_dt = static_cast<micros>(rng.uniform(0, 5e6));
-            key.out_dv = from_double<V>(rng.uniform(-30000, 30000));
-            key.ease.type = static_cast<ease_type>(rng.next_u64() % 10);
-            key.ease.mode = static_cast<ease_mode>(rng.next_u64() % 3);
+            scalar_shape<V> sh;
+            sh.in_dt = -static_cast<micros>(rng.uniform(0, 5e6));
+            sh.in_dv = from_double<V>(rng.uniform(-30000, 30000));
+            sh.out_dt = static_cast<micros>(rng.uniform(0, 5e6));
+            sh.out_dv = from_double<V>(rng.uniform(-30000, 30000));
+            sh.ease.type = static_cast<ease_type>(rng.next_u64() % 10);
+            sh.ease.mode = static_cast<ease_mode>(rng.next_u64() % 3);
             keys.push_back(key);
+            shapes.push_back(sh);
             quat_key<U> q;
             q.t = t;
             q.q = normalized(quat<U>{from_double<U>(rng.uniform(-1, 1)), from_double<U>(rng.uniform(-1, 1)),
@@ -142,12 +145,12 @@ void outputs_finite_on_random_clips() {
             quats.push_back(q);
             t += 1 + static_cast<micros>(rng.uniform(0, 1) * rng.uniform(0, 1) * 3e6); // 1 µs … 3 s
         }
-        prepare_scalar_keys(keys.data(), static_cast<unsigned>(keys.size()));
+        prepare_scalar_keys(keys.data(), shapes.data(), static_cast<unsigned>(keys.size()));
         prepare_quat_keys(quats.data(), static_cast<unsigned>(quats.size()));
         track_cursor c1, c2;
         for (int i = 0; i < 300; ++i) {
             const micros at = static_cast<micros>(rng.uniform(-1e6, static_cast<double>(t) + 1e6));
-            const double v = to_double(sample_scalar_track<V>(keys, interp::linear, at, c1));
+            const double v = to_double(sample_scalar_track<V>(keys, shapes, interp::linear, at, c1));
             ASSERT_TRUE(std::isfinite(v)) << "case " << n << " at " << at;
             const quat<U> q = sample_quat_track<U>(quats, at, c2);
             const double nq = to_double(norm(q));

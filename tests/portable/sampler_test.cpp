@@ -60,7 +60,7 @@ void exact_at_keys() {
     for (unsigned i = 0; i < 8; ++i) {
         track_cursor c;
         const auto& k = clip.scalars[i];
-        KR_CHECK(sample_scalar_track<V>(std::span(clip.scalars, 8), interp::linear, k.t, c) == k.v);
+        KR_CHECK(sample_scalar_track<V>(std::span(clip.scalars, 8), std::span(clip.shapes, 8), interp::linear, k.t, c) == k.v);
     }
     for (const auto& k : clip.vec3s) {
         track_cursor c;

@@ -202,7 +202,7 @@ kr::show::show_model load_ok(const std::string& text) {
 double sample(const kr::show::show_model& show, double seconds) {
     const auto clip = kr::show::build_clip<double>(show);
     kr::core::track_cursor c;
-    return kr::core::sample_scalar_track<double>(clip.scalar_keys, clip.tracks[0].channel_mode,
+    return kr::core::sample_scalar_track<double>(clip.scalar_keys, clip.scalar_shapes, clip.tracks[0].channel_mode,
                                                  kr::core::micros_from_seconds(seconds), c);
 }
 

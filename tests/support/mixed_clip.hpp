@@ -17,6 +17,7 @@ struct mixed_clip {
     static constexpr unsigned track_count = 5;
 
     core::scalar_key<V> scalars[scalar_count];
+    core::scalar_shape<V> shapes[scalar_count];
     core::vec3_key<V> vec3s[vec3_count];
     core::quat_key<U> quats[quat_count];
     core::track_desc tracks[track_count];
@@ -34,11 +35,12 @@ struct mixed_clip {
             k.t = core::micros_from_seconds(t0[i]);
             k.v = from_double<V>(v0[i]);
             k.mode = scalar_modes[i];
-            k.in_dt = -core::micros_from_seconds(0.1);
-            k.in_dv = from_double<V>(i % 2 ? 3.0 : -3.0);
-            k.out_dt = core::micros_from_seconds(0.15);
-            k.out_dv = from_double<V>(i % 2 ? -4.0 : 4.0);
-            k.ease.type = i % 2 ? core::ease_type::elastic : core::ease_type::back;
+            auto& sh = shapes[i];
+            sh.in_dt = -core::micros_from_seconds(0.1);
+            sh.in_dv = from_double<V>(i % 2 ? 3.0 : -3.0);
+            sh.out_dt = core::micros_from_seconds(0.15);
+            sh.out_dv = from_double<V>(i % 2 ? -4.0 : 4.0);
+            sh.ease.type = i % 2 ? core::ease_type::elastic : core::ease_type::back;
         }
         for (unsigned i = 0; i < 6; ++i) {
             auto& k = scalars[8 + i];
@@ -65,8 +67,8 @@ struct mixed_clip {
                                                  from_double<U>(axes[i][2]), from_double<U>(axes[i][3])});
             k.mode = quat_modes[i];
         }
-        core::prepare_scalar_keys(scalars, 8);
-        core::prepare_scalar_keys(scalars + 8, 6);
+        core::prepare_scalar_keys(scalars, shapes, 8);
+        core::prepare_scalar_keys(scalars + 8, shapes + 8, 6);
         core::prepare_quat_keys(quats, quat_count);
         tracks[0] = {core::channel_type::scalar, interp::linear, 0, 8};
         tracks[1] = {core::channel_type::scalar, interp::bezier_n, 8, 6};
@@ -75,7 +77,7 @@ struct mixed_clip {
         tracks[4] = {core::channel_type::scalar, interp::linear, 3, 2}; // a sub-range of keys
     }
 
-    [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalars, vec3s, quats}; }
+    [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalars, shapes, vec3s, quats}; }
 };
 
 } // namespace kr::test

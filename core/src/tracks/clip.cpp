@@ -32,8 +32,9 @@ P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value
 
 // Scalar and vec3 tracks share everything but Bézier handles (scalar only) and the prepared
 // 1/span fast path: P is the point type (V or vec3<V>), Key its key type.
-template <typename V, typename P, typename Key>
-P sample_point_track(std::span<const Key> keys, interp channel_mode, micros t, track_cursor& cursor) {
+template <typename V, typename P, typename Key, typename Shape>
+P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp channel_mode, micros t,
+                     track_cursor& cursor) {
     const auto n = static_cast<std::uint32_t>(keys.size());
     if (n == 0) {
         return P{};
@@ -69,11 +70,16 @@ P sample_point_track(std::span<const Key> keys, interp channel_mode, micros t, t
     case interp::nearest: return 2 * elapsed >= span ? k1.v : k.v;
     case interp::bezier:
         if constexpr (is_scalar) {
-            return sample_bezier(k.bez, time_ratio<V>(elapsed, span));
+            return sample_bezier(shapes[i].bez, time_ratio<V>(elapsed, span));
         } else {
             return lerp_time(k.v, k1.v, elapsed, span); // not valid for vec3; loaders reject it
         }
-    case interp::ease: return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
+    case interp::ease:
+        if constexpr (is_scalar) {
+            return lerp(k.v, k1.v, ease_progress<V>(shapes[i].ease, elapsed, span));
+        } else {
+            return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
+        }
     case interp::catmull_rom:
         return catmull_rom_segment<P>(keys, i, t, [](const Key& key) { return key.v; },
                                       [](P a, P b) { return mirror_point(a, b); });
@@ -84,15 +90,16 @@ P sample_point_track(std::span<const Key> keys, interp channel_mode, micros t, t
 } // namespace
 
 template <typename V>
-V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, micros t,
-                      track_cursor& cursor) noexcept {
-    return sample_point_track<V, V>(keys, channel_mode, t, cursor);
+V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes,
+                      interp channel_mode, micros t, track_cursor& cursor) noexcept {
+    KR_ASSERT(shapes.size() >= keys.size());
+    return sample_point_track<V, V>(keys, shapes.data(), channel_mode, t, cursor);
 }
 
 template <typename V>
 vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
                           track_cursor& cursor) noexcept {
-    return sample_point_track<V, vec3<V>>(keys, channel_mode, t, cursor);
+    return sample_point_track<V, vec3<V>>(keys, static_cast<const void*>(nullptr), channel_mode, t, cursor);
 }
 
 template <typename U>
@@ -142,7 +149,8 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                     }
                 }
             }
-            out[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count), d.channel_mode,
+            out[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
+                                                clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode,
                                                 t, cursors[c]);
             break;
         }
@@ -158,7 +166,8 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
 }
 
 #define KR_INSTANTIATE(V)                                                                          \
-    template V sample_scalar_track(std::span<const scalar_key<V>>, interp, micros, track_cursor&) noexcept; \
+    template V sample_scalar_track(std::span<const scalar_key<V>>, std::span<const scalar_shape<V>>, interp,    \
+                                   micros, track_cursor&) noexcept;                                \
     template vec3<V> sample_vec3_track(std::span<const vec3_key<V>>, interp, micros, track_cursor&) noexcept; \
     template void sample_clip(const clip_view<V>&, micros, std::span<track_cursor>,                \
                               std::span<channel_sample<V>>) noexcept;

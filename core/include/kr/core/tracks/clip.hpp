@@ -29,6 +29,7 @@ template <typename V>
 struct clip_view {
     std::span<const track_desc> tracks;
     std::span<const scalar_key<V>> scalar_keys;
+    std::span<const scalar_shape<V>> scalar_shapes; ///< parallel to scalar_keys
     std::span<const vec3_key<V>> vec3_keys;
     std::span<const quat_key<unit_t<V>>> quat_keys;
 };
@@ -48,8 +49,8 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
 
 /// One track alone (what sample_clip does per channel).
 template <typename V>
-[[nodiscard]] V sample_scalar_track(std::span<const scalar_key<V>> keys, interp channel_mode, micros t,
-                                    track_cursor& cursor) noexcept;
+[[nodiscard]] V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes,
+                                    interp channel_mode, micros t, track_cursor& cursor) noexcept;
 template <typename V>
 [[nodiscard]] vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
                                         track_cursor& cursor) noexcept;

@@ -12,16 +12,23 @@
 
 namespace kr::core {
 
-/// A scalar key. Bézier handles are relative to the key: in_dt ≤ 0 ≤ out_dt (µs), dv in values.
+/// A scalar key: what every sample reads (32 bytes for double, so forward playback touches few
+/// cache lines). How a non-linear segment is shaped lives beside it in a scalar_shape.
 template <typename V>
 struct scalar_key {
-    // The fields every sample reads come first, so a key pair costs as few cache lines as possible.
     micros t = 0;
     V v{};
     /// 1 / (t_next − t) in 1/µs, filled by prepare_scalar_keys (floating point only: fixed point
     /// divides exactly per sample instead). Lets linear segments multiply instead of divide.
     V inv_span{};
     interp mode = interp::linear;
+};
+
+/// The shape data of the segment starting at a key, in an array parallel to the keys: Bézier
+/// handles relative to the key (in_dt ≤ 0 ≤ out_dt in µs, dv in values), the easing, and the
+/// prepared Bézier segment.
+template <typename V>
+struct scalar_shape {
     micros in_dt = 0;
     V in_dv{};
     micros out_dt = 0;
@@ -32,9 +39,9 @@ struct scalar_key {
 };
 
 /// Fills each key's derived data (inv_span, the Bézier segment). Call once after the keys are
-/// final; sampling assumes it.
+/// final; sampling assumes it. `shapes` is parallel to `keys`.
 template <typename V>
-void prepare_scalar_keys(scalar_key<V>* keys, unsigned count) noexcept {
+void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned count) noexcept {
     for (unsigned i = 0; i + 1 < count; ++i) {
         scalar_key<V>& k = keys[i];
         const scalar_key<V>& next = keys[i + 1];
@@ -42,7 +49,9 @@ void prepare_scalar_keys(scalar_key<V>* keys, unsigned count) noexcept {
             k.inv_span = static_cast<V>(1.0 / static_cast<double>(next.t - k.t));
         }
         if (k.mode == interp::bezier) {
-            k.bez = make_bezier_segment(k.t, k.v, k.out_dt, k.out_dv, next.t, next.v, next.in_dt, next.in_dv);
+            scalar_shape<V>& sh = shapes[i];
+            sh.bez = make_bezier_segment(k.t, k.v, sh.out_dt, sh.out_dv, next.t, next.v, shapes[i + 1].in_dt,
+                                         shapes[i + 1].in_dv);
         }
     }
 }
