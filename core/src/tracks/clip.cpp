@@ -131,35 +131,45 @@ template <typename V>
 void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cursors,
                  std::span<channel_sample<V>> out) noexcept {
     KR_ASSERT(cursors.size() >= clip.tracks.size() && out.size() >= clip.tracks.size());
-    for (std::size_t c = 0; c < clip.tracks.size(); ++c) {
-        const track_desc& d = clip.tracks[c];
+    // Locals, so the compiler need not reload them after every store to `out`.
+    const track_desc* const tracks = clip.tracks.data();
+    const std::size_t track_count = clip.tracks.size();
+    const scalar_key<V>* const scalar_keys = clip.scalar_keys.data();
+    track_cursor* const cursor = cursors.data();
+    channel_sample<V>* const sample = out.data();
+    for (std::size_t c = 0; c < track_count; ++c) {
+        const track_desc& d = tracks[c];
         switch (d.type) {
         case channel_type::scalar: {
             if constexpr (!is_fixed_v<V>) {
-                // Forward playback mostly stays inside one linear segment: answer that without
-                // the general search and dispatch.
-                const std::uint32_t seg = cursors[c].segment;
+                // Forward playback mostly stays inside one linear segment, or has just entered
+                // the next: answer those without the general search and dispatch. (Prepared
+                // keys are assumed, as everywhere: inv_span is set for every key but the last.)
+                std::uint32_t seg = cursor[c].segment;
                 if (seg + 1 < d.key_count && d.channel_mode != interp::bezier_n) {
-                    const scalar_key<V>& k = clip.scalar_keys[d.first_key + seg];
-                    const scalar_key<V>& k1 = clip.scalar_keys[d.first_key + seg + 1];
-                    if (k.mode == interp::linear && k.t < t && t < k1.t && k.inv_span != V(0)) {
-                        const V s = static_cast<V>(t - k.t) * k.inv_span;
-                        out[c].scalar = (V(1) - s) * k.v + s * k1.v;
+                    const scalar_key<V>* k = scalar_keys + d.first_key + seg;
+                    if (t >= k[1].t && seg + 2 < d.key_count) {
+                        ++seg, ++k; // the next segment, if t is in it (checked below)
+                    }
+                    if (k->mode == interp::linear && k->t <= t && t < k[1].t) {
+                        cursor[c].segment = seg;
+                        const V s = static_cast<V>(t - k->t) * k->inv_span;
+                        sample[c].scalar = (V(1) - s) * k->v + s * k[1].v;
                         break;
                     }
                 }
             }
-            out[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
-                                                clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode,
-                                                t, cursors[c]);
+            sample[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
+                                                   clip.scalar_shapes.subspan(d.first_key, d.key_count),
+                                                   d.channel_mode, t, cursor[c]);
             break;
         }
         case channel_type::vec3:
-            out[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t,
-                                           cursors[c]);
+            sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t,
+                                              cursor[c]);
             break;
         case channel_type::quat:
-            out[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursors[c]);
+            sample[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursor[c]);
             break;
         }
     }
