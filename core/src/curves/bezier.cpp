@@ -31,6 +31,29 @@ constexpr U solve_tolerance() {
     }
 }
 
+// u with x(u) = s by Newton's method safeguarded with bisection on a bracket (floating point,
+// power form). Used once per piece end when a segment is made, and for the careful pieces.
+template <typename F, typename U>
+U solve_careful(const F& f, U s) {
+    const U tol = solve_tolerance<U>();
+    U lo = U(0), hi = U(1), u = s;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+        const U err = ((f.ax * u + f.bx) * u + f.cx) * u - s;
+        if (abs(err) <= tol) {
+            break;
+        }
+        (err < U(0) ? lo : hi) = u;
+        const U d = (U(3) * f.ax * u + U(2) * f.bx) * u + f.cx;
+        const U newton = d > U(0) ? u - err / d : lo;
+        // Stay inside the bracket: where x′ ≈ 0 (a flat handle) bisect instead.
+        u = (newton > lo && newton < hi) ? newton : (lo + hi) * U(0.5);
+        if (!(hi > lo)) {
+            break;
+        }
+    }
+    return u;
+}
+
 } // namespace
 
 template <typename V>
@@ -65,13 +88,28 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         f.cy = V(3) * (seg.y1 - seg.y0);
         f.by = V(3) * (seg.y2 - seg.y1) - f.cy;
         f.ay = seg.y3 - seg.y0 - f.cy - f.by;
-        for (int k = 0; k <= 16; ++k) {
-            const U u = static_cast<U>(k) / U(16);
-            f.x_at[k] = k == 16 ? U(1) : ((f.ax * u + f.bx) * u + f.cx) * u;
+        // The inverse on each piece: exact roots (bracketed solver) and slopes at the piece ends,
+        // then the Hermite cubic through them.
+        constexpr int n = bezier_fast_form<V>::pieces;
+        U u_at[n + 1];
+        U du_ds[n + 1];
+        for (int k = 0; k <= n; ++k) {
+            const U sk = static_cast<U>(k) / static_cast<U>(n);
+            u_at[k] = k == 0 ? U(0) : (k == n ? U(1) : solve_careful(f, sk));
+            const U slope = (U(3) * f.ax * u_at[k] + U(2) * f.bx) * u_at[k] + f.cx;
+            du_ds[k] = slope > U(0.05) ? U(1) / slope : U(0);
+            if (!(slope > U(0.05))) {
+                // The inverse is (nearly) vertical here: both pieces touching this end are careful.
+                f.careful_pieces |= (k > 0 ? 1u << (k - 1) : 0u) | (k < n ? 1u << k : 0u);
+            }
         }
-        for (int k = 0; k < 16; ++k) {
-            const U w = f.x_at[k + 1] - f.x_at[k];
-            f.inv_width[k] = w > U(0) ? U(1) / w : U(0);
+        for (int k = 0; k < n; ++k) {
+            const U h = U(1) / static_cast<U>(n);
+            const U p0 = u_at[k], p1 = u_at[k + 1], m0 = du_ds[k] * h, m1 = du_ds[k + 1] * h;
+            f.inverse[k][0] = p0;
+            f.inverse[k][1] = m0;
+            f.inverse[k][2] = U(3) * (p1 - p0) - U(2) * m0 - m1;
+            f.inverse[k][3] = U(2) * (p0 - p1) + m0 + m1;
         }
     }
     return seg;
@@ -87,76 +125,67 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     if (!(s < one)) {
         return one;
     }
-    const U tol = solve_tolerance<U>();
     if constexpr (!is_fixed_v<U>) {
-        // Which sixteenth of the curve holds s (four comparisons): x(k/16) ≤ s < x((k+1)/16).
         const auto& f = seg.fast;
-        int k = s < f.x_at[8] ? 0 : 8;
-        k += s < f.x_at[k + 4] ? 0 : 4;
-        k += s < f.x_at[k + 2] ? 0 : 2;
-        k += s < f.x_at[k + 1] ? 0 : 1;
-        U lo = static_cast<U>(k) * U(0.0625);
-        U hi = lo + U(0.0625);
-        U u = lo + U(0.0625) * (s - f.x_at[k]) * f.inv_width[k];
-        auto x_of = [&](U v) { return ((f.ax * v + f.bx) * v + f.cx) * v; };
-        auto slope_of = [&](U v) { return (U(3) * f.ax * v + U(2) * f.bx) * v + f.cx; };
-        // From a guess this close (error ~1e-3 of u), two Halley steps (cubic convergence) reach
-        // full precision wherever the slope is not ~0; they run without branches. Check the
-        // result, and fall back to the bracketed Newton loop if it is not there.
-        U fast = u;
-        for (int step = 0; step < 2; ++step) {
-            const U e = x_of(fast) - s;
-            const U d = slope_of(fast);
-            const U dd = U(6) * f.ax * fast + U(2) * f.bx;
-            const U denominator = U(2) * d * d - e * dd;
-            fast = fast - (denominator > U(0) ? U(2) * e * d / denominator : U(0));
+        constexpr int n = bezier_fast_form<V>::pieces;
+        const U scaled = s * static_cast<U>(n);
+        int k = static_cast<int>(scaled);
+        k = k < n ? k : n - 1;
+        if (((f.careful_pieces >> k) & 1u) == 0) {
+            // The piece's inverse cubic, then one Newton step (quadratic convergence squares its
+            // ~1e-9 error). A guess that is off by more than expected takes the careful path.
+            const U r = scaled - static_cast<U>(k);
+            const U* c = f.inverse[k];
+            const U u0 = ((c[3] * r + c[2]) * r + c[1]) * r + c[0];
+            const U err = ((f.ax * u0 + f.bx) * u0 + f.cx) * u0 - s;
+            const U d = (U(3) * f.ax * u0 + U(2) * f.bx) * u0 + f.cx;
+            if (abs(err) < U(1e-5) && d > U(0.01)) {
+                U u1 = u0 - err / d;
+                if constexpr (sizeof(U) > sizeof(float)) {
+                    // Double wants ~1e-14: where the guess was at the far end of its error
+                    // budget, finish with a chord step (the slope barely changed).
+                    if (abs(err) < U(1e-9)) {
+                        return u1;
+                    }
+                    const U err1 = ((f.ax * u1 + f.bx) * u1 + f.cx) * u1 - s;
+                    if (abs(err1) > solve_tolerance<U>()) {
+                        u1 -= err1 / d;
+                    }
+                }
+                return u1;
+            }
         }
-        if (fast > lo && fast < hi && abs(x_of(fast) - s) <= tol) {
-            return fast;
-        }
-        for (int iteration = 0; iteration < 60; ++iteration) {
-            const U err = x_of(u) - s;
+        return solve_careful(f, s);
+    } else {
+        const U tol = solve_tolerance<U>();
+        const x_curve<U> x{seg.x1, seg.x2};
+        U lo = zero, hi = one;
+        U u = s; // x(u) ≈ u for the default one-third handles: a good first guess
+        for (int iteration = 0; iteration < 48; ++iteration) {
+            const U err = x.value(u) - s;
             if (abs(err) <= tol) {
-                break;
+                return u;
             }
-            (err < zero ? lo : hi) = u;
-            const U d = slope_of(u);
-            const U newton = d > zero ? u - err / d : lo;
-            // Stay inside the bracket: where x′ ≈ 0 (a flat handle) bisect instead.
-            u = (newton > lo && newton < hi) ? newton : (lo + hi) * U(0.5);
+            if (err < zero) {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            const U d = x.slope(u);
+            U next = (lo + hi) * from_double<U>(0.5);
+            if (d > zero) {
+                const U newton = u - err / d;
+                if (newton > lo && newton < hi) {
+                    next = newton;
+                }
+            }
             if (!(hi > lo)) {
-                break;
+                return u;
             }
+            u = next;
         }
         return u;
     }
-    const x_curve<U> x{seg.x1, seg.x2};
-    U lo = zero, hi = one;
-    U u = s; // x(u) ≈ u for the default one-third handles: a good first guess
-    for (int iteration = 0; iteration < 48; ++iteration) {
-        const U err = x.value(u) - s;
-        if (abs(err) <= tol) {
-            return u;
-        }
-        if (err < zero) {
-            lo = u;
-        } else {
-            hi = u;
-        }
-        const U d = x.slope(u);
-        U next = (lo + hi) * from_double<U>(0.5);
-        if (d > zero) {
-            const U newton = u - err / d;
-            if (newton > lo && newton < hi) {
-                next = newton;
-            }
-        }
-        if (!(hi > lo)) {
-            return u;
-        }
-        u = next;
-    }
-    return u;
 }
 
 template <typename V>

@@ -10,20 +10,25 @@
 // 2. Degree-n Bézier over a run of control points (the `bezier_n` channel): de Casteljau.
 #pragma once
 
+#include <cstdint>
+
 #include "kr/core/curves/point_ops.hpp"
 
 namespace kr::core {
 
-/// What floating point precomputes per segment for a fast solve: the power form and a table of
-/// x at u = k/16 with the reciprocal widths, so a sample starts within a known sixteenth of the
-/// curve without a division. (Fixed point carries none of it: it uses the Bernstein form, whose
-/// terms stay within Q3.29's range.)
+/// What floating point precomputes per segment for a fast solve: the power form, and the
+/// inverse u(s) of x(u) on 32 equal pieces of s as cubic Hermite polynomials (through the exact
+/// u and du/ds at the piece ends). A sample evaluates its piece's cubic — within ~1e-8 of the
+/// root — and takes one Newton step. Pieces where x′ ≈ 0 (a handle with no time length makes
+/// the inverse vertical) are marked and solved the careful way. Fixed point carries none of
+/// this: it uses the Bernstein form, whose terms stay within Q3.29's range.
 template <typename V, bool = is_fixed_v<V>>
 struct bezier_fast_form {
-    unit_t<V> ax{}, bx{}, cx{};          ///< x(u) = ((ax u + bx) u + cx) u
-    V ay{}, by{}, cy{};                  ///< y(u) = y0 + ((ay u + by) u + cy) u
-    unit_t<V> x_at[17]{};                ///< x(k/16), k = 0 … 16
-    unit_t<V> inv_width[16]{};           ///< 1 / (x((k+1)/16) − x(k/16)), 0 where flat
+    static constexpr int pieces = 32;
+    unit_t<V> ax{}, bx{}, cx{};        ///< x(u) = ((ax u + bx) u + cx) u
+    V ay{}, by{}, cy{};                ///< y(u) = y0 + ((ay u + by) u + cy) u
+    unit_t<V> inverse[pieces][4]{};    ///< u ≈ c0 + c1 r + c2 r² + c3 r³, r = 32 s − k on piece k
+    std::uint32_t careful_pieces = 0;  ///< bit k: piece k needs the bracketed solver
 };
 template <typename V>
 struct bezier_fast_form<V, true> {};
