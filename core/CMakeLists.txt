@@ -14,3 +14,7 @@ add_library(kr::core ALIAS kr_core)
 target_include_directories(kr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(kr_core PUBLIC cxx_std_20)
 kr_target_flags(kr_core CORE)
+if(KR_BAREMETAL)
+    # Small microcontrollers: no per-key Bézier inverse tables (see curves/bezier.hpp).
+    target_compile_definitions(kr_core PUBLIC KR_CORE_COMPACT=1)
+endif()

@@ -91,6 +91,7 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         // The inverse on each piece: exact roots (bracketed solver) and slopes at the piece ends,
         // then the Hermite cubic through them.
         constexpr int n = bezier_fast_form<V>::pieces;
+        if constexpr (n > 0) {
         U u_at[n + 1];
         U du_ds[n + 1];
         for (int k = 0; k <= n; ++k) {
@@ -111,6 +112,7 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
             f.inverse[k][2] = U(3) * (p1 - p0) - U(2) * m0 - m1;
             f.inverse[k][3] = U(2) * (p0 - p1) + m0 + m1;
         }
+        }
     }
     return seg;
 }
@@ -128,31 +130,33 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     if constexpr (!is_fixed_v<U>) {
         const auto& f = seg.fast;
         constexpr int n = bezier_fast_form<V>::pieces;
-        const U scaled = s * static_cast<U>(n);
-        int k = static_cast<int>(scaled);
-        k = k < n ? k : n - 1;
-        if (((f.careful_pieces >> k) & 1u) == 0) {
-            // The piece's inverse cubic, then one Newton step (quadratic convergence squares its
-            // ~1e-9 error). A guess that is off by more than expected takes the careful path.
-            const U r = scaled - static_cast<U>(k);
-            const U* c = f.inverse[k];
-            const U u0 = ((c[3] * r + c[2]) * r + c[1]) * r + c[0];
-            const U err = ((f.ax * u0 + f.bx) * u0 + f.cx) * u0 - s;
-            const U d = (U(3) * f.ax * u0 + U(2) * f.bx) * u0 + f.cx;
-            if (abs(err) < U(1e-5) && d > U(0.01)) {
-                U u1 = u0 - err / d;
-                if constexpr (sizeof(U) > sizeof(float)) {
-                    // Double wants ~1e-14: where the guess was at the far end of its error
-                    // budget, finish with a chord step (the slope barely changed).
-                    if (abs(err) < U(1e-9)) {
-                        return u1;
+        if constexpr (n > 0) {
+            const U scaled = s * static_cast<U>(n);
+            int k = static_cast<int>(scaled);
+            k = k < n ? k : n - 1;
+            if (((f.careful_pieces >> k) & 1u) == 0) {
+                // The piece's inverse cubic, then one Newton step (quadratic convergence squares its
+                // ~1e-9 error). A guess that is off by more than expected takes the careful path.
+                const U r = scaled - static_cast<U>(k);
+                const U* c = f.inverse[k];
+                const U u0 = ((c[3] * r + c[2]) * r + c[1]) * r + c[0];
+                const U err = ((f.ax * u0 + f.bx) * u0 + f.cx) * u0 - s;
+                const U d = (U(3) * f.ax * u0 + U(2) * f.bx) * u0 + f.cx;
+                if (abs(err) < U(1e-5) && d > U(0.01)) {
+                    U u1 = u0 - err / d;
+                    if constexpr (sizeof(U) > sizeof(float)) {
+                        // Double wants ~1e-14: where the guess was at the far end of its error
+                        // budget, finish with a chord step (the slope barely changed).
+                        if (abs(err) < U(1e-9)) {
+                            return u1;
+                        }
+                        const U err1 = ((f.ax * u1 + f.bx) * u1 + f.cx) * u1 - s;
+                        if (abs(err1) > solve_tolerance<U>()) {
+                            u1 -= err1 / d;
+                        }
                     }
-                    const U err1 = ((f.ax * u1 + f.bx) * u1 + f.cx) * u1 - s;
-                    if (abs(err1) > solve_tolerance<U>()) {
-                        u1 -= err1 / d;
-                    }
+                    return u1;
                 }
-                return u1;
             }
         }
         return solve_careful(f, s);
