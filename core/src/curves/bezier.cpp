@@ -101,7 +101,7 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
             du_ds[k] = slope > U(0.05) ? U(1) / slope : U(0);
             if (!(slope > U(0.05))) {
                 // The inverse is (nearly) vertical here: both pieces touching this end are careful.
-                f.careful_pieces |= (k > 0 ? 1u << (k - 1) : 0u) | (k < n ? 1u << k : 0u);
+                f.careful_pieces |= (k > 0 ? std::uint64_t{1} << (k - 1) : 0u) | (k < n ? std::uint64_t{1} << k : 0u);
             }
         }
         for (int k = 0; k < n; ++k) {
@@ -135,21 +135,24 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
             int k = static_cast<int>(scaled);
             k = k < n ? k : n - 1;
             if (((f.careful_pieces >> k) & 1u) == 0) {
-                // The piece's inverse cubic, then one Newton step (quadratic convergence squares its
-                // ~1e-9 error). A guess that is off by more than expected takes the careful path.
+                // The piece's inverse cubic (within ~1e-10 of the root), then one Newton step. A
+                // guess that is off by more than expected takes the careful path.
                 const U r = scaled - static_cast<U>(k);
                 const U* c = f.inverse[k];
                 const U u0 = ((c[3] * r + c[2]) * r + c[1]) * r + c[0];
                 const U err = ((f.ax * u0 + f.bx) * u0 + f.cx) * u0 - s;
+                if (abs(err) < U(1e-9)) {
+                    // The usual case. The cubic's own derivative is du/ds = 1/x′(u) to ~1e-5,
+                    // so this Newton step needs no division and leaves ~1e-5 of a ~1e-10 error.
+                    const U du_ds = (c[1] + r * (U(2) * c[2] + U(3) * c[3] * r)) * static_cast<U>(n);
+                    return u0 - err * du_ds;
+                }
                 const U d = (U(3) * f.ax * u0 + U(2) * f.bx) * u0 + f.cx;
                 if (abs(err) < U(1e-5) && d > U(0.01)) {
                     U u1 = u0 - err / d;
                     if constexpr (sizeof(U) > sizeof(float)) {
-                        // Double wants ~1e-14: where the guess was at the far end of its error
-                        // budget, finish with a chord step (the slope barely changed).
-                        if (abs(err) < U(1e-9)) {
-                            return u1;
-                        }
+                        // Double wants ~1e-14: a guess this far off also gets a chord step (the
+                        // slope barely changed).
                         const U err1 = ((f.ax * u1 + f.bx) * u1 + f.cx) * u1 - s;
                         if (abs(err1) > solve_tolerance<U>()) {
                             u1 -= err1 / d;

@@ -29,7 +29,7 @@ namespace kr::core {
 #if defined(KR_CORE_COMPACT) && KR_CORE_COMPACT
 inline constexpr int bezier_inverse_pieces = 0;
 #else
-inline constexpr int bezier_inverse_pieces = 32;
+inline constexpr int bezier_inverse_pieces = 64;
 #endif
 
 template <typename V, bool = is_fixed_v<V>>
@@ -38,7 +38,7 @@ struct bezier_fast_form {
     unit_t<V> ax{}, bx{}, cx{};        ///< x(u) = ((ax u + bx) u + cx) u
     V ay{}, by{}, cy{};                ///< y(u) = y0 + ((ay u + by) u + cy) u
     unit_t<V> inverse[pieces > 0 ? pieces : 1][4]{}; ///< u ≈ c0 + c1 r + c2 r² + c3 r³, r = 32 s − k on piece k
-    std::uint32_t careful_pieces = 0;  ///< bit k: piece k needs the bracketed solver
+    std::uint64_t careful_pieces = 0;  ///< bit k: piece k needs the bracketed solver
 };
 template <typename V>
 struct bezier_fast_form<V, true> {};
