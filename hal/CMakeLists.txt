@@ -8,3 +8,13 @@ add_library(kr_hal_sim INTERFACE)
 add_library(kr::hal_sim ALIAS kr_hal_sim)
 target_include_directories(kr_hal_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(kr_hal_sim INTERFACE kr::hal)
+
+# The Modbus backend (libmodbus 3.1, Debian's libmodbus-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+find_package(Threads REQUIRED)
+add_library(kr_hal_modbus STATIC modbus/modbus_master.cpp modbus/modbus_output.cpp)
+add_library(kr::hal_modbus ALIAS kr_hal_modbus)
+target_include_directories(kr_hal_modbus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/modbus)
+target_link_libraries(kr_hal_modbus PUBLIC kr::hal Threads::Threads PRIVATE PkgConfig::MODBUS)
+kr_target_flags(kr_hal_modbus)

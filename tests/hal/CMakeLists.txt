@@ -15,3 +15,16 @@ add_executable(hal_mailbox_test mailbox_test.cpp)
 target_link_libraries(hal_mailbox_test PRIVATE kr::hal GTest::gtest_main Threads::Threads)
 kr_target_flags(hal_mailbox_test)
 gtest_discover_tests(hal_mailbox_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
+
+# Against the independent pymodbus slave (Debian python3-pymodbus) and socat ptys.
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(hal_modbus_test modbus_test.cpp)
+target_link_libraries(hal_modbus_test PRIVATE kr::hal_modbus GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(hal_modbus_test PRIVATE KR_MODBUS_SLAVE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/modbus_slave.py")
+kr_target_flags(hal_modbus_test)
+# A fixture that fails clearly when the slave's Python side is missing.
+add_test(NAME hal.modbus_slave_available
+         COMMAND /usr/bin/python3 -c "import pymodbus.server, pymodbus.datastore; import serial_asyncio")
+set_tests_properties(hal.modbus_slave_available PROPERTIES FIXTURES_SETUP modbus_slave)
+gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
+                     PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
