@@ -5,6 +5,7 @@ find_package(CLI11 REQUIRED)
 add_library(kr_show STATIC
     show/json_positions.cpp
     show/auto_handles.cpp
+    show/json_checker.cpp
     show/show_loader.cpp
     show/clip_builder.cpp
 )

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
+
+#include "json_checker.hpp"
 
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/geometry/axis_angle.hpp"
@@ -17,67 +15,7 @@
 namespace kr::show {
 namespace {
 
-using nlohmann::json;
 constexpr double deg = 3.14159265358979323846 / 180.0;
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) {
-        row[j] = j;
-    }
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diagonal = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t above = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diagonal = above;
-        }
-    }
-    return row[b.size()];
-}
-
-/// " (did you mean "x"?)" when one candidate is close, else "".
-std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates) {
-    std::string_view best;
-    std::size_t best_distance = 3;
-    for (std::string_view c : candidates) {
-        const std::size_t d = edit_distance(word, c);
-        if (d < best_distance) {
-            best_distance = d;
-            best = c;
-        }
-    }
-    return best.empty() ? "" : " (did you mean \"" + std::string(best) + "\"?)";
-}
-
-std::string list_of(const std::vector<std::string_view>& names) {
-    std::string out;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-        out += (i == 0 ? "" : ", ") + std::string(names[i]);
-    }
-    return out;
-}
-
-std::string type_name(const json& j) {
-    switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::string: return "a string";
-    case json::value_t::array: return "an array";
-    case json::value_t::object: return "an object";
-    case json::value_t::binary: return "binary data";
-    case json::value_t::discarded: return "nothing";
-    default: return "a number";
-    }
-}
-
-std::string number_text(double v) {
-    std::ostringstream s;
-    s.precision(10);
-    s << v;
-    return s.str();
-}
 
 const std::map<std::string_view, core::interp> interp_names = {
     {"step", core::interp::step},       {"nearest", core::interp::nearest},
@@ -122,26 +60,9 @@ const char* type_word(core::channel_type type) {
     return "?";
 }
 
-class show_parser {
+class show_parser : public json_checker {
 public:
-    show_parser(std::string file, std::string_view text) : m_file(std::move(file)), m_positions(text) {}
-
-    std::vector<diagnostic> take_problems() { return std::move(m_problems); }
-    [[nodiscard]] bool ok() const { return m_problems.empty(); }
-    const json_positions& positions() const { return m_positions; }
-
-    void error(const std::string& pointer, const std::string& message) {
-        m_problems.push_back({m_file, m_positions.value(pointer), pointer, message});
-    }
-    void error_at_name(const std::string& pointer, const std::string& message) {
-        m_problems.push_back({m_file, m_positions.member_name(pointer), pointer, message});
-    }
-
-    void report_scanner_findings() {
-        for (const auto& d : m_positions.duplicate_members()) {
-            m_problems.push_back({m_file, d.where, d.pointer, "duplicate member name (each may appear once)"});
-        }
-    }
+    using json_checker::json_checker;
 
     show_model parse_show(const json& root) {
         show_model show;
@@ -193,69 +114,6 @@ public:
     }
 
 private:
-    void check_fields(const json& obj, const std::string& ptr, const std::vector<std::string_view>& allowed) {
-        for (const auto& [name, value] : obj.items()) {
-            if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-                error_at_name(ptr + "/" + escape_pointer_token(name),
-                              "unknown field \"" + name + "\"" + did_you_mean(name, allowed) + "; allowed here: " +
-                                  list_of(allowed));
-            }
-        }
-    }
-
-    std::optional<double> number(const json& j, const std::string& ptr, const std::string& what, double lo,
-                                 double hi) {
-        if (!j.is_number()) {
-            error(ptr, what + " must be a number, found " + type_name(j));
-            return std::nullopt;
-        }
-        const double v = j.get<double>();
-        if (!std::isfinite(v)) {
-            error(ptr, what + " must be finite");
-            return std::nullopt;
-        }
-        if (v < lo || v > hi) {
-            error(ptr, what + " " + number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) + "]");
-            return std::nullopt;
-        }
-        return v;
-    }
-
-    template <std::size_t N>
-    std::optional<std::array<double, N>> numbers(const json& j, const std::string& ptr, const std::string& what,
-                                                 double lo, double hi) {
-        if (!j.is_array() || j.size() != N) {
-            error(ptr, what + " must be an array of " + std::to_string(N) + " numbers, found " +
-                           (j.is_array() ? "an array of " + std::to_string(j.size()) : type_name(j)));
-            return std::nullopt;
-        }
-        std::array<double, N> out{};
-        bool good = true;
-        for (std::size_t i = 0; i < N; ++i) {
-            const auto v = number(j[i], ptr + "/" + std::to_string(i), what + "[" + std::to_string(i) + "]", lo, hi);
-            good = good && v.has_value();
-            out[i] = v.value_or(0);
-        }
-        return good ? std::optional(out) : std::nullopt;
-    }
-
-    template <typename Map>
-    std::optional<typename Map::mapped_type> name_in(const json& j, const std::string& ptr, const std::string& what,
-                                                     const Map& names, const std::vector<std::string_view>& allowed) {
-        if (!j.is_string()) {
-            error(ptr, what + " must be a string, found " + type_name(j));
-            return std::nullopt;
-        }
-        const std::string s = j.get<std::string>();
-        const auto it = names.find(s);
-        if (it == names.end() || std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-            error(ptr, "unknown " + what + " \"" + s + "\"" + did_you_mean(s, allowed) + "; expected one of " +
-                           list_of(allowed));
-            return std::nullopt;
-        }
-        return it->second;
-    }
-
     std::optional<ease_model> parse_ease(const json& j, const std::string& ptr) {
         if (!j.is_object()) {
             error(ptr, "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
@@ -541,46 +399,19 @@ private:
         key.q = {q.w, q.x, q.y, q.z};
     }
 
-    std::string m_file;
-    json_positions m_positions;
-    std::vector<diagnostic> m_problems;
 };
 
 } // namespace
 
-std::string diagnostic::to_string() const {
-    if (!has_position) {
-        return file + ": " + message;
-    }
-    return file + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) + ": " +
-           (pointer.empty() ? "/" : pointer) + ": " + message;
-}
-
 load_result load_show_text(std::string_view text, const std::string& file_name) {
     load_result result;
     show_parser parser(file_name, text);
-    json root;
-    try {
-        root = json::parse(text.begin(), text.end(), nullptr, true, false);
-    } catch (const json::parse_error& e) {
-        // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C: …".
-        std::string message = e.what();
-        const auto colon = message.find(": ", message.find("column"));
-        message = colon == std::string::npos ? message : message.substr(colon + 2);
-        const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-        result.problems.push_back({file_name, parser.positions().at_offset(offset), "", "invalid JSON: " + message});
-        return result;
-    } catch (const json::exception& e) {
-        for (const auto& f : parser.positions().overflowing_numbers()) {
-            result.problems.push_back({file_name, f.where, f.pointer, "number too large for a double"});
-        }
-        if (result.problems.empty()) {
-            result.problems.push_back({file_name, {1, 1}, "", std::string("invalid JSON: ") + e.what()});
-        }
+    const std::optional<json> root = parse_json_document(text, file_name, parser.positions(), result.problems);
+    if (!root) {
         return result;
     }
     parser.report_scanner_findings();
-    show_model show = parser.parse_show(root);
+    show_model show = parser.parse_show(*root);
     result.problems = parser.take_problems();
     if (result.problems.empty()) {
         result.show = std::move(show);
@@ -590,37 +421,8 @@ load_result load_show_text(std::string_view text, const std::string& file_name) 
 
 load_result load_show_file(const std::string& path) {
     load_result result;
-    auto fail = [&](const std::string& message) {
-        diagnostic d;
-        d.file = path;
-        d.message = message;
-        d.has_position = false;
-        result.problems.push_back(d);
-        return result;
-    };
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) {
-        return fail("cannot read the show: no such file");
-    }
-    if (std::filesystem::is_directory(status)) {
-        return fail("cannot read the show: it is a directory, not a file");
-    }
-    const auto size = std::filesystem::file_size(path, ec);
-    if (ec) {
-        return fail("cannot read the show: " + ec.message());
-    }
-    if (size > max_show_file_bytes) {
-        return fail("the show is " + std::to_string(size) + " bytes; the limit is " +
-                    std::to_string(max_show_file_bytes) + " bytes (16 MiB)");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        return fail("cannot open the show for reading");
-    }
-    std::ostringstream content;
-    content << in.rdbuf();
-    return load_show_text(content.str(), path);
+    const std::optional<std::string> text = read_document_file(path, max_show_file_bytes, "show", result.problems);
+    return text ? load_show_text(*text, path) : result;
 }
 
 } // namespace kr::show

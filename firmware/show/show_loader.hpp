@@ -11,21 +11,11 @@
 #include <string_view>
 #include <vector>
 
+#include "diagnostic.hpp"
 #include "json_positions.hpp"
 #include "show_model.hpp"
 
 namespace kr::show {
-
-struct diagnostic {
-    std::string file;
-    text_position where;
-    std::string pointer; ///< JSON pointer; empty for the whole document
-    std::string message;
-    bool has_position = true; ///< false for file-level problems (missing file, too large)
-
-    /// "FILE:LINE:COL: POINTER: message" (or "FILE: message" without a position).
-    [[nodiscard]] std::string to_string() const;
-};
 
 struct load_result {
     std::optional<show_model> show;
