@@ -10,13 +10,18 @@ add_library(kr_show STATIC
     show/clip_builder.cpp
 )
 target_include_directories(kr_show PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/show)
-target_link_libraries(kr_show PUBLIC kr::core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(kr_show PUBLIC kr::core nlohmann_json::nlohmann_json)
 kr_target_flags(kr_show)
+
+add_library(kr_rig STATIC rig/rig_loader.cpp)
+target_include_directories(kr_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rig ${PROJECT_SOURCE_DIR}/hal/modbus)
+target_link_libraries(kr_rig PUBLIC kr_show kr::hal)
+kr_target_flags(kr_rig)
 
 add_executable(keyrig
     cli/main.cpp
     cli/check_command.cpp
     cli/sample_command.cpp
 )
-target_link_libraries(keyrig PRIVATE kr_show CLI11::CLI11)
+target_link_libraries(keyrig PRIVATE kr_show kr_rig CLI11::CLI11)
 kr_target_flags(keyrig)

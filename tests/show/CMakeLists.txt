@@ -10,3 +10,9 @@ gtest_discover_tests(show_loader_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
 add_test(NAME cli.keyrig
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(cli.keyrig PROPERTIES TIMEOUT 120)
+
+add_executable(rig_loader_test rig_test.cpp)
+target_link_libraries(rig_loader_test PRIVATE kr_rig GTest::gtest_main)
+target_compile_definitions(rig_loader_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(rig_loader_test)
+gtest_discover_tests(rig_loader_test TEST_PREFIX "rig." DISCOVERY_TIMEOUT 30)

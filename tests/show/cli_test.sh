@@ -61,6 +61,13 @@ check "missing file named" stderr_has "none.json: cannot read the show: no such 
 run check-directory 2 "$keyrig" check "$work"
 check "directory refused" stderr_has "is a directory"
 
+head_show=$examples/animatronic-head.json
+run check-rig 0 "$keyrig" check "$head_show" --rig "$examples/animatronic-head.rig.json"
+check "rig summary" stdout_has "ok: 5 outputs"
+printf '{"keyrig_rig": 1, "rate_hz": 100,\n "devices": [{"name": "bus", "type": "modbus-tcp", "host": "h"}],\n "outputs": [{"channel": "neck", "device": "bus", "register": 3}]}\n' >"$work/rig.json"
+run check-rig-mismatch 2 "$keyrig" check "$head_show" --rig "$work/rig.json"
+check "type mismatch with its place" stderr_has 'rig.json:3:26: /outputs/0/channel: this output needs a scalar channel; "neck" is quat'
+check "nothing on stdout" empty_stdout
 run sample-at 0 "$keyrig" sample "$demo" --at 0,0.5,1.0,2.75
 check "header in channel order" [ "$(line 1)" = "t,jaw,head.w,head.x,head.y,head.z,eye_rgb.x,eye_rgb.y,eye_rgb.z" ]
 check "times exactly as asked" [ "$(cut -d, -f1 "$work/out" | tr '\n' ' ')" = "t 0 0.5 1.0 2.75 " ]

@@ -1,0 +1,31 @@
+// Loading and validating rig files (JSON, docs/rig-format.md), alone and against a show.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "diagnostic.hpp"
+#include "rig_model.hpp"
+#include "show_model.hpp"
+
+namespace kr::rig {
+
+struct load_result {
+    std::optional<rig_model> rig;
+    std::vector<show::diagnostic> problems;
+};
+
+inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
+
+/// The rig file alone: syntax, fields, ranges, devices, overlaps.
+[[nodiscard]] load_result load_rig_file(const std::string& path);
+[[nodiscard]] load_result load_rig_text(std::string_view text, const std::string& file_name);
+
+/// A loaded rig against a loaded show: every output's channel exists and has the right type.
+/// Problems point into the rig file (`text` is the rig's text, for positions).
+[[nodiscard]] std::vector<show::diagnostic> check_rig_against_show(const rig_model& rig, const show::show_model& show,
+                                                                   std::string_view rig_text, const std::string& rig_file);
+
+} // namespace kr::rig

@@ -1,0 +1,81 @@
+// A rig as loaded and validated: what each show channel drives, on which device, and how its
+// value becomes a register word, a line level or a pair of servo angles.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "register_format.hpp"
+
+namespace kr::rig {
+
+enum class device_type : std::uint8_t { modbus_tcp, modbus_rtu, gpiod, sim };
+
+struct device_model {
+    std::string name;
+    device_type type = device_type::sim;
+    std::string host = "127.0.0.1"; ///< modbus-tcp
+    int port = 502;                  ///< modbus-tcp
+    std::string serial_port;         ///< modbus-rtu ("port" in the file)
+    int baud = 115200;
+    char parity = 'N';
+    int data_bits = 8;
+    int stop_bits = 1;
+    int unit = 1;             ///< Modbus slave id
+    int timeout_ms = 50;      ///< Modbus response timeout
+    std::string chip;         ///< gpiod: "gpiochip0" or a path
+    std::string pointer;      ///< where it is in the file (for later messages)
+};
+
+/// Linear map from channel units to device units: in[0] ↦ out[0], in[1] ↦ out[1], rounded to
+/// nearest by the output's format.
+struct linear_map {
+    double in0 = 0, in1 = 1, out0 = 0, out1 = 1;
+    [[nodiscard]] double apply(double v) const noexcept { return out0 + (v - in0) * (out1 - out0) / (in1 - in0); }
+};
+
+struct limits_model {
+    bool present = false;
+    double min = 0, max = 0; ///< channel units, applied before the map
+};
+
+/// One servo-like register target (also each axis of a pan-tilt output).
+struct register_target {
+    int unit = 1;
+    int address = 0;
+    hal::modbus::register_format format = hal::modbus::register_format::u16;
+    hal::modbus::word_order order = hal::modbus::word_order::high_first;
+    linear_map map;
+    limits_model limits;
+    bool reverse = false; ///< mirror the channel value within its map's input range
+    double trim = 0;      ///< channel units added before limits (centre adjustment)
+};
+
+enum class output_kind : std::uint8_t { reg, coil, line, rgb, pan_tilt };
+
+struct output_model {
+    std::string channel;
+    std::string device;
+    output_kind kind = output_kind::reg;
+    std::string pointer;
+    register_target target;                  ///< reg
+    std::array<register_target, 3> rgb{};    ///< rgb: one per component
+    double gamma = 1.0;                      ///< rgb: value^gamma before the map
+    int coil = 0;                            ///< coil address (unit in target.unit)
+    int line = 0;                            ///< gpiod line offset
+    double threshold = 0.5;                  ///< coil/line: on at ≥ threshold + hysteresis/2 …
+    double hysteresis = 0;                   ///< … off at < threshold − hysteresis/2
+    double min_on_ms = 0, min_off_ms = 0;    ///< coil/line: valves need these
+    register_target pan, tilt;               ///< pan_tilt
+    char pan_axis = 'Z', tilt_axis = 'Y';    ///< pan_tilt: the rig's axes (see docs/rig-format.md)
+};
+
+struct rig_model {
+    int rate_hz = 100;
+    std::vector<device_model> devices;
+    std::vector<output_model> outputs;
+};
+
+} // namespace kr::rig
