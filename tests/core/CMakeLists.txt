@@ -12,6 +12,7 @@ set(kr_oracle_tests
     euler_test
     curves_test
     sampler_test
+    pan_tilt_test
 )
 foreach(name IN LISTS kr_oracle_tests)
     add_executable(${name} ${name}.cpp)
