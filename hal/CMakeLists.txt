@@ -18,3 +18,11 @@ add_library(kr::hal_modbus ALIAS kr_hal_modbus)
 target_include_directories(kr_hal_modbus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/modbus)
 target_link_libraries(kr_hal_modbus PUBLIC kr::hal Threads::Threads PRIVATE PkgConfig::MODBUS)
 kr_target_flags(kr_hal_modbus)
+
+# The GPIO backend (libgpiod 1.6, Debian's libgpiod-dev).
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+add_library(kr_hal_gpiod STATIC gpiod/gpiod_lines.cpp)
+add_library(kr::hal_gpiod ALIAS kr_hal_gpiod)
+target_include_directories(kr_hal_gpiod PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpiod)
+target_link_libraries(kr_hal_gpiod PUBLIC kr::hal PRIVATE PkgConfig::GPIOD)
+kr_target_flags(kr_hal_gpiod)

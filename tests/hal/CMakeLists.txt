@@ -28,3 +28,15 @@ add_test(NAME hal.modbus_slave_available
 set_tests_properties(hal.modbus_slave_available PROPERTIES FIXTURES_SETUP modbus_slave)
 gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
                      PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
+
+# libgpiod against a real kernel GPIO chip (gpio-sim) under qemu-system-x86_64.
+add_executable(hal_gpiod_sim_test gpiod_sim_test.cpp)
+target_link_libraries(hal_gpiod_sim_test PRIVATE kr::hal_gpiod GTest::gtest_main)
+kr_target_flags(hal_gpiod_sim_test)
+set(KR_GPIO_SIM_DIR ${CMAKE_BINARY_DIR}/gpio-sim)
+add_test(NAME hal.gpio_sim.prepare
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/prepare.sh ${KR_GPIO_SIM_DIR})
+set_tests_properties(hal.gpio_sim.prepare PROPERTIES FIXTURES_SETUP gpio_sim TIMEOUT 900)
+add_test(NAME hal.gpiod.kernel_gpio_sim
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:hal_gpiod_sim_test>)
+set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
