@@ -13,7 +13,7 @@ target_include_directories(kr_show PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/show)
 target_link_libraries(kr_show PUBLIC kr::core nlohmann_json::nlohmann_json)
 kr_target_flags(kr_show)
 
-add_library(kr_rig STATIC rig/rig_loader.cpp)
+add_library(kr_rig STATIC rig/rig_loader.cpp rig/output_mapping.cpp)
 target_include_directories(kr_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rig ${PROJECT_SOURCE_DIR}/hal/modbus)
 target_link_libraries(kr_rig PUBLIC kr_show kr::hal)
 kr_target_flags(kr_rig)
