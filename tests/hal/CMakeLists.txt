@@ -40,3 +40,8 @@ set_tests_properties(hal.gpio_sim.prepare PROPERTIES FIXTURES_SETUP gpio_sim TIM
 add_test(NAME hal.gpiod.kernel_gpio_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:hal_gpiod_sim_test>)
 set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+
+add_executable(hal_posix_clock_test posix_clock_test.cpp)
+target_link_libraries(hal_posix_clock_test PRIVATE kr::hal_posix GTest::gtest_main)
+kr_target_flags(hal_posix_clock_test)
+gtest_discover_tests(hal_posix_clock_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
