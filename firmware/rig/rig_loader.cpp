@@ -443,17 +443,7 @@ const char* type_word(core::channel_type t) {
 
 load_result load_rig_text(std::string_view text, const std::string& file_name) {
     load_result result;
-    rig_parser parser(file_name, text);
-    const std::optional<json> root = show::parse_json_document(text, file_name, parser.positions(), result.problems);
-    if (!root) {
-        return result;
-    }
-    parser.report_scanner_findings();
-    rig_model rig = parser.parse(*root);
-    result.problems = parser.take_problems();
-    if (result.problems.empty()) {
-        result.rig = std::move(rig);
-    }
+    show::load_document<rig_model, rig_parser>(text, file_name, result.rig, result.problems);
     return result;
 }
 

@@ -180,4 +180,23 @@ protected:
 [[nodiscard]] std::optional<std::string> read_document_file(const std::string& path, std::size_t max_bytes,
                                                             const char* what, std::vector<diagnostic>& problems);
 
+/// The common path of every document loader: parse (reporting syntax errors with positions),
+/// report what only the scanner sees (duplicate names), run `Parser::parse`, and hand out the
+/// model only if there was no problem at all.
+template <typename Model, typename Parser>
+void load_document(std::string_view text, const std::string& file_name, std::optional<Model>& model,
+                   std::vector<diagnostic>& problems) {
+    Parser parser(file_name, text);
+    const std::optional<json> root = parse_json_document(text, file_name, parser.positions(), problems);
+    if (!root) {
+        return;
+    }
+    parser.report_scanner_findings();
+    Model parsed = parser.parse(*root);
+    problems = parser.take_problems();
+    if (problems.empty()) {
+        model = std::move(parsed);
+    }
+}
+
 } // namespace kr::show

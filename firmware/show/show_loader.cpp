@@ -64,7 +64,7 @@ class show_parser : public json_checker {
 public:
     using json_checker::json_checker;
 
-    show_model parse_show(const json& root) {
+    show_model parse(const json& root) {
         show_model show;
         if (!root.is_object()) {
             error("", "a show must be a JSON object, found " + type_name(root));
@@ -405,17 +405,7 @@ private:
 
 load_result load_show_text(std::string_view text, const std::string& file_name) {
     load_result result;
-    show_parser parser(file_name, text);
-    const std::optional<json> root = parse_json_document(text, file_name, parser.positions(), result.problems);
-    if (!root) {
-        return result;
-    }
-    parser.report_scanner_findings();
-    show_model show = parser.parse_show(*root);
-    result.problems = parser.take_problems();
-    if (result.problems.empty()) {
-        result.show = std::move(show);
-    }
+    load_document<show_model, show_parser>(text, file_name, result.show, result.problems);
     return result;
 }
 

@@ -59,6 +59,15 @@ void request_failed(const std::string& chip_name, gpiod_chip*& chip, Result& res
     chip = nullptr;
 }
 
+void release(gpiod_chip* chip, gpiod_line_bulk* bulk, std::size_t count) {
+    if (chip != nullptr) {
+        if (count > 0) {
+            gpiod_line_release_bulk(bulk);
+        }
+        gpiod_chip_close(chip);
+    }
+}
+
 core::micros micros_of(const timespec& ts) {
     return static_cast<core::micros>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
 }
@@ -83,14 +92,7 @@ open_result<output_bank> output_bank::open(const std::string& chip, const std::v
     return r;
 }
 
-output_bank::~output_bank() {
-    if (m_chip != nullptr) {
-        if (m_count > 0) {
-            gpiod_line_release_bulk(m_bulk.get());
-        }
-        gpiod_chip_close(m_chip);
-    }
-}
+output_bank::~output_bank() { release(m_chip, m_bulk.get(), m_count); }
 
 status output_bank::do_write(std::span<const bool> levels) noexcept {
     for (std::size_t i = 0; i < m_count; ++i) {
@@ -123,14 +125,7 @@ open_result<input_bank> input_bank::open(const std::string& chip, const std::vec
     return r;
 }
 
-input_bank::~input_bank() {
-    if (m_chip != nullptr) {
-        if (m_count > 0) {
-            gpiod_line_release_bulk(m_bulk.get());
-        }
-        gpiod_chip_close(m_chip);
-    }
-}
+input_bank::~input_bank() { release(m_chip, m_bulk.get(), m_count); }
 
 // Reads every queued kernel event without waiting, debounces, and queues accepted edges.
 void input_bank::collect() noexcept {
