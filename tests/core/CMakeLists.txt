@@ -13,6 +13,7 @@ set(kr_oracle_tests
     curves_test
     sampler_test
     pan_tilt_test
+    motion_limiter_test
 )
 foreach(name IN LISTS kr_oracle_tests)
     add_executable(${name} ${name}.cpp)

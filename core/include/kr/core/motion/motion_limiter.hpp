@@ -1,0 +1,161 @@
+// The safety envelope of one actuator, applied after interpolation every tick: a position
+// clamp, a maximum speed and a maximum acceleration, by a follower that never overshoots.
+//
+// Per tick of length dt, with the target r first clamped to [min, max], the target's own
+// velocity u = (r − r_previous)/dt, the error e = r − x and the relative speed w = v − u:
+//   1. braking speed: the fastest closing speed v from which braking by a·dt per tick still stops
+//      exactly on the target. Moving at v this tick and then at v − a·dt, v − 2a·dt, … covers
+//      (m + 1)·dt·(v − a·dt·m/2) with m = ⌊v/(a·dt)⌋, so for the distance |e|
+//          b(|e|) = |e|/((m + 1)·dt) + a·dt·m/2,   m ≈ ⌊√(1/4 + 2|e|/(a·dt²)) − 1/2⌋ (then corrected)
+//      — the discrete-time braking curve: its last step lands exactly, at a speed ≤ a·dt;
+//   2. wanted velocity: u + sign(e)·c(|e|), held to ±v_max;
+//   3. the velocity moves toward it by at most a·dt;
+//   4. the position moves by v·dt — unless that would reach or pass the target, in which case it
+//      lands exactly on it (and holds it while the velocity settles within the limits).
+// So the output never crosses the target within a tick (no overshoot), never exceeds v_max,
+// tracks a moving target without lag once it has caught up (the u term), and settles exactly on
+// a still one. The braking law is the discrete one, so 1 kHz is as stable as 10 Hz.
+// The one exception to the acceleration limit: when the target jumps closer than the output can
+// brake for, the output stops on the target rather than pass it — no overshoot has priority —
+// and the event is counted as `forced_stop`. Each limit that changed the result is counted.
+//
+// Known gap (work in progress, see the player issue): catching up with a target that is itself
+// decelerating also ends in a forced stop, because the braking uses the target's current speed
+// and not its change; tests/core/motion_limiter_test.cpp keeps that case as a disabled test.
+#pragma once
+
+#include <cstdint>
+
+#include "kr/core/number/fixed.hpp"
+#include "kr/core/number/scalar.hpp"
+
+namespace kr::core {
+
+template <typename T>
+struct motion_limits {
+    T min{};              ///< position clamp (channel units)
+    T max{};
+    T max_speed{};        ///< units per second; 0 = unlimited
+    T max_acceleration{}; ///< units per second²; 0 = unlimited
+};
+
+struct limit_counters {
+    std::uint32_t clamped = 0;      ///< ticks whose target was outside [min, max]
+    std::uint32_t speed = 0;        ///< ticks held to max_speed
+    std::uint32_t acceleration = 0; ///< ticks whose speed change was held to max_acceleration
+    std::uint32_t forced_stop = 0;  ///< landings that needed more than max_acceleration
+};
+
+template <typename T>
+class motion_limiter {
+public:
+    motion_limiter() = default;
+    motion_limiter(const motion_limits<T>& limits, T start) noexcept : m_limits(limits) { reset(start); }
+
+    /// Starts at rest at `position` (e.g. the last known pose at power-up).
+    void reset(T position) noexcept {
+        m_x = position;
+        m_v = T(0);
+        m_previous_target = position;
+        m_have_target = false;
+    }
+
+    /// One tick of `dt` seconds toward `target`; returns the new position.
+    T step(T target, T dt) noexcept {
+        const T zero(0);
+        if (target < m_limits.min || target > m_limits.max) {
+            ++m_counters.clamped;
+            target = target < m_limits.min ? m_limits.min : m_limits.max;
+        }
+        const T u = (m_have_target && dt > zero) ? (target - m_previous_target) / dt : zero;
+        m_previous_target = target;
+        m_have_target = true;
+        const T vmax = m_limits.max_speed;
+        const T a = m_limits.max_acceleration;
+        const T e = target - m_x;
+        const T distance = abs(e);
+        const T direction = e < zero ? T(-1) : T(1);
+
+        // 1–2. The wanted velocity: the target's, plus closing at the braking speed.
+        T closing = dt > zero ? distance / dt : distance; // unlimited acceleration: close this tick
+        if (a > zero && dt > zero) {
+            closing = braking_speed(distance, a * dt, dt);
+        }
+        T wanted = u + direction * closing;
+        bool speed_limited = false;
+        if (vmax > zero && abs(wanted) > vmax) {
+            wanted = wanted < zero ? -vmax : vmax;
+            speed_limited = true;
+        }
+        // 3. Toward it by at most a·dt.
+        T v = wanted;
+        if (a > zero && dt > zero) {
+            const T dv_max = a * dt;
+            const T dv = wanted - m_v;
+            if (abs(dv) > dv_max) {
+                v = m_v + (dv > zero ? dv_max : -dv_max);
+                ++m_counters.acceleration;
+                speed_limited = false;
+            }
+        }
+        if (speed_limited) {
+            ++m_counters.speed;
+        }
+        // 4. Move, landing exactly on the target rather than passing it.
+        const T step = v * dt;
+        const bool reaches = e == zero || ((step > zero) == (e > zero) && abs(step) >= distance);
+        if (reaches) {
+            // Land exactly on the target; the velocity is the distance actually moved this tick
+            // (the target's own speed while tracking it, at most a·dt at the end of a braking).
+            const T landed = dt > zero ? e / dt : zero;
+            if (a > zero && abs(landed - m_v) > a * dt * from_double<T>(1.000001)) {
+                ++m_counters.forced_stop; // the target came closer than the output could brake for
+            }
+            m_v = landed;
+            m_x = target;
+            return m_x;
+        }
+        m_x = m_x + step;
+        m_v = v;
+        return m_x;
+    }
+
+    [[nodiscard]] T position() const noexcept { return m_x; }
+    [[nodiscard]] T velocity() const noexcept { return m_v; }
+    [[nodiscard]] const limit_counters& counters() const noexcept { return m_counters; }
+    [[nodiscard]] const motion_limits<T>& limits() const noexcept { return m_limits; }
+
+private:
+    static int whole_part(T v) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            return v.raw() >> T::frac_bits;
+        } else {
+            return static_cast<int>(v);
+        }
+    }
+
+    // b(d) of step 1: the exact discrete braking speed for distance d ≥ 0.
+    static T braking_speed(T d, T adt, T dt) noexcept {
+        const T half = from_double<T>(0.5);
+        int m = whole_part(sqrt(from_double<T>(0.25) + T(2) * d / (adt * dt)) - half);
+        m = m < 0 ? 0 : m;
+        for (int attempt = 0; attempt < 3; ++attempt) {
+            const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
+            const int fits = whole_part(v / adt); // the m that v really has
+            if (fits == m) {
+                return v;
+            }
+            m = fits < m ? m - 1 : m + 1;
+        }
+        return d / (T(m + 1) * dt) + adt * T(m) * half;
+    }
+
+    motion_limits<T> m_limits{};
+    T m_x{};
+    T m_v{};
+    T m_previous_target{};
+    bool m_have_target = false;
+    limit_counters m_counters{};
+};
+
+} // namespace kr::core
