@@ -21,7 +21,7 @@
 //
 // Known gap (work in progress, see the player issue): catching up with a target that is itself
 // decelerating also ends in a forced stop, because the braking uses the target's current speed
-// and not its change; tests/core/motion_limiter_test.cpp keeps that case as a disabled test.
+// and not its change; tests/core/motion_limiter_test.cpp describes the case.
 #pragma once
 
 #include <cstdint>
