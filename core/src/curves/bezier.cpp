@@ -54,6 +54,37 @@ U solve_careful(const F& f, U s) {
     return u;
 }
 
+// The inverse u(s) on each piece of s: exact roots (bracketed solver) and slopes du/ds at the
+// piece ends, then the cubic Hermite polynomial through them. Pieces touching a point where
+// x′ < 0.05 (the inverse is nearly vertical there) are marked careful.
+template <typename F>
+void build_inverse(F& f) {
+    using U = decltype(f.ax);
+    constexpr int n = F::pieces;
+    if constexpr (n > 0) {
+        U u_at[n + 1];
+        U du_ds[n + 1];
+        for (int k = 0; k <= n; ++k) {
+            const U sk = static_cast<U>(k) / static_cast<U>(n);
+            u_at[k] = k == 0 ? U(0) : (k == n ? U(1) : solve_careful(f, sk));
+            const U slope = (U(3) * f.ax * u_at[k] + U(2) * f.bx) * u_at[k] + f.cx;
+            const bool steep = !(slope > U(0.05));
+            du_ds[k] = steep ? U(0) : U(1) / slope;
+            if (steep) {
+                f.careful_pieces |= (k > 0 ? std::uint64_t{1} << (k - 1) : 0u) | (k < n ? std::uint64_t{1} << k : 0u);
+            }
+        }
+        const U h = U(1) / static_cast<U>(n);
+        for (int k = 0; k < n; ++k) {
+            const U p0 = u_at[k], p1 = u_at[k + 1], m0 = du_ds[k] * h, m1 = du_ds[k + 1] * h;
+            f.inverse[k][0] = p0;
+            f.inverse[k][1] = m0;
+            f.inverse[k][2] = U(3) * (p1 - p0) - U(2) * m0 - m1;
+            f.inverse[k][3] = U(2) * (p0 - p1) + m0 + m1;
+        }
+    }
+}
+
 } // namespace
 
 template <typename V>
@@ -88,31 +119,7 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         f.cy = V(3) * (seg.y1 - seg.y0);
         f.by = V(3) * (seg.y2 - seg.y1) - f.cy;
         f.ay = seg.y3 - seg.y0 - f.cy - f.by;
-        // The inverse on each piece: exact roots (bracketed solver) and slopes at the piece ends,
-        // then the Hermite cubic through them.
-        constexpr int n = bezier_fast_form<V>::pieces;
-        if constexpr (n > 0) {
-        U u_at[n + 1];
-        U du_ds[n + 1];
-        for (int k = 0; k <= n; ++k) {
-            const U sk = static_cast<U>(k) / static_cast<U>(n);
-            u_at[k] = k == 0 ? U(0) : (k == n ? U(1) : solve_careful(f, sk));
-            const U slope = (U(3) * f.ax * u_at[k] + U(2) * f.bx) * u_at[k] + f.cx;
-            du_ds[k] = slope > U(0.05) ? U(1) / slope : U(0);
-            if (!(slope > U(0.05))) {
-                // The inverse is (nearly) vertical here: both pieces touching this end are careful.
-                f.careful_pieces |= (k > 0 ? std::uint64_t{1} << (k - 1) : 0u) | (k < n ? std::uint64_t{1} << k : 0u);
-            }
-        }
-        for (int k = 0; k < n; ++k) {
-            const U h = U(1) / static_cast<U>(n);
-            const U p0 = u_at[k], p1 = u_at[k + 1], m0 = du_ds[k] * h, m1 = du_ds[k + 1] * h;
-            f.inverse[k][0] = p0;
-            f.inverse[k][1] = m0;
-            f.inverse[k][2] = U(3) * (p1 - p0) - U(2) * m0 - m1;
-            f.inverse[k][3] = U(2) * (p0 - p1) + m0 + m1;
-        }
-        }
+        build_inverse(f);
     }
     return seg;
 }

@@ -17,13 +17,14 @@
 namespace kr::core {
 
 /// What floating point precomputes per segment for a fast solve: the power form, and the
-/// inverse u(s) of x(u) on 32 equal pieces of s as cubic Hermite polynomials (through the exact
-/// u and du/ds at the piece ends). A sample evaluates its piece's cubic — within ~1e-8 of the
-/// root — and takes one Newton step. Pieces where x′ ≈ 0 (a handle with no time length makes
-/// the inverse vertical) are marked and solved the careful way. Fixed point carries none of
-/// this: it uses the Bernstein form, whose terms stay within Q3.29's range.
+/// inverse u(s) of x(u) on 64 equal pieces of s as cubic Hermite polynomials (through the exact
+/// u and du/ds at the piece ends). A sample evaluates its piece's cubic — within ~1e-10 of the
+/// root — and takes one Newton step whose slope is the cubic's own derivative. Pieces where
+/// x′ ≈ 0 (a handle with no time length makes the inverse vertical) are marked and solved the
+/// careful way. Fixed point carries none of this: it uses the Bernstein form, whose terms stay
+/// within Q3.29's range.
 ///
-/// The inverse tables cost 1 KiB per Bézier key in double (512 B in float). Builds for small
+/// The inverse tables cost 2 KiB per Bézier key in double (1 KiB in float). Builds for small
 /// microcontrollers define KR_CORE_COMPACT (the bare-metal CMake does) and keep only the power
 /// form: every sample then takes the bracketed solver, slower but 48 bytes.
 #if defined(KR_CORE_COMPACT) && KR_CORE_COMPACT
@@ -37,7 +38,7 @@ struct bezier_fast_form {
     static constexpr int pieces = bezier_inverse_pieces;
     unit_t<V> ax{}, bx{}, cx{};        ///< x(u) = ((ax u + bx) u + cx) u
     V ay{}, by{}, cy{};                ///< y(u) = y0 + ((ay u + by) u + cy) u
-    unit_t<V> inverse[pieces > 0 ? pieces : 1][4]{}; ///< u ≈ c0 + c1 r + c2 r² + c3 r³, r = 32 s − k on piece k
+    unit_t<V> inverse[pieces > 0 ? pieces : 1][4]{}; ///< u ≈ c0 + c1 r + c2 r² + c3 r³, r = 64 s − k on piece k
     std::uint64_t careful_pieces = 0;  ///< bit k: piece k needs the bracketed solver
 };
 template <typename V>
