@@ -6,8 +6,7 @@
 #include "rig_loader.hpp"
 #include "show_loader.hpp"
 
-#include <fstream>
-#include <sstream>
+
 
 namespace kr::cli {
 
@@ -26,10 +25,7 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                 const rig::load_result rr = rig::load_rig_file(*rig_file);
                 problems.insert(problems.end(), rr.problems.begin(), rr.problems.end());
                 if (rr.rig && r.show) {
-                    std::ifstream in(*rig_file, std::ios::binary);
-                    std::ostringstream text;
-                    text << in.rdbuf();
-                    const auto cross = rig::check_rig_against_show(*rr.rig, *r.show, text.str(), *rig_file);
+                    const auto cross = rig::check_rig_against_show(*rr.rig, *r.show, rr.text, *rig_file);
                     problems.insert(problems.end(), cross.begin(), cross.end());
                 }
                 outputs = rr.rig ? rr.rig->outputs.size() : 0;

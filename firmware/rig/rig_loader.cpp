@@ -443,7 +443,8 @@ const char* type_word(core::channel_type t) {
 
 load_result load_rig_text(std::string_view text, const std::string& file_name) {
     load_result result;
-    show::load_document<rig_model, rig_parser>(text, file_name, result.rig, result.problems);
+    result.text = text;
+    show::load_document<rig_model, rig_parser>(result.text, file_name, result.rig, result.problems);
     return result;
 }
 

@@ -15,6 +15,7 @@ namespace kr::rig {
 struct load_result {
     std::optional<rig_model> rig;
     std::vector<show::diagnostic> problems;
+    std::string text; ///< the document as read (for positions in later checks)
 };
 
 inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
