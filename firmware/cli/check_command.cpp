@@ -6,8 +6,6 @@
 #include "rig_loader.hpp"
 #include "show_loader.hpp"
 
-
-
 namespace kr::cli {
 
 void add_check_command(CLI::App& app, std::function<int()>& run) {
