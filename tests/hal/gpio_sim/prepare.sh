@@ -15,14 +15,23 @@ debs="$out/debs"
 root="$out/root"
 mkdir -p "$debs" "$root"
 
-# The kernel Debian currently ships (its ABI number moves with security updates).
-kpkg=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-/{print $2; exit}')
-kver=$(apt-cache show "$kpkg" | awk '/^Version:/{print $2; exit}')
-abi=${kpkg#linux-image-}
-abi=${abi%-amd64}
-echo "gpio-sim: kernel $kpkg $kver"
-(cd "$debs" && apt-get download -q "$kpkg=$kver" "linux-headers-$abi-amd64=$kver" "linux-headers-$abi-common=$kver" \
-    "linux-kbuild-6.1=$kver" "linux-source-6.1=$kver" busybox-static 2>&1 | grep -v '^W: Download is performed unsandboxed' || true)
+# The kernel Debian currently ships (its ABI number moves with security updates). With stale
+# package lists the version may be gone from the mirror: refresh the lists once and retry.
+download() {
+    kpkg=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-/{print $2; exit}')
+    kver=$(apt-cache show "$kpkg" | awk '/^Version:/{print $2; exit}')
+    abi=${kpkg#linux-image-}
+    abi=${abi%-amd64}
+    echo "gpio-sim: kernel $kpkg $kver"
+    rm -f "$debs"/*.deb
+    (cd "$debs" && apt-get download -q "$kpkg=$kver" "linux-headers-$abi-amd64=$kver" "linux-headers-$abi-common=$kver" \
+        "linux-kbuild-6.1=$kver" "linux-source-6.1=$kver" busybox-static) >"$out/download.log" 2>&1
+}
+if ! download || [ "$(ls "$debs"/*.deb 2>/dev/null | wc -l)" -ne 6 ]; then
+    echo "gpio-sim: download failed; refreshing the package lists and retrying"
+    apt-get update -q >/dev/null
+    download || { cat "$out/download.log"; exit 1; }
+fi
 for d in "$debs"/*.deb; do
     dpkg -x "$d" "$root"
 done
