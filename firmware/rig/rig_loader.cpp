@@ -219,14 +219,18 @@ private:
                 error(lp, "\"limits\" must be an object like {\"min\": 0, \"max\": 40}");
             } else {
                 check_fields(l, lp, {"min", "max"});
-                const auto lo = l.contains("min") ? number(l["min"], lp + "/min", "\"min\"", -1e9, 1e9) : std::nullopt;
-                const auto hi = l.contains("max") ? number(l["max"], lp + "/max", "\"max\"", -1e9, 1e9) : std::nullopt;
-                if (!lo || !hi) {
+                if (!l.contains("min") || !l.contains("max")) {
                     error(lp, "limits need both \"min\" and \"max\"");
-                } else if (*lo > *hi) {
-                    error(lp, "\"min\" " + number_text(*lo) + " is above \"max\" " + number_text(*hi));
                 } else {
-                    t.limits = {true, *lo, *hi};
+                    const std::optional<double> lo = number(l["min"], lp + "/min", "\"min\"", -1e9, 1e9);
+                    const std::optional<double> hi = number(l["max"], lp + "/max", "\"max\"", -1e9, 1e9);
+                    if (lo && hi) {
+                        if (lo.value() > hi.value()) {
+                            error(lp, "\"min\" " + number_text(lo.value()) + " is above \"max\" " + number_text(hi.value()));
+                        } else {
+                            t.limits = {true, lo.value(), hi.value()};
+                        }
+                    }
                 }
             }
         }

@@ -59,9 +59,8 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
     constexpr bool is_scalar = std::is_same_v<P, V>;
     if constexpr (is_scalar && !is_fixed_v<V>) {
         // The common case first: a multiply by the prepared 1/span instead of a division.
-        if (k.mode == interp::linear && k.inv_span != V(0)) {
-            const V s = static_cast<V>(elapsed) * k.inv_span;
-            return (V(1) - s) * k.v + s * k1.v;
+        if (k.mode == interp::linear) {
+            return k.v + static_cast<V>(elapsed) * k.slope;
         }
     }
     const micros span = k1.t - k.t;
@@ -143,18 +142,23 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
         case channel_type::scalar: {
             if constexpr (!is_fixed_v<V>) {
                 // Forward playback mostly stays inside one linear segment, or has just entered
-                // the next: answer those without the general search and dispatch. (Prepared
-                // keys are assumed, as everywhere: inv_span is set for every key but the last.)
+                // the next: answer those from the key alone (its t_next and slope), without
+                // the general search and dispatch.
                 std::uint32_t seg = cursor[c].segment;
-                if (seg + 1 < d.key_count && d.channel_mode != interp::bezier_n) {
+                if (seg < d.key_count && d.channel_mode != interp::bezier_n) {
                     const scalar_key<V>* k = scalar_keys + d.first_key + seg;
-                    if (t >= k[1].t && seg + 2 < d.key_count) {
+                    if (t >= k->t_next && seg + 1 < d.key_count) {
                         ++seg, ++k; // the next segment, if t is in it (checked below)
                     }
-                    if (k->mode == interp::linear && k->t <= t && t < k[1].t) {
+                    if (seg + 1 == d.key_count) {
+                        if (k->t <= t) { // at or after the last key: hold
+                            cursor[c].segment = seg;
+                            sample[c].scalar = k->v;
+                            break;
+                        }
+                    } else if (k->mode == interp::linear && k->t <= t && t < k->t_next) {
                         cursor[c].segment = seg;
-                        const V s = static_cast<V>(t - k->t) * k->inv_span;
-                        sample[c].scalar = (V(1) - s) * k->v + s * k[1].v;
+                        sample[c].scalar = k->v + static_cast<V>(t - k->t) * k->slope;
                         break;
                     }
                 }

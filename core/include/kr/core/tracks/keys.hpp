@@ -3,6 +3,8 @@
 // describe the segment that STARTS at that key; the last key's mode is unused.
 #pragma once
 
+#include <cstdint>
+
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
@@ -17,10 +19,12 @@ namespace kr::core {
 template <typename V>
 struct scalar_key {
     micros t = 0;
+    /// The next key's time (the last key: the end of time), filled by prepare_scalar_keys.
+    micros t_next = INT64_MAX;
     V v{};
-    /// 1 / (t_next − t) in 1/µs, filled by prepare_scalar_keys (floating point only: fixed point
-    /// divides exactly per sample instead). Lets linear segments multiply instead of divide.
-    V inv_span{};
+    /// (v_next − v)/(t_next − t) per µs, filled by prepare_scalar_keys for floating point. Forward playback of a linear segment is v + (t − t_i)·slope:
+    /// one key read, no division. Fixed point interpolates exactly per sample instead.
+    V slope{};
     interp mode = interp::linear;
 };
 
@@ -38,15 +42,21 @@ struct scalar_shape {
     bezier_segment<V> bez{};
 };
 
-/// Fills each key's derived data (inv_span, the Bézier segment). Call once after the keys are
-/// final; sampling assumes it. `shapes` is parallel to `keys`.
+/// Fills each key's derived data (t_next, slope, the Bézier segment). Call once after the keys
+/// are final; sampling assumes it. `shapes` is parallel to `keys`.
 template <typename V>
 void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned count) noexcept {
+    if (count > 0) {
+        keys[count - 1].t_next = INT64_MAX;
+        keys[count - 1].slope = V{};
+    }
     for (unsigned i = 0; i + 1 < count; ++i) {
         scalar_key<V>& k = keys[i];
         const scalar_key<V>& next = keys[i + 1];
+        k.t_next = next.t;
         if constexpr (!is_fixed_v<V>) {
-            k.inv_span = static_cast<V>(1.0 / static_cast<double>(next.t - k.t));
+            k.slope = static_cast<V>((static_cast<double>(next.v) - static_cast<double>(k.v)) /
+                                     static_cast<double>(next.t - k.t));
         }
         if (k.mode == interp::bezier) {
             scalar_shape<V>& sh = shapes[i];
