@@ -22,6 +22,7 @@ add_executable(keyrig
     cli/main.cpp
     cli/check_command.cpp
     cli/sample_command.cpp
+    cli/compile_command.cpp
 )
 target_link_libraries(keyrig PRIVATE kr_show kr_rig CLI11::CLI11)
 kr_target_flags(keyrig)

@@ -13,5 +13,6 @@ inline constexpr int exit_bad_input = 2;
 /// Adds the subcommand; `run` is set to the function that executes it once parsed.
 void add_check_command(CLI::App& app, std::function<int()>& run);
 void add_sample_command(CLI::App& app, std::function<int()>& run);
+void add_compile_command(CLI::App& app, std::function<int()>& run);
 
 } // namespace kr::cli

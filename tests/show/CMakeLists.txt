@@ -22,3 +22,18 @@ target_link_libraries(output_mapping_test PRIVATE kr_rig GTest::gtest_main)
 target_compile_definitions(output_mapping_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 kr_target_flags(output_mapping_test)
 gtest_discover_tests(output_mapping_test TEST_PREFIX "rig." DISCOVERY_TIMEOUT 30)
+
+# keyrig compile → a header → sampled against the loader's clip.
+set(kr_compiled_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/animatronic_head_clip.hpp)
+add_custom_command(OUTPUT ${kr_compiled_clip}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND keyrig compile ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json -o ${kr_compiled_clip}
+            --namespace animatronic_head
+    DEPENDS keyrig ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
+    COMMENT "keyrig compile examples/animatronic-head.json")
+add_executable(compiled_clip_test compiled_clip_test.cpp ${kr_compiled_clip})
+target_include_directories(compiled_clip_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(compiled_clip_test PRIVATE kr_show GTest::gtest_main)
+target_compile_definitions(compiled_clip_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(compiled_clip_test)
+gtest_discover_tests(compiled_clip_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)

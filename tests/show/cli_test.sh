@@ -99,5 +99,13 @@ check "bad numeric named" stderr_has "numeric"
 run sample-zero-step 2 "$keyrig" sample "$demo" --from 0 --to 1 --step 0
 check "zero step refused" stderr_has "step"
 
+run compile 0 "$keyrig" compile "$demo" -o "$work/clip.hpp" --namespace demo_clip
+check "header written" grep -q "namespace demo_clip" "$work/clip.hpp"
+check "nothing on stdout" empty_stdout
+run compile-bad-namespace 2 "$keyrig" compile "$demo" -o "$work/clip2.hpp" --namespace 9lives
+check "namespace rule named" stderr_has "must be a C\+\+ identifier"
+run compile-invalid-show 2 "$keyrig" compile "$work/bad.json" -o "$work/clip3.hpp"
+check "no header for an invalid show" [ ! -e "$work/clip3.hpp" ]
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
