@@ -26,3 +26,14 @@ add_executable(keyrig
 )
 target_link_libraries(keyrig PRIVATE kr_show kr_rig CLI11::CLI11)
 kr_target_flags(keyrig)
+
+# The player: states, safety envelope, triggers, sinks (firmware/player/).
+add_library(kr_player STATIC
+    player/player.cpp
+    player/triggers.cpp
+    player/direct_sink.cpp
+    player/tick_loop.cpp
+)
+target_include_directories(kr_player PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/player)
+target_link_libraries(kr_player PUBLIC kr_rig kr::hal kr::hal_modbus)
+kr_target_flags(kr_player)

@@ -21,6 +21,10 @@ const std::map<std::string_view, device_type> device_types = {
 const std::map<std::string_view, register_format> formats = {
     {"u16", register_format::u16}, {"s16", register_format::s16}, {"u32", register_format::u32},
     {"s32", register_format::s32}, {"f32", register_format::f32}};
+const std::map<std::string_view, fault_policy> fault_policies = {{"stop", fault_policy::stop_all},
+                                                                 {"continue", fault_policy::continue_others}};
+const std::map<std::string_view, estop_action> estop_actions = {
+    {"hold", estop_action::hold}, {"safe", estop_action::safe}, {"off", estop_action::off}};
 const std::map<std::string_view, word_order> word_orders = {{"high_first", word_order::high_first},
                                                             {"low_first", word_order::low_first}};
 
@@ -36,7 +40,7 @@ public:
             error("", "a rig must be a JSON object, found " + show::type_name(root));
             return rig;
         }
-        check_fields(root, "", {"keyrig_rig", "name", "description", "rate_hz", "devices", "outputs"});
+        check_fields(root, "", {"keyrig_rig", "name", "description", "rate_hz", "devices", "outputs", "inputs"});
         if (!root.contains("keyrig_rig")) {
             error("", "missing \"keyrig_rig\": the rig format version, 1");
         } else if (!root["keyrig_rig"].is_number_integer() || root["keyrig_rig"].get<long long>() != 1) {
@@ -74,6 +78,9 @@ public:
             rig.outputs.push_back(parse_output(root["outputs"][i], ptr, rig, device_index));
         }
         check_overlaps(rig, device_index);
+        if (root.contains("inputs")) {
+            parse_inputs(root["inputs"], "/inputs", rig, device_index);
+        }
         return rig;
     }
 
@@ -128,14 +135,15 @@ private:
         d.type = *type;
         switch (d.type) {
         case device_type::modbus_tcp:
-            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms"});
+            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms"});
             d.host = string_field(j, ptr, "host", true).value_or("");
             d.port = int_field(j, ptr, "port", 1, 65535, false).value_or(502);
             d.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(1);
             d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);
             break;
         case device_type::modbus_rtu: {
-            check_fields(j, ptr, {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms"});
+            check_fields(j, ptr, {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
+                                 "on_fault", "fault_after_ms"});
             d.serial_port = string_field(j, ptr, "port", true).value_or("");
             d.baud = int_field(j, ptr, "baud", 1200, 4000000, false).value_or(115200);
             static const int standard[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
@@ -157,11 +165,17 @@ private:
             break;
         }
         case device_type::gpiod:
-            check_fields(j, ptr, {"name", "type", "chip"});
+            check_fields(j, ptr, {"name", "type", "chip", "on_fault", "fault_after_ms"});
             d.chip = string_field(j, ptr, "chip", true).value_or("");
             break;
-        case device_type::sim: check_fields(j, ptr, {"name", "type"}); break;
+        case device_type::sim: check_fields(j, ptr, {"name", "type", "on_fault", "fault_after_ms"}); break;
         }
+        if (j.contains("on_fault")) {
+            if (auto p = name_in(j["on_fault"], ptr + "/on_fault", "fault policy", fault_policies, {"stop", "continue"})) {
+                d.on_fault = *p;
+            }
+        }
+        d.fault_after_ms = int_field(j, ptr, "fault_after_ms", 1, 600000, false).value_or(1000);
         return d;
     }
 
@@ -244,6 +258,111 @@ private:
         if (j.contains("trim")) {
             t.trim = number(j["trim"], ptr + "/trim", "\"trim\"", -1e6, 1e6).value_or(0);
         }
+        if (j.contains("max_speed")) {
+            t.max_speed = number(j["max_speed"], ptr + "/max_speed", "\"max_speed\" (units per second)", 0, 1e9).value_or(0);
+        }
+        if (j.contains("max_acceleration")) {
+            t.max_acceleration = number(j["max_acceleration"], ptr + "/max_acceleration",
+                                        "\"max_acceleration\" (units per second²)", 0, 1e12).value_or(0);
+        }
+        if (j.contains("off")) {
+            t.off_word = number(j["off"], ptr + "/off", "\"off\" (the device value written at e-stop \"off\")", -1e12, 1e12).value_or(0);
+        }
+        if (address_field != nullptr && j.contains("safe")) {
+            if (auto v = number(j["safe"], ptr + "/safe", "\"safe\" (the safe pose, channel units)", -1e9, 1e9)) {
+                set_safe(t, *v, ptr + "/safe");
+            }
+        }
+    }
+
+    void set_safe(register_target& t, double v, const std::string& where) {
+        if (t.limits.present && (v < t.limits.min || v > t.limits.max)) {
+            error(where, "the safe pose " + number_text(v) + " is outside the limits [" + number_text(t.limits.min) +
+                             ", " + number_text(t.limits.max) + "]");
+            return;
+        }
+        t.has_safe = true;
+        t.safe = v;
+    }
+
+    void parse_estop(const json& j, const std::string& ptr, output_model& o, bool has_safe) {
+        o.estop = has_safe ? estop_action::safe : estop_action::hold;
+        if (j.contains("estop")) {
+            if (auto a = name_in(j["estop"], ptr + "/estop", "e-stop action", estop_actions, {"hold", "safe", "off"})) {
+                if (*a == estop_action::safe && !has_safe) {
+                    error(ptr + "/estop", "\"estop\": \"safe\" needs a safe pose (\"safe\")");
+                }
+                o.estop = *a;
+            }
+        }
+    }
+
+    void parse_input(const json& j, const std::string& ptr, input_model& in, const rig_model& rig,
+                     const std::map<std::string, std::size_t>& device_index) {
+        in.pointer = ptr;
+        if (!j.is_object()) {
+            error(ptr, "an input must be an object like {\"device\": \"pins\", \"line\": 5}");
+            return;
+        }
+        check_fields(j, ptr, {"device", "line", "active", "debounce_ms", "description"});
+        in.device = string_field(j, ptr, "device", true).value_or("");
+        in.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
+        if (j.contains("active")) {
+            const json& a = j["active"];
+            if (!a.is_string() || (a != "high" && a != "low")) {
+                error(ptr + "/active", "\"active\" must be \"high\" or \"low\"");
+            } else {
+                in.active_high = a == "high";
+            }
+        }
+        if (j.contains("debounce_ms")) {
+            in.debounce_ms = number(j["debounce_ms"], ptr + "/debounce_ms", "\"debounce_ms\"", 0, 10000).value_or(20);
+        }
+        if (!in.device.empty()) {
+            const auto it = device_index.find(in.device);
+            if (it == device_index.end()) {
+                error(ptr + "/device", "unknown device \"" + in.device + "\"");
+                return;
+            }
+            const device_type t = rig.devices[it->second].type;
+            if (t != device_type::gpiod && t != device_type::sim) {
+                error(ptr + "/device", "inputs are GPIO lines: \"" + in.device + "\" must be a gpiod (or sim) device");
+                return;
+            }
+        }
+        in.present = true;
+    }
+
+    void parse_inputs(const json& j, const std::string& ptr, rig_model& rig,
+                      const std::map<std::string, std::size_t>& device_index) {
+        if (!j.is_object()) {
+            error(ptr, "\"inputs\" must be an object with \"start\", \"stop\", \"estop\" and/or \"reset\"");
+            return;
+        }
+        check_fields(j, ptr, {"start", "stop", "estop", "reset"});
+        std::pair<const char*, input_model*> roles[] = {{"start", &rig.inputs.start}, {"stop", &rig.inputs.stop},
+                                                        {"estop", &rig.inputs.estop}, {"reset", &rig.inputs.reset}};
+        std::map<std::pair<std::string, int>, std::string> used;
+        for (auto& [name, model] : roles) {
+            if (!j.contains(name)) {
+                continue;
+            }
+            const std::string p = ptr + "/" + name;
+            parse_input(j[name], p, *model, rig, device_index);
+            if (model->present) {
+                const auto [it, fresh] = used.emplace(std::make_pair(model->device, model->line), p);
+                if (!fresh) {
+                    error(p + "/line", "line " + std::to_string(model->line) + " of \"" + model->device +
+                                           "\" is already the input " + it->second);
+                }
+                for (const output_model& o : rig.outputs) {
+                    if (o.kind == output_kind::line && o.device == model->device && o.line == model->line) {
+                        error(p + "/line", "line " + std::to_string(model->line) + " of \"" + model->device +
+                                               "\" is an output (" + o.pointer + ")");
+                    }
+                }
+            }
+        }
     }
 
     void parse_digital(const json& j, const std::string& ptr, output_model& o) {
@@ -259,6 +378,15 @@ private:
         if (j.contains("min_off_ms")) {
             o.min_off_ms = number(j["min_off_ms"], ptr + "/min_off_ms", "\"min_off_ms\"", 0, 3.6e6).value_or(0);
         }
+        // A digital output always has a safe level (off unless told): its e-stop defaults to it.
+        if (j.contains("safe")) {
+            if (!j["safe"].is_boolean()) {
+                error(ptr + "/safe", "\"safe\" of a line or coil must be true (on) or false (off)");
+            } else {
+                o.safe_level = j["safe"].get<bool>();
+            }
+        }
+        parse_estop(j, ptr, o, true);
     }
 
     output_model parse_output(const json& j, const std::string& ptr, const rig_model& rig,
@@ -294,7 +422,7 @@ private:
         const bool modbus_ok = !dev || is_modbus(dev->type) || dev->type == device_type::sim;
         if (j.contains("pan") || j.contains("tilt")) {
             o.kind = output_kind::pan_tilt;
-            fields({"pan", "tilt", "axes"});
+            fields({"pan", "tilt", "axes", "estop"});
             for (const char* axis : {"pan", "tilt"}) {
                 const std::string ap = ptr + "/" + axis;
                 if (!j.contains(axis) || !j[axis].is_object()) {
@@ -302,7 +430,8 @@ private:
                                                            "\": {\"register\": …, \"map\": …}");
                     continue;
                 }
-                check_fields(j[axis], ap, {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim"});
+                check_fields(j[axis], ap, {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
+                                           "max_speed", "max_acceleration", "safe", "off"});
                 parse_register_target(j[axis], ap, "register", unit, axis[0] == 'p' ? o.pan : o.tilt);
             }
             if (j.contains("axes")) {
@@ -325,9 +454,14 @@ private:
                     error(xp, "pan and tilt must turn about different axes");
                 }
             }
+            if (o.pan.has_safe != o.tilt.has_safe) {
+                error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
+            }
+            parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
         } else if (j.contains("registers")) {
             o.kind = output_kind::rgb;
-            fields({"registers", "unit", "format", "word_order", "map", "limits", "gamma"});
+            fields({"registers", "unit", "format", "word_order", "map", "limits", "gamma", "max_speed",
+                    "max_acceleration", "safe", "off", "estop"});
             const auto regs = numbers<3>(j["registers"], ptr + "/registers", "\"registers\" [r, g, b]", 0, 65535);
             // One format, map and limits for the three components; an address each.
             parse_register_target(j, ptr, nullptr, unit, o.rgb[0]);
@@ -341,19 +475,29 @@ private:
             if (j.contains("gamma")) {
                 o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
             }
+            if (j.contains("safe")) {
+                if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
+                    for (std::size_t c = 0; c < 3; ++c) {
+                        set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
+                    }
+                }
+            }
+            parse_estop(j, ptr, o, o.rgb[0].has_safe);
         } else if (j.contains("register")) {
             o.kind = output_kind::reg;
-            fields({"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim"});
+            fields({"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim", "max_speed",
+                    "max_acceleration", "safe", "off", "estop"});
             parse_register_target(j, ptr, "register", unit, o.target);
+            parse_estop(j, ptr, o, o.target.has_safe);
         } else if (j.contains("coil")) {
             o.kind = output_kind::coil;
-            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms"});
+            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop"});
             o.target.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(unit);
             o.coil = int_field(j, ptr, "coil", 0, 65535, true).value_or(0);
             parse_digital(j, ptr, o);
         } else if (j.contains("line")) {
             o.kind = output_kind::line;
-            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms"});
+            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop"});
             o.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
             parse_digital(j, ptr, o);
             if (dev && dev->type != device_type::gpiod && dev->type != device_type::sim) {

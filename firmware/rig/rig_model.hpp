@@ -13,6 +13,19 @@ namespace kr::rig {
 
 enum class device_type : std::uint8_t { modbus_tcp, modbus_rtu, gpiod, sim };
 
+/// What a device's loss does to the show (docs/rig-format.md, "Faults").
+enum class fault_policy : std::uint8_t {
+    stop_all, ///< every output ramps to its safe pose and the player ends in the fault state
+    continue_others, ///< the show goes on for the other devices; the loss is counted and reported
+};
+
+/// What an output does when the e-stop input trips.
+enum class estop_action : std::uint8_t {
+    hold, ///< keep the last value written
+    safe, ///< jump to the safe pose (within one tick, no ramp)
+    off,  ///< registers: the `off` word (e.g. 0 = no servo pulse, detached); lines and coils: low
+};
+
 struct device_model {
     std::string name;
     device_type type = device_type::sim;
@@ -26,6 +39,8 @@ struct device_model {
     int unit = 1;             ///< Modbus slave id
     int timeout_ms = 50;      ///< Modbus response timeout
     std::string chip;         ///< gpiod: "gpiochip0" or a path
+    fault_policy on_fault = fault_policy::stop_all;
+    int fault_after_ms = 1000; ///< lost when no frame has been written for this long
     std::string pointer;      ///< where it is in the file (for later messages)
 };
 
@@ -51,6 +66,12 @@ struct register_target {
     limits_model limits;
     bool reverse = false; ///< mirror the channel value within its map's input range
     double trim = 0;      ///< channel units added before limits (centre adjustment)
+    // The safety envelope (channel units; 0 = unlimited) and the poses the player falls back to.
+    double max_speed = 0;        ///< per second
+    double max_acceleration = 0; ///< per second²
+    bool has_safe = false;
+    double safe = 0;      ///< the safe pose: homing starts here, stopping ends here
+    double off_word = 0;  ///< e-stop "off": this device value is written (default 0)
 };
 
 enum class output_kind : std::uint8_t { reg, coil, line, rgb, pan_tilt };
@@ -70,12 +91,31 @@ struct output_model {
     double min_on_ms = 0, min_off_ms = 0;    ///< coil/line: valves need these
     register_target pan, tilt;               ///< pan_tilt
     char pan_axis = 'Z', tilt_axis = 'Y';    ///< pan_tilt: the rig's axes (see docs/rig-format.md)
+    bool safe_level = false;                 ///< coil/line: the level of the safe pose
+    estop_action estop = estop_action::safe; ///< default: safe if a safe pose is given, else hold
+};
+
+/// An input line that drives the show: where it is and how it reads.
+struct input_model {
+    bool present = false;
+    std::string device; ///< a gpiod or sim device
+    int line = 0;
+    bool active_high = true;
+    double debounce_ms = 20;
+    std::string pointer;
+};
+
+/// The show's triggers: start (an edge to active starts playing), stop (ramps to safe),
+/// estop (latched; every output takes its e-stop action) and reset (clears a released e-stop).
+struct inputs_model {
+    input_model start, stop, estop, reset;
 };
 
 struct rig_model {
     int rate_hz = 100;
     std::vector<device_model> devices;
     std::vector<output_model> outputs;
+    inputs_model inputs;
 };
 
 } // namespace kr::rig

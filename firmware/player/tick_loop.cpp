@@ -1,0 +1,51 @@
+#include "tick_loop.hpp"
+
+namespace kr::player {
+
+tick_loop::tick_loop(hal::monotonic_clock& clock, player& p, int rate_hz) noexcept
+    : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : 100) {}
+
+void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {
+    const core::micros start = m_clock.now();
+    const core::micros late_after = period() / 4;
+    bool stop_asked = false;
+    std::int64_t next_report = m_rate_hz;
+    for (std::int64_t k = 0; !m_player.finished(); ++k) {
+        const core::micros deadline = start + offset(k);
+        (void)m_clock.sleep_until(deadline);
+        const core::micros woke = m_clock.now();
+        core::micros lateness = woke - deadline;
+        // Woken after later deadlines passed: those ticks are gone; run the newest one.
+        std::int64_t skip = 0;
+        while (woke >= start + offset(k + skip + 1)) {
+            ++skip;
+        }
+        if (skip > 0) {
+            k += skip;
+            m_stats.missed += static_cast<std::uint64_t>(skip);
+            lateness = woke - (start + offset(k));
+        }
+        m_stats.histogram.add(lateness);
+        m_stats.max_lateness = lateness > m_stats.max_lateness ? lateness : m_stats.max_lateness;
+        if (lateness >= late_after) {
+            ++m_stats.late;
+        }
+        if (!stop_asked && (stop.load(std::memory_order_relaxed) || (duration > 0 && offset(k) >= duration))) {
+            m_player.request_stop();
+            stop_asked = true;
+        }
+        m_player.tick(k, start + offset(k));
+        ++m_stats.ticks;
+        if (k >= next_report) {
+            next_report = k + m_rate_hz;
+            if (on_second) {
+                on_second(m_stats);
+            }
+        }
+    }
+    if (on_second) {
+        on_second(m_stats);
+    }
+}
+
+} // namespace kr::player
