@@ -18,14 +18,7 @@ target_include_directories(kr_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rig ${PROJE
 target_link_libraries(kr_rig PUBLIC kr_show kr::hal)
 kr_target_flags(kr_rig)
 
-add_executable(keyrig
-    cli/main.cpp
-    cli/check_command.cpp
-    cli/sample_command.cpp
-    cli/compile_command.cpp
-)
-target_link_libraries(keyrig PRIVATE kr_show kr_rig CLI11::CLI11)
-kr_target_flags(keyrig)
+
 
 # The player: states, safety envelope, triggers, sinks (firmware/player/).
 add_library(kr_player STATIC
@@ -37,3 +30,18 @@ add_library(kr_player STATIC
 target_include_directories(kr_player PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/player)
 target_link_libraries(kr_player PUBLIC kr_rig kr::hal kr::hal_modbus)
 kr_target_flags(kr_player)
+
+# Opening a rig's real devices (Modbus, GPIO, sim) for keyrig play.
+add_library(kr_rig_devices STATIC player/rig_devices.cpp)
+target_link_libraries(kr_rig_devices PUBLIC kr_player kr::hal_gpiod kr::hal_sim)
+kr_target_flags(kr_rig_devices)
+
+add_executable(keyrig
+    cli/main.cpp
+    cli/check_command.cpp
+    cli/sample_command.cpp
+    cli/compile_command.cpp
+    cli/play_command.cpp
+)
+target_link_libraries(keyrig PRIVATE kr_show kr_rig kr_rig_devices kr::hal_posix CLI11::CLI11)
+kr_target_flags(keyrig)

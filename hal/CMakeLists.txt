@@ -28,7 +28,7 @@ target_link_libraries(kr_hal_gpiod PUBLIC kr::hal PRIVATE PkgConfig::GPIOD)
 kr_target_flags(kr_hal_gpiod)
 
 # Linux: the monotonic clock with absolute-deadline sleep.
-add_library(kr_hal_posix STATIC posix/posix_clock.cpp)
+add_library(kr_hal_posix STATIC posix/posix_clock.cpp posix/realtime.cpp)
 add_library(kr::hal_posix ALIAS kr_hal_posix)
 target_include_directories(kr_hal_posix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/posix)
 target_link_libraries(kr_hal_posix PUBLIC kr::hal)

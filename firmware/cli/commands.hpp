@@ -1,5 +1,5 @@
 // The keyrig subcommands. Each registers its options on the CLI11 app and runs when chosen.
-// Exit codes (docs/cli.md): 0 success, 2 bad input (show file or arguments).
+// Exit codes (docs/cli.md): 0 success, 2 bad input (show file or arguments), 3–5 from play.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,10 +9,14 @@ namespace kr::cli {
 
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_bad_input = 2;
+inline constexpr int exit_device_error = 3; ///< a device could not be opened at start
+inline constexpr int exit_estop = 4;        ///< the e-stop tripped (and was not reset)
+inline constexpr int exit_device_fault = 5; ///< a device was lost and its policy stopped the show
 
 /// Adds the subcommand; `run` is set to the function that executes it once parsed.
 void add_check_command(CLI::App& app, std::function<int()>& run);
 void add_sample_command(CLI::App& app, std::function<int()>& run);
 void add_compile_command(CLI::App& app, std::function<int()>& run);
+void add_play_command(CLI::App& app, std::function<int()>& run);
 
 } // namespace kr::cli

@@ -82,10 +82,35 @@ TEST(MotionLimiter, TracksAMovingTargetWithoutLag) {
     EXPECT_NEAR(m.velocity(), u, 1e-6);
 }
 
-// Known gap, not yet a test (it would fail): a show within the limits — a sine of 60° at 0.5 Hz
-// (188 °/s, 592 °/s² peak) sampled at 1 kHz from rest — ends the catch-up with two forced stops,
-// because the braking uses the target's current speed and not its deceleration. When the
-// limiter accounts for that, add: forced_stop == 0 and |x − target| < 1e-6 after 2 s.
+// A show within the limits — a sine of 60° at 0.5 Hz (188 °/s, 592 °/s² peak) — joined from
+// rest: the catch-up must end without a forced stop (the braking leaves room for the target's
+// own deceleration), and from then on the output is exactly on the curve.
+void catch_up_onto_a_sine(double rate_hz) {
+    motion_limiter<double> m(servo_limits(), 0);
+    const double dt = 1 / rate_hz;
+    const double pi = 3.14159265358979323846;
+    double v_prev = 0;
+    int on_curve_late = 0, late_ticks = 0;
+    for (int i = 1; i <= static_cast<int>(6 * rate_hz); ++i) {
+        const double t = i * dt;
+        const double target = 60 * std::sin(pi * t + 1.0); // starts away from 0, moving
+        m.step(target, dt);
+        ASSERT_LE(std::abs(m.velocity() - v_prev), 2000 * dt + 1e-9) << rate_hz << " Hz, tick " << i;
+        v_prev = m.velocity();
+        if (t > 2) {
+            ++late_ticks;
+            on_curve_late += std::abs(m.position() - target) < 1e-6 ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(m.counters().forced_stop, 0u) << rate_hz << " Hz";
+    EXPECT_EQ(on_curve_late, late_ticks) << rate_hz << " Hz";
+}
+
+TEST(MotionLimiter, CatchesUpWithADeceleratingTargetWithinTheLimits) {
+    catch_up_onto_a_sine(1000);
+    catch_up_onto_a_sine(100);
+    catch_up_onto_a_sine(50);
+}
 
 TEST(MotionLimiter, NeverPassesTheTargetOnRandomShows) {
     kr::test::test_rng rng(5);

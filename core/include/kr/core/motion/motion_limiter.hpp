@@ -2,26 +2,29 @@
 // clamp, a maximum speed and a maximum acceleration, by a follower that never overshoots.
 //
 // Per tick of length dt, with the target r first clamped to [min, max], the target's own
-// velocity u = (r − r_previous)/dt, the error e = r − x and the relative speed w = v − u:
-//   1. braking speed: the fastest closing speed v from which braking by a·dt per tick still stops
-//      exactly on the target. Moving at v this tick and then at v − a·dt, v − 2a·dt, … covers
-//      (m + 1)·dt·(v − a·dt·m/2) with m = ⌊v/(a·dt)⌋, so for the distance |e|
-//          b(|e|) = |e|/((m + 1)·dt) + a·dt·m/2,   m ≈ ⌊√(1/4 + 2|e|/(a·dt²)) − 1/2⌋ (then corrected)
-//      — the discrete-time braking curve: its last step lands exactly, at a speed ≤ a·dt;
-//   2. wanted velocity: u + sign(e)·c(|e|), held to ±v_max;
+// velocity u = (r − r_previous)/dt and acceleration u' = (u − u_previous)/dt, and the error in
+// the target's frame ε = r_previous − x (how far behind the output is where the target was):
+//   1. braking speed: the fastest closing speed from which braking by b·dt per tick still stops
+//      exactly on the target, with b = a − |u'| (at least a/4): the part of the acceleration
+//      limit the target's own acceleration leaves. Moving at w this tick and then at w − b·dt,
+//      w − 2b·dt, … covers (m + 1)·dt·(w − b·dt·m/2) with m = ⌊w/(b·dt)⌋, so for the distance |ε|
+//          c(|ε|) = |ε|/((m + 1)·dt) + b·dt·m/2,   m ≈ ⌊√(1/4 + 2|ε|/(b·dt²)) − 1/2⌋ (then corrected)
+//      — the discrete-time braking curve: its last step lands exactly, at a relative speed ≤ b·dt;
+//   2. wanted velocity: u + sign(ε)·c(|ε|), held to ±v_max;
 //   3. the velocity moves toward it by at most a·dt;
-//   4. the position moves by v·dt — unless that would reach or pass the target, in which case it
-//      lands exactly on it (and holds it while the velocity settles within the limits).
+//   4. the position moves by v·dt — unless that would pass the target, in which case it lands
+//      exactly on it. Passing means both: moving past the target's new position in the output's
+//      own direction of travel, and ending the tick on the other side of the target than it
+//      began (sampled at tick ends). A target that crosses a slower output by itself, or jumps
+//      behind it, is not passed: the output keeps its velocity and chases it, never teleports.
 // So the output never crosses the target within a tick (no overshoot), never exceeds v_max,
-// tracks a moving target without lag once it has caught up (the u term), and settles exactly on
-// a still one. The braking law is the discrete one, so 1 kHz is as stable as 10 Hz.
+// tracks a moving target without lag once it has caught up (the u term), catches up with an
+// accelerating or decelerating target within the limits (the b term), and settles exactly on a
+// still one. The braking law is the discrete one, so 1 kHz is as stable as 10 Hz.
 // The one exception to the acceleration limit: when the target jumps closer than the output can
-// brake for, the output stops on the target rather than pass it — no overshoot has priority —
-// and the event is counted as `forced_stop`. Each limit that changed the result is counted.
-//
-// Known gap (work in progress, see the player issue): catching up with a target that is itself
-// decelerating also ends in a forced stop, because the braking uses the target's current speed
-// and not its change; tests/core/motion_limiter_test.cpp describes the case.
+// brake for, or decelerates harder than the limit while the output is on it, the output stops on
+// the target rather than pass it — no overshoot has priority — and the event is counted as
+// `forced_stop`. Each limit that changed the result is counted.
 #pragma once
 
 #include <cstdint>
@@ -57,7 +60,9 @@ public:
         m_x = position;
         m_v = T(0);
         m_previous_target = position;
+        m_previous_speed = T(0);
         m_have_target = false;
+        m_have_speed = false;
     }
 
     /// One tick of `dt` seconds toward `target`; returns the new position.
@@ -68,18 +73,30 @@ public:
             target = target < m_limits.min ? m_limits.min : m_limits.max;
         }
         const T u = (m_have_target && dt > zero) ? (target - m_previous_target) / dt : zero;
+        // The target's own acceleration, which the output must follow on top of closing in.
+        const T target_acceleration = (m_have_speed && dt > zero) ? (u - m_previous_speed) / dt : zero;
+        m_have_speed = m_have_target;
         m_previous_target = target;
+        m_previous_speed = u;
         m_have_target = true;
         const T vmax = m_limits.max_speed;
         const T a = m_limits.max_acceleration;
         const T e = target - m_x;
-        const T distance = abs(e);
-        const T direction = e < zero ? T(-1) : T(1);
+        // Close in on where the target would be had it kept last tick's position: the error in
+        // the target's frame. (e itself already contains this tick's target motion u·dt.)
+        const T relative = dt > zero ? e - u * dt : e;
+        const T distance = abs(relative);
+        const T direction = relative < zero ? T(-1) : T(1);
 
         // 1–2. The wanted velocity: the target's, plus closing at the braking speed.
         T closing = dt > zero ? distance / dt : distance; // unlimited acceleration: close this tick
         if (a > zero && dt > zero) {
-            closing = braking_speed(distance, a * dt, dt);
+            // Brake with what the target's own acceleration leaves of the limit (at least a
+            // quarter of it), so that arriving never needs more than the limit.
+            T budget = a - abs(target_acceleration);
+            const T quarter = a / T(4);
+            budget = budget < quarter ? quarter : budget;
+            closing = braking_speed(distance, budget * dt, dt);
         }
         T wanted = u + direction * closing;
         bool speed_limited = false;
@@ -103,7 +120,15 @@ public:
         }
         // 4. Move, landing exactly on the target rather than passing it.
         const T step = v * dt;
-        const bool reaches = e == zero || ((step > zero) == (e > zero) && abs(step) >= distance);
+        // It passes the target when it would move past the target's new position in its own
+        // direction of travel (reaches_new) *and* end the tick on the other side of the target
+        // than it began, both sampled at tick ends (flips). A target that moves across a slower
+        // output by itself, or jumps behind it, is no passing: the output keeps its velocity
+        // (and chases) rather than teleport.
+        const T after = e - step;
+        const bool reaches_new = (step > zero) == (e > zero) && abs(step) >= abs(e);
+        const bool flips = relative >= zero ? after <= zero : after >= zero;
+        const bool reaches = e == zero || (reaches_new && flips);
         if (reaches) {
             // Land exactly on the target; the velocity is the distance actually moved this tick
             // (the target's own speed while tracking it, at most a·dt at the end of a braking).
@@ -154,7 +179,9 @@ private:
     T m_x{};
     T m_v{};
     T m_previous_target{};
+    T m_previous_speed{};
     bool m_have_target = false;
+    bool m_have_speed = false;
     limit_counters m_counters{};
 };
 
