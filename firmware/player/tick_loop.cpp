@@ -6,7 +6,8 @@ tick_loop::tick_loop(hal::monotonic_clock& clock, player& p, int rate_hz) noexce
     : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : 100) {}
 
 void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {
-    const core::micros start = m_clock.now();
+    // The first tick one period from now: time to settle (page faults, caches) before deadlines count.
+    const core::micros start = m_clock.now() + period();
     const core::micros late_after = period() / 4;
     bool stop_asked = false;
     std::int64_t next_report = m_rate_hz;

@@ -3,6 +3,8 @@
 # (16 lines) at /dev/gpiochip0, and returns the program's result.
 #   run.sh OUT TEST_PROGRAM [ARGS...]      (OUT: prepared by prepare.sh)
 # Inside, KR_GPIO_SIM_LINES is the folder of the chip's sim_gpioN attributes.
+# KR_GPIO_SIM_EXTRA (optional): more files for /test next to the program (programs among them
+# get their shared libraries too), e.g. keyrig and a show for a script that runs it.
 set -euo pipefail
 out=$(realpath "$1")
 program=$(realpath "$2")
@@ -12,9 +14,12 @@ trap 'rm -rf "$work"' EXIT
 extra="$work/extra"
 mkdir -p "$extra/test" "$extra/lib/x86_64-linux-gnu" "$extra/lib64"
 cp "$program" "$extra/test/program"
-# The program's shared libraries (same Debian as the guest's userland needs: host libraries).
-ldd "$program" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | while read -r lib; do
-    cp -L "$lib" "$extra$lib" 2>/dev/null || { mkdir -p "$extra$(dirname "$lib")"; cp -L "$lib" "$extra$lib"; }
+# The programs' shared libraries (same Debian as the guest's userland needs: host libraries).
+for file in "$program" ${KR_GPIO_SIM_EXTRA:-}; do
+    [ "$file" = "$program" ] || cp "$file" "$extra/test/"
+    { ldd "$file" 2>/dev/null || true; } | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | while read -r lib; do
+        cp -L "$lib" "$extra$lib" 2>/dev/null || { mkdir -p "$extra$(dirname "$lib")"; cp -L "$lib" "$extra$lib"; }
+    done
 done
 args=""
 for a in "$@"; do
@@ -53,7 +58,7 @@ timeout 180 qemu-system-x86_64 -machine pc,accel=tcg -m 512 -smp 1 -nic none -no
     >"$work/console.log" 2>&1
 code=$?
 set -e
-tr -d '\r' <"$work/console.log" | grep -v '^\s*$' | sed -n '/Running main/,$p'
+tr -d '\r' <"$work/console.log" | grep -v '^\s*$' | sed -n '/Running main\|^== /,$p'
 marker=$(tr -d '\r' <"$work/console.log" | awk '/KEYRIG-GPIO-SIM-RESULT/{print $2}' | tail -n 1)
 # isa-debug-exit: qemu exits (v << 1) | 1 — 1 for pass, 3 for fail.
 if [ "$code" -eq 1 ] && [ "$marker" = "0" ]; then
