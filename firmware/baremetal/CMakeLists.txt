@@ -34,3 +34,32 @@ function(kr_add_baremetal_test name)
     add_test(NAME ${name}.no_heap
              COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:${name}> -P ${KR_NO_HEAP_CHECK})
 endfunction()
+
+# The bare-metal player: examples/animatronic-head.json compiled into flash by the host's keyrig
+# (passed in by tests/cross as KR_HOST_KEYRIG), played on SysTick, outputs through the board's
+# registers; a test compares what it prints under qemu with `keyrig sample --numeric fixed --raw`.
+if(KR_HOST_KEYRIG)
+    set(kr_show ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json)
+    set(kr_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/show_clip.hpp)
+    add_custom_command(OUTPUT ${kr_clip}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+        COMMAND ${KR_HOST_KEYRIG} compile ${kr_show} -o ${kr_clip} --namespace show_clip
+        DEPENDS ${KR_HOST_KEYRIG} ${kr_show}
+        COMMENT "keyrig compile examples/animatronic-head.json (for ${KR_BAREMETAL_BOARD})")
+    add_executable(keyrig_player player/player_main.cpp ${kr_clip})
+    target_include_directories(keyrig_player PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated player)
+    string(TOUPPER "${KR_BAREMETAL_BOARD}" kr_board_upper)
+    target_compile_definitions(keyrig_player PRIVATE KR_BOARD_${kr_board_upper})
+    target_link_libraries(keyrig_player PRIVATE kr::core kr_baremetal)
+    kr_target_flags(keyrig_player CORE)
+    target_link_options(keyrig_player PRIVATE
+        -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
+        ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:keyrig_player>.map)
+    set_target_properties(keyrig_player PROPERTIES SUFFIX ".elf")
+    add_test(NAME firmware.player.matches_keyrig_sample
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/player/compare_with_sample.py
+                     ${KR_HOST_KEYRIG} ${kr_show} -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:keyrig_player>)
+    set_tests_properties(firmware.player.matches_keyrig_sample PROPERTIES TIMEOUT 120)
+    add_test(NAME firmware.player.no_heap
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:keyrig_player> -P ${KR_NO_HEAP_CHECK})
+endif()

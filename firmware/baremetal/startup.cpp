@@ -34,6 +34,9 @@ void enable_fpu_if_present() {
 
 } // namespace
 
+// An image that uses SysTick (the player's tick) defines this; the others fault if it fires.
+extern "C" __attribute__((weak)) void kr_systick_handler() { fault_handler(); }
+
 extern "C" [[noreturn]] void kr_reset_handler() {
     enable_fpu_if_present();
     const std::uint32_t* src = &_sidata;
@@ -69,5 +72,5 @@ extern "C" __attribute__((section(".isr_vector"), used)) const vector_entry kr_v
     fault_handler, // DebugMonitor
     nullptr,
     fault_handler, // PendSV
-    fault_handler, // SysTick
+    kr_systick_handler,
 };

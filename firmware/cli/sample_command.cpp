@@ -23,6 +23,7 @@ struct sample_options {
     std::string step;
     std::string numeric = "double";
     std::string channels;
+    bool raw = false;
 };
 
 struct sample_time {
@@ -73,7 +74,13 @@ std::string seconds_text(core::micros t) {
 }
 
 template <typename T>
-void append_number(std::string& out, T v) {
+void append_number(std::string& out, T v, bool raw) {
+    if constexpr (core::is_fixed_v<T>) {
+        if (raw) { // the fixed-point word itself: what firmware prints, bit for bit
+            out += std::to_string(v.raw());
+            return;
+        }
+    }
     char buf[64];
     const double d = core::to_double(v);
     const int n = std::snprintf(buf, sizeof buf, std::is_same_v<T, double> ? "%.17g" : "%.9g", d);
@@ -82,7 +89,7 @@ void append_number(std::string& out, T v) {
 
 template <typename V>
 std::string render(const show::show_model& show, const std::vector<std::size_t>& selected,
-                   const std::vector<sample_time>& times) {
+                   const std::vector<sample_time>& times, bool raw = false) {
     const show::clip_storage<V> clip = show::build_clip<V>(show);
     const core::clip_view<V> view = clip.view();
     std::vector<core::track_cursor> cursors(clip.tracks.size());
@@ -104,7 +111,7 @@ std::string render(const show::show_model& show, const std::vector<std::size_t>&
             const auto& v = values[c];
             auto put = [&](auto x) {
                 out += ',';
-                append_number(out, x);
+                append_number(out, x, raw);
             };
             switch (clip.tracks[c].type) {
             case core::channel_type::scalar: put(v.scalar); break;
@@ -164,6 +171,9 @@ int run_sample(const sample_options& o) {
     if (o.numeric != "double" && o.numeric != "float" && o.numeric != "fixed") {
         return bad("--numeric must be double, float or fixed");
     }
+    if (o.raw && o.numeric != "fixed") {
+        return bad("--raw prints fixed-point words: it needs --numeric fixed");
+    }
     const show::load_result r = show::load_show_file(o.file);
     if (!r.show) {
         for (const auto& p : r.problems) {
@@ -190,7 +200,7 @@ int run_sample(const sample_options& o) {
     }
     std::string csv;
     if (o.numeric == "fixed") {
-        csv = render<core::q16_16>(*r.show, selected, times);
+        csv = render<core::q16_16>(*r.show, selected, times, o.raw);
     } else if (o.numeric == "float") {
         csv = render<float>(*r.show, selected, times);
     } else {
@@ -212,6 +222,7 @@ void add_sample_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--step", o->step, "Step of the range (seconds, ≥ 1 µs)");
     cmd->add_option("--numeric", o->numeric, "Number type of the core: double (default), float or fixed "
                                               "(Q16.16 values, Q3.29 rotations, as on a microcontroller)");
+    cmd->add_flag("--raw", o->raw, "With --numeric fixed: the raw words (Q16.16 values, Q3.29 quaternion components)");
     cmd->add_option("--channels", o->channels, "Comma-separated channel names (default: all, in show order)");
     cmd->callback([&run, o] { run = [o] { return run_sample(*o); }; });
 }

@@ -37,6 +37,8 @@ foreach(entry IN LISTS kr_cross_targets)
         CMAKE_GENERATOR Ninja
         CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/${toolchain}
                    -DCMAKE_BUILD_TYPE=MinSizeRel
+                   -DKR_HOST_KEYRIG=$<TARGET_FILE:keyrig>
+        DEPENDS keyrig
         BUILD_ALWAYS ON
         INSTALL_COMMAND ""
         USES_TERMINAL_BUILD ON)
