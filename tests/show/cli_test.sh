@@ -107,5 +107,36 @@ check "namespace rule named" stderr_has "must be a C\+\+ identifier"
 run compile-invalid-show 2 "$keyrig" compile "$work/bad.json" -o "$work/clip3.hpp"
 check "no header for an invalid show" [ ! -e "$work/clip3.hpp" ]
 
+# keyrig play on the simulated bench rig (every device simulated: runs anywhere).
+head=$examples/animatronic-head.json
+bench=$examples/animatronic-head.bench.rig.json
+run play-sim 0 "$keyrig" play "$head" --rig "$bench" --from 5 --status json
+check "status lines are JSON with a summary last" sh -c "tail -n 1 '$work/out' | grep -q '\"type\":\"summary\"'"
+check "the summary says the show ended" stdout_has '"reason":"show end"'
+check "the summary has the exit code" stdout_has '"exit_code":0'
+check "per-device counters" stdout_has '"neck_board":{"written":'
+run play-speed 0 "$keyrig" play "$head" --rig "$bench" --from 5.5 --speed 2 --loop=2
+check "a text summary on stderr without --status" stderr_has "keyrig play: done \(show end\)"
+check "nothing on stdout without --status" empty_stdout
+run play-duration 0 "$keyrig" play "$head" --rig "$bench" --duration 0.3 --status json
+check "--duration stops with the stop ramp" stdout_has '"reason":"stop requested"'
+run play-bad-from 2 "$keyrig" play "$head" --rig "$bench" --from 99
+check "--from outside the show named" stderr_has "--from 99 is outside the show"
+run play-bad-loop 2 "$keyrig" play "$head" --rig "$bench" --loop=0
+check "--loop=0 refused" stderr_has "--loop takes a count"
+run play-no-rig 2 "$keyrig" play "$head"
+check "--rig is required" stderr_has "rig"
+run play-bad-show 2 "$keyrig" play "$work/bad.json" --rig "$bench"
+check "an invalid show is refused before any device" stderr_has "nothing was played"
+printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "sim"}], "outputs": [{"channel": "nose", "device": "b", "register": 1}]}' >"$work/wrong.rig.json"
+run play-rig-mismatch 2 "$keyrig" play "$head" --rig "$work/wrong.rig.json"
+check "a rig channel the show lacks is named with its place" stderr_has 'wrong.rig.json:1:[0-9]+: /outputs/0/channel: the show has no channel "nose"'
+printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1, "fault_after_ms": 200}], "outputs": [{"channel": "jaw", "device": "b", "register": 1}]}' >"$work/closed.rig.json"
+run play-no-device 3 "$keyrig" play "$head" --rig "$work/closed.rig.json"
+check "an unreachable Modbus device is exit 3, named" stderr_has '/devices/0 \("b"\): no Modbus connection to 127.0.0.1:1'
+printf '{"keyrig_rig": 1, "devices": [{"name": "p", "type": "gpiod", "chip": "gpiochip-none"}], "outputs": [{"channel": "smile", "device": "p", "line": 3}]}' >"$work/nochip.rig.json"
+run play-no-chip 3 "$keyrig" play "$head" --rig "$work/nochip.rig.json"
+check "a missing GPIO chip is exit 3, named" stderr_has 'gpiochip-none'
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

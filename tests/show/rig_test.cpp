@@ -46,7 +46,7 @@ std::vector<kr::show::diagnostic> against_head_show(const std::string& rig_text)
 
 TEST(RigFiles, ExamplesLoad) {
     for (const char* name : {"rigs/modbus-servo-board.json", "rigs/gpio-led-valve-board.json", "rigs/pan-tilt-head.json",
-                             "animatronic-head.rig.json"}) {
+                             "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
         const auto r = load_rig_file(examples + "/" + name);
         EXPECT_TRUE(r.rig.has_value()) << name << ": " << (r.problems.empty() ? "" : r.problems[0].to_string());
     }
@@ -152,6 +152,56 @@ TEST(RigFiles, LimitsAndAxes) {
     expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "axes": {"pan": "Z", "tilt": "Z"},
                                           "pan": {"register": 1}, "tilt": {"register": 2}}])"),
                        "/outputs/0/axes", "different axes");
+}
+
+TEST(RigFiles, SafetyFieldsAreRead) {
+    const auto r = load_rig_file(examples + "/animatronic-head.rig.json");
+    ASSERT_TRUE(r.rig);
+    const auto& jaw = r.rig->outputs[0];
+    EXPECT_EQ(jaw.target.max_speed, 120);
+    EXPECT_EQ(jaw.target.max_acceleration, 2000);
+    EXPECT_TRUE(jaw.target.has_safe);
+    EXPECT_EQ(jaw.estop, kr::rig::estop_action::safe);
+    EXPECT_EQ(r.rig->outputs[2].estop, kr::rig::estop_action::off);
+    EXPECT_EQ(r.rig->outputs[3].pan.max_speed, 90);
+    EXPECT_EQ(r.rig->devices[2].on_fault, kr::rig::fault_policy::continue_others);
+    EXPECT_EQ(r.rig->devices[0].fault_after_ms, 500);
+    EXPECT_TRUE(r.rig->inputs.estop.present);
+    EXPECT_FALSE(r.rig->inputs.estop.active_high);
+    EXPECT_EQ(r.rig->inputs.start.line, 5);
+}
+
+TEST(RigFiles, SafetyFieldsAreChecked) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 0, "max": 40}, "safe": 50}])"),
+                       "/outputs/0/safe", "outside the limits");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "safe"}])"),
+                       "/outputs/0/estop", "needs a safe pose");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "stop"}])"),
+                       "/outputs/0/estop", "unknown e-stop action \"stop\"");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "max_speed": -3}])"),
+                       "/outputs/0/max_speed", "out of range");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "pan": {"register": 1, "safe": 0}, "tilt": {"register": 2}}])"),
+                       "/outputs/0", "for both pan and tilt");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 3, "safe": 1}])"),
+                       "/outputs/0/safe", "true (on) or false");
+    expect_rig_problem(rig_with(R"([{"name": "bus", "type": "modbus-tcp", "host": "h", "on_fault": "ignore"}])", "[]"),
+                       "/devices/0/on_fault", "unknown fault policy");
+}
+
+TEST(RigFiles, InputsAreChecked) {
+    const std::string outputs = R"([{"channel": "smile", "device": "pins", "line": 3}])";
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "bus", "line": 1}}, )"),
+                       "/inputs/start/device", "must be a gpiod");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 3}}, )"),
+                       "/inputs/start/line", "is an output");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 4}, "stop": {"device": "pins", "line": 4}}, )"),
+                       "/inputs/stop/line", "already the input /inputs/start");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"estop": {"device": "pins", "line": 4, "active": "lo"}}, )"),
+                       "/inputs/estop/active", "\"high\" or \"low\"");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"go": {"device": "pins", "line": 4}}, )"),
+                       "/inputs/go", "unknown field");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "nowhere", "line": 4}}, )"),
+                       "/inputs/start/device", "unknown device");
 }
 
 TEST(RigFiles, VersionIsRequired) {
