@@ -28,3 +28,7 @@ add_test(NAME player.play_gpio_sim
                  ${PROJECT_SOURCE_DIR}/tests/hal/gpio_sim/run.sh ${CMAKE_BINARY_DIR}/gpio-sim
                  ${CMAKE_CURRENT_SOURCE_DIR}/gpio_play_check.sh)
 set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+add_test(NAME player.play_example_rig_e2e
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_example_rig_e2e.py $<TARGET_FILE:keyrig>
+                 ${PROJECT_SOURCE_DIR}/tests/hal/modbus_slave.py ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-example)
+set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
