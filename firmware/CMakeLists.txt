@@ -42,6 +42,7 @@ add_executable(keyrig
     cli/sample_command.cpp
     cli/compile_command.cpp
     cli/play_command.cpp
+    cli/sim_command.cpp
 )
-target_link_libraries(keyrig PRIVATE kr_show kr_rig kr_rig_devices kr::hal_posix CLI11::CLI11)
+target_link_libraries(keyrig PRIVATE kr_show kr_rig kr_rig_devices kr_sim kr::hal_posix CLI11::CLI11)
 kr_target_flags(keyrig)

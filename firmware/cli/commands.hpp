@@ -18,5 +18,6 @@ void add_check_command(CLI::App& app, std::function<int()>& run);
 void add_sample_command(CLI::App& app, std::function<int()>& run);
 void add_compile_command(CLI::App& app, std::function<int()>& run);
 void add_play_command(CLI::App& app, std::function<int()>& run);
+void add_sim_command(CLI::App& app, std::function<int()>& run);
 
 } // namespace kr::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     kr::cli::add_sample_command(app, run);
     kr::cli::add_compile_command(app, run);
     kr::cli::add_play_command(app, run);
+    kr::cli::add_sim_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

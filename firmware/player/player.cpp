@@ -479,6 +479,17 @@ axis_status player::axis(std::size_t i) const noexcept {
     return {a.limiter.position(), a.limiter.velocity(), a.limiter.counters()};
 }
 
+axis_detail player::detail(std::size_t i) const noexcept {
+    const axis_binding& a = m_axes.at(i);
+    return {a.target_value, a.limiter.position(), hal::modbus::decode(a.written.words, a.target->format, a.target->order),
+            a.output};
+}
+
+digital_detail player::digital(std::size_t output) const noexcept {
+    const output_binding& o = m_outputs.at(output);
+    return {o.digital_value, o.level};
+}
+
 device_status player::device(std::size_t i) const noexcept {
     device_status d;
     if (i < m_sinks.size() && m_sinks[i] != nullptr) {

@@ -11,6 +11,7 @@
 // tick index, never from a running sum.
 #pragma once
 
+#include <utility>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,6 +45,20 @@ struct axis_status {
     double position = 0; ///< channel units, after the envelope
     double velocity = 0;
     core::limit_counters limits;
+};
+
+/// What one axis did this tick, for traces: asked, after the envelope, sent.
+struct axis_detail {
+    double target = 0;       ///< what the show (or homing / the stop) asked, channel units
+    double position = 0;     ///< after the safety envelope
+    double device_value = 0; ///< the value the device was sent (decoded from its words)
+    std::size_t output = 0;  ///< index of the rig output it belongs to
+};
+
+/// A line or coil this tick.
+struct digital_detail {
+    double value = 0; ///< what the show asked
+    bool level = false;
 };
 
 struct device_status {
@@ -83,6 +98,13 @@ public:
 
     [[nodiscard]] const std::vector<std::string>& axis_names() const noexcept { return m_axis_names; }
     [[nodiscard]] axis_status axis(std::size_t i) const noexcept;
+    [[nodiscard]] axis_detail detail(std::size_t axis) const noexcept;
+    [[nodiscard]] digital_detail digital(std::size_t output) const noexcept;
+    [[nodiscard]] std::size_t output_count() const noexcept { return m_outputs.size(); }
+    /// The axes of rig output `output`: [first, first + count).
+    [[nodiscard]] std::pair<std::size_t, std::size_t> axes_of(std::size_t output) const noexcept {
+        return {m_outputs.at(output).first_axis, m_outputs.at(output).axis_count};
+    }
     [[nodiscard]] const std::vector<std::string>& device_names() const noexcept { return m_device_names; }
     [[nodiscard]] device_status device(std::size_t i) const noexcept;
 

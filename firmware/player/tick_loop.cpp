@@ -37,6 +37,9 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
         }
         m_player.tick(k, start + offset(k));
         ++m_stats.ticks;
+        if (m_after_tick) {
+            m_after_tick(k, start + offset(k));
+        }
         if (k >= next_report) {
             next_report = k + m_rate_hz;
             if (on_second) {

@@ -51,6 +51,10 @@ public:
     /// (0: no limit), the player is asked to stop (it ramps to its safe pose first).
     void run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second);
 
+    /// Called after every tick with its number and nominal time (for traces in keyrig sim; it
+    /// runs inside the loop, so keyrig play leaves it unset).
+    void set_after_tick(std::function<void(std::int64_t, core::micros)> f) { m_after_tick = std::move(f); }
+
     [[nodiscard]] const loop_stats& stats() const noexcept { return m_stats; }
     [[nodiscard]] core::micros period() const noexcept { return 1'000'000 / m_rate_hz; }
 
@@ -61,6 +65,7 @@ private:
     player& m_player;
     std::int64_t m_rate_hz;
     loop_stats m_stats;
+    std::function<void(std::int64_t, core::micros)> m_after_tick;
 };
 
 } // namespace kr::player

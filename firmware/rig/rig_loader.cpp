@@ -268,11 +268,50 @@ private:
         if (j.contains("off")) {
             t.off_word = number(j["off"], ptr + "/off", "\"off\" (the device value written at e-stop \"off\")", -1e12, 1e12).value_or(0);
         }
+        parse_actuator(j, ptr, t.actuator, false);
         if (address_field != nullptr && j.contains("safe")) {
             if (auto v = number(j["safe"], ptr + "/safe", "\"safe\" (the safe pose, channel units)", -1e9, 1e9)) {
                 set_safe(t, *v, ptr + "/safe");
             }
         }
+    }
+
+    // "actuator": {"type": "servo", …} on register targets, {"type": "valve", …} on lines and coils.
+    void parse_actuator(const json& j, const std::string& ptr, actuator_model& a, bool digital) {
+        if (!j.contains("actuator")) {
+            return;
+        }
+        const std::string ap = ptr + "/actuator";
+        const json& o = j["actuator"];
+        if (!o.is_object()) {
+            error(ap, "\"actuator\" must be an object like {\"type\": \"servo\", \"seconds_per_60deg\": 0.1}");
+            return;
+        }
+        static const std::map<std::string_view, actuator_kind> kinds = {
+            {"servo", actuator_kind::servo}, {"valve", actuator_kind::valve}, {"none", actuator_kind::none}};
+        if (digital) {
+            check_fields(o, ap, {"type", "min_on_ms", "min_off_ms"});
+        } else {
+            check_fields(o, ap, {"type", "seconds_per_60deg", "deadband_us", "resolution_us", "tracking_error"});
+        }
+        if (o.contains("type")) {
+            const std::vector<std::string_view> allowed = digital ? std::vector<std::string_view>{"valve", "none"}
+                                                                  : std::vector<std::string_view>{"servo", "none"};
+            if (auto k = name_in(o["type"], ap + "/type", "actuator type", kinds, allowed)) {
+                a.kind = *k;
+            }
+        }
+        auto num = [&](const char* name, double lo, double hi, double& out) {
+            if (o.contains(name)) {
+                out = number(o[name], ap + "/" + name, std::string("\"") + name + "\"", lo, hi).value_or(out);
+            }
+        };
+        num("seconds_per_60deg", 0.001, 100, a.seconds_per_60deg);
+        num("deadband_us", 0, 1000, a.deadband_us);
+        num("resolution_us", 0, 1000, a.resolution_us);
+        num("tracking_error", 0, 1e9, a.tracking_error);
+        num("min_on_ms", 0, 60000, a.min_on_ms);
+        num("min_off_ms", 0, 60000, a.min_off_ms);
     }
 
     void set_safe(register_target& t, double v, const std::string& where) {
@@ -387,6 +426,7 @@ private:
             }
         }
         parse_estop(j, ptr, o, true);
+        parse_actuator(j, ptr, o.valve, true);
     }
 
     output_model parse_output(const json& j, const std::string& ptr, const rig_model& rig,
@@ -431,7 +471,7 @@ private:
                     continue;
                 }
                 check_fields(j[axis], ap, {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
-                                           "max_speed", "max_acceleration", "safe", "off"});
+                                           "max_speed", "max_acceleration", "safe", "off", "actuator"});
                 parse_register_target(j[axis], ap, "register", unit, axis[0] == 'p' ? o.pan : o.tilt);
             }
             if (j.contains("axes")) {
@@ -461,7 +501,7 @@ private:
         } else if (j.contains("registers")) {
             o.kind = output_kind::rgb;
             fields({"registers", "unit", "format", "word_order", "map", "limits", "gamma", "max_speed",
-                    "max_acceleration", "safe", "off", "estop"});
+                    "max_acceleration", "safe", "off", "estop", "actuator"});
             const auto regs = numbers<3>(j["registers"], ptr + "/registers", "\"registers\" [r, g, b]", 0, 65535);
             // One format, map and limits for the three components; an address each.
             parse_register_target(j, ptr, nullptr, unit, o.rgb[0]);
@@ -486,18 +526,18 @@ private:
         } else if (j.contains("register")) {
             o.kind = output_kind::reg;
             fields({"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim", "max_speed",
-                    "max_acceleration", "safe", "off", "estop"});
+                    "max_acceleration", "safe", "off", "estop", "actuator"});
             parse_register_target(j, ptr, "register", unit, o.target);
             parse_estop(j, ptr, o, o.target.has_safe);
         } else if (j.contains("coil")) {
             o.kind = output_kind::coil;
-            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop"});
+            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
             o.target.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(unit);
             o.coil = int_field(j, ptr, "coil", 0, 65535, true).value_or(0);
             parse_digital(j, ptr, o);
         } else if (j.contains("line")) {
             o.kind = output_kind::line;
-            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop"});
+            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
             o.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
             parse_digital(j, ptr, o);
             if (dev && dev->type != device_type::gpiod && dev->type != device_type::sim) {

@@ -44,6 +44,24 @@ struct device_model {
     std::string pointer;      ///< where it is in the file (for later messages)
 };
 
+/// How keyrig sim models the actuator behind an output (docs/rig-format.md, "Actuator models").
+enum class actuator_kind : std::uint8_t {
+    automatic, ///< by output kind: a servo for a register whose map reads like a pulse width
+    none,      ///< the actuator follows what it is sent at once (LEDs)
+    servo,     ///< limited speed, deadband and pulse resolution
+    valve,     ///< needs a minimum time on and off to actuate
+};
+
+struct actuator_model {
+    actuator_kind kind = actuator_kind::automatic;
+    double seconds_per_60deg = 0.1; ///< servo: the data sheet's speed (channel units are degrees)
+    double deadband_us = 4;         ///< servo: a command change smaller than this does not move it
+    double resolution_us = 1;       ///< servo: pulse widths are quantized to this
+    double min_on_ms = 20;          ///< valve: shorter pulses do not open it
+    double min_off_ms = 20;         ///< valve: shorter gaps do not close it
+    double tracking_error = 0;      ///< flag the actuator this far behind (channel units; 0: 1% of range)
+};
+
 /// Linear map from channel units to device units: in[0] ↦ out[0], in[1] ↦ out[1], rounded to
 /// nearest by the output's format.
 struct linear_map {
@@ -72,6 +90,7 @@ struct register_target {
     bool has_safe = false;
     double safe = 0;      ///< the safe pose: homing starts here, stopping ends here
     double off_word = 0;  ///< e-stop "off": this device value is written (default 0)
+    actuator_model actuator;
 };
 
 enum class output_kind : std::uint8_t { reg, coil, line, rgb, pan_tilt };
@@ -92,6 +111,7 @@ struct output_model {
     register_target pan, tilt;               ///< pan_tilt
     char pan_axis = 'Z', tilt_axis = 'Y';    ///< pan_tilt: the rig's axes (see docs/rig-format.md)
     bool safe_level = false;                 ///< coil/line: the level of the safe pose
+    actuator_model valve;                    ///< coil/line: the actuator keyrig sim models
     estop_action estop = estop_action::safe; ///< default: safe if a safe pose is given, else hold
 };
 

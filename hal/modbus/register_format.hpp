@@ -81,4 +81,21 @@ inline double round_saturate(double v, double lo, double hi, bool& saturated) no
     return out;
 }
 
+/// The value `words` hold (the inverse of encode, for reports and tests).
+[[nodiscard]] inline double decode(const encoded_words& w, register_format format, word_order order) noexcept {
+    switch (format) {
+    case register_format::u16: return w.word[0];
+    case register_format::s16: return static_cast<std::int16_t>(w.word[0]);
+    default: break;
+    }
+    const std::uint32_t high = order == word_order::high_first ? w.word[0] : w.word[1];
+    const std::uint32_t low = order == word_order::high_first ? w.word[1] : w.word[0];
+    const std::uint32_t bits = (high << 16) | low;
+    switch (format) {
+    case register_format::u32: return bits;
+    case register_format::s32: return static_cast<std::int32_t>(bits);
+    default: return std::bit_cast<float>(bits);
+    }
+}
+
 } // namespace kr::hal::modbus

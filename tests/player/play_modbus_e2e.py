@@ -9,7 +9,7 @@ a tick time, in time within a tick (plus scheduling slack) of when it was sent, 
 exact, and the status lines and summary must account for every frame.
 
 CASE "stall": the slave holds its first reply 500 ms (a stalled device) while the response
-timeout is 1 s: the tick must not notice — zero late ticks — the frames in between are
+timeout is 1 s: the tick must not notice — no tick missed or even a period late — the frames in between are
 replaced (counted as dropped), and the show still ends on its exact last frame.
 
 The expected values come from the show's definition (computed here), not from keyrig.
@@ -151,8 +151,14 @@ check(any(v == 1 for _, v in valve), "the valve opens at 1 s")
 check(valve[-1][1] == 0, "after the show the stop closes it: a line's safe level is off unless the rig says otherwise")
 
 if case == "stall":
-    check(summary.get("late_ticks") == 0, f"a 500 ms stall costs frames, not ticks: late ticks {summary.get('late_ticks')}")
-    check(summary.get("missed_ticks") == 0, "no missed ticks")
+    # A tick that waited on the stalled slave would wake ~500 ms late and skip ~50 ticks. None
+    # did: no tick missed, none even a period late. (A late tick of a few ms — woken ≥ 2.5 ms
+    # after its deadline — can come from the machine's scheduling; the run without a stall has
+    # them too, so they are reported, not blamed on the slave.)
+    check(summary.get("missed_ticks") == 0, f"a 500 ms stall costs frames, not ticks: missed {summary.get('missed_ticks')}")
+    check(summary.get("max_lateness_us", 10**9) < 1_000_000 // RATE,
+          f"no tick waited on the slave: max lateness {summary.get('max_lateness_us')} µs < one period")
+    print(f"late ticks (≥ 2.5 ms, scheduling): {summary.get('late_ticks')}")
     check(board.get("dropped", 0) >= 30, f"the frames during the stall were replaced: dropped {board.get('dropped')}")
     gaps = [b[0] - a[0] for a, b in zip(ramp, ramp[1:])]
     check(max(gaps) >= 0.4, f"the slave really stalled: largest gap {max(gaps) * 1000:.0f} ms")

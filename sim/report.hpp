@@ -1,0 +1,31 @@
+// What keyrig sim writes for people: trace.csv (every tick, every output), report.html (one
+// self-contained file, no scripts, no network: inline SVG plots and a summary table) and the
+// same plots as SVG files for a terminal or a pull request.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "show_model.hpp"
+#include "sim_run.hpp"
+
+namespace kr::sim {
+
+/// A span of ticks [first, last] where something was flagged.
+struct tick_span {
+    std::size_t first = 0, last = 0;
+};
+
+/// Ticks where the modelled actuator was further than its threshold from the envelope's output.
+[[nodiscard]] std::vector<tick_span> tracking_spans(const axis_trace& axis);
+/// Ticks where a limit changed the output.
+[[nodiscard]] std::vector<tick_span> limit_spans(const axis_trace& axis);
+
+/// Long format: tick,time_s,show_time_s,state,output,sampled,envelope,device,actuator
+void write_trace_csv(const sim_result& r, const std::string& path);
+
+/// report.html and plots/<output>.svg in `dir`; returns the paths written.
+std::vector<std::string> write_report(const sim_result& r, const show::show_model& show, const std::string& show_name,
+                                      const std::string& dir);
+
+} // namespace kr::sim

@@ -1,0 +1,68 @@
+// keyrig sim's engine: the real player (firmware/player) against the simulated HAL in virtual
+// time — every device of the rig replaced by a simulated one, the clock advancing only as the
+// ticks need — with each output's actuator modelled, and everything recorded per tick.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "player.hpp"
+#include "rig_model.hpp"
+#include "show_model.hpp"
+#include "tick_loop.hpp"
+
+namespace kr::sim {
+
+/// One actuator axis over the run (a register output, an RGB component, a pan or a tilt).
+struct axis_trace {
+    std::string name;        ///< "jaw", "eye_rgb.r", "neck.pan"
+    std::string channel;     ///< the show channel it follows
+    std::string unit;        ///< "deg" for pan/tilt, else "" (channel units)
+    rig::actuator_kind actuator = rig::actuator_kind::none;
+    double tracking_threshold = 0; ///< channel units
+    std::vector<double> target, position, device, modelled;
+    std::vector<std::uint8_t> limit_hit; ///< a limit changed the output this tick
+};
+
+/// One line or coil over the run.
+struct digital_trace {
+    std::string name;
+    std::vector<double> value;
+    std::vector<std::uint8_t> level, modelled;
+};
+
+struct sim_result {
+    int rate_hz = 100;
+    std::vector<double> time;      ///< seconds since start, per tick
+    std::vector<double> show_time; ///< show seconds, per tick
+    std::vector<player::player_state> state;
+    std::vector<axis_trace> axes;
+    std::vector<digital_trace> digitals;
+    std::vector<std::pair<std::size_t, std::size_t>> pan_tilt; ///< (pan axis, tilt axis) pairs
+    player::loop_stats loop;
+    std::vector<player::axis_status> axis_final; ///< per axis: counters at the end
+    std::vector<std::string> device_names;
+    std::vector<player::device_status> devices;
+    player::player_state final_state = player::player_state::done;
+    player::stop_reason reason = player::stop_reason::none;
+};
+
+struct sim_options {
+    player::player_options play;
+    int rate_hz = 0;            ///< 0: the rig's
+    bool realtime = false;      ///< pace the ticks to the wall clock
+    double max_seconds = 86400; ///< stop (with the stop ramp) after this much time
+    /// Called now and then with the fraction done (0…1), for a progress bar.
+    std::function<void(double)> progress;
+};
+
+/// A rig for a show that has none: every channel on one simulated device, scalars as f32
+/// registers, vec3 as an RGB output (components kept in 0…1), quaternions as a Z/Y pan-tilt
+/// head in degrees. No limits, no safe pose.
+[[nodiscard]] rig::rig_model default_rig(const show::show_model& show);
+
+[[nodiscard]] sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, const sim_options& options);
+
+} // namespace kr::sim
