@@ -138,5 +138,16 @@ printf '{"keyrig_rig": 1, "devices": [{"name": "p", "type": "gpiod", "chip": "gp
 run play-no-chip 3 "$keyrig" play "$head" --rig "$work/nochip.rig.json"
 check "a missing GPIO chip is exit 3, named" stderr_has 'gpiochip-none'
 
+run sim 0 "$keyrig" sim "$head" --rig "$examples/animatronic-head.rig.json" --out "$work/sim"
+check "sim writes the report" [ -s "$work/sim/report.html" ]
+check "sim writes the trace" sh -c "head -n 1 '$work/sim/trace.csv' | grep -q '^tick,time_s,show_time_s,state,output,sampled,envelope,device,actuator$'"
+check "sim writes a plot per output" [ -s "$work/sim/plots/neck.pan.svg" ]
+check "sim says where the report is" stdout_has "report: $work/sim/report.html"
+check "no progress bar when stderr is not a terminal" sh -c "! grep -q 'keyrig sim \[' '$work/err'"
+run sim-no-rig 0 "$keyrig" sim "$demo" --out "$work/sim2"
+check "sim without a rig plots every channel" [ -s "$work/sim2/plots/jaw.svg" ]
+run sim-bad-show 2 "$keyrig" sim "$work/bad.json" --out "$work/sim3"
+check "an invalid show writes no report" [ ! -e "$work/sim3/report.html" ]
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -4,3 +4,9 @@ add_executable(sim_test sim_test.cpp)
 target_link_libraries(sim_test PRIVATE kr_sim GTest::gtest_main)
 kr_target_flags(sim_test)
 gtest_discover_tests(sim_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 30)
+
+# The report in headless Chromium: no console messages, every plot present, a screenshot.
+add_test(NAME sim.report_in_chromium
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py $<TARGET_FILE:keyrig>
+                 ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/browser-check)
+set_tests_properties(sim.report_in_chromium PROPERTIES TIMEOUT 300)
