@@ -24,7 +24,7 @@ endforeach()
 # keyrig play against a real kernel GPIO chip (gpio-sim under qemu; fixture in tests/hal).
 add_test(NAME player.play_gpio_sim
          COMMAND ${CMAKE_COMMAND} -E env
-                 "KR_GPIO_SIM_EXTRA=$<TARGET_FILE:keyrig> ${CMAKE_CURRENT_SOURCE_DIR}/gpio-show.json ${CMAKE_CURRENT_SOURCE_DIR}/gpio-rig.json"
+                 "KR_GPIO_SIM_EXTRA=$<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples/eyes-and-valve.json ${PROJECT_SOURCE_DIR}/examples/rigs/gpio-led-valve-board.json"
                  ${PROJECT_SOURCE_DIR}/tests/hal/gpio_sim/run.sh ${CMAKE_BINARY_DIR}/gpio-sim
                  ${CMAKE_CURRENT_SOURCE_DIR}/gpio_play_check.sh)
 set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)

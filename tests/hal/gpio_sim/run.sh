@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs a test program inside Debian's kernel under qemu with a gpio-sim chip "keyrig-sim"
-# (16 lines) at /dev/gpiochip0, and returns the program's result.
+# (32 lines) at /dev/gpiochip0, and returns the program's result.
 #   run.sh OUT TEST_PROGRAM [ARGS...]      (OUT: prepared by prepare.sh)
 # Inside, KR_GPIO_SIM_LINES is the folder of the chip's sim_gpioN attributes.
 # KR_GPIO_SIM_EXTRA (optional): more files for /test next to the program (programs among them
@@ -35,7 +35,7 @@ insmod /modules/gpio-sim-oot.ko
 mount -t configfs configfs /sys/kernel/config
 D=/sys/kernel/config/gpio-sim/keyrig
 mkdir \$D \$D/bank0 \$D/bank0/line9
-echo 16 > \$D/bank0/num_lines
+echo 32 > \$D/bank0/num_lines
 echo keyrig-sim > \$D/bank0/label
 echo START_BTN > \$D/bank0/line9/name
 echo 1 > \$D/live
