@@ -81,7 +81,8 @@ std::string emit(const show::clip_storage<q16_16>& clip, const std::string& ns, 
     o << "inline constexpr ::kr::core::track_desc tracks[] = {\n";
     for (const auto& d : clip.tracks) {
         o << "    {::kr::core::channel_type::" << channel_type_name(d.type) << ", " << mode(d.channel_mode) << ", "
-          << d.first_key << "u, " << d.key_count << "u},\n";
+          << d.first_key << "u, " << d.key_count << "u, ::kr::core::extrapolation::"
+          << (d.extend == core::extrapolation::linear ? "linear" : "constant") << "},\n";
     }
     o << "};\ninline constexpr unsigned track_count = " << clip.tracks.size() << ";\n\n";
     // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.

@@ -17,6 +17,42 @@ core::ease_spec<U> to_spec(const ease_model& e) {
     return s;
 }
 
+// Linear extrapolation goes on along a direction (dt, dv) kept in the first key's in handle and
+// the last key's out handle (which no segment uses). The direction is Blender's: by the end
+// key's own interpolation — step holds, linear continues the end segment's slope, anything
+// else follows the key's handle (the auto handles of an end key are flat: it holds).
+template <typename Shape>
+void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
+    using V = decltype(shapes[0].in_dv);
+    const std::size_t n = ch.keys.size();
+    if (n < 2) {
+        shapes[0].in_dt = shapes[0].out_dt = 0; // one key: nothing to follow
+        return;
+    }
+    const key_model& first = ch.keys[0];
+    const key_model& second = ch.keys[1];
+    const key_model& last = ch.keys[n - 1];
+    const key_model& before_last = ch.keys[n - 2];
+    auto set = [](core::micros& dt, V& dv, double seconds, double value) {
+        dt = core::micros_from_seconds(seconds);
+        dv = core::from_double<V>(value);
+    };
+    switch (first.mode) {
+    case core::interp::step:
+    case core::interp::nearest: set(shapes[0].in_dt, shapes[0].in_dv, 0, 0); break;
+    case core::interp::linear: set(shapes[0].in_dt, shapes[0].in_dv, first.t - second.t, first.v[0] - second.v[0]); break;
+    default: break; // the in handle as given (or computed)
+    }
+    switch (last.mode) {
+    case core::interp::step:
+    case core::interp::nearest: set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, 0, 0); break;
+    case core::interp::linear:
+        set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, last.t - before_last.t, last.v[0] - before_last.v[0]);
+        break;
+    default: break; // the out handle as given (or computed)
+    }
+}
+
 } // namespace
 
 template <typename V>
@@ -49,6 +85,10 @@ clip_storage<V> build_clip(const show_model& show) {
             }
             core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
                                       d.key_count);
+            d.extend = ch.extend;
+            if (ch.extend == core::extrapolation::linear) {
+                prepare_extrapolation(ch, clip.scalar_shapes.data() + d.first_key);
+            }
             break;
         case core::channel_type::vec3:
             d.first_key = static_cast<std::uint32_t>(clip.vec3_keys.size());

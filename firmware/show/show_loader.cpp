@@ -158,7 +158,7 @@ private:
             error(ptr, "a channel must be an object, found " + type_name(j));
             return ch;
         }
-        check_fields(j, ptr, {"name", "type", "interp", "ease", "keys", "description"});
+        check_fields(j, ptr, {"name", "type", "interp", "ease", "extrapolate", "keys", "description"});
         if (!j.contains("name")) {
             error(ptr, "missing \"name\"");
         } else if (!j["name"].is_string() || j["name"].get<std::string>().empty()) {
@@ -189,6 +189,19 @@ private:
             if (auto m = name_in(j["interp"], ptr + "/interp", std::string("interp for a ") + type_word(ch.type) + " channel",
                                  interp_names, allowed_interps)) {
                 ch.mode = *m;
+            }
+        }
+        if (j.contains("extrapolate")) {
+            static const std::map<std::string_view, core::extrapolation> extends = {
+                {"constant", core::extrapolation::constant}, {"linear", core::extrapolation::linear}};
+            if (auto e = name_in(j["extrapolate"], ptr + "/extrapolate", "extrapolation", extends, {"constant", "linear"})) {
+                if (*e == core::extrapolation::linear && ch.type != core::channel_type::scalar) {
+                    error(ptr + "/extrapolate", "\"extrapolate\": \"linear\" is for scalar channels; vec3 and quat hold their end keys");
+                } else if (*e == core::extrapolation::linear && ch.mode == core::interp::bezier_n) {
+                    error(ptr + "/extrapolate", "\"extrapolate\": \"linear\" does not apply to a bezier_n channel");
+                } else {
+                    ch.extend = *e;
+                }
             }
         }
         std::optional<ease_model> channel_ease;

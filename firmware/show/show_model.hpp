@@ -36,6 +36,7 @@ struct channel_model {
     std::string name;
     core::channel_type type = core::channel_type::scalar;
     core::interp mode = core::interp::linear; ///< channel default (bezier_n: channel-wide)
+    core::extrapolation extend = core::extrapolation::constant; ///< "extrapolate" (scalar channels)
     std::vector<key_model> keys;
 };
 

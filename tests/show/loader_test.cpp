@@ -296,3 +296,60 @@ TEST_F(ShowFilesOnDisk, FileOverTheSizeLimit) {
 }
 
 } // namespace
+
+namespace {
+
+// Linear extrapolation, by Blender's rule per end key, worked out by hand.
+const char* extrapolated_show = R"({"keyrig": 1, "channels": [
+  {"name": "lin", "type": "scalar", "interp": "linear", "extrapolate": "linear",
+   "keys": [{"t": 1, "v": 0}, {"t": 2, "v": 10}, {"t": 3, "v": 4}]},
+  {"name": "bez", "type": "scalar", "interp": "bezier", "extrapolate": "linear",
+   "keys": [{"t": 1, "v": 5, "in": [-0.5, -2], "out": [0.3, 1]}, {"t": 2, "v": 8, "in": [-0.25, 0.5], "out": [0.4, 3]}]},
+  {"name": "stp", "type": "scalar", "interp": "step", "extrapolate": "linear",
+   "keys": [{"t": 1, "v": 7}, {"t": 2, "v": 9}]},
+  {"name": "held", "type": "scalar", "interp": "linear",
+   "keys": [{"t": 1, "v": 0}, {"t": 2, "v": 10}]}]})";
+
+template <typename V>
+std::vector<double> sample_all(const kr::show::show_model& show, double seconds) {
+    const auto clip = kr::show::build_clip<V>(show);
+    std::vector<kr::core::track_cursor> cursors(clip.tracks.size());
+    std::vector<kr::core::channel_sample<V>> out(clip.tracks.size());
+    kr::core::sample_clip(clip.view(), kr::core::micros_from_seconds(seconds), std::span(cursors), std::span(out));
+    std::vector<double> values;
+    for (const auto& s : out) {
+        values.push_back(kr::core::to_double(s.scalar));
+    }
+    return values;
+}
+
+TEST(ShowExtrapolation, LinearFollowsEachEndKeysInterpolation) {
+    const auto r = load(extrapolated_show);
+    ASSERT_TRUE(r.show) << (r.problems.empty() ? "" : r.problems[0].to_string());
+    // lin: slope 10/s before the first key, −6/s after the last. bez: along the first key's in
+    // handle (−2 over −0.5 s: 4/s) and the last key's out handle (3 over 0.4 s: 7.5/s). stp:
+    // holds. held (no "extrapolate"): holds.
+    const std::vector<std::pair<double, std::vector<double>>> expected = {
+        {0.0, {-10, 5 - 4, 7, 0}}, {-2.5, {-35, 5 - 14, 7, 0}}, {4.5, {4 - 9, 8 + 18.75, 9, 10}}, {2.5, {7, 8 + 3.75, 9, 10}}};
+    for (const auto& [t, values] : expected) {
+        const auto d = sample_all<double>(*r.show, t);
+        const auto f = sample_all<float>(*r.show, t);
+        const auto q = sample_all<kr::core::q16_16>(*r.show, t);
+        for (std::size_t c = 0; c < values.size(); ++c) {
+            EXPECT_NEAR(d[c], values[c], 1e-9) << "double, channel " << c << " at " << t;
+            EXPECT_NEAR(f[c], values[c], 1e-4) << "float, channel " << c << " at " << t;
+            EXPECT_NEAR(q[c], values[c], 1e-3) << "Q16.16, channel " << c << " at " << t;
+        }
+    }
+}
+
+TEST(ShowExtrapolation, OnlyForScalarChannelsAndNamedValues) {
+    expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "vec3", "extrapolate": "linear",
+                    "keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [1, 1, 1]}]}]})"),
+                 "/channels/0/extrapolate", "for scalar channels");
+    expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "extrapolate": "cyclic",
+                    "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}]})"),
+                 "/channels/0/extrapolate", "unknown extrapolation \"cyclic\"");
+}
+
+} // namespace

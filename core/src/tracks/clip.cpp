@@ -32,9 +32,29 @@ P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value
 
 // Scalar and vec3 tracks share everything but Bézier handles (scalar only) and the prepared
 // 1/span fast path: P is the point type (V or vec3<V>), Key its key type.
+// v + dv·elapsed/dt: the straight line through a key along (dt, dv), for linear extrapolation.
+template <typename V>
+V along(V v, V dv, micros dt, micros elapsed) {
+    if (dt == 0) {
+        return v; // no direction: hold
+    }
+    if constexpr (is_fixed_v<V>) {
+        // |elapsed/dt| may be large: the 64-bit product, rounded, saturated.
+        const auto neg = (elapsed < 0) != (dt < 0);
+        const micros e = elapsed < 0 ? -elapsed : elapsed, d = dt < 0 ? -dt : dt;
+        const auto raw = static_cast<std::int64_t>(dv.raw());
+        const std::int64_t whole = (e / d) * raw;
+        const std::int64_t part = detail::muldiv_round(dv.raw(), e % d, d);
+        const std::int64_t step = whole + part;
+        return v + V::from_raw(detail::saturate32(neg ? -step : step));
+    } else {
+        return v + dv * static_cast<V>(static_cast<double>(elapsed) / static_cast<double>(dt));
+    }
+}
+
 template <typename V, typename P, typename Key, typename Shape>
 P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp channel_mode, micros t,
-                     track_cursor& cursor) {
+                     track_cursor& cursor, extrapolation extend = extrapolation::constant) {
     const auto n = static_cast<std::uint32_t>(keys.size());
     if (n == 0) {
         return P{};
@@ -51,12 +71,18 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
     }
     const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
     const Key& k = keys[i];
+    constexpr bool is_scalar = std::is_same_v<P, V>;
     if (t <= k.t || i + 1 == n) {
+        if constexpr (is_scalar) {
+            if (extend == extrapolation::linear && t != k.t) {
+                return t < k.t ? along(k.v, shapes[0].in_dv, shapes[0].in_dt, t - k.t)
+                               : along(k.v, shapes[n - 1].out_dv, shapes[n - 1].out_dt, t - k.t);
+            }
+        }
         return k.v; // before the first key, exactly at a key, or after the last
     }
     const Key& k1 = keys[i + 1];
     const micros elapsed = t - k.t;
-    constexpr bool is_scalar = std::is_same_v<P, V>;
     if constexpr (is_scalar && !is_fixed_v<V>) {
         // The common case first: a multiply by the prepared 1/span instead of a division.
         if (k.mode == interp::linear) {
@@ -90,9 +116,9 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
 
 template <typename V>
 V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes,
-                      interp channel_mode, micros t, track_cursor& cursor) noexcept {
+                      interp channel_mode, micros t, track_cursor& cursor, extrapolation extend) noexcept {
     KR_ASSERT(shapes.size() >= keys.size());
-    return sample_point_track<V, V>(keys, shapes.data(), channel_mode, t, cursor);
+    return sample_point_track<V, V>(keys, shapes.data(), channel_mode, t, cursor, extend);
 }
 
 template <typename V>
@@ -151,7 +177,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                         ++seg, ++k; // the next segment, if t is in it (checked below)
                     }
                     if (seg + 1 == d.key_count) {
-                        if (k->t <= t) { // at or after the last key: hold
+                        if (k->t <= t && d.extend == extrapolation::constant) { // at or after the last key: hold
                             cursor[c].segment = seg;
                             sample[c].scalar = k->v;
                             break;
@@ -165,7 +191,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
             }
             sample[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
                                                    clip.scalar_shapes.subspan(d.first_key, d.key_count),
-                                                   d.channel_mode, t, cursor[c]);
+                                                   d.channel_mode, t, cursor[c], d.extend);
             break;
         }
         case channel_type::vec3:
@@ -181,7 +207,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
 
 #define KR_INSTANTIATE(V)                                                                          \
     template V sample_scalar_track(std::span<const scalar_key<V>>, std::span<const scalar_shape<V>>, interp,    \
-                                   micros, track_cursor&) noexcept;                                \
+                                   micros, track_cursor&, extrapolation) noexcept;                 \
     template vec3<V> sample_vec3_track(std::span<const vec3_key<V>>, interp, micros, track_cursor&) noexcept; \
     template void sample_clip(const clip_view<V>&, micros, std::span<track_cursor>,                \
                               std::span<channel_sample<V>>) noexcept;

@@ -19,4 +19,9 @@ enum class interp : std::uint8_t {
 
 enum class channel_type : std::uint8_t { scalar, vec3, quat };
 
+/// Before the first key and after the last: hold the end value (constant), or go on in a
+/// straight line (linear: scalar channels only; the slope is prepared into the first key's in
+/// handle and the last key's out handle, see docs/show-format.md).
+enum class extrapolation : std::uint8_t { constant, linear };
+
 } // namespace kr::core

@@ -23,6 +23,7 @@ struct track_desc {
     interp channel_mode = interp::linear;
     std::uint32_t first_key = 0;
     std::uint32_t key_count = 0;
+    extrapolation extend = extrapolation::constant; ///< scalar tracks: beyond the end keys
 };
 
 template <typename V>
@@ -50,7 +51,8 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
 /// One track alone (what sample_clip does per channel).
 template <typename V>
 [[nodiscard]] V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes,
-                                    interp channel_mode, micros t, track_cursor& cursor) noexcept;
+                                    interp channel_mode, micros t, track_cursor& cursor,
+                                    extrapolation extend = extrapolation::constant) noexcept;
 template <typename V>
 [[nodiscard]] vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
                                         track_cursor& cursor) noexcept;
