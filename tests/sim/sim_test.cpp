@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "actuator_models.hpp"
@@ -155,10 +155,21 @@ TEST(SimReport, WritesTheTraceTheReportAndThePlots) {
     EXPECT_EQ(h.find("<script"), std::string::npos);
     EXPECT_EQ(h.find("http://"), h.find("http://www.w3.org/2000/svg"));
     EXPECT_EQ(h.find("https://"), std::string::npos);
-    const std::regex plot("<svg[^>]*data-output=\"(arm|puff)\"");
-    EXPECT_EQ(std::distance(std::sregex_iterator(h.begin(), h.end(), plot), std::sregex_iterator()), 2);
-    const std::regex line("<polyline[^>]*class=\"envelope\" points=\"[0-9.]+,[0-9.]+ [0-9.]+");
-    EXPECT_TRUE(std::regex_search(h, line));
+    // (Plain searches: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.)
+    auto count = [&](const std::string& needle) {
+        std::size_t n = 0;
+        for (std::size_t at = h.find(needle); at != std::string::npos; at = h.find(needle, at + 1)) {
+            ++n;
+        }
+        return n;
+    };
+    EXPECT_EQ(count("class=\"plot\" data-output=\"arm\""), 1u);
+    EXPECT_EQ(count("class=\"plot\" data-output=\"puff\""), 1u);
+    const std::string line = "class=\"envelope\" points=\"";
+    const std::size_t at = h.find(line);
+    ASSERT_NE(at, std::string::npos);
+    const std::string points = h.substr(at + line.size(), h.find('"', at + line.size()) - at - line.size());
+    EXPECT_GT(std::count(points.begin(), points.end(), ','), 10) << "a line with points";
     EXPECT_NE(h.find("class=\"tracking\""), std::string::npos);
     EXPECT_NE(h.find("class=\"key\""), std::string::npos);
     EXPECT_NE(h.find("<table id=\"summary\">"), std::string::npos);
