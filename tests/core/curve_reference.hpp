@@ -30,9 +30,12 @@ inline real bezier(point k0, point out, point k1, point in, real t) {
     real h1 = out.t, h2 = -in.t;
     real d1 = out.v, d2 = in.v;
     const real len = k1.t - k0.t;
-    if (h1 + h2 > len) {
-        const real fac = len / (h1 + h2);
-        h1 *= fac, h2 *= fac, d1 *= fac, d2 *= fac;
+    // Blender's BKE_fcurve_correct_bezpart: each handle on its own, no longer than the segment.
+    if (h1 > len) {
+        d1 *= len / h1, h1 = len;
+    }
+    if (h2 > len) {
+        d2 *= len / h2, h2 = len;
     }
     const real x[4] = {k0.t, k0.t + h1, k1.t - h2, k1.t};
     const real y[4] = {k0.v, k0.v + d1, k1.v + d2, k1.v};
@@ -93,7 +96,7 @@ inline real ease_in(ease e, real s, real back, real amplitude, real period) {
     case ease::cubic: return s * s * s;
     case ease::quart: return s * s * s * s;
     case ease::quint: return s * s * s * s * s;
-    case ease::expo: return s == 0 ? 0 : std::pow(2.0L, 10 * s - 10);
+    case ease::expo: return (std::pow(2.0L, 10 * s - 10) - 1 / 1024.0L) / (1 - 1 / 1024.0L); // continuous (Blender)
     case ease::circ: return 1 - std::sqrt(1 - s * s);
     case ease::back: return (back + 1) * s * s * s - back * s * s;
     case ease::bounce: return 1 - bounce_out(1 - s);

@@ -88,6 +88,29 @@ double sample_at(const scalar_track_data<V>& d, micros t, interp channel = inter
 
 // ---- Bézier time curves ----------------------------------------------------------------
 
+// Where both handles reach the full segment, x(u) has a flat point and the curve a vertical
+// tangent in time: there the value is defined only as well as the time is, for keyrig and for
+// the long-double reference alike. Such a value passes when it lies between the reference's at
+// t ± dt (dt: the number type's precision in time), within the tolerance.
+template <typename F>
+::testing::AssertionResult near_in_time(double got, F reference, ref::real t, ref::real dt, double tolerance) {
+    const double at = static_cast<double>(reference(t));
+    if (std::abs(got - at) <= tolerance) {
+        return ::testing::AssertionSuccess();
+    }
+    const double a = static_cast<double>(reference(t - dt)), b = static_cast<double>(reference(t + dt));
+    if (got >= std::min(a, b) - tolerance && got <= std::max(a, b) + tolerance) {
+        return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure() << "got " << got << ", the reference says " << at << " (" << a << " … " << b
+                                         << " within ±" << static_cast<double>(dt) << " s), tolerance " << tolerance;
+}
+
+template <typename V>
+ref::real time_precision() {
+    return std::is_same_v<V, double> ? 1e-12L : (std::is_same_v<V, float> ? 1e-6L : 1e-5L);
+}
+
 template <typename V>
 void bezier_matches_reference() {
     test_rng rng(101);
@@ -106,8 +129,9 @@ void bezier_matches_reference() {
         const double range = std::max({v0, v1, v0 + out_dv, v1 + in_dv}) - std::min({v0, v1, v0 + out_dv, v1 + in_dv});
         for (int i = 0; i <= 50; ++i) {
             const micros t = keys[0].t + (keys[1].t - keys[0].t) * i / 50;
-            const double expected = static_cast<double>(ref::bezier(k0, out, k1, in, ref::real(t) / 1e6L));
-            ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * std::max(range, 1.0) + 1e-9)
+            const auto reference = [&](ref::real ts) { return ref::bezier(k0, out, k1, in, ts); };
+            ASSERT_TRUE(near_in_time(sample_at(keys, t), reference, ref::real(t) / 1e6L, time_precision<V>() * len,
+                                     range_tolerance<V>() * std::max(range, 1.0) + 1e-9))
                 << "case " << n << " at step " << i;
         }
     }
@@ -131,10 +155,10 @@ void css_cases() {
         const ref::real x1 = ref::real(keys.shapes[0].out_dt) / 1e6L, x2 = 1 + ref::real(keys.shapes[1].in_dt) / 1e6L;
         for (int i = 0; i <= 200; ++i) {
             const micros t = 1000000LL * i / 200;
-            const double expected = static_cast<double>(ref::css_bezier(x1, c[1], x2, c[3], ref::real(t) / 1e6L));
+            const auto reference = [&](ref::real ts) { return ref::css_bezier(x1, c[1], x2, c[3], ts); };
             const double got = sample_at(keys, t);
             ASSERT_TRUE(std::isfinite(got));
-            ASSERT_NEAR(got, expected, range_tolerance<V>() * 2)
+            ASSERT_TRUE(near_in_time(got, reference, ref::real(t) / 1e6L, time_precision<V>(), range_tolerance<V>() * 2))
                 << "cubic-bezier(" << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ") at " << t;
         }
     }

@@ -10,3 +10,9 @@ add_test(NAME sim.report_in_chromium
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py $<TARGET_FILE:keyrig>
                  ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/browser-check)
 set_tests_properties(sim.report_in_chromium PROPERTIES TIMEOUT 300)
+
+# Blender → keyrig: Blender's own fcurve.evaluate() against keyrig sample (SKIPPED without Blender).
+add_test(NAME sim.blender_roundtrip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_roundtrip.py $<TARGET_FILE:keyrig>
+                 ${CMAKE_CURRENT_BINARY_DIR}/blender-roundtrip)
+set_tests_properties(sim.blender_roundtrip PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -97,20 +97,23 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
     bezier_segment<V> seg;
     seg.y0 = v0;
     seg.y3 = v1;
-    if (h1 + h2 > len) {
-        // Blender's correction: scale both handles by fac = len / (h1 + h2).
-        const micros total = h1 + h2;
-        seg.x1 = unit_ratio<U>(h1, total);
-        seg.x2 = U(1) - unit_ratio<U>(h2, total);
-        const U fac = unit_ratio<U>(len, total);
-        seg.y1 = v0 + scale(out_dv, fac);
-        seg.y2 = v1 + scale(in_dv, fac);
-    } else {
-        seg.x1 = unit_ratio<U>(h1, len);
-        seg.x2 = U(1) - unit_ratio<U>(h2, len);
-        seg.y1 = v0 + out_dv;
-        seg.y2 = v1 + in_dv;
+    // Blender's correction (BKE_fcurve_correct_bezpart): a handle longer in time than the
+    // segment is scaled toward its key to the segment's length, each handle on its own. With
+    // both control points' times inside [t0, t1], x(u) cannot turn back.
+    V d1 = out_dv, d2 = in_dv;
+    micros l1 = h1, l2 = h2;
+    if (h1 > len) {
+        d1 = scale(out_dv, unit_ratio<U>(len, h1));
+        l1 = len;
     }
+    if (h2 > len) {
+        d2 = scale(in_dv, unit_ratio<U>(len, h2));
+        l2 = len;
+    }
+    seg.x1 = unit_ratio<U>(l1, len);
+    seg.x2 = U(1) - unit_ratio<U>(l2, len);
+    seg.y1 = v0 + d1;
+    seg.y2 = v1 + d2;
     if constexpr (!is_fixed_v<V>) {
         auto& f = seg.fast;
         f.cx = U(3) * seg.x1;

@@ -95,11 +95,15 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_min
     case ease_type::cubic: return x * x * x;
     case ease_type::quart: return (x * x) * (x * x);
     case ease_type::quint: return (x * x) * (x * x) * x;
-    case ease_type::expo:
+    case ease_type::expo: {
         if (x <= U(0)) {
             return U(0);
         }
-        return exp2_unit<V>(times_int<V>(x_minus_1, 10));
+        // 2^(10(x − 1)), lowered by its value 2^−10 at x = 0 and stretched back to reach 1:
+        // continuous at both ends (Penner's original jumps by 2^−10 there), as Blender has it.
+        const U floor = from_double<U>(1.0 / 1024);
+        return (exp2_unit<V>(times_int<V>(x_minus_1, 10)) - floor) * from_double<U>(1024.0 / 1023);
+    }
     case ease_type::circ: return one - sqrt(x_minus_1 * -(x + one)); // 1 − √((1 − x)(1 + x))
     case ease_type::back: {
         // x²((c + 1)x − c) = x³ + c·x²(x − 1); c (up to 4.6 for in_out) is a value, not a unit.

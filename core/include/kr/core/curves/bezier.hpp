@@ -5,8 +5,8 @@
 //    give the control points P0 = (t0, v0), P1 = P0 + out, P2 = (t1, v1) + in, P3 = (t1, v1).
 //    The curve is a function of time: x(u) = t is solved for u, then y(u) is the value, with
 //        B(u) = (1−u)³ P0 + 3(1−u)²u P1 + 3(1−u)u² P2 + u³ P3.
-//    Handles whose time lengths add up to more than the segment are both scaled toward their
-//    keys by len/(|out.dt| + |in.dt|), as Blender does, which keeps x(u) monotonic.
+//    A handle longer in time than the segment is scaled toward its key to the segment's length
+//    (each handle on its own, as Blender's F-curves do), which keeps x(u) monotonic.
 // 2. Degree-n Bézier over a run of control points (the `bezier_n` channel): de Casteljau.
 #pragma once
 

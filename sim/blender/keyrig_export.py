@@ -1,0 +1,152 @@
+"""Blender add-on: export the active object's action as a keyrig show (JSON).
+
+Install: Edit > Preferences > Add-ons > Install… > sim/blender/keyrig_export.py, then
+File > Export > keyrig show (.json). From a script or the command line:
+
+    blender -b scene.blend --python-expr "import keyrig_export; keyrig_export.export_active('show.json')"
+
+(with sim/blender on Blender's Python path, e.g. PYTHONPATH=sim/blender).
+
+Each F-curve becomes a scalar channel, in the F-curve's own units (rotations in radians):
+``location.x``, ``rotation_euler.z``, ``rotation_quaternion.w``, ``scale.y``, a custom property
+``["jaw"]`` as ``jaw``; other paths as ``path[index]``. Times are seconds from the scene's start
+frame (frame_start ↦ 0) at the scene's frame rate. Each key keeps Blender's exact handles
+(absolute points, converted to keyrig's relative (seconds, value) handles; keyrig shortens
+overreaching handles the way Blender does when it evaluates), its interpolation (CONSTANT → step,
+LINEAR → linear, BEZIER → bezier, the easing modes → ease with Blender's type, direction,
+back, amplitude and period) and the curve's extrapolation (LINEAR → "extrapolate": "linear").
+"""
+
+import json
+import math
+
+bl_info = {
+    "name": "keyrig show export",
+    "author": "keyrig",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "File > Export > keyrig show (.json)",
+    "description": "Export the active object's action as a keyrig show",
+    "category": "Import-Export",
+}
+
+EASINGS = {"SINE": "sine", "QUAD": "quad", "CUBIC": "cubic", "QUART": "quart", "QUINT": "quint", "EXPO": "expo",
+           "CIRC": "circ", "BACK": "back", "BOUNCE": "bounce", "ELASTIC": "elastic"}
+AXES = "xyz"
+QUAT_AXES = "wxyz"
+
+
+class ExportError(Exception):
+    pass
+
+
+def channel_name(fcurve):
+    path, index = fcurve.data_path, fcurve.array_index
+    if path.startswith('["') and path.endswith('"]'):
+        return path[2:-2]
+    if path == "rotation_quaternion":
+        return f"{path}.{QUAT_AXES[index]}"
+    if path in ("location", "rotation_euler", "scale", "delta_location", "delta_rotation_euler", "delta_scale"):
+        return f"{path}.{AXES[index]}"
+    return f"{path}[{index}]"
+
+
+def easing_mode(kp):
+    # Blender's AUTO: ease out for the "dynamic" effects, ease in for the rest.
+    if kp.easing == "AUTO":
+        return "out" if kp.interpolation in ("BACK", "BOUNCE", "ELASTIC") else "in"
+    return {"EASE_IN": "in", "EASE_OUT": "out", "EASE_IN_OUT": "in_out"}[kp.easing]
+
+
+def export_fcurve(fcurve, fps, frame_start):
+    """One F-curve as a keyrig scalar channel (a dict ready for JSON)."""
+    if len(fcurve.modifiers) > 0:
+        raise ExportError(f"{fcurve.data_path}[{fcurve.array_index}]: F-curve modifiers are not supported")
+    points = list(fcurve.keyframe_points)
+    if not points:
+        raise ExportError(f"{fcurve.data_path}[{fcurve.array_index}]: no keyframes")
+    keys = []
+    for kp in points:
+        frame, value = kp.co
+        if frame < frame_start:
+            raise ExportError(f"{channel_name(fcurve)}: a key at frame {frame} is before the scene's start frame {frame_start}")
+        key = {"t": (frame - frame_start) / fps, "v": value,
+               # Blender's handles are absolute points; keyrig's are relative to the key.
+               "in": [(kp.handle_left[0] - frame) / fps, kp.handle_left[1] - value],
+               "out": [(kp.handle_right[0] - frame) / fps, kp.handle_right[1] - value]}
+        if kp.interpolation == "CONSTANT":
+            key["interp"] = "step"
+        elif kp.interpolation == "LINEAR":
+            key["interp"] = "linear"
+        elif kp.interpolation == "BEZIER":
+            key["interp"] = "bezier"
+        else:
+            key["interp"] = "ease"
+            ease = {"type": EASINGS[kp.interpolation], "mode": easing_mode(kp)}
+            if kp.interpolation == "BACK":
+                ease["back"] = kp.back
+            if kp.interpolation == "ELASTIC":
+                # Blender's elastic takes its amplitude in value units and its period in frames,
+                # and blends the start of the sine when the amplitude is below the change;
+                # keyrig's elastic is Penner's. Refuse rather than export a different curve.
+                raise ExportError(f"{channel_name(fcurve)}: the key at frame {frame:g} uses ELASTIC easing, "
+                                  "which keyrig does not reproduce yet; use another easing or bake the curve")
+            key["ease"] = ease
+        keys.append(key)
+    channel = {"name": channel_name(fcurve), "type": "scalar", "interp": keys[0]["interp"], "keys": keys}
+    if fcurve.extrapolation == "LINEAR":
+        channel["extrapolate"] = "linear"
+    return channel
+
+
+def export_action(obj, scene):
+    if obj is None or obj.animation_data is None or obj.animation_data.action is None:
+        raise ExportError("the active object has no action to export")
+    fps = scene.render.fps / scene.render.fps_base
+    action = obj.animation_data.action
+    channels = [export_fcurve(fc, fps, scene.frame_start) for fc in action.fcurves]
+    names = [c["name"] for c in channels]
+    if len(set(names)) != len(names):
+        raise ExportError("two F-curves map to the same channel name")
+    return {"keyrig": 1, "name": action.name, "description": f"exported from Blender {obj.name} at {fps:g} fps",
+            "channels": channels}
+
+
+def export_active(path):
+    import bpy
+    show = export_action(bpy.context.view_layer.objects.active, bpy.context.scene)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(show, f, indent=1)
+    return show
+
+
+try:
+    import bpy
+    from bpy_extras.io_utils import ExportHelper
+
+    class EXPORT_OT_keyrig_show(bpy.types.Operator, ExportHelper):
+        """Export the active object's action as a keyrig show"""
+        bl_idname = "export_anim.keyrig_show"
+        bl_label = "Export keyrig show"
+        filename_ext = ".json"
+
+        def execute(self, context):
+            try:
+                export_active(self.filepath)
+            except ExportError as e:
+                self.report({"ERROR"}, str(e))
+                return {"CANCELLED"}
+            return {"FINISHED"}
+
+    def menu_func(self, context):
+        self.layout.operator(EXPORT_OT_keyrig_show.bl_idname, text="keyrig show (.json)")
+
+    def register():
+        bpy.utils.register_class(EXPORT_OT_keyrig_show)
+        bpy.types.TOPBAR_MT_file_export.append(menu_func)
+
+    def unregister():
+        bpy.types.TOPBAR_MT_file_export.remove(menu_func)
+        bpy.utils.unregister_class(EXPORT_OT_keyrig_show)
+except ImportError:  # outside Blender: the module still imports, for tests of its pure parts
+    pass

@@ -1,0 +1,118 @@
+"""Run inside Blender (blender -b --factory-startup --python blender_make_curves.py -- OUT_DIR).
+
+Builds an object whose action has F-curves of every handle type and interpolation keyrig's
+exporter handles, exports it with sim/blender/keyrig_export.py to OUT_DIR/show.json, and writes
+Blender's own evaluation, fcurve.evaluate(frame), at many frames (before, between and after the
+keys) to OUT_DIR/expected.json — the reference the round-trip test compares keyrig with.
+"""
+import json
+import os
+import sys
+
+import bpy
+
+out_dir = sys.argv[sys.argv.index("--") + 1]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "sim", "blender"))
+import keyrig_export  # noqa: E402
+
+scene = bpy.context.scene
+scene.render.fps = 25  # a frame is 40 ms: every tested time is exact in keyrig's µs
+scene.render.fps_base = 1.0
+scene.frame_start = 1
+obj = bpy.data.objects.new("rig", None)
+scene.collection.objects.link(obj)
+bpy.context.view_layer.objects.active = obj
+
+
+def keyed(path, index, frames_values):
+    """Keys (frame, value) on path[index]; returns the F-curve."""
+    for frame, value in frames_values:
+        if path.startswith('["'):
+            obj[path[2:-2]] = value
+            obj.keyframe_insert(path, frame=frame)
+        else:
+            getattr(obj, path)[index] = value
+            obj.keyframe_insert(path, index=index, frame=frame)
+    action = obj.animation_data.action
+    return next(fc for fc in action.fcurves if fc.data_path == path and fc.array_index == index)
+
+
+wave = [(1, 0.0), (13, 10.0), (20, -4.0), (34, 6.0), (49, 6.5)]
+# Bézier with each handle type (the auto types are computed by Blender; keyrig gets the points).
+for name, handle in [("auto", "AUTO"), ("auto_clamped", "AUTO_CLAMPED"), ("vector", "VECTOR")]:
+    obj[name] = 0.0
+    fc = keyed(f'["{name}"]', 0, wave)
+    for kp in fc.keyframe_points:
+        kp.handle_left_type = kp.handle_right_type = handle
+    fc.update()
+# Free and aligned handles, some reaching past the neighbouring key (Blender shortens them).
+obj["free"] = 0.0
+fc = keyed('["free"]', 0, wave)
+for i, kp in enumerate(fc.keyframe_points):
+    kp.handle_left_type = kp.handle_right_type = "FREE"
+    x, y = kp.co
+    kp.handle_left = (x - 3 - 6 * (i % 2), y + 4 - i)
+    kp.handle_right = (x + 9 + 5 * (i % 3), y - 3 + 2 * i)
+obj["aligned"] = 0.0
+fc = keyed('["aligned"]', 0, wave)
+for i, kp in enumerate(fc.keyframe_points):
+    kp.handle_left_type = kp.handle_right_type = "ALIGNED"
+    x, y = kp.co
+    kp.handle_left = (x - 4, y - 2 + i)
+    kp.handle_right = (x + 14, y + (2 - i) * 3.5)
+# Constant and linear.
+for name, ipo in [("constant", "CONSTANT"), ("linear", "LINEAR")]:
+    obj[name] = 0.0
+    fc = keyed(f'["{name}"]', 0, wave)
+    for kp in fc.keyframe_points:
+        kp.interpolation = ipo
+# Every easing type in every direction (segments alternate the directions).
+for ipo in ["SINE", "QUAD", "CUBIC", "QUART", "QUINT", "EXPO", "CIRC", "BOUNCE", "BACK"]:
+    name = "ease_" + ipo.lower()
+    obj[name] = 0.0
+    fc = keyed(f'["{name}"]', 0, wave)
+    for i, kp in enumerate(fc.keyframe_points):
+        kp.interpolation = ipo
+        kp.easing = ["EASE_IN", "EASE_OUT", "EASE_IN_OUT", "AUTO", "EASE_IN"][i]
+        if ipo == "BACK":
+            kp.back = 1.2 + 0.4 * i
+# Location with linear extrapolation: a Bézier end, a linear end; Euler rotation (radians).
+fc = keyed("location", 0, [(1, 0.0), (10, 2.0), (30, -1.0)])
+fc.extrapolation = "LINEAR"
+fc.keyframe_points[0].handle_left_type = "FREE"
+fc.keyframe_points[0].handle_left = (-4, -1.5)
+fc.keyframe_points[2].interpolation = "LINEAR"
+fc.keyframe_points[1].interpolation = "LINEAR"
+fc = keyed("location", 1, [(1, 1.0), (25, 3.0)])
+fc.extrapolation = "LINEAR"
+for kp in fc.keyframe_points:
+    kp.interpolation = "LINEAR"
+keyed("rotation_euler", 2, [(1, 0.0), (15, 1.2), (40, -0.4)])
+# Quaternion rotation: Blender keys and evaluates each component on its own.
+obj.rotation_mode = "QUATERNION"
+for frame, q in [(1, (1, 0, 0, 0)), (18, (0.8, 0.2, -0.3, 0.47)), (44, (0.2, -0.6, 0.5, 0.59))]:
+    obj.rotation_quaternion = q
+    obj.keyframe_insert("rotation_quaternion", frame=frame)
+
+show = keyrig_export.export_active(os.path.join(out_dir, "show.json"))
+frames = [1 - 10 + 0.25 * i for i in range(4 * 70)]  # frames −9 … 60.75
+expected = {"fps": 25, "frame_start": 1, "frames": frames, "curves": {}}
+for fc in obj.animation_data.action.fcurves:
+    expected["curves"][keyrig_export.channel_name(fc)] = [fc.evaluate(f) for f in frames]
+with open(os.path.join(out_dir, "expected.json"), "w") as f:
+    json.dump(expected, f)
+print("keyrig-blender: exported", len(show["channels"]), "channels;", len(frames), "frames evaluated")
+
+# What keyrig cannot reproduce yet is refused, not exported as a different curve.
+other = bpy.data.objects.new("elastic", None)
+scene.collection.objects.link(other)
+other["e"] = 0.0
+other.keyframe_insert('["e"]', frame=1)
+other["e"] = 1.0
+other.keyframe_insert('["e"]', frame=20)
+other.animation_data.action.fcurves[0].keyframe_points[0].interpolation = "ELASTIC"
+try:
+    keyrig_export.export_action(other, scene)
+    print("keyrig-blender: ELASTIC was exported")
+except keyrig_export.ExportError as e:
+    print("keyrig-blender: refused:", e)

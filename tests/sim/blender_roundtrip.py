@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""Blender → keyrig round trip: Blender (headless, Debian's blender) builds F-curves of every
+handle type and interpolation, sim/blender/keyrig_export.py exports them, and `keyrig sample`
+must reproduce Blender's own fcurve.evaluate() at every tested frame within 1e-5 of each
+curve's value range. Without Blender the test is SKIPPED (exit 77) and says why.
+
+  blender_roundtrip.py KEYRIG WORKDIR
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+keyrig, workdir = sys.argv[1:3]
+blender = shutil.which("blender")
+if blender is None:
+    print("SKIPPED: Blender is not installed (apt-get install blender; scripts/setup installs it)")
+    sys.exit(77)
+os.makedirs(workdir, exist_ok=True)
+here = os.path.dirname(os.path.abspath(__file__))
+run = subprocess.run([blender, "-b", "--factory-startup", "--python", os.path.join(here, "blender_make_curves.py"),
+                      "--", workdir], capture_output=True, text=True, timeout=300)
+lines = [l for l in run.stdout.splitlines() if "keyrig-blender" in l or "Error" in l or "Traceback" in l]
+print("\n".join(lines))
+if run.returncode != 0 or not os.path.exists(os.path.join(workdir, "expected.json")):
+    print(run.stdout[-3000:], run.stderr[-3000:])
+    print("FAIL: Blender did not export the curves")
+    sys.exit(1)
+expected = json.load(open(os.path.join(workdir, "expected.json")))
+refused = "keyrig-blender: refused:" in run.stdout and "ELASTIC easing" in run.stdout
+print(("ok  " if refused else "FAIL") + " an ELASTIC key is refused with a message naming the curve and the frame")
+fps, start = expected["fps"], expected["frame_start"]
+times = [(f - start) / fps for f in expected["frames"]]
+at = ",".join(repr(t) for t in times)
+sample = subprocess.run([keyrig, "sample", os.path.join(workdir, "show.json"), "--at", at], capture_output=True, text=True)
+if sample.returncode != 0:
+    print(sample.stderr)
+    print("FAIL: keyrig sample refused the exported show")
+    sys.exit(1)
+rows = [l.split(",") for l in sample.stdout.splitlines()]
+header = rows[0]
+failures = 0
+for name, blender_values in expected["curves"].items():
+    column = header.index(name)
+    ours = [float(r[column]) for r in rows[1:]]
+    span = max(blender_values) - min(blender_values) or 1.0
+    worst, worst_at = 0.0, 0
+    for i, (b, k) in enumerate(zip(blender_values, ours)):
+        if abs(b - k) > worst:
+            worst, worst_at = abs(b - k), i
+    ok = worst <= 1e-5 * span
+    failures += not ok
+    print(f"{'ok  ' if ok else 'FAIL'} {name:22} worst {worst / span:.2e} of its range {span:.4g}"
+          + ("" if ok else f" at frame {expected['frames'][worst_at]}: Blender {blender_values[worst_at]:.6f}, keyrig {ours[worst_at]:.6f}"))
+failures += not refused
+print(f"{len(expected['curves'])} curves, {len(times)} frames each: {failures} failure(s)")
+sys.exit(1 if failures else 0)
