@@ -63,7 +63,7 @@ check "directory refused" stderr_has "is a directory"
 
 head_show=$examples/animatronic-head.json
 run check-rig 0 "$keyrig" check "$head_show" --rig "$examples/animatronic-head.rig.json"
-check "rig summary" stdout_has "ok: 5 outputs"
+check "rig summary" stdout_has "ok: 7 outputs"
 printf '{"keyrig_rig": 1, "rate_hz": 100,\n "devices": [{"name": "bus", "type": "modbus-tcp", "host": "h"}],\n "outputs": [{"channel": "neck", "device": "bus", "register": 3}]}\n' >"$work/rig.json"
 run check-rig-mismatch 2 "$keyrig" check "$head_show" --rig "$work/rig.json"
 check "type mismatch with its place" stderr_has 'rig.json:3:26: /outputs/0/channel: this output needs a scalar channel; "neck" is quat'

@@ -56,7 +56,7 @@ TEST(RigFiles, ExampleRigMatchesTheExampleShow) {
     const auto show = kr::show::load_show_file(examples + "/animatronic-head.json");
     const auto rig = load_rig_file(examples + "/animatronic-head.rig.json");
     ASSERT_TRUE(show.show && rig.rig);
-    EXPECT_EQ(rig.rig->outputs.size(), 5u);
+    EXPECT_EQ(rig.rig->outputs.size(), 7u);
     EXPECT_EQ(rig.rig->rate_hz, 100);
 }
 

@@ -25,7 +25,8 @@ if len(rows) < 20:
     sys.exit(1)
 times_us = [int(r[0]) for r in rows]
 at = ",".join(f"{t / 1e6:.6f}" for t in times_us)
-host = subprocess.run([keyrig, "sample", show, "--numeric", "fixed", "--raw", "--at", at],
+host = subprocess.run([keyrig, "sample", show, "--numeric", "fixed", "--raw", "--at", at,
+                       "--channels", "jaw,brow,eye_rgb,neck,smile"],
                       capture_output=True, text=True, check=True).stdout.splitlines()
 header, host_rows = host[0].split(","), [l.split(",") for l in host[1:]]
 failures = 0

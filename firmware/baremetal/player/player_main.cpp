@@ -11,7 +11,7 @@
 #include "semihosting.hpp"
 #include "show_clip.hpp"
 
-static_assert(show_clip::track_count == 5, "the player expects examples/animatronic-head.json: jaw, brow, eye_rgb, neck, smile");
+static_assert(show_clip::track_count >= 5, "the player expects examples/animatronic-head.json: jaw, brow, eye_rgb, neck, smile, …");
 
 namespace {
 
