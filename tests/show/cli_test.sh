@@ -146,6 +146,13 @@ check "sim says where the report is" stdout_has "report: $work/sim/report.html"
 check "no progress bar when stderr is not a terminal" sh -c "! grep -q 'keyrig sim \[' '$work/err'"
 run sim-no-rig 0 "$keyrig" sim "$demo" --out "$work/sim2"
 check "sim without a rig plots every channel" [ -s "$work/sim2/plots/jaw.svg" ]
+printf '{"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "keys": [{"t": 0, "v": 0}, {"t": 1.5, "v": 1}]}]}' >"$work/short.json"
+if command -v script >/dev/null; then
+    # A terminal (script's pty) and a run over a second (--realtime): the progress bar appears.
+    run sim-progress 0 script -qec "'$keyrig' sim '$work/short.json' --realtime --out '$work/sim4'" /dev/null
+    check "a progress bar on a terminal for a run over a second" stdout_has "keyrig sim [####"
+    check "the bar reaches 100 %" stdout_has "100%"
+fi
 run sim-bad-show 2 "$keyrig" sim "$work/bad.json" --out "$work/sim3"
 check "an invalid show writes no report" [ ! -e "$work/sim3/report.html" ]
 
