@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "kr/core/motion/pan_tilt.hpp"
 
@@ -98,6 +99,10 @@ player::player(const show::show_model& show, const rig::rig_model& rig, std::vec
     for (const rig::output_model& o : rig.outputs) {
         output_binding b{&o, 0, 0, m_axes.size(), 0, 0, rig::digital_output_state(o), 0, false};
         const auto name = std::find(m_clip.names.begin(), m_clip.names.end(), o.channel);
+        if (name == m_clip.names.end()) {
+            // check_rig_against_show reports this to the user; reaching here is a caller's bug.
+            throw std::invalid_argument("rig output " + o.pointer + " drives \"" + o.channel + "\", which the show lacks");
+        }
         b.track = static_cast<std::size_t>(name - m_clip.names.begin());
         const auto dev = std::find_if(rig.devices.begin(), rig.devices.end(),
                                       [&](const rig::device_model& d) { return d.name == o.device; });

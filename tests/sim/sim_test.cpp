@@ -123,7 +123,9 @@ TEST(SimRun, FlagsWhereTheServoCannotKeepUp) {
 TEST(SimRun, ATenMinuteShowRunsInVirtualTime) {
     const char* long_show = R"({"keyrig": 1, "name": "long", "channels": [
       {"name": "arm", "type": "scalar", "interp": "linear", "keys": [{"t": 0, "v": 0}, {"t": 300, "v": 90}, {"t": 600, "v": 0}]}]})";
-    run_fixture f(long_show, step_rig);
+    const char* arm_rig = R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "bench", "type": "sim"}],
+      "outputs": [{"channel": "arm", "device": "bench", "register": 1, "map": {"in": [0, 180], "out": [500, 2500]}}]})";
+    run_fixture f(long_show, arm_rig);
     EXPECT_GE(f.result.time.size(), 60'000u);
     EXPECT_NEAR(f.result.time.back(), 600, 0.05);
     EXPECT_EQ(f.result.loop.late, 0u) << "virtual time is never late";

@@ -39,14 +39,20 @@ V along(V v, V dv, micros dt, micros elapsed) {
         return v; // no direction: hold
     }
     if constexpr (is_fixed_v<V>) {
-        // |elapsed/dt| may be large: the 64-bit product, rounded, saturated.
-        const auto neg = (elapsed < 0) != (dt < 0);
-        const micros e = elapsed < 0 ? -elapsed : elapsed, d = dt < 0 ? -dt : dt;
-        const auto raw = static_cast<std::int64_t>(dv.raw());
-        const std::int64_t whole = (e / d) * raw;
-        const std::int64_t part = detail::muldiv_round(dv.raw(), e % d, d);
-        const std::int64_t step = whole + part;
-        return v + V::from_raw(detail::saturate32(neg ? -step : step));
+        // dv·e/d rounded and saturated, without a 64-bit division (Cortex-M0): both times are
+        // brought into 31 bits together (the ratio kept), then one 64/32 division.
+        const bool negative = (elapsed < 0) != (dt < 0);
+        micros e = elapsed < 0 ? -elapsed : elapsed, d = dt < 0 ? -dt : dt;
+        while (e > INT32_MAX || d > INT32_MAX) {
+            e >>= 1;
+            d >>= 1;
+        }
+        if (d == 0) { // a ratio beyond 2^31: as far as the number type goes
+            const bool up = (dv.raw() > 0) != negative;
+            return dv.raw() == 0 ? v : V::from_raw(up ? INT32_MAX : INT32_MIN);
+        }
+        const std::int32_t step = detail::muldiv_round(dv.raw(), e, d);
+        return v + V::from_raw(negative ? detail::saturate32(-static_cast<std::int64_t>(step)) : step);
     } else {
         return v + dv * static_cast<V>(static_cast<double>(elapsed) / static_cast<double>(dt));
     }

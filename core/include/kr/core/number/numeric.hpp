@@ -43,7 +43,8 @@ template <typename V>
 
 namespace detail {
 
-/// round(x · num / den) for den > 0, |num| ≤ den·4 and |x| < 2^31, without 64-bit division.
+/// round(x · num / den) for den > 0 and |x| < 2^31, without 64-bit division; results beyond
+/// int32 saturate. Spans over 31 bits are halved together first, which needs |num| < den·2^31.
 constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64_t den) noexcept {
     // Reduce the time span to 32 bits first (keeps the ratio to ~2^−31 relative).
     while (den > INT32_MAX || num > INT32_MAX || num < -INT32_MAX) {
