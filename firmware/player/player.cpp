@@ -383,12 +383,37 @@ bool player::axes_settled() const noexcept {
     return true;
 }
 
-void player::write_outputs(core::micros now, bool digital_safe) noexcept {
+void player::begin_frames() noexcept {
     for (output_sink* s : m_sinks) {
         if (s != nullptr) {
             s->begin_frame();
         }
     }
+}
+
+void player::put_level(output_sink& sink, const output_binding& o) noexcept {
+    if (o.model->kind == rig::output_kind::coil) {
+        sink.set_coil(static_cast<std::uint8_t>(o.model->target.unit), static_cast<std::uint16_t>(o.model->coil), o.level);
+    } else {
+        sink.set_line(o.line_index, o.level);
+    }
+}
+
+void player::put_words(output_sink& sink, const axis_binding& a) noexcept {
+    const auto unit = static_cast<std::uint8_t>(a.target->unit);
+    const auto address = static_cast<std::uint16_t>(a.target->address);
+    sink.set_register(unit, address, a.written.words.word[0]);
+    if (a.written.words.count == 2) {
+        sink.set_register(unit, static_cast<std::uint16_t>(address + 1), a.written.words.word[1]);
+    }
+}
+
+bool player::is_digital(const output_binding& o) noexcept {
+    return o.model->kind == rig::output_kind::coil || o.model->kind == rig::output_kind::line;
+}
+
+void player::write_outputs(core::micros now, bool digital_safe) noexcept {
+    begin_frames();
     for (axis_binding& a : m_axes) {
         a.written = map_axis(a);
     }
@@ -397,67 +422,42 @@ void player::write_outputs(core::micros now, bool digital_safe) noexcept {
         if (sink == nullptr) {
             continue;
         }
-        if (o.model->kind == rig::output_kind::coil || o.model->kind == rig::output_kind::line) {
+        if (is_digital(o)) {
             const double big = std::numeric_limits<double>::max();
             const double value = digital_safe ? (o.model->safe_level ? big : -big) : o.digital_value;
             o.level = o.digital.update(value, now);
-            if (o.model->kind == rig::output_kind::coil) {
-                sink->set_coil(static_cast<std::uint8_t>(o.model->target.unit), static_cast<std::uint16_t>(o.model->coil), o.level);
-            } else {
-                sink->set_line(o.line_index, o.level);
-            }
+            put_level(*sink, o);
             continue;
         }
         for (std::size_t i = 0; i < o.axis_count; ++i) {
-            const axis_binding& a = m_axes[o.first_axis + i];
-            const auto unit = static_cast<std::uint8_t>(a.target->unit);
-            const auto address = static_cast<std::uint16_t>(a.target->address);
-            sink->set_register(unit, address, a.written.words.word[0]);
-            if (a.written.words.count == 2) {
-                sink->set_register(unit, static_cast<std::uint16_t>(address + 1), a.written.words.word[1]);
-            }
+            put_words(*sink, m_axes[o.first_axis + i]);
         }
     }
 }
 
 void player::write_estop_outputs() noexcept {
-    for (output_sink* s : m_sinks) {
-        if (s != nullptr) {
-            s->begin_frame();
-        }
-    }
+    begin_frames();
     for (output_binding& o : m_outputs) {
         output_sink* sink = m_sinks[o.sink];
         if (sink == nullptr) {
             continue;
         }
         const rig::estop_action action = o.model->estop;
-        if (o.model->kind == rig::output_kind::coil || o.model->kind == rig::output_kind::line) {
+        if (is_digital(o)) {
             if (action == rig::estop_action::off) {
                 o.level = false;
             } else if (action == rig::estop_action::safe) {
                 o.level = o.model->safe_level;
             }
-            if (o.model->kind == rig::output_kind::coil) {
-                sink->set_coil(static_cast<std::uint8_t>(o.model->target.unit), static_cast<std::uint16_t>(o.model->coil), o.level);
-            } else {
-                sink->set_line(o.line_index, o.level);
-            }
+            put_level(*sink, o);
             continue;
         }
         for (std::size_t i = 0; i < o.axis_count; ++i) {
             axis_binding& a = m_axes[o.first_axis + i];
-            const hal::modbus::encoded_words w =
-                action == rig::estop_action::off
-                    ? hal::modbus::encode(a.target->off_word, a.target->format, a.target->order)
-                    : map_axis(a).words;
-            a.written.words = w;
-            const auto unit = static_cast<std::uint8_t>(a.target->unit);
-            const auto address = static_cast<std::uint16_t>(a.target->address);
-            sink->set_register(unit, address, w.word[0]);
-            if (w.count == 2) {
-                sink->set_register(unit, static_cast<std::uint16_t>(address + 1), w.word[1]);
-            }
+            a.written.words = action == rig::estop_action::off
+                                  ? hal::modbus::encode(a.target->off_word, a.target->format, a.target->order)
+                                  : map_axis(a).words;
+            put_words(*sink, a);
         }
     }
 }

@@ -153,6 +153,10 @@ private:
     void targets_safe() noexcept;
     void move_axes() noexcept;
     [[nodiscard]] bool axes_settled() const noexcept;
+    void begin_frames() noexcept;
+    static void put_level(output_sink& sink, const output_binding& o) noexcept;
+    static void put_words(output_sink& sink, const axis_binding& a) noexcept;
+    static bool is_digital(const output_binding& o) noexcept;
     void write_outputs(core::micros now, bool digital_safe) noexcept;
     void write_estop_outputs() noexcept;
     void publish_all() noexcept;

@@ -10,29 +10,8 @@
 #include "kr/core/tracks/clip.hpp"
 #include "../support/mixed_clip.hpp"
 #include "../support/test_rng.hpp"
+#include "../support/allocation_counter.hpp"
 
-// ---- allocation counting for this test program ---------------------------------------------
-// volatile: otherwise GCC may move the read of the counter past the sampled calls.
-static volatile long g_allocations = 0;
-void* operator new(std::size_t n) {
-    g_allocations = g_allocations + 1;
-    if (void* p = std::malloc(n ? n : 1)) {
-        return p;
-    }
-    std::abort();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-extern "C" {
-void* __real_malloc(std::size_t);
-void* __wrap_malloc(std::size_t n) {
-    g_allocations = g_allocations + 1;
-    return __real_malloc(n);
-}
-}
 
 namespace {
 using namespace kr::core;
@@ -171,23 +150,23 @@ long allocations_for_a_million_samples() {
     track_cursor cursors[mixed_clip<V>::track_count];
     channel_sample<V> out[mixed_clip<V>::track_count];
     double checksum = 0;
-    const long before = g_allocations;
+    const long before = kr::test::allocations();
     for (int i = 0; i < 1000000; ++i) {
         // Forward at 1 kHz with a seek every 1000 samples.
         const micros t = (i % 1000 == 999) ? (i * 7919LL) % 4500000 : (i * 1000LL) % 4500000;
         sample_clip(view, t, std::span<track_cursor>(cursors), std::span<channel_sample<V>>(out));
         checksum += to_double(out[0].scalar);
     }
-    const long count = g_allocations - before;
+    const long count = kr::test::allocations() - before;
     EXPECT_TRUE(std::isfinite(checksum));
     return count;
 }
 
 TEST(Sampler, NoHeapUseOverAMillionSamples) {
     // The counter itself works: a vector allocates.
-    const long probe = g_allocations;
+    const long probe = kr::test::allocations();
     { std::vector<int> v(10); (void)v; }
-    ASSERT_GT(g_allocations, probe);
+    ASSERT_GT(kr::test::allocations(), probe);
     EXPECT_EQ(allocations_for_a_million_samples<double>(), 0);
     EXPECT_EQ(allocations_for_a_million_samples<float>(), 0);
     EXPECT_EQ(allocations_for_a_million_samples<q16_16>(), 0);

@@ -17,35 +17,12 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks, free_port, tcp_open, wait  # noqa: E402
+
 keyrig, slave_script, examples, workdir = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait(predicate, seconds):
-    deadline = time.time() + seconds
-    while time.time() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
-
-
-def tcp_open(port):
-    with socket.socket() as s:
-        return s.connect_ex(("127.0.0.1", port)) == 0
+check = Checks()
 
 
 rig = json.load(open(os.path.join(examples, "animatronic-head.rig.json")))
@@ -127,5 +104,4 @@ for c, component in enumerate(eyes):
 if devices.get("board", {}).get("dropped", 1) == 0:
     steps = [abs(b - a) for a, b in zip(jaw, jaw[1:])]
     check(max(steps) <= 27 + 1, f"the jaw never moved faster than 120°/s: largest step {max(steps)} µs per tick")
-print("PASS" if not failures else f"{len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+check.finish()

@@ -22,21 +22,12 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks, free_port  # noqa: E402
+
 keyrig, slave_script, workdir, case = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
-failures = []
-
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+check = Checks()
 
 
 RATE = 100
@@ -165,5 +156,4 @@ if case == "stall":
 else:
     check(board.get("dropped", 0) <= 5, f"a healthy slave drops (almost) nothing: {board.get('dropped')}")
 
-print("PASS" if not failures else f"{len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+check.finish()

@@ -12,27 +12,8 @@
 #include "show_loader.hpp"
 #include "sim_clock.hpp"
 #include "tick_loop.hpp"
+#include "../support/allocation_counter.hpp"
 
-static volatile long g_allocations = 0;
-void* operator new(std::size_t n) {
-    g_allocations = g_allocations + 1;
-    if (void* p = std::malloc(n ? n : 1)) {
-        return p;
-    }
-    std::abort();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-extern "C" {
-void* __real_malloc(std::size_t);
-void* __wrap_malloc(std::size_t n) {
-    g_allocations = g_allocations + 1;
-    return __real_malloc(n);
-}
-}
 
 namespace {
 
@@ -101,10 +82,14 @@ TEST(PlayerAllocation, TheTickLoopAllocatesNothingOverAMinuteAt1kHz) {
     kr::player::tick_loop loop(clock, p, 1000);
     std::atomic<bool> stop{false};
     p.request_start();
-    const long before = g_allocations;
+    const long before = kr::test::allocations();
     loop.run(stop, 65'000'000, [](const kr::player::loop_stats&) {}); // then asked to stop
-    const long during = g_allocations - before;
+    const long during = kr::test::allocations() - before;
     EXPECT_EQ(during, 0);
+    const long probe = kr::test::allocations();
+    auto* counted = new int(1); // the counter does count: a test that could not fail proves nothing
+    EXPECT_GT(kr::test::allocations(), probe);
+    delete counted;
     EXPECT_EQ(p.state(), kr::player::player_state::done);
     EXPECT_GE(loop.stats().ticks, 60'000u);
     EXPECT_GE(bus.registers, 60'000u * 7) << "jaw, 3 eyes, pan (2 words), tilt every tick";

@@ -16,19 +16,16 @@ import subprocess
 import sys
 import zlib
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import Checks  # noqa: E402
+
 keyrig, examples, workdir = sys.argv[1:4]
 chromium = shutil.which("chromium") or "/usr/bin/chromium"
 if not os.path.exists(chromium):
     print("FAIL: chromium is not installed (scripts/setup installs it)")
     sys.exit(1)
 os.makedirs(workdir, exist_ok=True)
-failures = []
-
-
-def check(ok, message):
-    if not ok:
-        failures.append(message)
-        print("FAIL:", message)
+check = Checks()
 
 
 def browse(url, profile, *extra):
@@ -87,5 +84,4 @@ if os.path.exists(shot):
     colours = set(raw[i:i + 3] for i in range(0, min(len(raw), 4_000_000), 97))
     check(len(colours) > 20, f"the screenshot is not blank: {len(colours)} colours sampled")
     print(f"screenshot {shot}: {width}×{height}")
-print("PASS" if not failures else f"{len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+check.finish()

@@ -1,0 +1,41 @@
+"""Small helpers shared by keyrig's end-to-end test scripts: a failure list that every check
+adds to (the script exits 1 if it is not empty), free TCP ports, and waiting for readiness."""
+import socket
+import sys
+import time
+
+
+class Checks:
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, condition, message):
+        """Records a failure (and prints it) when `condition` is false; returns the condition."""
+        if not condition:
+            self.failures.append(message)
+            print("FAIL:", message)
+        return condition
+
+    def finish(self):
+        print("PASS" if not self.failures else f"{len(self.failures)} failure(s)")
+        sys.exit(1 if self.failures else 0)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def tcp_open(port):
+    with socket.socket() as s:
+        return s.connect_ex(("127.0.0.1", port)) == 0
+
+
+def wait(predicate, seconds):
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
