@@ -24,6 +24,7 @@ const char* interp_name(core::interp m) {
     case core::interp::linear: return "linear";
     case core::interp::bezier: return "bezier";
     case core::interp::bezier_n: return "bezier_n";
+    case core::interp::components: return "components";
     case core::interp::catmull_rom: return "catmull_rom";
     case core::interp::ease: return "ease";
     case core::interp::slerp: return "slerp";

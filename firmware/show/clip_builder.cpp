@@ -102,6 +102,11 @@ clip_storage<V> build_clip(const show_model& show) {
             }
             break;
         case core::channel_type::quat: {
+            if (ch.mode == core::interp::components) {
+                d.first_key = static_cast<std::uint32_t>(ch.components_first); // a track index
+                d.key_count = 0;
+                break;
+            }
             d.first_key = static_cast<std::uint32_t>(clip.quat_keys.size());
             for (const key_model& k : ch.keys) {
                 core::quat_key<U> key;

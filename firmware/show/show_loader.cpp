@@ -101,7 +101,9 @@ public:
         std::map<std::string, std::string> names;
         for (std::size_t c = 0; c < channels.size(); ++c) {
             const std::string ptr = "/channels/" + std::to_string(c);
-            channel_model ch = parse_channel(channels[c], ptr);
+            channel_model ch = channels[c].is_object() && channels[c].contains("components")
+                                   ? parse_components_channel(channels[c], ptr, show.channels)
+                                   : parse_channel(channels[c], ptr);
             if (!ch.name.empty()) {
                 const auto [it, inserted] = names.emplace(ch.name, ptr);
                 if (!inserted) {
@@ -114,6 +116,70 @@ public:
     }
 
 private:
+    // A quat channel made of four scalar channels (w, x, y, z) listed just before it in that
+    // order: each component keeps its own curve and the four are normalised per sample — how
+    // Blender evaluates quaternion rotations.
+    channel_model parse_components_channel(const json& j, const std::string& ptr, const std::vector<channel_model>& before) {
+        channel_model ch;
+        check_fields(j, ptr, {"name", "type", "components", "description"});
+        if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
+            error(j.contains("name") ? ptr + "/name" : ptr, "\"name\" must be a non-empty string");
+        } else {
+            ch.name = j["name"].get<std::string>();
+        }
+        if (!j.contains("type") || j["type"] != "quat") {
+            error(j.contains("type") ? ptr + "/type" : ptr, "a channel with \"components\" must have \"type\": \"quat\"");
+            return ch;
+        }
+        ch.type = core::channel_type::quat;
+        ch.mode = core::interp::components;
+        const json& names = j["components"];
+        const std::string cp = ptr + "/components";
+        if (!names.is_array() || names.size() != 4) {
+            error(cp, "\"components\" must name four scalar channels: [w, x, y, z]");
+            return ch;
+        }
+        std::size_t first = before.size();
+        for (std::size_t i = 0; i < 4; ++i) {
+            const std::string ip = cp + "/" + std::to_string(i);
+            if (!names[i].is_string()) {
+                error(ip, "a component must be a channel name");
+                return ch;
+            }
+            const std::string name = names[i].get<std::string>();
+            const auto it = std::find_if(before.begin(), before.end(), [&](const channel_model& c) { return c.name == name; });
+            if (it == before.end()) {
+                error(ip, "no channel \"" + name + "\" before this one (the components come first)");
+                return ch;
+            }
+            const auto index = static_cast<std::size_t>(it - before.begin());
+            if (it->type != core::channel_type::scalar) {
+                error(ip, "component \"" + name + "\" must be a scalar channel");
+                return ch;
+            }
+            if (i == 0) {
+                first = index;
+            } else if (index != first + i) {
+                error(ip, "the components must be four channels in a row, w, x, y, z: \"" + name +
+                              "\" is not the channel after \"" + names[i - 1].get<std::string>() + "\"");
+                return ch;
+            }
+        }
+        if (first + 4 != before.size()) {
+            error(cp, "the four component channels must come just before this channel");
+            return ch;
+        }
+        ch.components_first = first;
+        // Keys for the show's length and its key markers: the w component's times (not sampled).
+        for (const key_model& k : before[first].keys) {
+            key_model key;
+            key.t = k.t;
+            key.mode = core::interp::components;
+            ch.keys.push_back(key);
+        }
+        return ch;
+    }
+
     std::optional<ease_model> parse_ease(const json& j, const std::string& ptr) {
         if (!j.is_object()) {
             error(ptr, "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));

@@ -15,6 +15,8 @@ frame (frame_start ↦ 0) at the scene's frame rate. Each key keeps Blender's ex
 overreaching handles the way Blender does when it evaluates), its interpolation (CONSTANT → step,
 LINEAR → linear, BEZIER → bezier, the easing modes → ease with Blender's type, direction,
 back, amplitude and period) and the curve's extrapolation (LINEAR → "extrapolate": "linear").
+A quaternion rotation also becomes a quat channel ``orientation`` made of its four component
+channels, normalised per sample as Blender does (for a pan-tilt output in the rig).
 """
 
 import json
@@ -105,6 +107,17 @@ def export_action(obj, scene):
     fps = scene.render.fps / scene.render.fps_base
     action = obj.animation_data.action
     channels = [export_fcurve(fc, fps, scene.frame_start) for fc in action.fcurves]
+    # A quaternion rotation: its four component curves (w, x, y, z in a row), then the
+    # orientation keyrig samples from them — each component on its own curve, normalised, which
+    # is what Blender shows (it does not slerp).
+    quaternion = [c for c in channels if c["name"].startswith("rotation_quaternion.")]
+    if quaternion:
+        if len(quaternion) != 4:
+            raise ExportError("rotation_quaternion needs all four components keyed (w, x, y, z)")
+        quaternion.sort(key=lambda c: QUAT_AXES.index(c["name"][-1]))
+        channels = [c for c in channels if c not in quaternion] + quaternion
+        channels.append({"name": "orientation", "type": "quat", "components": [c["name"] for c in quaternion],
+                         "description": "rotation_quaternion as Blender evaluates it: per component, normalised"})
     names = [c["name"] for c in channels]
     if len(set(names)) != len(names):
         raise ExportError("two F-curves map to the same channel name")

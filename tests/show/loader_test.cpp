@@ -353,3 +353,54 @@ TEST(ShowExtrapolation, OnlyForScalarChannelsAndNamedValues) {
 }
 
 } // namespace
+
+namespace {
+
+// A quaternion from four component curves, normalised per sample (Blender's evaluation).
+TEST(ShowComponents, AQuatChannelFromFourScalarCurvesIsTheirNormalisedValue) {
+    const auto r = load(R"({"keyrig": 1, "channels": [
+      {"name": "q.w", "type": "scalar", "keys": [{"t": 0, "v": 1}, {"t": 2, "v": 0}]},
+      {"name": "q.x", "type": "scalar", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 1}]},
+      {"name": "q.y", "type": "scalar", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 0}]},
+      {"name": "q.z", "type": "scalar", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 0.5}]},
+      {"name": "head", "type": "quat", "components": ["q.w", "q.x", "q.y", "q.z"]}]})");
+    ASSERT_TRUE(r.show) << (r.problems.empty() ? "" : r.problems[0].to_string());
+    // At 0.5 s the components are (0.75, 0.25, 0, 0.125): |q| = √0.640625.
+    const double n = std::sqrt(0.75 * 0.75 + 0.25 * 0.25 + 0.125 * 0.125);
+    const double expected[4] = {0.75 / n, 0.25 / n, 0, 0.125 / n};
+    auto check = [&](auto tag, double tolerance) {
+        using V = decltype(tag);
+        const auto clip = kr::show::build_clip<V>(*r.show);
+        std::vector<kr::core::track_cursor> cursors(clip.tracks.size());
+        std::vector<kr::core::channel_sample<V>> out(clip.tracks.size());
+        kr::core::sample_clip(clip.view(), 500000, std::span(cursors), std::span(out));
+        const auto q = out[4].rot;
+        EXPECT_NEAR(kr::core::to_double(q.w), expected[0], tolerance);
+        EXPECT_NEAR(kr::core::to_double(q.x), expected[1], tolerance);
+        EXPECT_NEAR(kr::core::to_double(q.y), expected[2], tolerance);
+        EXPECT_NEAR(kr::core::to_double(q.z), expected[3], tolerance);
+    };
+    check(double{}, 1e-12);
+    check(float{}, 1e-6);
+    check(kr::core::q16_16{}, 1e-4);
+}
+
+TEST(ShowComponents, TheComponentsAreFourScalarChannelsInARowJustBefore) {
+    const std::string w = R"({"name": "w", "type": "scalar", "keys": [{"t": 0, "v": 1}]},)";
+    const std::string x = R"({"name": "x", "type": "scalar", "keys": [{"t": 0, "v": 0}]},)";
+    const std::string y = R"({"name": "y", "type": "scalar", "keys": [{"t": 0, "v": 0}]},)";
+    const std::string z = R"({"name": "z", "type": "scalar", "keys": [{"t": 0, "v": 0}]},)";
+    auto show = [](const std::string& channels) { return R"({"keyrig": 1, "channels": [)" + channels + "]}"; };
+    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "z", "y"]})")),
+                   "/channels/4/components/2", "not the channel after \"x\"");
+    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "nope"]})")),
+                   "/channels/4/components/3", "no channel \"nope\" before this one");
+    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "vec3", "components": ["w", "x", "y", "z"]})")),
+                   "/channels/4/type", "must have \"type\": \"quat\"");
+    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y"]})")),
+                   "/channels/4/components", "four scalar channels");
+    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "z"], "keys": []})")),
+                   "/channels/4/keys", "unknown field");
+}
+
+} // namespace

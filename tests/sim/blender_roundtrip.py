@@ -53,6 +53,18 @@ for name, blender_values in expected["curves"].items():
     failures += not ok
     print(f"{'ok  ' if ok else 'FAIL'} {name:22} worst {worst / span:.2e} of its range {span:.4g}"
           + ("" if ok else f" at frame {expected['frames'][worst_at]}: Blender {blender_values[worst_at]:.6f}, keyrig {ours[worst_at]:.6f}"))
+# The orientation channel: Blender's four component curves, normalised (what Blender shows).
+components = [expected["curves"][f"rotation_quaternion.{a}"] for a in "wxyz"]
+columns = [header.index(f"orientation.{a}") for a in "wxyz"]
+worst = 0.0
+for i in range(len(times)):
+    q = [c[i] for c in components]
+    n = sum(v * v for v in q) ** 0.5
+    for a in range(4):
+        worst = max(worst, abs(float(rows[1 + i][columns[a]]) - q[a] / n))
+ok = worst <= 1e-5
+failures += not ok
+print(f"{'ok  ' if ok else 'FAIL'} orientation (normalised components) worst {worst:.2e}")
 failures += not refused
 print(f"{len(expected['curves'])} curves, {len(times)} frames each: {failures} failure(s)")
 sys.exit(1 if failures else 0)

@@ -32,6 +32,16 @@ P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value
 
 // Scalar and vec3 tracks share everything but Bézier handles (scalar only) and the prepared
 // 1/span fast path: P is the point type (V or vec3<V>), Key its key type.
+// A value as the unit type (Q16.16 → Q3.29 in fixed point; the same type in floating point).
+template <typename U, typename V>
+U to_unit(V v) {
+    if constexpr (is_fixed_v<V>) {
+        return U::convert(v);
+    } else {
+        return static_cast<U>(v);
+    }
+}
+
 // v + dv·elapsed/dt: the straight line through a key along (dt, dv), for linear extrapolation.
 template <typename V>
 V along(V v, V dv, micros dt, micros elapsed) {
@@ -205,6 +215,15 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                                               cursor[c]);
             break;
         case channel_type::quat:
+            if (d.channel_mode == interp::components) {
+                // Four scalar tracks sampled earlier in this loop (first_key is the w track's
+                // index): each component on its own curve, then normalised — Blender's way.
+                using U = unit_t<V>;
+                const channel_sample<V>* w = sample + d.first_key;
+                sample[c].rot = normalized(quat<U>{to_unit<U>(w[0].scalar), to_unit<U>(w[1].scalar),
+                                                   to_unit<U>(w[2].scalar), to_unit<U>(w[3].scalar)});
+                break;
+            }
             sample[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursor[c]);
             break;
         }

@@ -15,6 +15,7 @@ enum class interp : std::uint8_t {
     ease,        ///< an easing curve between the two keys (see easing.hpp)
     slerp,       ///< spherical linear (quat)
     nlerp,       ///< normalised linear (quat)
+    components,  ///< channel-wide (quat): four scalar tracks w, x, y, z, normalised (Blender's way)
 };
 
 enum class channel_type : std::uint8_t { scalar, vec3, quat };

@@ -18,6 +18,10 @@ namespace kr::core {
 
 /// One channel: its type, its channel-wide mode (only bezier_n is channel-wide; otherwise each
 /// key's mode applies) and where its keys start in the clip's array of that type.
+///
+/// A quat track with channel_mode interp::components is built from four scalar tracks (w, x,
+/// y, z) that come before it in the clip: first_key is the w track's index; its own keys (if
+/// any) are not sampled.
 struct track_desc {
     channel_type type = channel_type::scalar;
     interp channel_mode = interp::linear;
