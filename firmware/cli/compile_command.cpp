@@ -52,7 +52,8 @@ std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX"
 std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
 std::string ease(const core::ease_spec<q3_29>& e) {
     return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) + ", ::kr::core::ease_mode::" +
-           ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " + u29(e.period) + "}";
+           ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " + u29(e.period) +
+           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + "}";
 }
 
 bool valid_identifier(const std::string& s) {

@@ -14,6 +14,7 @@ core::ease_spec<U> to_spec(const ease_model& e) {
     s.back = core::from_double<U>(e.back);
     s.amplitude = core::from_double<U>(e.amplitude);
     s.period = core::from_double<U>(e.period);
+    s.style = e.style;
     return s;
 }
 

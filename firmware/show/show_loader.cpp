@@ -185,7 +185,7 @@ private:
             error(ptr, "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
             return std::nullopt;
         }
-        check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period"});
+        check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period", "style"});
         ease_model e;
         bool good = true;
         if (!j.contains("type")) {
@@ -214,7 +214,20 @@ private:
         };
         param("back", e.back, 0, 3);
         param("amplitude", e.amplitude, 0, 3);
-        param("period", e.period, 0.05, 3);
+        param("period", e.period, 0.01, 3);
+        if (j.contains("style")) {
+            static const std::map<std::string_view, core::elastic_style> styles = {
+                {"penner", core::elastic_style::penner}, {"blender", core::elastic_style::blender}};
+            if (auto st = name_in(j["style"], ptr + "/style", "elastic style", styles, {"penner", "blender"})) {
+                if (e.type != core::ease_type::elastic) {
+                    error(ptr + "/style", "\"style\" is for elastic easing only");
+                    good = false;
+                }
+                e.style = *st;
+            } else {
+                good = false;
+            }
+        }
         return good ? std::optional(e) : std::nullopt;
     }
 
@@ -306,6 +319,15 @@ private:
                 previous_t = key.t;
             }
             ch.keys.push_back(key);
+        }
+        if (ch.type != core::channel_type::scalar) {
+            for (std::size_t k = 0; k < ch.keys.size(); ++k) {
+                if (ch.keys[k].mode == core::interp::ease && ch.keys[k].ease.style == core::elastic_style::blender) {
+                    error(ptr + "/keys/" + std::to_string(k) + "/ease/style",
+                          "Blender's elastic (\"style\": \"blender\") is for scalar channels");
+                    break;
+                }
+            }
         }
         compute_auto_handles(ch);
         return ch;

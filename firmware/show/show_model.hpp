@@ -18,6 +18,7 @@ struct ease_model {
     double back = 1.70158;
     double amplitude = 1.0;
     double period = 0.3;
+    core::elastic_style style = core::elastic_style::penner;
 };
 
 struct key_model {

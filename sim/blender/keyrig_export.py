@@ -14,7 +14,7 @@ frame (frame_start ↦ 0) at the scene's frame rate. Each key keeps Blender's ex
 (absolute points, converted to keyrig's relative (seconds, value) handles; keyrig shortens
 overreaching handles the way Blender does when it evaluates), its interpolation (CONSTANT → step,
 LINEAR → linear, BEZIER → bezier, the easing modes → ease with Blender's type, direction,
-back, amplitude and period) and the curve's extrapolation (LINEAR → "extrapolate": "linear").
+back, and for ELASTIC Blender's own style with amplitude and period made relative to the segment) and the curve's extrapolation (LINEAR → "extrapolate": "linear").
 A quaternion rotation also becomes a quat channel ``orientation`` made of its four component
 channels, normalised per sample as Blender does (for a pan-tilt output in the rig).
 """
@@ -88,11 +88,25 @@ def export_fcurve(fcurve, fps, frame_start):
             if kp.interpolation == "BACK":
                 ease["back"] = kp.back
             if kp.interpolation == "ELASTIC":
-                # Blender's elastic takes its amplitude in value units and its period in frames,
-                # and blends the start of the sine when the amplitude is below the change;
-                # keyrig's elastic is Penner's. Refuse rather than export a different curve.
-                raise ExportError(f"{channel_name(fcurve)}: the key at frame {frame:g} uses ELASTIC easing, "
-                                  "which keyrig does not reproduce yet; use another easing or bake the curve")
+                # Blender's amplitude is in value units and its period in frames: keyrig's are
+                # relative to the segment (its change and its length).
+                index = points.index(kp)
+                if index + 1 < len(points):
+                    nxt = points[index + 1]
+                    change = nxt.co[1] - value
+                    length = nxt.co[0] - frame
+                    where = f"{channel_name(fcurve)}: the ELASTIC key at frame {frame:g}"
+                    if change == 0 and kp.amplitude > 0:
+                        raise ExportError(f"{where} swings on a segment without change; keyrig cannot express that")
+                    relative = kp.amplitude / abs(change) if change else 0.0
+                    if relative > 3:
+                        raise ExportError(f"{where}: its amplitude is {relative:.3g}× the change (keyrig allows up to 3×)")
+                    # Blender's default for a zero period: 0.3 of the segment (0.45 for in_out).
+                    default = 0.45 if ease["mode"] == "in_out" else 0.3
+                    period = (kp.period if kp.period > 0 else default * length) / length
+                    if not 0.01 <= period <= 3:
+                        raise ExportError(f"{where}: its period is {period:.3g} of the segment (keyrig allows 0.01 … 3)")
+                    ease.update({"style": "blender", "amplitude": relative, "period": period})
             key["ease"] = ease
         keys.append(key)
     channel = {"name": channel_name(fcurve), "type": "scalar", "interp": keys[0]["interp"], "keys": keys}

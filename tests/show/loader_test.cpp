@@ -404,3 +404,30 @@ TEST(ShowComponents, TheComponentsAreFourScalarChannelsInARowJustBefore) {
 }
 
 } // namespace
+
+namespace {
+
+// Blender's elastic (checked against Blender itself in tests/sim/blender_roundtrip.py) gives
+// the same curve in float and fixed point as in double.
+TEST(ShowEasing, BlenderElasticAgreesAcrossNumberTypes) {
+    const auto r = load(R"({"keyrig": 1, "channels": [{"name": "e", "type": "scalar", "interp": "ease", "keys": [
+      {"t": 0, "v": 0, "ease": {"type": "elastic", "mode": "in", "amplitude": 0.08, "period": 0.3, "style": "blender"}},
+      {"t": 0.5, "v": 10, "ease": {"type": "elastic", "mode": "out", "amplitude": 1.43, "period": 0.4, "style": "blender"}},
+      {"t": 0.8, "v": -4, "ease": {"type": "elastic", "mode": "in_out", "amplitude": 1.5, "period": 0.15, "style": "blender"}},
+      {"t": 1.4, "v": 6, "interp": "linear"}]}]})");
+    ASSERT_TRUE(r.show) << (r.problems.empty() ? "" : r.problems[0].to_string());
+    double swing = 0;
+    for (int i = 0; i <= 1400; ++i) {
+        const double t = i / 1000.0;
+        const double d = sample_all<double>(*r.show, t)[0];
+        swing = std::max(swing, std::abs(d));
+        EXPECT_NEAR(sample_all<float>(*r.show, t)[0], d, 1e-4) << "float at " << t;
+        EXPECT_NEAR(sample_all<kr::core::q16_16>(*r.show, t)[0], d, 2e-3) << "Q16.16 at " << t;
+    }
+    EXPECT_GT(swing, 10.0) << "it overshoots, as elastic does";
+    expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "e", "type": "scalar", "interp": "ease",
+                       "keys": [{"t": 0, "v": 0, "ease": {"type": "sine", "style": "blender"}}, {"t": 1, "v": 1}]}]})"),
+                   "/channels/0/keys/0/ease/style", "for elastic easing only");
+}
+
+} // namespace

@@ -67,7 +67,7 @@ for name, ipo in [("constant", "CONSTANT"), ("linear", "LINEAR")]:
     for kp in fc.keyframe_points:
         kp.interpolation = ipo
 # Every easing type in every direction (segments alternate the directions).
-for ipo in ["SINE", "QUAD", "CUBIC", "QUART", "QUINT", "EXPO", "CIRC", "BOUNCE", "BACK"]:
+for ipo in ["SINE", "QUAD", "CUBIC", "QUART", "QUINT", "EXPO", "CIRC", "BOUNCE", "BACK", "ELASTIC"]:
     name = "ease_" + ipo.lower()
     obj[name] = 0.0
     fc = keyed(f'["{name}"]', 0, wave)
@@ -76,6 +76,11 @@ for ipo in ["SINE", "QUAD", "CUBIC", "QUART", "QUINT", "EXPO", "CIRC", "BOUNCE",
         kp.easing = ["EASE_IN", "EASE_OUT", "EASE_IN_OUT", "AUTO", "EASE_IN"][i]
         if ipo == "BACK":
             kp.back = 1.2 + 0.4 * i
+        if ipo == "ELASTIC":  # below and above the change, default and explicit periods
+            # changes 10, −14, 10, 0.5: amplitudes below the change (blended), above it on a
+            # falling and on a rising segment, and zero
+            kp.amplitude = [0.8, 20.0, 15.0, 0.0, 2.0][i]
+            kp.period = [4.1, 3.0, 2.0, 6.0, 5.0][i]
 # Location with linear extrapolation: a Bézier end, a linear end; Euler rotation (radians).
 fc = keyed("location", 0, [(1, 0.0), (10, 2.0), (30, -1.0)])
 fc.extrapolation = "LINEAR"
@@ -110,9 +115,9 @@ other["e"] = 0.0
 other.keyframe_insert('["e"]', frame=1)
 other["e"] = 1.0
 other.keyframe_insert('["e"]', frame=20)
-other.animation_data.action.fcurves[0].keyframe_points[0].interpolation = "ELASTIC"
+other.animation_data.action.fcurves[0].modifiers.new("CYCLES")
 try:
     keyrig_export.export_action(other, scene)
-    print("keyrig-blender: ELASTIC was exported")
+    print("keyrig-blender: a modifier was exported")
 except keyrig_export.ExportError as e:
     print("keyrig-blender: refused:", e)

@@ -28,8 +28,8 @@ if run.returncode != 0 or not os.path.exists(os.path.join(workdir, "expected.jso
     print("FAIL: Blender did not export the curves")
     sys.exit(1)
 expected = json.load(open(os.path.join(workdir, "expected.json")))
-refused = "keyrig-blender: refused:" in run.stdout and "ELASTIC easing" in run.stdout
-print(("ok  " if refused else "FAIL") + " an ELASTIC key is refused with a message naming the curve and the frame")
+refused = "keyrig-blender: refused:" in run.stdout and "modifiers are not supported" in run.stdout
+print(("ok  " if refused else "FAIL") + " an F-curve with a modifier is refused with a message naming the curve")
 fps, start = expected["fps"], expected["frame_start"]
 times = [(f - start) / fps for f in expected["frames"]]
 at = ",".join(repr(t) for t in times)

@@ -140,8 +140,58 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_min
     return x;
 }
 
+// Blender's elastic (BLI_easing_elastic_ease_*), normalised by the change: x is the phase
+// (τ in Blender: s − 1 for in, −s for out, 2s − 1 for in_out), a the amplitude relative to the
+// change, p the period relative to the segment, σ the sign of the change.
 template <typename V>
-unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) {
+unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<V> r, bool falling) {
+    using U = unit_t<V>;
+    const U one(1), zero(0);
+    const U a = spec.amplitude, p = spec.period;
+    U x = -r; // the phase τ ∈ (−1, 0) (in, out) or (−1, 1) (in_out)
+    if (spec.mode == ease_mode::out) {
+        x = -s;
+    } else if (spec.mode == ease_mode::in_out) {
+        x = s - r; // 2s − 1
+    }
+    U f = one;  // Blender's f: the swing's scale
+    U shift;    // Blender's s, relative
+    U amp = one; // the amplitude over the change (signed)
+    if (a < one) {
+        shift = p * from_double<U>(0.25);
+        // elastic_blend: the amplitude's share of the change, blended to 1 at the key.
+        f = a;
+        const U ax = abs(x);
+        if (ax < shift) {
+            const U l = ax / shift; // < 1: ax < shift
+            f = f * l + (one - l);
+        }
+    } else {
+        shift = p * from_double<U>(1 / 6.283185307179586) * asin(one / a);
+        amp = a;
+        if (falling) {
+            shift = -shift;
+            amp = -a;
+        }
+    }
+    const V two_pi_over_p = value_over_unit<V>(from_double<V>(6.283185307179586), p);
+    auto swing = [&](U phase) { // amp·2^(10τ)·sin((τ − s)·2π/p)
+        return amp * exp2_unit<V>(times_int<V>(phase, 10)) * sin_unit<V>(scale(two_pi_over_p, phase - shift));
+    };
+    switch (spec.mode) {
+    case ease_mode::in: return -(f * swing(x));
+    case ease_mode::out: return one + f * swing(x);
+    case ease_mode::in_out:
+        if (x < zero) {
+            return -(f * from_double<U>(0.5)) * swing(x);
+        }
+        return one + f * from_double<U>(0.5) * swing(-x);
+    }
+    return s;
+}
+
+template <typename V>
+unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span, bool falling) {
     using U = unit_t<V>;
     if (elapsed <= 0) {
         return U(0);
@@ -152,6 +202,9 @@ unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span
     const U one(1);
     const U s = unit_ratio<U>(elapsed, span);
     const U r = unit_ratio<U>(span - elapsed, span); // 1 − s, formed directly
+    if (spec.type == ease_type::elastic && spec.style == elastic_style::blender) {
+        return blender_elastic<V>(spec, s, r, falling);
+    }
     switch (spec.mode) {
     case ease_mode::in: return ease_in<V>(spec, s, -r, false);
     case ease_mode::out: return one - ease_in<V>(spec, r, -s, false);
@@ -169,17 +222,17 @@ unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span
 } // namespace
 
 template <typename V>
-unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) noexcept {
+unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span, bool falling) noexcept {
     if constexpr (std::is_same_v<V, float>) {
-        const ease_spec<double> wide{spec.type, spec.mode, spec.back, spec.amplitude, spec.period};
-        return static_cast<float>(progress<double>(wide, elapsed, span));
+        const ease_spec<double> wide{spec.type, spec.mode, spec.back, spec.amplitude, spec.period, spec.style};
+        return static_cast<float>(progress<double>(wide, elapsed, span, falling));
     } else {
-        return progress<V>(spec, elapsed, span);
+        return progress<V>(spec, elapsed, span, falling);
     }
 }
 
-template float ease_progress<float>(const ease_spec<float>&, micros, micros) noexcept;
-template double ease_progress<double>(const ease_spec<double>&, micros, micros) noexcept;
-template q3_29 ease_progress<q16_16>(const ease_spec<q3_29>&, micros, micros) noexcept;
+template float ease_progress<float>(const ease_spec<float>&, micros, micros, bool) noexcept;
+template double ease_progress<double>(const ease_spec<double>&, micros, micros, bool) noexcept;
+template q3_29 ease_progress<q16_16>(const ease_spec<q3_29>&, micros, micros, bool) noexcept;
 
 } // namespace kr::core

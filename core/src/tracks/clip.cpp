@@ -117,7 +117,7 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
         }
     case interp::ease:
         if constexpr (is_scalar) {
-            return lerp(k.v, k1.v, ease_progress<V>(shapes[i].ease, elapsed, span));
+            return lerp(k.v, k1.v, ease_progress<V>(shapes[i].ease, elapsed, span, k1.v < k.v));
         } else {
             return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
         }

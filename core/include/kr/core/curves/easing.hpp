@@ -6,7 +6,13 @@
 //   out     1 − in(1 − s)
 //   in_out  in(2s)/2 below s = ½, 1 − in(2 − 2s)/2 above (back's overshoot × 1.525 here, as
 //           Penner and Blender do, so the in_out dip matches the single-sided one)
-// expo is exactly 0 at s = 0 and 1 at s = 1 (the formula alone misses by 2^−10).
+// expo is (2^(10s − 10) − 2^−10)/(1 − 2^−10): exactly 0 at s = 0 and 1 at s = 1, continuous
+// (Penner's formula alone jumps by 2^−10 there), as Blender has it.
+// elastic with style `blender` is Blender's own variant (blenlib easing), which a show exported
+// from Blender needs: amplitude and period relative to the segment as for Penner's, but an
+// amplitude below 1 scales the swing (blended in near the key, Blender's elastic_blend) instead
+// of meaning 1, `out` is not the mirror of `in`, `in_out` measures its phase in whole segments,
+// and the shape of a falling segment differs from a rising one (Blender keeps the change's sign).
 #pragma once
 
 #include <cstdint>
@@ -17,6 +23,7 @@ namespace kr::core {
 
 enum class ease_type : std::uint8_t { sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic };
 enum class ease_mode : std::uint8_t { in, out, in_out };
+enum class elastic_style : std::uint8_t { penner, blender };
 
 template <typename U>
 struct ease_spec {
@@ -25,6 +32,7 @@ struct ease_spec {
     U back = from_double<U>(1.70158);  ///< back: overshoot (1.70158 ≈ 10 % dip)
     U amplitude = from_double<U>(1.0); ///< elastic: peak amplitude (≤ 1 means 1)
     U period = from_double<U>(0.3);    ///< elastic: period as a fraction of the segment
+    elastic_style style = elastic_style::penner;
 };
 
 /// f(s) at s = elapsed/span (span > 0; s is clamped to [0, 1]) for the value family V.
@@ -32,6 +40,8 @@ struct ease_spec {
 /// full precision near the end of the segment. float is computed in double (elastic's angle
 /// reaches 2π/period and would otherwise lose float's last digits).
 template <typename V>
-[[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span) noexcept;
+/// `falling`: the segment's value decreases (only Blender's elastic looks at it).
+[[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span,
+                                      bool falling = false) noexcept;
 
 } // namespace kr::core
