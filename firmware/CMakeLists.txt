@@ -32,7 +32,7 @@ target_link_libraries(kr_player PUBLIC kr_rig kr::hal kr::hal_modbus)
 kr_target_flags(kr_player)
 
 # Opening a rig's real devices (Modbus, GPIO, sim) for keyrig play.
-add_library(kr_rig_devices STATIC player/rig_devices.cpp)
+add_library(kr_rig_devices STATIC player/rig_devices.cpp player/simulated_device.cpp)
 target_link_libraries(kr_rig_devices PUBLIC kr_player kr::hal_gpiod kr::hal_sim)
 kr_target_flags(kr_rig_devices)
 

@@ -5,11 +5,9 @@
 #include <memory>
 
 #include "actuator_models.hpp"
-#include "direct_sink.hpp"
 #include "posix_clock.hpp"
 #include "sim_clock.hpp"
-#include "sim_outputs.hpp"
-#include "sim_register_bus.hpp"
+#include "simulated_device.hpp"
 
 namespace kr::sim {
 namespace {
@@ -79,14 +77,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     std::vector<std::unique_ptr<player::output_sink>> sinks;
     std::vector<player::output_sink*> raw;
     for (const rig::device_model& d : rig.devices) {
-        auto bus = std::make_shared<hal::sim::sim_register_bus>(clock);
-        for (int u = 0; u < 256; ++u) {
-            bus->add_unit(static_cast<std::uint8_t>(u));
-        }
-        const std::size_t lines = player::player::line_offsets(rig, d.name).size();
-        auto bank = std::make_shared<hal::sim::sim_digital_outputs>(clock, lines);
-        sinks.push_back(std::make_unique<player::direct_sink>(bus.get(), lines ? bank.get() : nullptr,
-                                                              std::vector<std::shared_ptr<void>>{bus, bank}));
+        sinks.push_back(player::simulate_device(rig, d.name, clock).sink);
         raw.push_back(sinks.back().get());
     }
     player::triggers no_inputs; // nobody presses buttons in a simulation: it starts at once

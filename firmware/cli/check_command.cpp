@@ -16,25 +16,12 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--rig", *rig_file, "Rig file (JSON): checked alone and against the show");
     cmd->callback([&run, file, rig_file] {
         run = [file, rig_file] {
-            const show::load_result r = show::load_show_file(*file);
-            std::vector<show::diagnostic> problems = r.problems;
-            std::size_t outputs = 0;
-            if (!rig_file->empty()) {
-                const rig::load_result rr = rig::load_rig_file(*rig_file);
-                problems.insert(problems.end(), rr.problems.begin(), rr.problems.end());
-                if (rr.rig && r.show) {
-                    const auto cross = rig::check_rig_against_show(*rr.rig, *r.show, rr.text, *rig_file);
-                    problems.insert(problems.end(), cross.begin(), cross.end());
-                }
-                outputs = rr.rig ? rr.rig->outputs.size() : 0;
-            }
-            for (const auto& p : problems) {
-                std::cerr << p.to_string() << "\n";
-            }
-            if (!problems.empty()) {
-                std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s") << "\n";
+            const rig::show_and_rig loaded = rig::load_show_and_rig(*file, *rig_file);
+            if (report_problems(loaded.problems)) {
                 return exit_bad_input;
             }
+            const show::load_result& r = loaded.show;
+            const std::size_t outputs = loaded.rig.rig ? loaded.rig.rig->outputs.size() : 0;
             std::size_t keys = 0;
             double end = 0;
             for (const auto& ch : r.show->channels) {

@@ -4,6 +4,11 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "diagnostic.hpp"
 
 namespace kr::cli {
 
@@ -12,6 +17,20 @@ inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_device_error = 3; ///< a device could not be opened at start
 inline constexpr int exit_estop = 4;        ///< the e-stop tripped (and was not reset)
 inline constexpr int exit_device_fault = 5; ///< a device was lost and its policy stopped the show
+
+/// Prints each problem (FILE:LINE:COL: POINTER: message) and the count with what it means for
+/// the command ("nothing was played"); returns whether there were any.
+inline bool report_problems(const std::vector<show::diagnostic>& problems, const char* consequence = nullptr) {
+    for (const auto& p : problems) {
+        std::cerr << p.to_string() << "\n";
+    }
+    if (problems.empty()) {
+        return false;
+    }
+    std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s")
+              << (consequence ? std::string("; ") + consequence : std::string()) << "\n";
+    return true;
+}
 
 /// Adds the subcommand; `run` is set to the function that executes it once parsed.
 void add_check_command(CLI::App& app, std::function<int()>& run);

@@ -124,21 +124,12 @@ int exit_code_for(const player::player& p) {
 
 int play(const play_options& o) {
     // 1. Everything the user gave us is checked before any hardware is touched.
-    const show::load_result shown = show::load_show_file(o.show_file);
-    std::vector<show::diagnostic> problems = shown.problems;
-    const rig::load_result rigged = rig::load_rig_file(o.rig_file);
-    problems.insert(problems.end(), rigged.problems.begin(), rigged.problems.end());
-    if (shown.show && rigged.rig) {
-        const auto cross = rig::check_rig_against_show(*rigged.rig, *shown.show, rigged.text, o.rig_file);
-        problems.insert(problems.end(), cross.begin(), cross.end());
-    }
-    for (const auto& p : problems) {
-        std::cerr << p.to_string() << "\n";
-    }
-    if (!problems.empty()) {
-        std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s") << "; nothing was played\n";
+    const rig::show_and_rig loaded = rig::load_show_and_rig(o.show_file, o.rig_file);
+    if (report_problems(loaded.problems, "nothing was played")) {
         return exit_bad_input;
     }
+    const show::load_result& shown = loaded.show;
+    const rig::load_result& rigged = loaded.rig;
     double show_end = 0;
     for (const auto& ch : shown.show->channels) {
         show_end = std::max(show_end, ch.keys.back().t);

@@ -30,25 +30,12 @@ struct sim_cli_options {
 };
 
 int run_sim_command(const sim_cli_options& o) {
-    const show::load_result shown = show::load_show_file(o.show_file);
-    std::vector<show::diagnostic> problems = shown.problems;
-    std::optional<rig::rig_model> rig;
-    if (!o.rig_file.empty()) {
-        const rig::load_result rigged = rig::load_rig_file(o.rig_file);
-        problems.insert(problems.end(), rigged.problems.begin(), rigged.problems.end());
-        if (shown.show && rigged.rig) {
-            const auto cross = rig::check_rig_against_show(*rigged.rig, *shown.show, rigged.text, o.rig_file);
-            problems.insert(problems.end(), cross.begin(), cross.end());
-        }
-        rig = rigged.rig;
-    }
-    for (const auto& p : problems) {
-        std::cerr << p.to_string() << "\n";
-    }
-    if (!problems.empty()) {
-        std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s") << "; nothing was simulated\n";
+    const rig::show_and_rig loaded = rig::load_show_and_rig(o.show_file, o.rig_file);
+    if (report_problems(loaded.problems, "nothing was simulated")) {
         return exit_bad_input;
     }
+    const show::load_result& shown = loaded.show;
+    std::optional<rig::rig_model> rig = loaded.rig.rig;
     if (!rig) {
         rig = sim::default_rig(*shown.show);
     }

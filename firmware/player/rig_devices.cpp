@@ -7,8 +7,7 @@
 #include "modbus_sink.hpp"
 #include "player.hpp"
 #include "sim_inputs.hpp"
-#include "sim_outputs.hpp"
-#include "sim_register_bus.hpp"
+#include "simulated_device.hpp"
 
 namespace kr::player {
 namespace {
@@ -134,19 +133,8 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             break;
         }
         case rig::device_type::sim: {
-            auto bus = std::make_shared<hal::sim::sim_register_bus>(clock);
-            for (const rig::output_model& o : rig.outputs) {
-                if (o.device == d.name) {
-                    for (const rig::register_target* t : {&o.target, &o.pan, &o.tilt, &o.rgb[0]}) {
-                        bus->add_unit(static_cast<std::uint8_t>(t->unit));
-                    }
-                }
-            }
-            const std::size_t line_count = player::line_offsets(rig, d.name).size();
-            auto lines = std::make_shared<hal::sim::sim_digital_outputs>(clock, line_count);
             if (drives) {
-                out.sinks[i] = std::make_unique<direct_sink>(bus.get(), line_count ? lines.get() : nullptr,
-                                                             std::vector<std::shared_ptr<void>>{bus, lines});
+                out.sinks[i] = simulate_device(rig, d.name, clock).sink;
             }
             if (!input_lines.empty()) {
                 unsigned highest = 0;

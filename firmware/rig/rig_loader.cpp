@@ -670,4 +670,19 @@ std::vector<show::diagnostic> check_rig_against_show(const rig_model& rig, const
     return checker.take_problems();
 }
 
+show_and_rig load_show_and_rig(const std::string& show_file, const std::string& rig_file) {
+    show_and_rig r;
+    r.show = show::load_show_file(show_file);
+    r.problems = r.show.problems;
+    if (!rig_file.empty()) {
+        r.rig = load_rig_file(rig_file);
+        r.problems.insert(r.problems.end(), r.rig.problems.begin(), r.rig.problems.end());
+        if (r.show.show && r.rig.rig) {
+            const auto cross = check_rig_against_show(*r.rig.rig, *r.show.show, r.rig.text, rig_file);
+            r.problems.insert(r.problems.end(), cross.begin(), cross.end());
+        }
+    }
+    return r;
+}
+
 } // namespace kr::rig

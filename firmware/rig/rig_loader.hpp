@@ -8,6 +8,7 @@
 
 #include "diagnostic.hpp"
 #include "rig_model.hpp"
+#include "show_loader.hpp"
 #include "show_model.hpp"
 
 namespace kr::rig {
@@ -28,5 +29,14 @@ inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
 /// Problems point into the rig file (`text` is the rig's text, for positions).
 [[nodiscard]] std::vector<show::diagnostic> check_rig_against_show(const rig_model& rig, const show::show_model& show,
                                                                    std::string_view rig_text, const std::string& rig_file);
+
+/// A show and (when `rig_file` is not empty) a rig, each checked alone and then the rig against
+/// the show: every problem of the three checks, in that order.
+struct show_and_rig {
+    show::load_result show;
+    load_result rig;
+    std::vector<show::diagnostic> problems;
+};
+[[nodiscard]] show_and_rig load_show_and_rig(const std::string& show_file, const std::string& rig_file);
 
 } // namespace kr::rig

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "direct_sink.hpp"
+#include "simulated_device.hpp"
 #include "player.hpp"
 #include "rig_loader.hpp"
 #include "show_loader.hpp"
@@ -46,15 +46,10 @@ public:
     sim_rig(const std::string& show_text, const std::string& rig_text, player::player_options options = {})
         : show(show_from(show_text)), rig(rig_from(rig_text)), inputs(clock, 8) {
         for (const rig::device_model& d : rig.devices) {
-            auto bus = std::make_unique<hal::sim::sim_register_bus>(clock);
-            for (int u = 0; u < 256; ++u) {
-                bus->add_unit(static_cast<std::uint8_t>(u));
-            }
-            const std::size_t line_count = player::player::line_offsets(rig, d.name).size();
-            auto lines = std::make_unique<hal::sim::sim_digital_outputs>(clock, line_count);
-            sinks.push_back(std::make_unique<player::direct_sink>(bus.get(), line_count ? lines.get() : nullptr));
-            buses.push_back(std::move(bus));
-            line_banks.push_back(std::move(lines));
+            player::simulated_device sim = player::simulate_device(rig, d.name, clock);
+            buses.push_back(sim.bus);
+            line_banks.push_back(sim.lines);
+            sinks.push_back(std::move(sim.sink));
         }
         // Inputs: start on line 0, stop on 1, e-stop on 2, reset on 3 when the rig has them.
         bind(rig.inputs.start, player::trigger_role::start, 0);
@@ -91,9 +86,9 @@ public:
     rig::rig_model rig;
     hal::sim::sim_clock clock;
     hal::sim::sim_inputs inputs;
-    std::vector<std::unique_ptr<hal::sim::sim_register_bus>> buses;
-    std::vector<std::unique_ptr<hal::sim::sim_digital_outputs>> line_banks;
-    std::vector<std::unique_ptr<player::direct_sink>> sinks;
+    std::vector<std::shared_ptr<hal::sim::sim_register_bus>> buses;
+    std::vector<std::shared_ptr<hal::sim::sim_digital_outputs>> line_banks;
+    std::vector<std::unique_ptr<player::output_sink>> sinks;
     player::triggers trig;
     std::unique_ptr<player::player> the_player;
     std::unique_ptr<player::tick_loop> loop;
