@@ -90,7 +90,7 @@ std::string emit(const show::clip_storage<q16_16>& clip, const std::string& ns, 
     // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.
     o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
     for (const auto& k : clip.scalar_keys) {
-        o << "    {" << us(k.t) << ", " << us(k.t_next) << ", " << v16(k.v) << ", " << v16(k.slope) << ", " << mode(k.mode)
+        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", " << mode(k.mode)
           << "},\n";
     }
     if (clip.scalar_keys.empty()) {

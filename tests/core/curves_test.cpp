@@ -141,6 +141,39 @@ TEST(Bezier, DoubleMatchesReference) { bezier_matches_reference<double>(); }
 TEST(Bezier, FloatMatchesReference) { bezier_matches_reference<float>(); }
 TEST(Bezier, FixedMatchesReference) { bezier_matches_reference<q16_16>(); }
 
+// The solver on its own: u with x(u) = s, judged by x(u) in long double from the Bernstein form
+// (not the power form or the tables the solver uses). Random normalised curves — handles from
+// none to the full segment, both ends flat (x′ = 0) among them — at dense random s, so every
+// piece of the prepared inverse, certified or checked, is hit many times.
+template <typename V>
+void solver_finds_the_root() {
+    using U = unit_t<V>;
+    const long double tolerance = sizeof(U) == sizeof(float) ? 5e-7L : 2e-14L;
+    test_rng rng(303);
+    const double corners[] = {0.0, 1.0};
+    for (int n = 0; n < 240; ++n) {
+        double x1 = rng.uniform(0, 1), x2 = rng.uniform(0, 1);
+        if (n < 4) {
+            x1 = corners[n % 2], x2 = corners[n / 2];
+        } else if (n < 12) {
+            (n % 2 ? x1 : x2) = corners[(n / 2) % 2]; // one end flat or one handle at full length
+        }
+        const micros span = 1000000;
+        const auto seg = make_bezier_segment<V>(0, V(0), us(x1), V(0), span, V(1), us(x2) - span, V(0));
+        const long double lx1 = static_cast<long double>(seg.x1), lx2 = static_cast<long double>(seg.x2);
+        for (int i = 0; i < 4000; ++i) {
+            const U s = static_cast<U>(rng.uniform(0, 1));
+            const long double u = static_cast<long double>(solve_bezier_u(seg, s));
+            const long double x = 3 * (1 - u) * (1 - u) * u * lx1 + 3 * (1 - u) * u * u * lx2 + u * u * u;
+            ASSERT_LE(std::fabs(static_cast<double>(x - static_cast<long double>(s))), static_cast<double>(tolerance))
+                << "x1 " << x1 << " x2 " << x2 << " s " << static_cast<double>(s) << " u " << static_cast<double>(u);
+        }
+    }
+}
+
+TEST(Bezier, DoubleSolverFindsTheRootEverywhere) { solver_finds_the_root<double>(); }
+TEST(Bezier, FloatSolverFindsTheRootEverywhere) { solver_finds_the_root<float>(); }
+
 template <typename V>
 void css_cases() {
     // CSS cubic-bezier(x1, y1, x2, y2), including y outside the unit square.

@@ -1,5 +1,8 @@
 #include "kr/core/curves/bezier.hpp"
 
+#include <cfloat>
+#include <type_traits>
+
 namespace kr::core {
 namespace {
 
@@ -20,6 +23,30 @@ struct x_curve {
     }
 };
 
+// One Newton step finishes the solve from a guess u with |x(u) − s| < e, x′(u) > 0.05 and a
+// slope estimate w with |1 − x′(u)·w| < q: it leaves at most e·q + max|x″|/2·(20 e)² in x
+// (|x″| ≤ 12 on a normalised curve) — 1.2e-14 for double (e = 1e-9, q = 1e-5), 1e-8 for float
+// (e = 1e-6, q = 1e-2), within each type's solve tolerance.
+template <typename U>
+constexpr U one_step_error() {
+    return sizeof(U) == sizeof(float) ? U(1e-6f) : U(1e-9);
+}
+template <typename U>
+constexpr U one_step_slope_agreement() {
+    return sizeof(U) == sizeof(float) ? U(1e-2f) : U(1e-5);
+}
+// A piece is certified — its samples take the step without checking — when 33 evenly spaced
+// probes of it stay within these, a fifth of the limits above (the error of a polynomial
+// through Chebyshev nodes is a smooth wave of five humps; the probes see each one).
+template <typename U>
+constexpr U certified_error() {
+    return one_step_error<U>() / U(5);
+}
+template <typename U>
+constexpr U certified_slope_agreement() {
+    return one_step_slope_agreement<U>() / U(5);
+}
+
 template <typename U>
 constexpr U solve_tolerance() {
     if constexpr (is_fixed_v<U>) {
@@ -32,11 +59,12 @@ constexpr U solve_tolerance() {
 }
 
 // u with x(u) = s by Newton's method safeguarded with bisection on a bracket (floating point,
-// power form). Used once per piece end when a segment is made, and for the careful pieces.
+// power form), from the first guess `u`. Used for the fitting nodes when a segment is made and
+// for the samples the fast path does not take.
 template <typename F, typename U>
-U solve_careful(const F& f, U s) {
+[[gnu::noinline]] U solve_careful(const F& f, U s, U u) {
     const U tol = solve_tolerance<U>();
-    U lo = U(0), hi = U(1), u = s;
+    U lo = U(0), hi = U(1);
     for (int iteration = 0; iteration < 100; ++iteration) {
         const U err = ((f.ax * u + f.bx) * u + f.cx) * u - s;
         if (abs(err) <= tol) {
@@ -54,34 +82,129 @@ U solve_careful(const F& f, U s) {
     return u;
 }
 
-// The inverse u(s) on each piece of s: exact roots (bracketed solver) and slopes du/ds at the
-// piece ends, then the cubic Hermite polynomial through them. Pieces touching a point where
-// x′ < 0.05 (the inverse is nearly vertical there) are marked careful.
+// The guess for u(s) from piece k's inverse polynomial p at r ∈ [0, 1], with the residual
+// x(u) − s and the slope estimate p′ ≈ 1/x′(u) the Newton step needs. Estrin's scheme: fewer
+// dependent steps than Horner's.
+template <typename U>
+struct inverse_guess {
+    U u;
+    U err;
+    U inv_slope;
+};
+
+template <typename F, typename U>
+inline inverse_guess<U> evaluate_piece(const F& f, int k, U r, U s) {
+    const U* c = f.inverse[k];
+    const U r2 = r * r;
+    const U u = (c[0] + c[1] * r) + r2 * ((c[2] + c[3] * r) + c[4] * r2);
+    const U dp = (c[1] + U(2) * c[2] * r) + r2 * (U(3) * c[3] + U(4) * c[4] * r);
+    const U u2 = u * u;
+    const U err = (f.cx * u - s) + u2 * (f.bx + f.ax * u);
+    return {u, err, dp * static_cast<U>(F::pieces)};
+}
+
+template <typename F, typename U>
+inline bool one_step_suffices(const F& f, const inverse_guess<U>& g, U error, U agreement) {
+    const U slope = f.cx + g.u * (f.bx2 + f.ax3 * g.u);
+    return abs(g.err) < error && slope > U(0.05) && abs(U(1) - slope * g.inv_slope) < agreement;
+}
+
+// The inverse u(s) on each piece of s: the polynomial of degree inverse_degree through the
+// exact roots at the piece's Chebyshev nodes (which keep the largest error near the smallest a
+// polynomial of that degree can reach), fitted in double and stored in U; then each piece is
+// probed in U for certification.
 template <typename F>
 void build_inverse(F& f) {
     using U = decltype(f.ax);
     constexpr int n = F::pieces;
+    constexpr int m = F::inverse_degree + 1; // nodes per piece
     if constexpr (n > 0) {
-        U u_at[n + 1];
-        U du_ds[n + 1];
-        for (int k = 0; k <= n; ++k) {
-            const U sk = static_cast<U>(k) / static_cast<U>(n);
-            u_at[k] = k == 0 ? U(0) : (k == n ? U(1) : solve_careful(f, sk));
-            const U slope = (U(3) * f.ax * u_at[k] + U(2) * f.bx) * u_at[k] + f.cx;
-            const bool steep = !(slope > U(0.05));
-            du_ds[k] = steep ? U(0) : U(1) / slope;
-            if (steep) {
-                f.careful_pieces |= (k > 0 ? std::uint64_t{1} << (k - 1) : 0u) | (k < n ? std::uint64_t{1} << k : 0u);
-            }
-        }
-        const U h = U(1) / static_cast<U>(n);
+        struct {
+            double ax, bx, cx;
+        } const g{static_cast<double>(f.ax), static_cast<double>(f.bx), static_cast<double>(f.cx)};
+        // (1 − cos((2j + 1)π/10))/2: the Chebyshev nodes of degree 4, mapped to [0, 1].
+        static_assert(m == 5, "the nodes below are for degree 4");
+        constexpr double node[m] = {0.024471741852423234, 0.20610737385376343, 0.5, 0.7938926261462365,
+                                    0.9755282581475768};
+        double u_start = 0;
         for (int k = 0; k < n; ++k) {
-            const U p0 = u_at[k], p1 = u_at[k + 1], m0 = du_ds[k] * h, m1 = du_ds[k + 1] * h;
-            f.inverse[k][0] = p0;
-            f.inverse[k][1] = m0;
-            f.inverse[k][2] = U(3) * (p1 - p0) - U(2) * m0 - m1;
-            f.inverse[k][3] = U(2) * (p0 - p1) + m0 + m1;
+            const double u_end = k + 1 == n ? 1.0 : solve_careful(g, (k + 1.0) / n, u_start);
+            // Newton's divided differences through (node, u), then the power form in r.
+            double dd[m];
+            double guess = u_start;
+            for (int j = 0; j < m; ++j) {
+                dd[j] = guess = solve_careful(g, (k + node[j]) / n, guess);
+            }
+            for (int level = 1; level < m; ++level) {
+                for (int j = m - 1; j >= level; --j) {
+                    dd[j] = (dd[j] - dd[j - 1]) / (node[j] - node[j - level]);
+                }
+            }
+            double power[m] = {};
+            for (int j = m - 1; j >= 0; --j) { // power ← power·(r − node_j) + dd_j
+                for (int i = m - 1; i > 0; --i) {
+                    power[i] = power[i - 1] - power[i] * node[j];
+                }
+                power[0] = dd[j] - power[0] * node[j];
+            }
+            for (int i = 0; i < m; ++i) {
+                f.inverse[k][i] = static_cast<U>(power[i]);
+            }
+            // Certified: x′ ≥ 0.05 all over the piece (x′ is a quadratic in u: its least value
+            // is at an end or at its vertex) and every probe within the certified limits.
+            const auto slope_at = [&g](double u) { return (3 * g.ax * u + 2 * g.bx) * u + g.cx; };
+            double least = slope_at(u_start) < slope_at(u_end) ? slope_at(u_start) : slope_at(u_end);
+            if (g.ax != 0) {
+                const double vertex = -g.bx / (3 * g.ax);
+                if (vertex > u_start && vertex < u_end && slope_at(vertex) < least) {
+                    least = slope_at(vertex);
+                }
+            }
+            bool certified = least >= 0.05;
+            for (int probe = 0; probe <= 32 && certified; ++probe) {
+                const U r = static_cast<U>(probe) / U(32);
+                const U sk = (static_cast<U>(k) + r) / static_cast<U>(n);
+                certified = one_step_suffices(f, evaluate_piece(f, k, r, sk), certified_error<U>(),
+                                              certified_slope_agreement<U>());
+            }
+            if (!certified) {
+                f.checked_pieces |= std::uint64_t{1} << k;
+            }
+            u_start = u_end;
         }
+    }
+}
+
+// The solve for s ∈ (0, 1): the piece's guess and one Newton step — unchecked on a certified
+// piece, checked on the others — or else the careful solver. What the caller wants (u, or y at
+// u) comes from at_guess (given the guess, to take the step itself) or at_root (given u).
+template <typename F, typename U, typename AtGuess, typename AtRoot>
+inline auto solve_fast(const F& f, U s, AtGuess at_guess, AtRoot at_root) {
+    constexpr int n = F::pieces;
+    if constexpr (n > 0) {
+        static_assert((n & (n - 1)) == 0 && n <= 64, "pieces: a power of two, one bit each in checked_pieces");
+        // The rounding below needs arithmetic in the type's own precision (not x87's).
+        static_assert(FLT_EVAL_METHOD == 0, "floating point must evaluate in its own precision");
+        const U scaled = s * static_cast<U>(n); // in (0, n)
+        // The piece k and the place r in it without a float-to-int round trip on the way to
+        // the table: adding 1.5·2^52 (2^23 in float) rounds to an integer held in the low
+        // mantissa bits. Rounding scaled − ½ gives floor(scaled) — at an exact piece
+        // boundary possibly the piece below, at r = 1, where its polynomial is as good.
+        constexpr U magic = sizeof(U) == sizeof(float) ? U(12582912.0f) : U(6755399441055744.0);
+        const U rounded = (scaled - U(0.5)) + magic;
+        using bits_t = std::conditional_t<sizeof(U) == sizeof(float), std::uint32_t, std::uint64_t>;
+        bits_t bits;
+        __builtin_memcpy(&bits, &rounded, sizeof bits);
+        const int k = static_cast<int>(bits & bits_t{n - 1});
+        const U r = scaled - (rounded - magic);
+        const inverse_guess<U> g = evaluate_piece(f, k, r, s);
+        if (((f.checked_pieces >> k) & 1u) == 0 ||
+            one_step_suffices(f, g, one_step_error<U>(), one_step_slope_agreement<U>())) {
+            return at_guess(g);
+        }
+        return at_root(solve_careful(f, s, g.u > U(0) && g.u < U(1) ? g.u : s));
+    } else {
+        return at_root(solve_careful(f, s, s)); // x(u) ≈ u for the default one-third handles
     }
 }
 
@@ -119,9 +242,13 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         f.cx = U(3) * seg.x1;
         f.bx = U(3) * (seg.x2 - seg.x1) - f.cx;
         f.ax = U(1) - f.cx - f.bx;
+        f.ax3 = U(3) * f.ax;
+        f.bx2 = U(2) * f.bx;
         f.cy = V(3) * (seg.y1 - seg.y0);
         f.by = V(3) * (seg.y2 - seg.y1) - f.cy;
         f.ay = seg.y3 - seg.y0 - f.cy - f.by;
+        f.ay3 = V(3) * f.ay;
+        f.by2 = V(2) * f.by;
         build_inverse(f);
     }
     return seg;
@@ -138,41 +265,8 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
         return one;
     }
     if constexpr (!is_fixed_v<U>) {
-        const auto& f = seg.fast;
-        constexpr int n = bezier_fast_form<V>::pieces;
-        if constexpr (n > 0) {
-            const U scaled = s * static_cast<U>(n);
-            int k = static_cast<int>(scaled);
-            k = k < n ? k : n - 1;
-            if (((f.careful_pieces >> k) & 1u) == 0) {
-                // The piece's inverse cubic (within ~1e-10 of the root), then one Newton step. A
-                // guess that is off by more than expected takes the careful path.
-                const U r = scaled - static_cast<U>(k);
-                const U* c = f.inverse[k];
-                const U u0 = ((c[3] * r + c[2]) * r + c[1]) * r + c[0];
-                const U err = ((f.ax * u0 + f.bx) * u0 + f.cx) * u0 - s;
-                if (abs(err) < U(1e-9)) {
-                    // The usual case. The cubic's own derivative is du/ds = 1/x′(u) to ~1e-5,
-                    // so this Newton step needs no division and leaves ~1e-5 of a ~1e-10 error.
-                    const U du_ds = (c[1] + r * (U(2) * c[2] + U(3) * c[3] * r)) * static_cast<U>(n);
-                    return u0 - err * du_ds;
-                }
-                const U d = (U(3) * f.ax * u0 + U(2) * f.bx) * u0 + f.cx;
-                if (abs(err) < U(1e-5) && d > U(0.01)) {
-                    U u1 = u0 - err / d;
-                    if constexpr (sizeof(U) > sizeof(float)) {
-                        // Double wants ~1e-14: a guess this far off also gets a chord step (the
-                        // slope barely changed).
-                        const U err1 = ((f.ax * u1 + f.bx) * u1 + f.cx) * u1 - s;
-                        if (abs(err1) > solve_tolerance<U>()) {
-                            u1 -= err1 / d;
-                        }
-                    }
-                    return u1;
-                }
-            }
-        }
-        return solve_careful(f, s);
+        return solve_fast(seg.fast, s, [](const inverse_guess<U>& g) { return g.u - g.err * g.inv_slope; },
+                          [](U u) { return u; });
     } else {
         const U tol = solve_tolerance<U>();
         const x_curve<U> x{seg.x1, seg.x2};
@@ -230,7 +324,21 @@ V sample_bezier(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     if (!(s < U(1))) {
         return seg.y3;
     }
-    return bezier_y(seg, solve_bezier_u(seg, s));
+    if constexpr (!is_fixed_v<V>) {
+        const auto& f = seg.fast;
+        // y at the Newton step's u from y and y′ at the guess, evaluated alongside the step.
+        // The step δ is below 2e-8 (double; 2e-5 float), so the dropped y″·δ²/2 is under
+        // 1e-15 (1e-9) of the control points' spread in value.
+        const auto at_guess = [&seg, &f](const inverse_guess<U>& g) {
+            const U u = g.u;
+            const V y = seg.y0 + u * (f.cy + u * (f.by + f.ay * u));
+            const V dy = f.cy + u * (f.by2 + f.ay3 * u);
+            return y - dy * (g.err * g.inv_slope);
+        };
+        return solve_fast(f, s, at_guess, [&seg](U u) { return bezier_y(seg, u); });
+    } else {
+        return bezier_y(seg, solve_bezier_u(seg, s));
+    }
 }
 
 #define KR_INSTANTIATE(V)                                                                          \

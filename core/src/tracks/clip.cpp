@@ -168,64 +168,109 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
     }
 }
 
+namespace {
+
+// One channel of any type and mode (sample_clip's general path). Out of line, so the fast loop
+// in sample_clip keeps its few values in registers instead of spilling them for this.
+template <typename V>
+[[gnu::noinline]] void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cursor& cursor,
+                                      channel_sample<V>* sample) noexcept {
+    const track_desc& d = clip.tracks[c];
+    switch (d.type) {
+    case channel_type::scalar:
+        sample[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
+                                               clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode,
+                                               t, cursor, d.extend);
+        // The licence for the fast path: a track whose segments all start at a key (not
+        // bezier_n) and that holds its last value. Whether the current segment is linear, the
+        // key's linear_span says.
+        cursor.fast_key = d.key_count > 0 && d.channel_mode != interp::bezier_n &&
+                                  d.extend == extrapolation::constant && cursor.segment < d.key_count
+                              ? d.first_key + cursor.segment
+                              : track_cursor::no_fast_key;
+        break;
+    case channel_type::vec3:
+        sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t, cursor);
+        break;
+    case channel_type::quat:
+        if (d.channel_mode == interp::components) {
+            // Four scalar tracks sampled earlier in this loop (first_key is the w track's
+            // index): each component on its own curve, then normalised — Blender's way.
+            using U = unit_t<V>;
+            const channel_sample<V>* w = sample + d.first_key;
+            sample[c].rot = normalized(quat<U>{to_unit<U>(w[0].scalar), to_unit<U>(w[1].scalar),
+                                               to_unit<U>(w[2].scalar), to_unit<U>(w[3].scalar)});
+            break;
+        }
+        sample[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursor);
+        break;
+    }
+}
+
+} // namespace
+
+namespace {
+
+// What the general path needs besides the cursor: in one struct on the stack, so the fast loop
+// below holds only its own values in registers across the call.
+template <typename V>
+struct general_path {
+    const clip_view<V>* clip;
+    track_cursor* cursors;
+    channel_sample<V>* samples;
+    micros t;
+};
+
+template <typename V>
+[[gnu::noinline]] void sample_channel_at(const general_path<V>& g, track_cursor* cursor) noexcept {
+    sample_channel(*g.clip, static_cast<std::size_t>(cursor - g.cursors), g.t, *cursor, g.samples);
+}
+
+} // namespace
+
 template <typename V>
 void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cursors,
                  std::span<channel_sample<V>> out) noexcept {
     KR_ASSERT(cursors.size() >= clip.tracks.size() && out.size() >= clip.tracks.size());
-    // Locals, so the compiler need not reload them after every store to `out`.
-    const track_desc* const tracks = clip.tracks.data();
-    const std::size_t track_count = clip.tracks.size();
-    const scalar_key<V>* const scalar_keys = clip.scalar_keys.data();
-    track_cursor* const cursor = cursors.data();
-    channel_sample<V>* const sample = out.data();
-    for (std::size_t c = 0; c < track_count; ++c) {
-        const track_desc& d = tracks[c];
-        switch (d.type) {
-        case channel_type::scalar: {
-            if constexpr (!is_fixed_v<V>) {
-                // Forward playback mostly stays inside one linear segment, or has just entered
-                // the next: answer those from the key alone (its t_next and slope), without
-                // the general search and dispatch.
-                std::uint32_t seg = cursor[c].segment;
-                if (seg < d.key_count && d.channel_mode != interp::bezier_n) {
-                    const scalar_key<V>* k = scalar_keys + d.first_key + seg;
-                    if (t >= k->t_next && seg + 1 < d.key_count) {
-                        ++seg, ++k; // the next segment, if t is in it (checked below)
-                    }
-                    if (seg + 1 == d.key_count) {
-                        if (k->t <= t && d.extend == extrapolation::constant) { // at or after the last key: hold
-                            cursor[c].segment = seg;
-                            sample[c].scalar = k->v;
-                            break;
-                        }
-                    } else if (k->mode == interp::linear && k->t <= t && t < k->t_next) {
-                        cursor[c].segment = seg;
-                        sample[c].scalar = k->v + static_cast<V>(t - k->t) * k->slope;
-                        break;
+    const general_path<V> general{&clip, cursors.data(), out.data(), t};
+    track_cursor* const end = cursors.data() + clip.tracks.size();
+    if constexpr (is_fixed_v<V>) {
+        for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor) {
+            sample_channel_at(general, cursor);
+        }
+    } else {
+        // Forward playback mostly stays inside one linear segment, or has just entered the
+        // next: a licensed scalar track (cursor.fast_key) answers those from its key alone —
+        // no track descriptor, no search, no dispatch. The unsigned difference folds "t ≥ key"
+        // and "t < key + span" into one comparison.
+        const scalar_key<V>* const keys = clip.scalar_keys.data();
+        const auto key_total = static_cast<std::uint32_t>(clip.scalar_keys.size());
+        const auto now = static_cast<std::uint64_t>(t);
+        channel_sample<V>* sample = out.data();
+#pragma GCC unroll 4
+        for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor, ++sample) {
+            const std::uint32_t fk = cursor->fast_key;
+            if (fk < key_total) [[likely]] {
+                const scalar_key<V>* k = keys + fk;
+                std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
+                if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
+                    sample->scalar = k->v + static_cast<V>(static_cast<micros>(elapsed)) * k->slope;
+                    continue;
+                }
+                // Past this key (t ≥ its time) and not its track's last key (INT64_MAX): the
+                // next key belongs to the same track; use it if t is in its linear span.
+                if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && fk + 1 < key_total) {
+                    ++k;
+                    elapsed = now - static_cast<std::uint64_t>(k->t);
+                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                        cursor->fast_key = fk + 1;
+                        ++cursor->segment;
+                        sample->scalar = k->v + static_cast<V>(static_cast<micros>(elapsed)) * k->slope;
+                        continue;
                     }
                 }
             }
-            sample[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
-                                                   clip.scalar_shapes.subspan(d.first_key, d.key_count),
-                                                   d.channel_mode, t, cursor[c], d.extend);
-            break;
-        }
-        case channel_type::vec3:
-            sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t,
-                                              cursor[c]);
-            break;
-        case channel_type::quat:
-            if (d.channel_mode == interp::components) {
-                // Four scalar tracks sampled earlier in this loop (first_key is the w track's
-                // index): each component on its own curve, then normalised — Blender's way.
-                using U = unit_t<V>;
-                const channel_sample<V>* w = sample + d.first_key;
-                sample[c].rot = normalized(quat<U>{to_unit<U>(w[0].scalar), to_unit<U>(w[1].scalar),
-                                                   to_unit<U>(w[2].scalar), to_unit<U>(w[3].scalar)});
-                break;
-            }
-            sample[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursor[c]);
-            break;
+            sample_channel_at(general, cursor);
         }
     }
 }

@@ -17,16 +17,19 @@
 namespace kr::core {
 
 /// What floating point precomputes per segment for a fast solve: the power form, and the
-/// inverse u(s) of x(u) on 64 equal pieces of s as cubic Hermite polynomials (through the exact
-/// u and du/ds at the piece ends). A sample evaluates its piece's cubic — within ~1e-10 of the
-/// root — and takes one Newton step whose slope is the cubic's own derivative. Pieces where
-/// x′ ≈ 0 (a handle with no time length makes the inverse vertical) are marked and solved the
-/// careful way. Fixed point carries none of this: it uses the Bernstein form, whose terms stay
-/// within Q3.29's range.
+/// inverse u(s) of x(u) on 64 equal pieces of s, each as the degree-4 polynomial through the
+/// exact u at the piece's Chebyshev nodes. A sample evaluates its piece's polynomial (mostly
+/// within 1e-10 of the root) and takes one Newton step, whose slope is the polynomial's own
+/// (no division). The step is certain to finish the solve when the guess is within 1e-9 of s
+/// in x (1e-6 in float), x′ > 0.05 and the slopes agree: on a certified piece, whose probes
+/// show that with a margin, the sample goes unchecked; on the others it is checked, and a
+/// sample that fails — pieces where x′ < 0.05 (a handle with no time length makes the inverse
+/// vertical) — is solved the careful way. Fixed point carries none of this: it uses the
+/// Bernstein form, whose terms stay within Q3.29's range.
 ///
-/// The inverse tables cost 2 KiB per Bézier key in double (1 KiB in float). Builds for small
-/// microcontrollers define KR_CORE_COMPACT (the bare-metal CMake does) and keep only the power
-/// form: every sample then takes the bracketed solver, slower but 48 bytes.
+/// The inverse tables cost 2.5 KiB per Bézier key in double (1.25 KiB in float). Builds for
+/// small microcontrollers define KR_CORE_COMPACT (the bare-metal CMake does) and keep only the
+/// power form: every sample then takes the bracketed solver, slower but 48 bytes.
 #if defined(KR_CORE_COMPACT) && KR_CORE_COMPACT
 inline constexpr int bezier_inverse_pieces = 0;
 #else
@@ -36,10 +39,14 @@ inline constexpr int bezier_inverse_pieces = 64;
 template <typename V, bool = is_fixed_v<V>>
 struct bezier_fast_form {
     static constexpr int pieces = bezier_inverse_pieces;
+    static constexpr int inverse_degree = 4;
     unit_t<V> ax{}, bx{}, cx{};        ///< x(u) = ((ax u + bx) u + cx) u
+    unit_t<V> ax3{}, bx2{};            ///< 3 ax, 2 bx: x′(u) = (ax3 u + bx2) u + cx
     V ay{}, by{}, cy{};                ///< y(u) = y0 + ((ay u + by) u + cy) u
-    unit_t<V> inverse[pieces > 0 ? pieces : 1][4]{}; ///< u ≈ c0 + c1 r + c2 r² + c3 r³, r = 64 s − k on piece k
-    std::uint64_t careful_pieces = 0;  ///< bit k: piece k needs the bracketed solver
+    V ay3{}, by2{};                    ///< 3 ay, 2 by: y′(u) = (ay3 u + by2) u + cy
+    /// u ≈ Σ c_i r^i, r = 64 s − k on piece k
+    unit_t<V> inverse[pieces > 0 ? pieces : 1][inverse_degree + 1]{};
+    std::uint64_t checked_pieces = 0;  ///< bit k: piece k is not certified (its samples are checked)
 };
 template <typename V>
 struct bezier_fast_form<V, true> {};

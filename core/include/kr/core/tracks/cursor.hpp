@@ -8,9 +8,19 @@
 
 namespace kr::core {
 
-/// Per-track playback state: the segment used last. 4 bytes.
+/// Per-track playback state, 8 bytes: the segment used last and, for a scalar track that may
+/// take sample_clip's fast path, that segment's index in the clip's scalar key array.
+///
+/// A cursor belongs to one track of one clip: value-initialise the cursors (`track_cursor{}`)
+/// when the clip they are used with changes.
 struct track_cursor {
+    /// Sentinel of fast_key: no fast path (not yet sampled, or not a scalar track that has one).
+    static constexpr std::uint32_t no_fast_key = UINT32_MAX;
     std::uint32_t segment = 0;
+    /// Set only by the sampler's general path, after it checked the track (scalar, not bezier_n,
+    /// constant extrapolation); the fast path itself checks the key's time span, so a stale
+    /// index costs a detour, never a wrong value within the clip it was set for.
+    std::uint32_t fast_key = no_fast_key;
 };
 
 /// The index i of the key that starts the segment containing t: t_i ≤ t < t_{i+1}; 0 before

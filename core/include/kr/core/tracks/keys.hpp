@@ -14,16 +14,19 @@
 
 namespace kr::core {
 
-/// A scalar key: what every sample reads (32 bytes for double, so forward playback touches few
-/// cache lines). How a non-linear segment is shaped lives beside it in a scalar_shape.
+/// A scalar key: what every sample reads (40 bytes for double, 32 for float, so forward playback
+/// touches few cache lines). How a non-linear segment is shaped lives beside it in a scalar_shape.
 template <typename V>
 struct scalar_key {
     micros t = 0;
-    /// The next key's time (the last key: the end of time), filled by prepare_scalar_keys.
-    micros t_next = INT64_MAX;
+    /// How long after t the value is v + (t − t_key)·slope — the fast path of forward playback,
+    /// filled by prepare_scalar_keys: the segment's length for a linear segment, 0 for every
+    /// other mode (no fast path), and INT64_MAX for the last key (it holds: slope 0).
+    micros linear_span = 0;
     V v{};
-    /// (v_next − v)/(t_next − t) per µs, filled by prepare_scalar_keys for floating point. Forward playback of a linear segment is v + (t − t_i)·slope:
-    /// one key read, no division. Fixed point interpolates exactly per sample instead.
+    /// (v_next − v)/(t_next − t) per µs for a linear segment, filled by prepare_scalar_keys for
+    /// floating point: one key read, no division. Fixed point interpolates exactly per sample
+    /// instead (slope stays 0).
     V slope{};
     interp mode = interp::linear;
 };
@@ -47,16 +50,22 @@ struct scalar_shape {
 template <typename V>
 void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned count) noexcept {
     if (count > 0) {
-        keys[count - 1].t_next = INT64_MAX;
+        keys[count - 1].linear_span = INT64_MAX;
         keys[count - 1].slope = V{};
     }
     for (unsigned i = 0; i + 1 < count; ++i) {
         scalar_key<V>& k = keys[i];
         const scalar_key<V>& next = keys[i + 1];
-        k.t_next = next.t;
-        if constexpr (!is_fixed_v<V>) {
-            k.slope = static_cast<V>((static_cast<double>(next.v) - static_cast<double>(k.v)) /
-                                     static_cast<double>(next.t - k.t));
+        // Below INT64_MAX, which marks the last key (the sampler never steps past it).
+        const micros span = next.t - k.t < INT64_MAX ? next.t - k.t : INT64_MAX - 1;
+        k.linear_span = 0;
+        k.slope = V{};
+        if (k.mode == interp::linear) {
+            k.linear_span = span;
+            if constexpr (!is_fixed_v<V>) {
+                k.slope = static_cast<V>((static_cast<double>(next.v) - static_cast<double>(k.v)) /
+                                         static_cast<double>(span));
+            }
         }
         if (k.mode == interp::bezier) {
             scalar_shape<V>& sh = shapes[i];
