@@ -64,6 +64,124 @@ TEST(Sampler, CursorForwardBackwardRandomAgreeDouble) { cursor_orders_agree<doub
 TEST(Sampler, CursorForwardBackwardRandomAgreeFloat) { cursor_orders_agree<float>(); }
 TEST(Sampler, CursorForwardBackwardRandomAgreeFixed) { cursor_orders_agree<q16_16>(); }
 
+// Tracks built to exercise sample_clip's fast path for linear scalar tracks and the cases it
+// must leave to the general path: runs of linear segments broken by other modes, linear
+// extrapolation, one key, a track over a prefix of another's keys, a bezier_n curve whose keys
+// say "linear". Key times on whole milliseconds, so 1 kHz playback lands on every key.
+template <typename V>
+struct fast_path_clip {
+    std::vector<scalar_key<V>> keys;
+    std::vector<scalar_shape<V>> shapes;
+    std::vector<vec3_key<V>> vec3s;
+    std::vector<track_desc> tracks;
+
+    fast_path_clip() {
+        add({0, 120, 250, 400, 610, 800}, interp::linear, {});
+        add({30, 200, 350, 420, 700, 900, 950},
+            interp::linear, {interp::linear, interp::linear, interp::step, interp::linear, interp::bezier});
+        add({100, 300, 500, 650}, interp::linear, {}, extrapolation::linear);
+        add({440}, interp::linear, {});
+        tracks.push_back({channel_type::scalar, interp::linear, 0, 3}); // keys 0..2 of track 0
+        add({50, 300, 520, 640, 880}, interp::bezier_n, {});
+        vec3s.push_back({0, {V(0), V(1), V(2)}, interp::linear, {}});
+        vec3s.push_back({500000, {V(4), V(-1), V(2)}, interp::linear, {}});
+        tracks.insert(tracks.begin() + 2, {channel_type::vec3, interp::linear, 0, 2}); // a vec3 between them
+    }
+
+    void add(std::vector<int> ms, interp channel_mode, std::vector<interp> modes,
+             extrapolation extend = extrapolation::constant) {
+        const auto first = static_cast<std::uint32_t>(keys.size());
+        for (std::size_t i = 0; i < ms.size(); ++i) {
+            scalar_key<V> k;
+            k.t = micros{ms[i]} * 1000;
+            k.v = from_double<V>(std::sin(0.37 * static_cast<double>(first + i)) * 40.0);
+            k.mode = i < modes.size() ? modes[i] : interp::linear;
+            keys.push_back(k);
+            scalar_shape<V> sh;
+            sh.in_dt = -40000;
+            sh.in_dv = from_double<V>(3.0);
+            sh.out_dt = 60000;
+            sh.out_dv = from_double<V>(-5.0);
+            shapes.push_back(sh);
+        }
+        prepare_scalar_keys(keys.data() + first, shapes.data() + first, static_cast<unsigned>(ms.size()));
+        tracks.push_back({channel_type::scalar, channel_mode, first, static_cast<std::uint32_t>(ms.size()), extend});
+    }
+
+    clip_view<V> view() const { return {tracks, keys, shapes, vec3s, {}}; }
+};
+
+template <typename V>
+void fast_path_agrees_with_the_general_path() {
+    const fast_path_clip<V> clip;
+    const auto view = clip.view();
+    std::vector<track_cursor> cursors(view.tracks.size());
+    std::vector<channel_sample<V>> out(view.tracks.size());
+    std::vector<micros> times;
+    for (micros t = -100000; t <= 1100000; t += 1000) { // 1 kHz forward, past both ends
+        times.push_back(t);
+    }
+    for (micros t = 1100000; t >= -100000; t -= 7000) { // backwards
+        times.push_back(t);
+    }
+    kr::test::test_rng rng(17);
+    for (int i = 0; i < 2000; ++i) { // random seeks, and pairs one microsecond apart
+        const auto t = static_cast<micros>(rng.uniform(-2e5, 1.2e6));
+        times.push_back(t);
+        times.push_back(t + 1);
+    }
+    for (micros t : times) {
+        sample_clip(view, t, std::span(cursors), std::span(out));
+        const auto fresh = sample_fresh(view, t); // fresh cursors: the general path
+        for (std::size_t c = 0; c < out.size(); ++c) {
+            ASSERT_EQ(out[c].scalar, fresh[c].scalar) << "track " << c << " at " << t << " µs";
+            ASSERT_EQ(out[c].vec, fresh[c].vec) << "track " << c << " at " << t << " µs";
+        }
+    }
+    // At every key's time its own value, bit for bit, in playback order.
+    std::vector<track_cursor> playing(view.tracks.size());
+    for (micros t = 0; t <= 1000000; t += 1000) {
+        sample_clip(view, t, std::span(playing), std::span(out));
+        for (std::size_t c = 0; c < view.tracks.size(); ++c) {
+            const track_desc& d = view.tracks[c];
+            if (d.type != channel_type::scalar || d.channel_mode == interp::bezier_n) {
+                continue;
+            }
+            for (std::uint32_t i = 0; i < d.key_count; ++i) {
+                if (view.scalar_keys[d.first_key + i].t == t) {
+                    ASSERT_EQ(out[c].scalar, view.scalar_keys[d.first_key + i].v) << "track " << c << " key " << i;
+                }
+            }
+        }
+    }
+}
+
+TEST(Sampler, FastPathAgreesWithTheGeneralPathDouble) { fast_path_agrees_with_the_general_path<double>(); }
+TEST(Sampler, FastPathAgreesWithTheGeneralPathFloat) { fast_path_agrees_with_the_general_path<float>(); }
+TEST(Sampler, FastPathAgreesWithTheGeneralPathFixed) { fast_path_agrees_with_the_general_path<q16_16>(); }
+
+// Which tracks the fast path takes: the licence a cursor holds after a sample.
+TEST(Sampler, FastPathOnlyForTracksThatCanTakeIt) {
+    const fast_path_clip<double> clip;
+    const auto view = clip.view();
+    std::vector<track_cursor> cursors(view.tracks.size());
+    std::vector<channel_sample<double>> out(view.tracks.size());
+    sample_clip(view, 260000, std::span(cursors), std::span(out)); // inside a segment of every track
+    const auto licensed = [&](std::size_t c) { return cursors[c].fast_key != track_cursor::no_fast_key; };
+    EXPECT_TRUE(licensed(0));  // all linear
+    EXPECT_TRUE(licensed(1));  // mixed modes: licensed, the key's span decides
+    EXPECT_FALSE(licensed(2)); // vec3
+    EXPECT_FALSE(licensed(3)); // extrapolates linearly
+    EXPECT_TRUE(licensed(4));  // one key: holds
+    EXPECT_FALSE(licensed(5)); // a prefix of track 0's keys: its last key is not a prepared end
+    EXPECT_FALSE(licensed(6)); // bezier_n
+    EXPECT_EQ(cursors[0].fast_key, 2u); // track 0's key at 250 ms
+    // The prefix track holds its own last key, not track 0's line onward.
+    sample_clip(view, 300000, std::span(cursors), std::span(out));
+    EXPECT_EQ(out[5].scalar, view.scalar_keys[2].v);
+    EXPECT_NE(out[0].scalar, view.scalar_keys[2].v);
+}
+
 TEST(Sampler, EndsHoldTheEndKeys) {
     const mixed_clip<double> clip;
     const auto view = clip.view();

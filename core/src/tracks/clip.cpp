@@ -182,10 +182,12 @@ template <typename V>
                                                clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode,
                                                t, cursor, d.extend);
         // The licence for the fast path: a track whose segments all start at a key (not
-        // bezier_n) and that holds its last value. Whether the current segment is linear, the
-        // key's linear_span says.
+        // bezier_n), that holds its last value, and whose keys were prepared as one range (its
+        // last key marks the end, so the fast path never steps past it). Whether the current
+        // segment is linear, the key's linear_span says.
         cursor.fast_key = d.key_count > 0 && d.channel_mode != interp::bezier_n &&
-                                  d.extend == extrapolation::constant && cursor.segment < d.key_count
+                                  d.extend == extrapolation::constant && cursor.segment < d.key_count &&
+                                  clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX
                               ? d.first_key + cursor.segment
                               : track_cursor::no_fast_key;
         break;
@@ -226,6 +228,18 @@ template <typename V>
     sample_channel(*g.clip, static_cast<std::size_t>(cursor - g.cursors), g.t, *cursor, g.samples);
 }
 
+// The value elapsed µs into the linear span of key k (t ≥ k.t, elapsed < k.linear_span) — what
+// the general path computes there, bit for bit: v + elapsed·slope in floating point; the exact
+// interpolation toward the next key in fixed point, and the key's own value in its hold.
+template <typename V>
+inline V linear_from_key(const scalar_key<V>* k, micros elapsed) {
+    if constexpr (is_fixed_v<V>) {
+        return k->linear_span == INT64_MAX ? k->v : lerp_time(k->v, k[1].v, elapsed, k->linear_span);
+    } else {
+        return k->v + static_cast<V>(elapsed) * k->slope;
+    }
+}
+
 } // namespace
 
 template <typename V>
@@ -234,44 +248,39 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     KR_ASSERT(cursors.size() >= clip.tracks.size() && out.size() >= clip.tracks.size());
     const general_path<V> general{&clip, cursors.data(), out.data(), t};
     track_cursor* const end = cursors.data() + clip.tracks.size();
-    if constexpr (is_fixed_v<V>) {
-        for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor) {
-            sample_channel_at(general, cursor);
-        }
-    } else {
-        // Forward playback mostly stays inside one linear segment, or has just entered the
-        // next: a licensed scalar track (cursor.fast_key) answers those from its key alone —
-        // no track descriptor, no search, no dispatch. The unsigned difference folds "t ≥ key"
-        // and "t < key + span" into one comparison.
-        const scalar_key<V>* const keys = clip.scalar_keys.data();
-        const auto key_total = static_cast<std::uint32_t>(clip.scalar_keys.size());
-        const auto now = static_cast<std::uint64_t>(t);
-        channel_sample<V>* sample = out.data();
+    // Forward playback mostly stays inside one linear segment, or has just entered the next: a
+    // licensed scalar track (cursor.fast_key) answers those from its key alone — no track
+    // descriptor, no search, no dispatch. The unsigned difference folds "t ≥ key" and "t < key
+    // + span" into one comparison.
+    const scalar_key<V>* const keys = clip.scalar_keys.data();
+    const auto key_total = static_cast<std::uint32_t>(clip.scalar_keys.size());
+    const auto now = static_cast<std::uint64_t>(t);
+    channel_sample<V>* sample = out.data();
 #pragma GCC unroll 4
-        for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor, ++sample) {
-            const std::uint32_t fk = cursor->fast_key;
-            if (fk < key_total) [[likely]] {
-                const scalar_key<V>* k = keys + fk;
-                std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
-                if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
-                    sample->scalar = k->v + static_cast<V>(static_cast<micros>(elapsed)) * k->slope;
+    for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor, ++sample) {
+        const std::uint32_t fk = cursor->fast_key;
+        if (fk < key_total) [[likely]] {
+            const scalar_key<V>* k = keys + fk;
+            std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
+            if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
+                sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
+                continue;
+            }
+            // Not its track's last key (INT64_MAX), so the next key belongs to the same
+            // track: use it if t is in its linear span. (t before this key cannot be in
+            // the next one's; the first test only saves looking.)
+            if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && fk + 1 < key_total) {
+                ++k;
+                elapsed = now - static_cast<std::uint64_t>(k->t);
+                if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                    cursor->fast_key = fk + 1;
+                    ++cursor->segment;
+                    sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
                     continue;
                 }
-                // Past this key (t ≥ its time) and not its track's last key (INT64_MAX): the
-                // next key belongs to the same track; use it if t is in its linear span.
-                if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && fk + 1 < key_total) {
-                    ++k;
-                    elapsed = now - static_cast<std::uint64_t>(k->t);
-                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
-                        cursor->fast_key = fk + 1;
-                        ++cursor->segment;
-                        sample->scalar = k->v + static_cast<V>(static_cast<micros>(elapsed)) * k->slope;
-                        continue;
-                    }
-                }
             }
-            sample_channel_at(general, cursor);
         }
+        sample_channel_at(general, cursor);
     }
 }
 

@@ -1,7 +1,8 @@
 // A clip: a set of typed tracks over caller-owned key arrays, and the sampler that evaluates
 // every channel at a time t into a caller buffer. Sampling cannot fail and never allocates;
 // the key data must have passed a loader's validation (times strictly increasing, t1 > t0,
-// handles on the right side, bezier_n within max_bezier_n keys, quaternion arcs prepared).
+// handles on the right side, bezier_n within max_bezier_n keys) and been prepared, each track's
+// keys as one range (prepare_scalar_keys, prepare_quat_keys).
 //
 // Before the first key and after the last, every channel holds its end key's value. At a key's
 // exact time the key's own value is returned bit for bit (except inside a bezier_n channel,
