@@ -1,6 +1,7 @@
 // Curve and sampler benchmarks, each beside its baseline in the same run (ratios printed at the
-// end). Goals (issue 3): forward linear sampling ≤ 1 ns per channel; slerp ≤ 0.6× Eigen's;
-// Bézier time-curve evaluation ≤ 0.75× a Chromium-style UnitBezier solver.
+// end, with whether each goal is met). Goals (issue 3): forward linear sampling ≤ 1 ns per
+// channel; slerp ≤ 0.6× Eigen's; Bézier time-curve evaluation ≤ 0.75× a Chromium-style
+// UnitBezier solver. The machine's noise moves single runs: use --benchmark_repetitions=5.
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
@@ -283,18 +284,18 @@ BENCHMARK(BM_quat_catmull_rom<float>);
 BENCHMARK(BM_quat_catmull_rom<q3_29>);
 
 const std::vector<kr::bench::comparison> comparisons = {
-    {"BM_bezier_keyrig<double>", "BM_bezier_chromium", "<= 0.75x"},
-    {"BM_bezier_keyrig<float>", "BM_bezier_chromium", ""},
-    {"BM_bezier_keyrig<q16_16>", "BM_bezier_chromium", ""},
-    {"BM_slerp_track_keyrig<double>", "BM_slerp_eigen", "<= 0.6x"},
-    {"BM_slerp_track_keyrig<float>", "BM_slerp_eigen", ""},
-    {"BM_slerp_track_keyrig<q3_29>", "BM_slerp_eigen", ""},
-    {"BM_slerp_keyrig_general", "BM_slerp_eigen", ""},
-    {"BM_forward_linear<double>", "BM_forward_linear_plain_arrays", "ns/item <= 1 (absolute goal)"},
-    {"BM_forward_linear<float>", "BM_forward_linear_plain_arrays", ""},
-    {"BM_forward_linear<q16_16>", "BM_forward_linear_plain_arrays", ""},
-    {"BM_random_seek_linear<double>", "BM_forward_linear<double>", ""},
-    {"BM_random_seek_linear<q16_16>", "BM_forward_linear<q16_16>", ""},
+    {"BM_bezier_keyrig<double>", "BM_bezier_chromium", 0.75},
+    {"BM_bezier_keyrig<float>", "BM_bezier_chromium", 0.75},
+    {"BM_bezier_keyrig<q16_16>", "BM_bezier_chromium"},
+    {"BM_slerp_track_keyrig<double>", "BM_slerp_eigen", 0.6},
+    {"BM_slerp_track_keyrig<float>", "BM_slerp_eigen", 0.6},
+    {"BM_slerp_track_keyrig<q3_29>", "BM_slerp_eigen"},
+    {"BM_slerp_keyrig_general", "BM_slerp_eigen"},
+    {"BM_forward_linear<double>", "BM_forward_linear_plain_arrays", 0, 1.0},
+    {"BM_forward_linear<float>", "BM_forward_linear_plain_arrays", 0, 1.0},
+    {"BM_forward_linear<q16_16>", "BM_forward_linear_plain_arrays"},
+    {"BM_random_seek_linear<double>", "BM_forward_linear<double>"},
+    {"BM_random_seek_linear<q16_16>", "BM_forward_linear<q16_16>"},
 };
 
 } // namespace

@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -14,7 +15,8 @@ namespace kr::bench {
 struct comparison {
     std::string subject;
     std::string baseline;
-    std::string goal{}; ///< e.g. "<= 0.75x", or empty
+    double max_ratio = 0; ///< the goal subject/baseline ≤ max_ratio (0: none)
+    double max_ns = 0;    ///< the goal ns per item ≤ max_ns, an absolute goal (0: none)
 };
 
 class ratio_reporter : public benchmark::ConsoleReporter {
@@ -24,7 +26,9 @@ public:
     void ReportRuns(const std::vector<Run>& runs) override {
         ConsoleReporter::ReportRuns(runs);
         for (const Run& r : runs) {
-            if (r.run_type != Run::RT_Iteration || r.iterations <= 0) {
+            // Each repetition, or (with --benchmark_report_aggregates_only) their median.
+            const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+            if (!(r.run_type == Run::RT_Iteration && r.iterations > 0) && !median) {
                 continue;
             }
             double ns = r.GetAdjustedRealTime();
@@ -32,33 +36,51 @@ public:
             if (items != r.counters.end() && items->second.value > 0) {
                 ns = 1e9 / items->second.value; // per item (e.g. per channel-sample)
             }
-            m_ns[r.run_name.function_name] = ns;
+            (median ? m_median : m_ns)[r.run_name.function_name].push_back(ns);
         }
     }
 
     void Finalize() override {
         ConsoleReporter::Finalize();
-        std::printf("\n%-32s %9s   %-32s %9s   %7s  %s\n", "operation", "ns/item", "baseline", "ns/item", "ratio", "goal");
+        std::printf("\n%-32s %9s   %-32s %9s   %7s  %s\n", "operation", "ns/item", "baseline", "ns/item", "ratio",
+                    "goal");
         for (const comparison& c : m_comparisons) {
-            const auto s = m_ns.find(c.subject);
-            const auto b = m_ns.find(c.baseline);
-            if (s == m_ns.end() || b == m_ns.end() || b->second <= 0) {
+            const double s = ns_of(c.subject), b = ns_of(c.baseline);
+            if (s <= 0 || b <= 0) {
                 continue;
             }
-            std::printf("%-32s %9.3f   %-32s %9.3f   %6.2fx  %s\n", c.subject.c_str(), s->second, c.baseline.c_str(),
-                        b->second, s->second / b->second, c.goal.c_str());
+            const double ratio = s / b;
+            std::string goal;
+            if (c.max_ratio > 0) {
+                goal = "ratio <= " + std::to_string(c.max_ratio).substr(0, 4) + (ratio <= c.max_ratio ? ": met" : ": NOT met");
+            }
+            if (c.max_ns > 0) {
+                goal = "ns/item <= " + std::to_string(c.max_ns).substr(0, 4) + (s <= c.max_ns ? ": met" : ": NOT met");
+            }
+            std::printf("%-32s %9.3f   %-32s %9.3f   %6.2fx  %s\n", c.subject.c_str(), s, c.baseline.c_str(), b, ratio,
+                        goal.c_str());
         }
+        std::printf("(the median of the repetitions where --benchmark_repetitions is given)\n");
     }
 
-    /// ns per item of a finished benchmark, or a negative value.
+    /// ns per item of a finished benchmark (the median of its repetitions), or a negative value.
     [[nodiscard]] double ns_of(const std::string& name) const {
+        if (const auto m = m_median.find(name); m != m_median.end() && !m->second.empty()) {
+            return m->second.back();
+        }
         const auto it = m_ns.find(name);
-        return it == m_ns.end() ? -1 : it->second;
+        if (it == m_ns.end() || it->second.empty()) {
+            return -1;
+        }
+        std::vector<double> v = it->second;
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
     }
 
 private:
     std::vector<comparison> m_comparisons;
-    std::map<std::string, double> m_ns;
+    std::map<std::string, std::vector<double>> m_ns;     ///< per repetition
+    std::map<std::string, std::vector<double>> m_median; ///< Google Benchmark's own median
 };
 
 /// Runs the registered benchmarks and prints the ratio table.

@@ -167,7 +167,7 @@ TEST(Sampler, FastPathOnlyForTracksThatCanTakeIt) {
     std::vector<track_cursor> cursors(view.tracks.size());
     std::vector<channel_sample<double>> out(view.tracks.size());
     sample_clip(view, 260000, std::span(cursors), std::span(out)); // inside a segment of every track
-    const auto licensed = [&](std::size_t c) { return cursors[c].fast_key != track_cursor::no_fast_key; };
+    const auto licensed = [&](std::size_t c) { return cursors[c].fast_offset != track_cursor::no_fast_path; };
     EXPECT_TRUE(licensed(0));  // all linear
     EXPECT_TRUE(licensed(1));  // mixed modes: licensed, the key's span decides
     EXPECT_FALSE(licensed(2)); // vec3
@@ -175,7 +175,7 @@ TEST(Sampler, FastPathOnlyForTracksThatCanTakeIt) {
     EXPECT_TRUE(licensed(4));  // one key: holds
     EXPECT_FALSE(licensed(5)); // a prefix of track 0's keys: its last key is not a prepared end
     EXPECT_FALSE(licensed(6)); // bezier_n
-    EXPECT_EQ(cursors[0].fast_key, 2u); // track 0's key at 250 ms
+    EXPECT_EQ(cursors[0].fast_offset, 2 * sizeof(scalar_key<double>)); // track 0's key at 250 ms
     // The prefix track holds its own last key, not track 0's line onward.
     sample_clip(view, 300000, std::span(cursors), std::span(out));
     EXPECT_EQ(out[5].scalar, view.scalar_keys[2].v);

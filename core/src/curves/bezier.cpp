@@ -330,10 +330,10 @@ V sample_bezier(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
         // The step δ is below 2e-8 (double; 2e-5 float), so the dropped y″·δ²/2 is under
         // 1e-15 (1e-9) of the control points' spread in value.
         const auto at_guess = [&seg, &f](const inverse_guess<U>& g) {
-            const U u = g.u;
-            const V y = seg.y0 + u * (f.cy + u * (f.by + f.ay * u));
-            const V dy = f.cy + u * (f.by2 + f.ay3 * u);
-            return y - dy * (g.err * g.inv_slope);
+            const U u = g.u, u2 = u * u; // Estrin's scheme again
+            const V y = (seg.y0 + f.cy * u) + u2 * (f.by + f.ay * u);
+            const V dy = (f.cy + f.by2 * u) + f.ay3 * u2;
+            return y - (dy * g.inv_slope) * g.err;
         };
         return solve_fast(f, s, at_guess, [&seg](U u) { return bezier_y(seg, u); });
     } else {

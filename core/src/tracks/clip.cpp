@@ -170,6 +170,10 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
 
 namespace {
 
+// The keys whose byte offsets fit a cursor's 32 bits (beyond, tracks take the general path).
+template <typename V>
+inline constexpr std::uint64_t fast_path_key_limit = (UINT32_MAX - 1) / sizeof(scalar_key<V>);
+
 // One channel of any type and mode (sample_clip's general path). Out of line, so the fast loop
 // in sample_clip keeps its few values in registers instead of spilling them for this.
 template <typename V>
@@ -185,11 +189,13 @@ template <typename V>
         // bezier_n), that holds its last value, and whose keys were prepared as one range (its
         // last key marks the end, so the fast path never steps past it). Whether the current
         // segment is linear, the key's linear_span says.
-        cursor.fast_key = d.key_count > 0 && d.channel_mode != interp::bezier_n &&
-                                  d.extend == extrapolation::constant && cursor.segment < d.key_count &&
-                                  clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX
-                              ? d.first_key + cursor.segment
-                              : track_cursor::no_fast_key;
+        cursor.fast_offset =
+            d.key_count > 0 && d.channel_mode != interp::bezier_n && d.extend == extrapolation::constant &&
+                    cursor.segment < d.key_count &&
+                    clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX &&
+                    std::uint64_t{d.first_key} + d.key_count <= fast_path_key_limit<V>
+                ? static_cast<std::uint32_t>((d.first_key + cursor.segment) * sizeof(scalar_key<V>))
+                : track_cursor::no_fast_path;
         break;
     case channel_type::vec3:
         sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t, cursor);
@@ -249,18 +255,20 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     const general_path<V> general{&clip, cursors.data(), out.data(), t};
     track_cursor* const end = cursors.data() + clip.tracks.size();
     // Forward playback mostly stays inside one linear segment, or has just entered the next: a
-    // licensed scalar track (cursor.fast_key) answers those from its key alone — no track
+    // licensed scalar track (cursor.fast_offset) answers those from its key alone — no track
     // descriptor, no search, no dispatch. The unsigned difference folds "t ≥ key" and "t < key
     // + span" into one comparison.
-    const scalar_key<V>* const keys = clip.scalar_keys.data();
-    const auto key_total = static_cast<std::uint32_t>(clip.scalar_keys.size());
+    const char* const key_bytes = reinterpret_cast<const char*>(clip.scalar_keys.data());
+    constexpr std::uint32_t key_size = sizeof(scalar_key<V>);
+    const std::uint64_t all_bytes = clip.scalar_keys.size() * std::uint64_t{key_size};
+    const auto byte_total = static_cast<std::uint32_t>(all_bytes < UINT32_MAX ? all_bytes : UINT32_MAX);
     const auto now = static_cast<std::uint64_t>(t);
     channel_sample<V>* sample = out.data();
 #pragma GCC unroll 4
     for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor, ++sample) {
-        const std::uint32_t fk = cursor->fast_key;
-        if (fk < key_total) [[likely]] {
-            const scalar_key<V>* k = keys + fk;
+        const std::uint32_t offset = cursor->fast_offset;
+        if (offset < byte_total) [[likely]] {
+            const auto* k = reinterpret_cast<const scalar_key<V>*>(key_bytes + offset);
             std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
             if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
                 sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
@@ -269,11 +277,11 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
             // Not its track's last key (INT64_MAX), so the next key belongs to the same
             // track: use it if t is in its linear span. (t before this key cannot be in
             // the next one's; the first test only saves looking.)
-            if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && fk + 1 < key_total) {
+            if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && byte_total - offset > key_size) {
                 ++k;
                 elapsed = now - static_cast<std::uint64_t>(k->t);
                 if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
-                    cursor->fast_key = fk + 1;
+                    cursor->fast_offset = offset + key_size;
                     ++cursor->segment;
                     sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
                     continue;

@@ -9,18 +9,19 @@
 namespace kr::core {
 
 /// Per-track playback state, 8 bytes: the segment used last and, for a scalar track that may
-/// take sample_clip's fast path, that segment's index in the clip's scalar key array.
+/// take sample_clip's fast path, where that segment's key is in the clip's scalar key array.
 ///
 /// A cursor belongs to one track of one clip: value-initialise the cursors (`track_cursor{}`)
 /// when the clip they are used with changes.
 struct track_cursor {
-    /// Sentinel of fast_key: no fast path (not yet sampled, or not a scalar track that has one).
-    static constexpr std::uint32_t no_fast_key = UINT32_MAX;
+    /// Sentinel of fast_offset: no fast path (not yet sampled, or not a track that has one).
+    static constexpr std::uint32_t no_fast_path = UINT32_MAX;
     std::uint32_t segment = 0;
-    /// Set only by the sampler's general path, after it checked the track (scalar, not bezier_n,
-    /// constant extrapolation); the fast path itself checks the key's time span, so a stale
-    /// index costs a detour, never a wrong value within the clip it was set for.
-    std::uint32_t fast_key = no_fast_key;
+    /// The key's byte offset in the clip's scalar key array (an offset, not an index, to save
+    /// the multiplication). Set only by the sampler's general path, after it checked the track
+    /// (scalar, not bezier_n, constant extrapolation, prepared as one range); the fast path
+    /// itself checks the offset against the array and the time against the key's span.
+    std::uint32_t fast_offset = no_fast_path;
 };
 
 /// The index i of the key that starts the segment containing t: t_i ≤ t < t_{i+1}; 0 before
