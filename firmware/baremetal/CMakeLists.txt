@@ -37,7 +37,8 @@ endfunction()
 
 # The bare-metal player: examples/animatronic-head.json compiled into flash by the host's keyrig
 # (passed in by tests/cross as KR_HOST_KEYRIG), played on SysTick, outputs through the board's
-# registers; a test compares what it prints under qemu with `keyrig sample --numeric fixed --raw`.
+# registers, the jaw through its safety envelope; a test compares what it prints under qemu with
+# `keyrig sample --numeric fixed --raw` and the envelope with the rig's limits and `keyrig sim`.
 if(KR_HOST_KEYRIG)
     set(kr_show ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json)
     set(kr_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/show_clip.hpp)
@@ -58,7 +59,8 @@ if(KR_HOST_KEYRIG)
     set_target_properties(keyrig_player PROPERTIES SUFFIX ".elf")
     add_test(NAME firmware.player.matches_keyrig_sample
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/player/compare_with_sample.py
-                     ${KR_HOST_KEYRIG} ${kr_show} -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:keyrig_player>)
+                     ${KR_HOST_KEYRIG} ${kr_show} ${PROJECT_SOURCE_DIR}/examples/animatronic-head.bench.rig.json
+                     -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:keyrig_player>)
     set_tests_properties(firmware.player.matches_keyrig_sample PROPERTIES TIMEOUT 120)
     add_test(NAME firmware.player.no_heap
              COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:keyrig_player> -P ${KR_NO_HEAP_CHECK})
