@@ -174,10 +174,9 @@ namespace {
 template <typename V>
 inline constexpr std::uint64_t fast_path_key_limit = (UINT32_MAX - 1) / sizeof(scalar_key<V>);
 
-// One channel of any type and mode (sample_clip's general path). Out of line, so the fast loop
-// in sample_clip keeps its few values in registers instead of spilling them for this.
+// One channel of any type and mode: sample_clip's general path.
 template <typename V>
-[[gnu::noinline]] void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cursor& cursor,
+void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cursor& cursor,
                                       channel_sample<V>* sample) noexcept {
     const track_desc& d = clip.tracks[c];
     switch (d.type) {
@@ -215,12 +214,9 @@ template <typename V>
     }
 }
 
-} // namespace
-
-namespace {
-
 // What the general path needs besides the cursor: in one struct on the stack, so the fast loop
-// below holds only its own values in registers across the call.
+// below holds only its own values in registers across the call — which is out of line for the
+// same reason.
 template <typename V>
 struct general_path {
     const clip_view<V>* clip;
