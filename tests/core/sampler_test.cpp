@@ -34,24 +34,34 @@ void expect_same(const channel_sample<V>& a, const channel_sample<V>& b) {
     EXPECT_EQ(a.rot, b.rot);
 }
 
+// Sample times in every order a player uses: forward every `step` µs from `from` to `to` (past
+// both ends when the range is), backwards every `back` µs, then `seeks` random times around the
+// range, each with its neighbour one microsecond later.
+std::vector<micros> playback_times(micros from, micros to, micros step, micros back, int seeks, std::uint64_t seed) {
+    std::vector<micros> times;
+    for (micros t = from; t <= to; t += step) {
+        times.push_back(t);
+    }
+    for (micros t = to; t >= from; t -= back) {
+        times.push_back(t);
+    }
+    kr::test::test_rng rng(seed);
+    const double margin = static_cast<double>(to - from) / 5;
+    for (int i = 0; i < seeks; ++i) {
+        const auto t = static_cast<micros>(rng.uniform(static_cast<double>(from) - margin, static_cast<double>(to) + margin));
+        times.push_back(t);
+        times.push_back(t + 1);
+    }
+    return times;
+}
+
 template <typename V>
 void cursor_orders_agree() {
     const mixed_clip<V> clip;
     const auto view = clip.view();
     std::vector<track_cursor> cursors(view.tracks.size());
     std::vector<channel_sample<V>> out(view.tracks.size());
-    std::vector<micros> times;
-    for (micros t = -200000; t <= 5000000; t += 10000) { // 100 Hz forward, past both ends
-        times.push_back(t);
-    }
-    for (micros t = 5000000; t >= -200000; t -= 37000) { // backwards
-        times.push_back(t);
-    }
-    kr::test::test_rng rng(9);
-    for (int i = 0; i < 500; ++i) { // random seeks
-        times.push_back(static_cast<micros>(rng.uniform(-1e6, 6e6)));
-    }
-    for (micros t : times) {
+    for (micros t : playback_times(-200000, 5000000, 10000, 37000, 500, 9)) { // 100 Hz forward, past both ends
         sample_clip(view, t, std::span(cursors), std::span(out));
         const auto fresh = sample_fresh(view, t);
         for (std::size_t c = 0; c < out.size(); ++c) {
@@ -117,20 +127,7 @@ void fast_path_agrees_with_the_general_path() {
     const auto view = clip.view();
     std::vector<track_cursor> cursors(view.tracks.size());
     std::vector<channel_sample<V>> out(view.tracks.size());
-    std::vector<micros> times;
-    for (micros t = -100000; t <= 1100000; t += 1000) { // 1 kHz forward, past both ends
-        times.push_back(t);
-    }
-    for (micros t = 1100000; t >= -100000; t -= 7000) { // backwards
-        times.push_back(t);
-    }
-    kr::test::test_rng rng(17);
-    for (int i = 0; i < 2000; ++i) { // random seeks, and pairs one microsecond apart
-        const auto t = static_cast<micros>(rng.uniform(-2e5, 1.2e6));
-        times.push_back(t);
-        times.push_back(t + 1);
-    }
-    for (micros t : times) {
+    for (micros t : playback_times(-100000, 1100000, 1000, 7000, 2000, 17)) { // 1 kHz forward, past both ends
         sample_clip(view, t, std::span(cursors), std::span(out));
         const auto fresh = sample_fresh(view, t); // fresh cursors: the general path
         for (std::size_t c = 0; c < out.size(); ++c) {
