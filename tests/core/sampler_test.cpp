@@ -27,13 +27,6 @@ std::vector<channel_sample<V>> sample_fresh(const clip_view<V>& view, micros t) 
     return out;
 }
 
-template <typename V>
-void expect_same(const channel_sample<V>& a, const channel_sample<V>& b) {
-    EXPECT_EQ(a.scalar, b.scalar);
-    EXPECT_EQ(a.vec, b.vec);
-    EXPECT_EQ(a.rot, b.rot);
-}
-
 // Sample times in every order a player uses: forward every `step` µs from `from` to `to` (past
 // both ends when the range is), backwards every `back` µs, then `seeks` random times around the
 // range, each with its neighbour one microsecond later.
@@ -55,19 +48,27 @@ std::vector<micros> playback_times(micros from, micros to, micros step, micros b
     return times;
 }
 
+// Playing through `times` with one set of cursors gives, at every time and on every track,
+// exactly what fresh cursors (a binary search, the general path) give.
 template <typename V>
-void cursor_orders_agree() {
-    const mixed_clip<V> clip;
-    const auto view = clip.view();
+void playing_agrees_with_fresh_cursors(const clip_view<V>& view, const std::vector<micros>& times) {
     std::vector<track_cursor> cursors(view.tracks.size());
     std::vector<channel_sample<V>> out(view.tracks.size());
-    for (micros t : playback_times(-200000, 5000000, 10000, 37000, 500, 9)) { // 100 Hz forward, past both ends
+    for (micros t : times) {
         sample_clip(view, t, std::span(cursors), std::span(out));
         const auto fresh = sample_fresh(view, t);
         for (std::size_t c = 0; c < out.size(); ++c) {
-            expect_same(out[c], fresh[c]);
+            ASSERT_EQ(out[c].scalar, fresh[c].scalar) << "track " << c << " at " << t << " µs";
+            ASSERT_EQ(out[c].vec, fresh[c].vec) << "track " << c << " at " << t << " µs";
+            ASSERT_EQ(out[c].rot, fresh[c].rot) << "track " << c << " at " << t << " µs";
         }
     }
+}
+
+template <typename V>
+void cursor_orders_agree() {
+    const mixed_clip<V> clip;
+    playing_agrees_with_fresh_cursors(clip.view(), playback_times(-200000, 5000000, 10000, 37000, 500, 9));
 }
 
 TEST(Sampler, CursorForwardBackwardRandomAgreeDouble) { cursor_orders_agree<double>(); }
@@ -125,16 +126,8 @@ template <typename V>
 void fast_path_agrees_with_the_general_path() {
     const fast_path_clip<V> clip;
     const auto view = clip.view();
-    std::vector<track_cursor> cursors(view.tracks.size());
+    playing_agrees_with_fresh_cursors(view, playback_times(-100000, 1100000, 1000, 7000, 2000, 17)); // 1 kHz
     std::vector<channel_sample<V>> out(view.tracks.size());
-    for (micros t : playback_times(-100000, 1100000, 1000, 7000, 2000, 17)) { // 1 kHz forward, past both ends
-        sample_clip(view, t, std::span(cursors), std::span(out));
-        const auto fresh = sample_fresh(view, t); // fresh cursors: the general path
-        for (std::size_t c = 0; c < out.size(); ++c) {
-            ASSERT_EQ(out[c].scalar, fresh[c].scalar) << "track " << c << " at " << t << " µs";
-            ASSERT_EQ(out[c].vec, fresh[c].vec) << "track " << c << " at " << t << " µs";
-        }
-    }
     // At every key's time its own value, bit for bit, in playback order.
     std::vector<track_cursor> playing(view.tracks.size());
     for (micros t = 0; t <= 1000000; t += 1000) {
