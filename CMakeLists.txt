@@ -1,7 +1,15 @@
 cmake_minimum_required(VERSION 3.25)
 project(keyrig VERSION 0.1.0 DESCRIPTION "Real-time keyframe animation runtime" LANGUAGES C CXX)
 
-# Bare-metal (Cortex-M) builds carry only the core and its dependency-free tests.
+# The floors, bottom up (each uses only those below it; hal stands beside core):
+#   core/      numbers, geometry, curves, tracks, motion — no heap, no exceptions, no deps
+#   hal/       hardware interfaces and backends (sim, Modbus, GPIO, POSIX)
+#   formats/   the files people write: show and rig loaders, the firmware tables writer
+#   firmware/  what runs on a device: the player, the Linux board, the Cortex-M board
+#   sim/       virtual-time runs, simulated slaves and actuators, trace and report
+#   cli/       the keyrig command
+
+# Bare-metal (Cortex-M) builds carry only the core, its tests and the Cortex-M board.
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
     set(KR_BAREMETAL ON)
 else()
@@ -9,9 +17,13 @@ else()
 endif()
 
 include(cmake/kr_flags.cmake)
+include(cmake/kr_headers.cmake)
 
 option(KR_BUILD_TESTS "Build the tests" ON)
-option(KR_HOST_TOOLS "Build the host parts (hal, firmware CLI, sim, GTest suites, benchmarks)" ON)
+option(KR_HOST_TOOLS "Build the host parts (hal, formats, firmware's Linux board, sim, cli, GTest suites, benchmarks)" ON)
+# The optional backends: without them keyrig still builds check, sample, compile and sim.
+option(KEYRIG_MODBUS "Modbus TCP/RTU devices through libmodbus (libmodbus-dev)" ON)
+option(KEYRIG_GPIOD "GPIO lines through libgpiod 1.6 (libgpiod-dev)" ON)
 if(KR_BAREMETAL OR CMAKE_CROSSCOMPILING)
     set(KR_HOST_TOOLS OFF)
 endif()
@@ -22,12 +34,14 @@ endif()
 
 add_subdirectory(core)
 if(KR_BAREMETAL)
-    add_subdirectory(firmware/baremetal)
+    add_subdirectory(firmware/boards/cortex_m)
 endif()
 if(KR_HOST_TOOLS)
     add_subdirectory(hal)
+    add_subdirectory(formats)
     add_subdirectory(firmware)
     add_subdirectory(sim)
+    add_subdirectory(cli)
     add_subdirectory(bench)
 endif()
 if(KR_BUILD_TESTS)

@@ -1,48 +1,34 @@
-# The player's host side: show loading and the `keyrig` command line.
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
+# What runs on a device. firmware/player is the player itself (states, tick loop, triggers, the
+# one output mapper, the sink interface); firmware/boards/linux opens a rig's devices on Linux;
+# firmware/boards/cortex_m (bare-metal builds only, see the top CMakeLists) is the MCU image.
 
-add_library(kr_show STATIC
-    show/json_positions.cpp
-    show/auto_handles.cpp
-    show/json_checker.cpp
-    show/show_loader.cpp
-    show/clip_builder.cpp
-)
-target_include_directories(kr_show PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/show)
-target_link_libraries(kr_show PUBLIC kr::core nlohmann_json::nlohmann_json)
-kr_target_flags(kr_show)
-
-add_library(kr_rig STATIC rig/rig_loader.cpp rig/output_mapping.cpp)
-target_include_directories(kr_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rig ${PROJECT_SOURCE_DIR}/hal/modbus)
-target_link_libraries(kr_rig PUBLIC kr_show kr::hal)
-kr_target_flags(kr_rig)
-
-
-
-# The player: states, safety envelope, triggers, sinks (firmware/player/).
+# The player: needs no backend library (it talks to output_sink and hal::input_bank only).
 add_library(kr_player STATIC
     player/player.cpp
     player/triggers.cpp
-    player/direct_sink.cpp
     player/tick_loop.cpp
+    player/output_mapping.cpp
 )
-target_include_directories(kr_player PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/player)
-target_link_libraries(kr_player PUBLIC kr_rig kr::hal kr::hal_modbus)
+add_library(kr::player ALIAS kr_player)
+kr_public_headers(kr_player kr/firmware/player ${CMAKE_CURRENT_SOURCE_DIR}/player)
+target_link_libraries(kr_player PUBLIC kr::formats kr::hal)
 kr_target_flags(kr_player)
 
-# Opening a rig's real devices (Modbus, GPIO, sim) for keyrig play.
-add_library(kr_rig_devices STATIC player/rig_devices.cpp player/simulated_device.cpp)
-target_link_libraries(kr_rig_devices PUBLIC kr_player kr::hal_gpiod kr::hal_sim)
-kr_target_flags(kr_rig_devices)
-
-add_executable(keyrig
-    cli/main.cpp
-    cli/check_command.cpp
-    cli/sample_command.cpp
-    cli/compile_command.cpp
-    cli/play_command.cpp
-    cli/sim_command.cpp
+# The Linux board: opening a rig's devices (Modbus, GPIO, sim) as the player's sinks and inputs.
+add_library(kr_board_linux STATIC
+    boards/linux/rig_devices.cpp
+    boards/linux/simulated_device.cpp
+    boards/linux/direct_sink.cpp
 )
-target_link_libraries(keyrig PRIVATE kr_show kr_rig kr_rig_devices kr_sim kr::hal_posix CLI11::CLI11)
-kr_target_flags(keyrig)
+add_library(kr::board_linux ALIAS kr_board_linux)
+kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)
+target_link_libraries(kr_board_linux PUBLIC kr::player kr::hal_sim kr::hal_posix)
+if(KEYRIG_MODBUS)
+    target_link_libraries(kr_board_linux PUBLIC kr::hal_modbus)
+    target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_MODBUS=1)
+endif()
+if(KEYRIG_GPIOD)
+    target_link_libraries(kr_board_linux PUBLIC kr::hal_gpiod)
+    target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_GPIOD=1)
+endif()
+kr_target_flags(kr_board_linux)

@@ -1,4 +1,4 @@
-#include "actuator_models.hpp"
+#include "kr/sim/actuator_models.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // with what the envelope asked, to show where a real servo could not keep up.
 #pragma once
 
-#include "rig_model.hpp"
+#include "kr/formats/rig/rig_model.hpp"
 
 namespace kr::sim {
 

@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "kr/sim/report.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "show_model.hpp"
-#include "sim_run.hpp"
+#include "kr/formats/show/show_model.hpp"
+#include "kr/sim/sim_run.hpp"
 
 namespace kr::sim {
 

@@ -1,13 +1,13 @@
-#include "sim_run.hpp"
+#include "kr/sim/sim_run.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include "actuator_models.hpp"
-#include "posix_clock.hpp"
-#include "sim_clock.hpp"
-#include "simulated_device.hpp"
+#include "kr/sim/actuator_models.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
+#include "kr/hal/sim/sim_clock.hpp"
+#include "kr/firmware/boards/linux/simulated_device.hpp"
 
 namespace kr::sim {
 namespace {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "player.hpp"
-#include "rig_model.hpp"
-#include "show_model.hpp"
-#include "tick_loop.hpp"
+#include "kr/firmware/player/player.hpp"
+#include "kr/formats/rig/rig_model.hpp"
+#include "kr/formats/show/show_model.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
 
 namespace kr::sim {
 

@@ -1,4 +1,4 @@
-#include "player.hpp"
+#include "kr/firmware/player/player.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "clip_builder.hpp"
+#include "kr/formats/show/clip_builder.hpp"
 #include "kr/core/motion/motion_limiter.hpp"
-#include "output_mapping.hpp"
-#include "output_sink.hpp"
-#include "rig_model.hpp"
-#include "show_model.hpp"
-#include "triggers.hpp"
+#include "kr/firmware/player/output_mapping.hpp"
+#include "kr/firmware/player/output_sink.hpp"
+#include "kr/formats/rig/rig_model.hpp"
+#include "kr/formats/show/show_model.hpp"
+#include "kr/firmware/player/triggers.hpp"
 
 namespace kr::player {
 

@@ -1,4 +1,4 @@
-#include "tick_loop.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
 
 namespace kr::player {
 

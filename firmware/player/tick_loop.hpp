@@ -14,7 +14,7 @@
 #include <functional>
 
 #include "kr/hal/monotonic_clock.hpp"
-#include "player.hpp"
+#include "kr/firmware/player/player.hpp"
 
 namespace kr::player {
 

@@ -1,4 +1,4 @@
-#include "triggers.hpp"
+#include "kr/firmware/player/triggers.hpp"
 
 namespace kr::player {
 

@@ -1,4 +1,4 @@
-#include "gpiod_lines.hpp"
+#include "kr/hal/gpiod/gpiod_lines.hpp"
 
 #include <gpiod.h>
 

@@ -1,4 +1,4 @@
-#include "modbus_master.hpp"
+#include "kr/hal/modbus/modbus_master.hpp"
 
 #include <modbus.h>
 

@@ -1,4 +1,4 @@
-#include "modbus_output.hpp"
+#include "kr/hal/modbus/modbus_output.hpp"
 
 #include <algorithm>
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "kr/hal/newest_frame_mailbox.hpp"
-#include "modbus_master.hpp"
-#include "request_batching.hpp"
+#include "kr/hal/modbus/modbus_master.hpp"
+#include "kr/hal/modbus/request_batching.hpp"
 
 namespace kr::hal::modbus {
 

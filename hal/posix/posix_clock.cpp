@@ -1,4 +1,4 @@
-#include "posix_clock.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
 
 #include <cerrno>
 #include <ctime>

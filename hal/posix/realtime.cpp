@@ -1,4 +1,4 @@
-#include "realtime.hpp"
+#include "kr/hal/posix/realtime.hpp"
 
 #include <pthread.h>
 #include <sched.h>

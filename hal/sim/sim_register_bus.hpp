@@ -11,7 +11,7 @@
 
 #include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/register_bus.hpp"
-#include "sim_faults.hpp"
+#include "kr/hal/sim/sim_faults.hpp"
 
 namespace kr::hal::sim {
 

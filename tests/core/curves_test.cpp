@@ -15,7 +15,7 @@
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/slerp.hpp"
 #include "kr/core/tracks/clip.hpp"
-#include "../support/test_rng.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using namespace kr::core;

@@ -7,8 +7,8 @@
 #include <cstdio>
 
 #include "kr/core/number/fixed_math.hpp"
-#include "../support/fixed_sweep.hpp"
-#include "../support/test_rng.hpp"
+#include "support/fixed_sweep.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using kr::core::fixed;

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "kr/core/number/fixed.hpp"
-#include "../support/test_rng.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using kr::core::fixed;

@@ -7,7 +7,7 @@
 
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr/core/number/fixed.hpp"
-#include "../support/test_rng.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using namespace kr::core;

@@ -14,7 +14,7 @@
 #include "kr/core/geometry/euler.hpp"
 #include "kr/core/geometry/quat.hpp"
 #include "kr/core/geometry/rotation_matrix.hpp"
-#include "../support/test_rng.hpp"
+#include "support/test_rng.hpp"
 
 namespace kr::test {
 

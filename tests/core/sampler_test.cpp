@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "kr/core/tracks/clip.hpp"
-#include "../support/mixed_clip.hpp"
-#include "../support/test_rng.hpp"
-#include "../support/allocation_counter.hpp"
+#include "support/mixed_clip.hpp"
+#include "support/test_rng.hpp"
+#include "support/allocation_counter.hpp"
 
 
 namespace {

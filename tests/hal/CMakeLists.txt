@@ -6,8 +6,7 @@ gtest_discover_tests(hal_sim_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
 find_package(Threads REQUIRED)
 add_executable(hal_modbus_encoding_test modbus_encoding_test.cpp)
-target_include_directories(hal_modbus_encoding_test PRIVATE ${PROJECT_SOURCE_DIR}/hal/modbus)
-target_link_libraries(hal_modbus_encoding_test PRIVATE kr::hal GTest::gtest_main)
+target_link_libraries(hal_modbus_encoding_test PRIVATE kr::hal kr::hal_modbus GTest::gtest_main)
 kr_target_flags(hal_modbus_encoding_test)
 gtest_discover_tests(hal_modbus_encoding_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
@@ -16,11 +15,12 @@ target_link_libraries(hal_mailbox_test PRIVATE kr::hal GTest::gtest_main Threads
 kr_target_flags(hal_mailbox_test)
 gtest_discover_tests(hal_mailbox_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
+if(KEYRIG_MODBUS)
 # Against the independent pymodbus slave (Debian python3-pymodbus) and socat ptys.
 find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(hal_modbus_test modbus_test.cpp)
 target_link_libraries(hal_modbus_test PRIVATE kr::hal_modbus GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(hal_modbus_test PRIVATE KR_MODBUS_SLAVE_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/modbus_slave.py")
+target_compile_definitions(hal_modbus_test PRIVATE KR_MODBUS_SLAVE_SCRIPT="${PROJECT_SOURCE_DIR}/tests/support/modbus_slave.py")
 kr_target_flags(hal_modbus_test)
 # A fixture that fails clearly when the slave's Python side is missing.
 add_test(NAME hal.modbus_slave_available
@@ -28,7 +28,9 @@ add_test(NAME hal.modbus_slave_available
 set_tests_properties(hal.modbus_slave_available PROPERTIES FIXTURES_SETUP modbus_slave)
 gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
                      PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
+endif()
 
+if(KEYRIG_GPIOD)
 # libgpiod against a real kernel GPIO chip (gpio-sim) under qemu-system-x86_64.
 add_executable(hal_gpiod_sim_test gpiod_sim_test.cpp)
 target_link_libraries(hal_gpiod_sim_test PRIVATE kr::hal_gpiod GTest::gtest_main)
@@ -40,6 +42,7 @@ set_tests_properties(hal.gpio_sim.prepare PROPERTIES FIXTURES_SETUP gpio_sim TIM
 add_test(NAME hal.gpiod.kernel_gpio_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:hal_gpiod_sim_test>)
 set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+endif()
 
 add_executable(hal_posix_clock_test posix_clock_test.cpp)
 target_link_libraries(hal_posix_clock_test PRIVATE kr::hal_posix GTest::gtest_main)

@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-#include "gpiod_lines.hpp"
+#include "kr/hal/gpiod/gpiod_lines.hpp"
 
 namespace {
 using namespace kr::hal;

@@ -5,8 +5,8 @@
 
 #include <limits>
 
-#include "register_format.hpp"
-#include "request_batching.hpp"
+#include "kr/hal/register_format.hpp"
+#include "kr/hal/modbus/request_batching.hpp"
 
 namespace {
 using namespace kr::hal::modbus;

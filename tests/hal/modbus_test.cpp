@@ -1,4 +1,4 @@
-// The Modbus backend against an independent slave: pymodbus 3.0 (tests/hal/modbus_slave.py),
+// The Modbus backend against an independent slave: pymodbus 3.0 (tests/support/modbus_slave.py),
 // over TCP on 127.0.0.1 and over RTU across a socat pty pair. Each test starts its own slave
 // process (fresh port, readiness checked, stopped by PID) because several kill and restart it.
 #include <gtest/gtest.h>
@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "modbus_master.hpp"
-#include "modbus_output.hpp"
+#include "kr/hal/modbus/modbus_master.hpp"
+#include "kr/hal/modbus/modbus_output.hpp"
 
 namespace {
 using namespace std::chrono_literals;

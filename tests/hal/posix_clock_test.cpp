@@ -3,7 +3,7 @@
 
 #include <ctime>
 
-#include "posix_clock.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
 
 namespace {
 using kr::hal::posix::posix_clock;

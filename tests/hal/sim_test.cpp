@@ -4,10 +4,10 @@
 
 #include <array>
 
-#include "sim_clock.hpp"
-#include "sim_inputs.hpp"
-#include "sim_outputs.hpp"
-#include "sim_register_bus.hpp"
+#include "kr/hal/sim/sim_clock.hpp"
+#include "kr/hal/sim/sim_inputs.hpp"
+#include "kr/hal/sim/sim_outputs.hpp"
+#include "kr/hal/sim/sim_register_bus.hpp"
 
 namespace {
 using namespace kr::hal;

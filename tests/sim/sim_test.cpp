@@ -8,11 +8,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "actuator_models.hpp"
-#include "report.hpp"
-#include "rig_loader.hpp"
-#include "show_loader.hpp"
-#include "sim_run.hpp"
+#include "kr/sim/actuator_models.hpp"
+#include "kr/sim/report.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/show_loader.hpp"
+#include "kr/sim/sim_run.hpp"
 
 namespace {
 using namespace kr;

@@ -1,0 +1,14 @@
+# The keyrig command: one file per subcommand (docs/cli.md). The top floor: it may use any
+# floor below, nothing uses it.
+find_package(CLI11 REQUIRED)
+add_executable(keyrig
+    main.cpp
+    check_command.cpp
+    sample_command.cpp
+    compile_command.cpp
+    play_command.cpp
+    sim_command.cpp
+)
+kr_public_headers(keyrig kr/cli)
+target_link_libraries(keyrig PRIVATE kr::formats kr::board_linux kr::sim kr::hal_posix CLI11::CLI11)
+kr_target_flags(keyrig)

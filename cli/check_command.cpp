@@ -1,0 +1,41 @@
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "kr/cli/commands.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/show_loader.hpp"
+
+namespace kr::cli {
+
+void add_check_command(CLI::App& app, std::function<int()>& run) {
+    auto file = std::make_shared<std::string>();
+    auto rig_file = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand("check", "Validate a show file (and a rig with it) and report every problem");
+    cmd->add_option("SHOW", *file, "Show file (JSON)")->required();
+    cmd->add_option("--rig", *rig_file, "Rig file (JSON): checked alone and against the show");
+    cmd->callback([&run, file, rig_file] {
+        run = [file, rig_file] {
+            const rig::show_and_rig loaded = rig::load_show_and_rig(*file, *rig_file);
+            if (report_problems(loaded.problems)) {
+                return exit_bad_input;
+            }
+            const show::show_load_result& r = loaded.show;
+            const std::size_t outputs = loaded.rig.rig ? loaded.rig.rig->outputs.size() : 0;
+            std::size_t keys = 0;
+            double end = 0;
+            for (const auto& ch : r.show->channels) {
+                keys += ch.keys.size();
+                end = std::max(end, ch.keys.back().t);
+            }
+            std::cout << *file << ": ok: " << r.show->channels.size() << " channels, " << keys
+                      << " keys, last key at " << end << " s\n";
+            if (!rig_file->empty()) {
+                std::cout << *rig_file << ": ok: " << outputs << " outputs\n";
+            }
+            return exit_ok;
+        };
+    });
+}
+
+} // namespace kr::cli

@@ -1,0 +1,42 @@
+// The keyrig subcommands. Each registers its options on the CLI11 app and runs when chosen.
+// Exit codes (docs/cli.md): 0 success, 2 bad input (show file or arguments), 3–5 from play.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "kr/formats/json/diagnostic.hpp"
+
+namespace kr::cli {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_bad_input = 2;
+inline constexpr int exit_device_error = 3; ///< a device could not be opened at start
+inline constexpr int exit_estop = 4;        ///< the e-stop tripped (and was not reset)
+inline constexpr int exit_device_fault = 5; ///< a device was lost and its policy stopped the show
+
+/// Prints each problem (FILE:LINE:COL: POINTER: message) and the count with what it means for
+/// the command ("nothing was played"); returns whether there were any.
+inline bool report_problems(const std::vector<formats::diagnostic>& problems, const char* consequence = nullptr) {
+    for (const auto& p : problems) {
+        std::cerr << p.to_string() << "\n";
+    }
+    if (problems.empty()) {
+        return false;
+    }
+    std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s")
+              << (consequence ? std::string("; ") + consequence : std::string()) << "\n";
+    return true;
+}
+
+/// Adds the subcommand; `run` is set to the function that executes it once parsed.
+void add_check_command(CLI::App& app, std::function<int()>& run);
+void add_sample_command(CLI::App& app, std::function<int()>& run);
+void add_compile_command(CLI::App& app, std::function<int()>& run);
+void add_play_command(CLI::App& app, std::function<int()>& run);
+void add_sim_command(CLI::App& app, std::function<int()>& run);
+
+} // namespace kr::cli

@@ -1,0 +1,37 @@
+// keyrig: the command line. See docs/cli.md.
+#include <cstdio>
+#include <functional>
+#include <iostream>
+
+#include "kr/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"keyrig: real-time keyframe animation for servos, LEDs and valves"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "keyrig 0.1.0");
+    std::function<int()> run;
+    kr::cli::add_check_command(app, run);
+    kr::cli::add_sample_command(app, run);
+    kr::cli::add_compile_command(app, run);
+    kr::cli::add_play_command(app, run);
+    kr::cli::add_sim_command(app, run);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "keyrig: " << e.what() << "\n(run 'keyrig --help' for usage)\n";
+        return kr::cli::exit_bad_input;
+    }
+    try {
+        return run ? run() : kr::cli::exit_bad_input;
+    } catch (const std::exception& e) {
+        // Loaders report problems as diagnostics; this is only a last line of defence.
+        std::cerr << "keyrig: internal error: " << e.what() << "\n";
+        return 70;
+    }
+}

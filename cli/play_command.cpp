@@ -1,0 +1,298 @@
+// keyrig play: a show through a rig on the real clock (docs/cli.md, docs/player.md).
+#include <csignal>
+#include <cstdlib>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <semaphore>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "kr/cli/commands.hpp"
+#include "kr/hal/newest_frame_mailbox.hpp"
+#include "kr/firmware/player/player.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
+#include "kr/hal/posix/realtime.hpp"
+#include "kr/firmware/boards/linux/rig_devices.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/show/show_loader.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
+
+namespace kr::cli {
+namespace {
+
+std::atomic<bool> g_stop_signal{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+extern "C" void on_stop_signal(int) { g_stop_signal.store(true, std::memory_order_relaxed); }
+
+struct play_options {
+    std::string show_file;
+    std::string rig_file;
+    int loops = 1;
+    int rate_hz = 0; // 0: the rig's
+    double from_s = 0;
+    double speed = 1;
+    double duration_s = 0;
+    std::string status; // "", "json"
+    bool hold = false;
+    bool realtime = false;
+    int priority = 50;
+};
+
+/// What the loop hands the printer once a second: plain data, fixed size.
+struct status_snapshot {
+    static constexpr std::size_t max_axes = 128;
+    static constexpr std::size_t max_devices = 32;
+    player::player_state state = player::player_state::idle;
+    player::stop_reason reason = player::stop_reason::none;
+    double show_time = 0;
+    std::uint32_t plays = 0;
+    player::loop_stats loop;
+    std::size_t axis_count = 0;
+    player::axis_status axes[max_axes];
+    std::size_t device_count = 0;
+    player::device_status devices[max_devices];
+};
+
+void take_snapshot(const player::player& p, const player::loop_stats& loop, status_snapshot& s) noexcept {
+    s.state = p.state();
+    s.reason = p.reason();
+    s.show_time = p.show_time();
+    s.plays = p.plays_completed();
+    s.loop = loop;
+    s.axis_count = std::min(p.axis_names().size(), status_snapshot::max_axes);
+    for (std::size_t i = 0; i < s.axis_count; ++i) {
+        s.axes[i] = p.axis(i);
+    }
+    s.device_count = std::min(p.device_names().size(), status_snapshot::max_devices);
+    for (std::size_t i = 0; i < s.device_count; ++i) {
+        s.devices[i] = p.device(i);
+    }
+}
+
+nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p, const char* type) {
+    nlohmann::ordered_json j;
+    j["type"] = type;
+    j["state"] = player::to_string(s.state);
+    if (s.reason != player::stop_reason::none) {
+        j["reason"] = player::to_string(s.reason);
+    }
+    j["show_time"] = std::round(s.show_time * 1000) / 1000;
+    j["plays"] = s.plays;
+    j["ticks"] = s.loop.ticks;
+    j["late_ticks"] = s.loop.late;
+    j["missed_ticks"] = s.loop.missed;
+    j["max_lateness_us"] = s.loop.max_lateness;
+    auto& h = j["lateness_us"];
+    for (std::size_t b = 0; b < s.loop.histogram.counts.size(); ++b) {
+        const std::string name = b < player::lateness_histogram::bounds.size()
+                                     ? "<" + std::to_string(player::lateness_histogram::bounds[b])
+                                     : ">=" + std::to_string(player::lateness_histogram::bounds.back());
+        h[name] = s.loop.histogram.counts[b];
+    }
+    auto& limits = j["limit_hits"];
+    limits = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < s.axis_count; ++i) {
+        const core::limit_counters& c = s.axes[i].limits;
+        limits[p.axis_names()[i]] = {{"clamped", c.clamped}, {"speed", c.speed}, {"acceleration", c.acceleration},
+                                     {"forced_stop", c.forced_stop}};
+    }
+    auto& devices = j["devices"];
+    devices = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < s.device_count; ++i) {
+        const player::device_status& d = s.devices[i];
+        devices[p.device_names()[i]] = {{"written", d.frames.written}, {"dropped", d.frames.dropped},
+                                        {"errors", d.frames.errors},   {"lost", d.lost},
+                                        {"losses", d.losses}};
+    }
+    return j;
+}
+
+int exit_code_for(const player::player& p) {
+    if (p.state() == player::player_state::fault) {
+        return exit_device_fault;
+    }
+    if (p.reason() == player::stop_reason::estop) {
+        return exit_estop;
+    }
+    return exit_ok;
+}
+
+int play(const play_options& o) {
+    // 1. Everything the user gave us is checked before any hardware is touched.
+    const rig::show_and_rig loaded = rig::load_show_and_rig(o.show_file, o.rig_file);
+    if (report_problems(loaded.problems, "nothing was played")) {
+        return exit_bad_input;
+    }
+    const show::show_load_result& shown = loaded.show;
+    const rig::rig_load_result& rigged = loaded.rig;
+    double show_end = 0;
+    for (const auto& ch : shown.show->channels) {
+        show_end = std::max(show_end, ch.keys.back().t);
+    }
+    auto bad_argument = [](const std::string& message) {
+        std::cerr << "keyrig play: " << message << "\n";
+        return exit_bad_input;
+    };
+    if (o.from_s < 0 || o.from_s > show_end) {
+        return bad_argument("--from " + formats::number_text(o.from_s) + " is outside the show (0 … " +
+                            formats::number_text(show_end) + " s)");
+    }
+    if (!(o.speed > 0 && o.speed <= 100)) {
+        return bad_argument("--speed must be in (0, 100]");
+    }
+    if (o.loops < 0) {
+        return bad_argument("--loop=N needs N ≥ 1 (or --loop alone: forever)");
+    }
+    const int rate = o.rate_hz != 0 ? o.rate_hz : rigged.rig->rate_hz;
+    if (rate < 1 || rate > 1000) {
+        return bad_argument("--rate must be 1 … 1000 Hz");
+    }
+
+    // 2. Devices. A device that cannot be opened stops us before the first tick.
+    hal::posix::posix_clock clock;
+    player::triggers trig;
+    player::opened_devices devices = player::open_rig_devices(*rigged.rig, o.rig_file, clock, trig);
+    if (!devices.problems.empty()) {
+        for (const auto& p : devices.problems) {
+            std::cerr << p << "\n";
+        }
+        std::cerr << "keyrig play: a device could not be opened; nothing was played\n";
+        for (auto& s : devices.sinks) {
+            if (s) {
+                s->release();
+            }
+        }
+        return exit_device_error;
+    }
+    if (o.realtime) {
+        const hal::posix::realtime_result rt = hal::posix::enable_realtime(o.priority);
+        if (!rt.warning.empty()) {
+            std::cerr << "keyrig play: warning: " << rt.warning << "; playing with normal scheduling\n";
+        }
+    }
+
+    player::player_options po;
+    po.from_s = o.from_s;
+    po.speed = o.speed;
+    po.loops = o.loops;
+    po.hold_at_end = o.hold;
+    player::player p(*shown.show, *rigged.rig, devices.sink_pointers(), trig, po, rate);
+
+    // 3. Status lines: the loop hands a snapshot over without waiting; this thread prints.
+    auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
+    std::binary_semaphore fresh{0};
+    std::atomic<bool> loop_done{false};
+    const bool json_status = o.status == "json";
+    std::thread printer;
+    if (json_status) {
+        printer = std::thread([&] {
+            while (!loop_done.load()) {
+                (void)fresh.try_acquire_for(std::chrono::milliseconds(100));
+                if (mailbox->take() && !loop_done.load()) {
+                    std::cout << to_json(mailbox->front(), p, "status").dump() << std::endl;
+                }
+            }
+        });
+    }
+
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+
+    player::tick_loop loop(clock, p, rate);
+    const auto duration = static_cast<core::micros>(std::llround(o.duration_s * 1e6));
+    loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
+        if (json_status) {
+            take_snapshot(p, stats, mailbox->back());
+            mailbox->publish();
+            fresh.release();
+        }
+    });
+    loop_done = true;
+    if (printer.joinable()) {
+        fresh.release();
+        printer.join();
+    }
+
+    // 4. Let go of the hardware, then say what happened.
+    p.release_devices();
+    auto final_snapshot = std::make_unique<status_snapshot>();
+    take_snapshot(p, loop.stats(), *final_snapshot);
+    const int code = exit_code_for(p);
+    if (json_status) {
+        nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
+        j["exit_code"] = code;
+        std::cout << j.dump() << std::endl;
+    } else {
+        std::cerr << "keyrig play: " << player::to_string(p.state()) << " (" << player::to_string(p.reason())
+                  << ") after " << loop.stats().ticks << " ticks; show time " << p.show_time() << " s, "
+                  << loop.stats().late << " late, " << loop.stats().missed << " missed, max lateness "
+                  << loop.stats().max_lateness << " µs\n";
+        for (std::size_t i = 0; i < p.device_names().size(); ++i) {
+            const auto d = p.device(i);
+            std::cerr << "  device " << p.device_names()[i] << ": " << d.frames.written << " frames written, "
+                      << d.frames.dropped << " dropped, " << d.frames.errors << " errors"
+                      << (d.losses ? ", lost " + std::to_string(d.losses) + "×" : std::string()) << "\n";
+            if (const std::string more = devices.details(i); !more.empty()) {
+                std::cerr << "    " << more << "\n";
+            }
+        }
+        for (std::size_t i = 0; i < p.axis_names().size(); ++i) {
+            const auto c = p.axis(i).limits;
+            if (c.clamped + c.speed + c.acceleration + c.forced_stop > 0) {
+                std::cerr << "  limits " << p.axis_names()[i] << ": clamped " << c.clamped << ", speed " << c.speed
+                          << ", acceleration " << c.acceleration << ", forced stops " << c.forced_stop << "\n";
+            }
+        }
+    }
+    return code;
+}
+
+} // namespace
+
+void add_play_command(CLI::App& app, std::function<int()>& run) {
+    auto o = std::make_shared<play_options>();
+    CLI::App* cmd = app.add_subcommand("play", "Play a show through a rig on the real clock");
+    cmd->add_option("SHOW", o->show_file, "Show file (JSON)")->required();
+    cmd->add_option("--rig", o->rig_file, "Rig file (JSON): the devices and what each channel drives")->required();
+    auto loop_text = std::make_shared<std::string>();
+    CLI::Option* loop = cmd->add_option("--loop", *loop_text, "Play the show N times (--loop=N), or forever (--loop)")
+                            ->expected(0, 1);
+    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)");
+    cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
+    cmd->add_option("--speed", o->speed, "Playback speed scale (1 = as written)");
+    cmd->add_option("--duration", o->duration_s, "Stop (with the stop ramp) after this many seconds");
+    cmd->add_option("--status", o->status, "json: one status line per second on stdout, and a summary")
+        ->check(CLI::IsMember({"json"}));
+    cmd->add_flag("--hold", o->hold, "At the end of the show hold the last frame (until stopped)");
+    cmd->add_flag("--realtime", o->realtime, "mlockall and SCHED_FIFO (warns if not permitted)");
+    cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime (1…99)")->check(CLI::Range(1, 99));
+    cmd->callback([&run, o, loop, loop_text] {
+        run = [o, loop, loop_text] {
+            if (loop->count() > 0) {
+                if (loop_text->empty()) {
+                    o->loops = 0; // forever
+                } else {
+                    char* end = nullptr;
+                    const long n = std::strtol(loop_text->c_str(), &end, 10);
+                    if (*end != '\0' || n < 1 || n > 1'000'000) {
+                        std::cerr << "keyrig play: --loop takes a count ≥ 1 written --loop=N (found \"" << *loop_text
+                                  << "\"), or nothing for forever\n";
+                        return exit_bad_input;
+                    }
+                    o->loops = static_cast<int>(n);
+                }
+            }
+            return play(*o);
+        };
+    });
+}
+
+} // namespace kr::cli

@@ -1,0 +1,113 @@
+// keyrig sim: the show through the rig on simulated devices in virtual time, with a report.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "kr/cli/commands.hpp"
+#include "kr/sim/report.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/show_loader.hpp"
+#include "kr/sim/sim_run.hpp"
+
+namespace kr::cli {
+namespace {
+
+struct sim_cli_options {
+    std::string show_file;
+    std::string rig_file;
+    std::string out = "sim-report";
+    bool realtime = false;
+    int rate_hz = 0;
+    double from_s = 0;
+    double speed = 1;
+    int loops = 1;
+};
+
+int run_sim_command(const sim_cli_options& o) {
+    const rig::show_and_rig loaded = rig::load_show_and_rig(o.show_file, o.rig_file);
+    if (report_problems(loaded.problems, "nothing was simulated")) {
+        return exit_bad_input;
+    }
+    const show::show_load_result& shown = loaded.show;
+    std::optional<rig::rig_model> rig = loaded.rig.rig;
+    if (!rig) {
+        rig = sim::default_rig(*shown.show);
+    }
+    if (o.speed <= 0 || o.speed > 100 || o.loops < 1 || o.from_s < 0 || (o.rate_hz != 0 && (o.rate_hz < 1 || o.rate_hz > 1000))) {
+        std::cerr << "keyrig sim: --speed must be in (0, 100], --loop ≥ 1, --from ≥ 0, --rate 1…1000\n";
+        return exit_bad_input;
+    }
+
+    sim::sim_options so;
+    so.play.from_s = o.from_s;
+    so.play.speed = o.speed;
+    so.play.loops = o.loops;
+    so.rate_hz = o.rate_hz;
+    so.realtime = o.realtime;
+    // A progress bar when a person is watching and the run takes more than a second.
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    const auto began = std::chrono::steady_clock::now();
+    bool drew = false;
+    if (terminal) {
+        so.progress = [&](double fraction) {
+            if (std::chrono::steady_clock::now() - began < std::chrono::seconds(1) && fraction < 1) {
+                return;
+            }
+            if (fraction >= 1 && !drew) {
+                return;
+            }
+            const int width = 40, done = static_cast<int>(fraction * width);
+            std::fprintf(stderr, "\rkeyrig sim [%s%s] %3d%%", std::string(static_cast<std::size_t>(done), '#').c_str(),
+                         std::string(static_cast<std::size_t>(width - done), ' ').c_str(), static_cast<int>(fraction * 100));
+            drew = true;
+            if (fraction >= 1) {
+                std::fputc('\n', stderr);
+            }
+        };
+    }
+    const sim::sim_result r = sim::run_sim(*shown.show, *rig, so);
+    std::filesystem::create_directories(o.out);
+    const std::string trace = o.out + "/trace.csv";
+    sim::write_trace_csv(r, trace);
+    const std::vector<std::string> files = sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out);
+    std::cout << "keyrig sim: " << r.time.size() << " ticks (" << (r.time.empty() ? 0 : r.time.back()) << " s of virtual time), "
+              << player::to_string(r.final_state) << " (" << player::to_string(r.reason) << ")\n";
+    std::size_t flagged = 0;
+    for (std::size_t a = 0; a < r.axes.size(); ++a) {
+        const auto& c = r.axis_final[a].limits;
+        const auto spans = sim::tracking_spans(r.axes[a]);
+        flagged += spans.size();
+        if (c.clamped + c.speed + c.acceleration + c.forced_stop > 0 || !spans.empty()) {
+            std::cout << "  " << r.axes[a].name << ": limits clamped " << c.clamped << ", speed " << c.speed << ", acceleration "
+                      << c.acceleration << ", forced stops " << c.forced_stop << "; " << spans.size()
+                      << " span(s) where the actuator could not keep up\n";
+        }
+    }
+    std::cout << "  report: " << files.front() << "\n  trace:  " << trace << "\n  plots:  " << o.out << "/plots/ ("
+              << files.size() - 1 << " SVG files)\n";
+    return exit_ok;
+}
+
+} // namespace
+
+void add_sim_command(CLI::App& app, std::function<int()>& run) {
+    auto o = std::make_shared<sim_cli_options>();
+    CLI::App* cmd = app.add_subcommand("sim", "Run a show through a rig on simulated devices in virtual time and write a report");
+    cmd->add_option("SHOW", o->show_file, "Show file (JSON)")->required();
+    cmd->add_option("--rig", o->rig_file, "Rig file (JSON); without one every channel goes to one simulated device");
+    cmd->add_option("--out", o->out, "Directory for report.html, trace.csv and plots/ (default: sim-report)");
+    cmd->add_flag("--realtime", o->realtime, "Pace the ticks to the wall clock instead of running as fast as possible");
+    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)");
+    cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
+    cmd->add_option("--speed", o->speed, "Playback speed scale");
+    cmd->add_option("--loop", o->loops, "Play the show N times");
+    cmd->callback([&run, o] { run = [o] { return run_sim_command(*o); }; });
+}
+
+} // namespace kr::cli

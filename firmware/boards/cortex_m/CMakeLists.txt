@@ -1,0 +1,61 @@
+# Bare-metal support for Cortex-M images: start-up code, semihosting, linker scripts, and the
+# helper that turns a set of portable tests into an image run under qemu-system-arm.
+if(NOT KR_BAREMETAL_BOARD)
+    message(FATAL_ERROR "bare-metal build without KR_BAREMETAL_BOARD: use toolchains/cortex-m0.cmake or cortex-m4f.cmake")
+endif()
+
+add_library(kr_baremetal STATIC startup.cpp semihosting.cpp)
+kr_public_headers(kr_baremetal kr/firmware/boards/cortex_m)
+kr_target_flags(kr_baremetal CORE)
+
+set(KR_LINKER_SCRIPT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/ld CACHE INTERNAL "")
+set(KR_NO_HEAP_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_no_heap.cmake CACHE INTERNAL "")
+set(KR_BAREMETAL_TEST_MAIN ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp CACHE INTERNAL "")
+
+# Any heap use fails to link: these wrapped symbols have no __wrap_ definitions.
+set(KR_HEAP_LINK_GUARD
+    "-Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=_calloc_r,--wrap=realloc,--wrap=_realloc_r,--wrap=_sbrk,--wrap=_Znwj,--wrap=_Znaj"
+    CACHE INTERNAL "")
+
+# kr_add_baremetal_test(<name> <sources>…): an image of the portable test runner with <sources>,
+# a test that runs it under qemu (pass/fail = exit status), and a test that its symbol table
+# has no heap or exception allocation.
+function(kr_add_baremetal_test name)
+    add_executable(${name} ${ARGN} ${KR_BAREMETAL_TEST_MAIN})
+    target_link_libraries(${name} PRIVATE kr::core kr_test_runner kr_baremetal)
+    kr_target_flags(${name} CORE)
+    target_link_options(${name} PRIVATE
+        -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
+        ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:${name}>.map)
+    set_target_properties(${name} PROPERTIES SUFFIX ".elf"
+        LINK_DEPENDS "${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld;${KR_LINKER_SCRIPT_DIR}/sections.ld")
+    add_test(NAME ${name}.qemu COMMAND ${name})
+    set_tests_properties(${name}.qemu PROPERTIES TIMEOUT 120)
+    add_test(NAME ${name}.no_heap
+             COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:${name}> -P ${KR_NO_HEAP_CHECK})
+endfunction()
+
+# The bare-metal player: examples/animatronic-head.json compiled into flash by the host's keyrig
+# (passed in by tests/cross as KR_HOST_KEYRIG), played on SysTick, outputs through the board's
+# registers, the jaw through its safety envelope; a test compares what it prints under qemu with
+# `keyrig sample --numeric fixed --raw` and the envelope with the rig's limits and `keyrig sim`
+# (tests/firmware/boards/cortex_m).
+if(KR_HOST_KEYRIG)
+    set(kr_show ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json)
+    set(kr_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/show_clip.hpp)
+    add_custom_command(OUTPUT ${kr_clip}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+        COMMAND ${KR_HOST_KEYRIG} compile ${kr_show} -o ${kr_clip} --namespace show_clip
+        DEPENDS ${KR_HOST_KEYRIG} ${kr_show}
+        COMMENT "keyrig compile examples/animatronic-head.json (for ${KR_BAREMETAL_BOARD})")
+    add_executable(keyrig_player player/player_main.cpp ${kr_clip})
+    target_include_directories(keyrig_player PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+    string(TOUPPER "${KR_BAREMETAL_BOARD}" kr_board_upper)
+    target_compile_definitions(keyrig_player PRIVATE KR_BOARD_${kr_board_upper})
+    target_link_libraries(keyrig_player PRIVATE kr::core kr_baremetal)
+    kr_target_flags(keyrig_player CORE)
+    target_link_options(keyrig_player PRIVATE
+        -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
+        ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:keyrig_player>.map)
+    set_target_properties(keyrig_player PROPERTIES SUFFIX ".elf")
+endif()

@@ -1,0 +1,177 @@
+#include "kr/firmware/boards/linux/rig_devices.hpp"
+
+#include <thread>
+
+#include "kr/firmware/boards/linux/direct_sink.hpp"
+#include "kr/hal/gpiod/gpiod_lines.hpp"
+#include "kr/firmware/boards/linux/modbus_sink.hpp"
+#include "kr/firmware/player/player.hpp"
+#include "kr/hal/sim/sim_inputs.hpp"
+#include "kr/firmware/boards/linux/simulated_device.hpp"
+
+namespace kr::player {
+namespace {
+
+bool drives_something(const rig::rig_model& rig, const std::string& device) {
+    for (const rig::output_model& o : rig.outputs) {
+        if (o.device == device) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/// The rig's inputs on `device`, as (role, line offset) in role order.
+std::vector<std::pair<trigger_role, const rig::input_model*>> inputs_on(const rig::rig_model& rig, const std::string& device) {
+    std::vector<std::pair<trigger_role, const rig::input_model*>> out;
+    const std::pair<trigger_role, const rig::input_model*> all[] = {{trigger_role::start, &rig.inputs.start},
+                                                                     {trigger_role::stop, &rig.inputs.stop},
+                                                                     {trigger_role::estop, &rig.inputs.estop},
+                                                                     {trigger_role::reset, &rig.inputs.reset}};
+    for (const auto& [role, in] : all) {
+        if (in->present && in->device == device) {
+            out.emplace_back(role, in);
+        }
+    }
+    return out;
+}
+
+std::string where(const std::string& rig_file, const rig::device_model& d) {
+    return rig_file + ": " + d.pointer + " (\"" + d.name + "\"): ";
+}
+
+} // namespace
+
+std::vector<output_sink*> opened_devices::sink_pointers() const {
+    std::vector<output_sink*> out;
+    for (const auto& s : sinks) {
+        out.push_back(s.get());
+    }
+    return out;
+}
+
+std::string opened_devices::details(std::size_t device) const {
+    if (device >= sinks.size() || !sinks[device]) {
+        return "";
+    }
+    if (const modbus_sink* m = device < modbus.size() ? modbus[device] : nullptr) {
+        const hal::modbus::output_counters c = m->details();
+        return "requests " + std::to_string(c.requests) + ", reconnects " + std::to_string(c.reconnects) +
+               ", dropped: replaced " + std::to_string(c.dropped_replaced) + ", timeout " +
+               std::to_string(c.dropped_timeout) + ", exception " + std::to_string(c.dropped_exception) +
+               ", disconnected " + std::to_string(c.dropped_disconnected) + ", I/O " + std::to_string(c.dropped_io_error) +
+               ", at stop " + std::to_string(c.dropped_at_stop);
+    }
+    return "";
+}
+
+opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& rig_file, const hal::monotonic_clock& clock,
+                                triggers& trig) {
+    opened_devices out;
+    out.sinks.resize(rig.devices.size());
+    out.inputs.resize(rig.devices.size());
+    out.modbus.resize(rig.devices.size(), nullptr);
+    std::vector<modbus_sink*> connecting;
+    std::vector<const rig::device_model*> connecting_model;
+    for (std::size_t i = 0; i < rig.devices.size(); ++i) {
+        const rig::device_model& d = rig.devices[i];
+        const bool drives = drives_something(rig, d.name);
+        const auto inputs = inputs_on(rig, d.name);
+        std::vector<unsigned> input_lines;
+        for (const auto& [role, in] : inputs) {
+            input_lines.push_back(static_cast<unsigned>(in->line));
+        }
+        switch (d.type) {
+        case rig::device_type::modbus_tcp:
+        case rig::device_type::modbus_rtu: {
+            if (!drives) {
+                break;
+            }
+            hal::modbus::link_settings link;
+            link.type = d.type == rig::device_type::modbus_tcp ? hal::modbus::link_settings::kind::tcp
+                                                               : hal::modbus::link_settings::kind::rtu;
+            link.host = d.host;
+            link.port = d.port;
+            link.device = d.serial_port;
+            link.baud = d.baud;
+            link.parity = d.parity;
+            link.data_bits = d.data_bits;
+            link.stop_bits = d.stop_bits;
+            link.response_timeout = std::chrono::milliseconds(d.timeout_ms);
+            auto output = std::make_unique<hal::modbus::modbus_output>(link);
+            output->start();
+            auto sink = std::make_unique<modbus_sink>(std::move(output));
+            connecting.push_back(sink.get());
+            out.modbus[i] = sink.get();
+            connecting_model.push_back(&d);
+            out.sinks[i] = std::move(sink);
+            break;
+        }
+        case rig::device_type::gpiod: {
+            std::shared_ptr<hal::gpiod::output_bank> lines;
+            const std::vector<unsigned> offsets = player::line_offsets(rig, d.name);
+            if (!offsets.empty()) {
+                auto opened = hal::gpiod::output_bank::open(d.chip, offsets);
+                if (!opened.bank) {
+                    out.problems.push_back(where(rig_file, d) + opened.message);
+                    break;
+                }
+                lines = std::move(opened.bank);
+            }
+            if (!input_lines.empty()) {
+                auto opened = hal::gpiod::input_bank::open(d.chip, input_lines);
+                if (!opened.bank) {
+                    out.problems.push_back(where(rig_file, d) + opened.message);
+                    break;
+                }
+                out.inputs[i] = std::move(opened.bank);
+            }
+            if (lines) {
+                hal::digital_output_bank* raw = lines.get();
+                out.sinks[i] = std::make_unique<direct_sink>(nullptr, raw, std::vector<std::shared_ptr<void>>{lines});
+            }
+            break;
+        }
+        case rig::device_type::sim: {
+            if (drives) {
+                out.sinks[i] = simulate_device(rig, d.name, clock).sink;
+            }
+            if (!input_lines.empty()) {
+                unsigned highest = 0;
+                for (unsigned l : input_lines) {
+                    highest = std::max(highest, l);
+                }
+                out.inputs[i] = std::make_shared<hal::sim::sim_inputs>(clock, highest + 1);
+            }
+            break;
+        }
+        }
+        // Bind the inputs: a gpiod bank numbers its lines in request order, a sim bank by offset.
+        if (out.inputs[i]) {
+            for (std::size_t n = 0; n < inputs.size(); ++n) {
+                const rig::input_model& in = *inputs[n].second;
+                const std::uint32_t index = d.type == rig::device_type::gpiod ? static_cast<std::uint32_t>(n)
+                                                                               : static_cast<std::uint32_t>(in.line);
+                trig.bind(inputs[n].first, {out.inputs[i].get(), index, in.active_high,
+                                            static_cast<core::micros>(in.debounce_ms * 1000)});
+            }
+        }
+    }
+    // Modbus links connect in the background; each must be up within its tolerance.
+    for (std::size_t n = 0; n < connecting.size(); ++n) {
+        const rig::device_model& d = *connecting_model[n];
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(d.fault_after_ms);
+        while (!connecting[n]->output()->link_up() && std::chrono::steady_clock::now() < give_up) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        if (!connecting[n]->output()->link_up()) {
+            const std::string target = d.type == rig::device_type::modbus_tcp ? d.host + ":" + std::to_string(d.port)
+                                                                               : d.serial_port;
+            out.problems.push_back(where(rig_file, d) + "no Modbus connection to " + target + " within " +
+                                   std::to_string(d.fault_after_ms) + " ms (fault_after_ms)");
+        }
+    }
+    return out;
+}
+
+} // namespace kr::player

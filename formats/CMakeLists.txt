@@ -1,0 +1,17 @@
+# kr::formats — the files people write: JSON machinery (json/), show files (show/), rig files
+# (rig/), and the constant tables `keyrig compile` writes for firmware (firmware_tables/).
+# Host side: nlohmann-json, exceptions allowed inside, clean diagnostics outside.
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(kr_formats STATIC
+    json/json_positions.cpp
+    json/json_checker.cpp
+    show/auto_handles.cpp
+    show/show_loader.cpp
+    show/clip_builder.cpp
+    rig/rig_loader.cpp
+)
+add_library(kr::formats ALIAS kr_formats)
+kr_public_headers(kr_formats kr/formats)
+target_link_libraries(kr_formats PUBLIC kr::core kr::hal nlohmann_json::nlohmann_json)
+kr_target_flags(kr_formats)

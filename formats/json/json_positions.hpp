@@ -1,0 +1,60 @@
+// Where each value of a JSON text is (line:column), by JSON pointer, so that validation errors
+// can say "show.json:12:17: /channels/0/keys/3/t: …". nlohmann::json (3.11, as in Debian 12)
+// keeps no source positions, so this small scanner walks the text once beside it. It also
+// reports what nlohmann accepts silently: duplicate member names (nlohmann keeps the last one)
+// and numbers too large for a double.
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace kr::formats {
+
+struct text_position {
+    int line = 1;
+    int column = 1; ///< 1-based, counted in characters (UTF-8 code points)
+};
+
+class json_positions {
+public:
+    /// Indexes `text`. Stops quietly at the first syntax error (the JSON parser reports it).
+    explicit json_positions(std::string_view text);
+
+    /// Position of the value at `pointer`, or of its nearest indexed ancestor.
+    [[nodiscard]] text_position value(const std::string& pointer) const;
+    /// Position of the member name at `pointer` (for "unknown field"), else of the value.
+    [[nodiscard]] text_position member_name(const std::string& pointer) const;
+    /// Position of a byte offset.
+    [[nodiscard]] text_position at_offset(std::size_t offset) const;
+
+    struct finding {
+        std::string pointer;
+        text_position where;
+    };
+    [[nodiscard]] const std::vector<finding>& duplicate_members() const { return m_duplicates; }
+    [[nodiscard]] const std::vector<finding>& overflowing_numbers() const { return m_overflows; }
+
+private:
+    void scan_value(const std::string& pointer);
+    void scan_object(const std::string& pointer);
+    void scan_array(const std::string& pointer);
+    bool scan_string(std::string* out);
+    void scan_number(const std::string& pointer);
+    void skip_whitespace();
+
+    std::string_view m_text;
+    std::size_t m_pos = 0;
+    bool m_failed = false;
+    std::vector<std::size_t> m_line_starts;
+    std::map<std::string, std::size_t> m_values;
+    std::map<std::string, std::size_t> m_names;
+    std::vector<finding> m_duplicates;
+    std::vector<finding> m_overflows;
+};
+
+/// RFC 6901 escaping of one reference token ("~" → "~0", "/" → "~1").
+[[nodiscard]] std::string escape_pointer_token(std::string_view token);
+
+} // namespace kr::formats

@@ -1,0 +1,688 @@
+#include "kr/formats/rig/rig_loader.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "kr/formats/json/json_checker.hpp"
+
+namespace kr::rig {
+namespace {
+
+using nlohmann::json;
+using formats::number_text;
+using hal::modbus::register_count;
+using hal::modbus::register_format;
+using hal::modbus::word_order;
+
+const std::map<std::string_view, device_type> device_types = {
+    {"modbus-tcp", device_type::modbus_tcp}, {"modbus-rtu", device_type::modbus_rtu},
+    {"gpiod", device_type::gpiod},           {"sim", device_type::sim}};
+const std::map<std::string_view, register_format> formats = {
+    {"u16", register_format::u16}, {"s16", register_format::s16}, {"u32", register_format::u32},
+    {"s32", register_format::s32}, {"f32", register_format::f32}};
+const std::map<std::string_view, fault_policy> fault_policies = {{"stop", fault_policy::stop_all},
+                                                                 {"continue", fault_policy::continue_others}};
+const std::map<std::string_view, estop_action> estop_actions = {
+    {"hold", estop_action::hold}, {"safe", estop_action::safe}, {"off", estop_action::off}};
+const std::map<std::string_view, word_order> word_orders = {{"high_first", word_order::high_first},
+                                                            {"low_first", word_order::low_first}};
+
+bool is_modbus(device_type t) { return t == device_type::modbus_tcp || t == device_type::modbus_rtu; }
+
+class rig_parser : public formats::json_checker {
+public:
+    using json_checker::json_checker;
+
+    rig_model parse(const json& root) {
+        rig_model rig;
+        if (!root.is_object()) {
+            error("", "a rig must be a JSON object, found " + formats::type_name(root));
+            return rig;
+        }
+        check_fields(root, "", {"keyrig_rig", "name", "description", "rate_hz", "devices", "outputs", "inputs"});
+        if (!root.contains("keyrig_rig")) {
+            error("", "missing \"keyrig_rig\": the rig format version, 1");
+        } else if (!root["keyrig_rig"].is_number_integer() || root["keyrig_rig"].get<long long>() != 1) {
+            error("/keyrig_rig", "\"keyrig_rig\" must be 1, found " + root["keyrig_rig"].dump());
+        }
+        if (root.contains("rate_hz")) {
+            if (auto r = number(root["rate_hz"], "/rate_hz", "\"rate_hz\"", 1, 1000)) {
+                if (*r != static_cast<int>(*r)) {
+                    error("/rate_hz", "\"rate_hz\" must be a whole number of ticks per second");
+                }
+                rig.rate_hz = static_cast<int>(*r);
+            }
+        }
+        std::map<std::string, std::size_t> device_index;
+        if (!root.contains("devices") || !root["devices"].is_array() || root["devices"].empty()) {
+            error(root.contains("devices") ? "/devices" : "", "\"devices\" must be a non-empty array of devices");
+        } else {
+            for (std::size_t i = 0; i < root["devices"].size(); ++i) {
+                const std::string ptr = "/devices/" + std::to_string(i);
+                device_model d = parse_device(root["devices"][i], ptr);
+                if (!d.name.empty()) {
+                    if (!device_index.emplace(d.name, rig.devices.size()).second) {
+                        error(ptr + "/name", "duplicate device name \"" + d.name + "\"");
+                    }
+                }
+                rig.devices.push_back(d);
+            }
+        }
+        if (!root.contains("outputs") || !root["outputs"].is_array()) {
+            error(root.contains("outputs") ? "/outputs" : "", "\"outputs\" must be an array of outputs");
+            return rig;
+        }
+        for (std::size_t i = 0; i < root["outputs"].size(); ++i) {
+            const std::string ptr = "/outputs/" + std::to_string(i);
+            rig.outputs.push_back(parse_output(root["outputs"][i], ptr, rig, device_index));
+        }
+        check_overlaps(rig, device_index);
+        if (root.contains("inputs")) {
+            parse_inputs(root["inputs"], "/inputs", rig, device_index);
+        }
+        return rig;
+    }
+
+private:
+    std::optional<std::string> string_field(const json& j, const std::string& ptr, const char* name, bool required) {
+        if (!j.contains(name)) {
+            if (required) {
+                error(ptr, std::string("missing \"") + name + "\"");
+            }
+            return std::nullopt;
+        }
+        if (!j[name].is_string() || j[name].get<std::string>().empty()) {
+            error(ptr + "/" + name, std::string("\"") + name + "\" must be a non-empty string");
+            return std::nullopt;
+        }
+        return j[name].get<std::string>();
+    }
+
+    std::optional<int> int_field(const json& j, const std::string& ptr, const char* name, double lo, double hi,
+                                 bool required) {
+        if (!j.contains(name)) {
+            if (required) {
+                error(ptr, std::string("missing \"") + name + "\"");
+            }
+            return std::nullopt;
+        }
+        auto v = number(j[name], ptr + "/" + name, std::string("\"") + name + "\"", lo, hi);
+        if (v && *v != static_cast<int>(*v)) {
+            error(ptr + "/" + name, std::string("\"") + name + "\" must be a whole number");
+            return std::nullopt;
+        }
+        return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+    }
+
+    device_model parse_device(const json& j, const std::string& ptr) {
+        device_model d;
+        d.pointer = ptr;
+        if (!j.is_object()) {
+            error(ptr, "a device must be an object, found " + formats::type_name(j));
+            return d;
+        }
+        d.name = string_field(j, ptr, "name", true).value_or("");
+        if (!j.contains("type")) {
+            error(ptr, "missing \"type\": modbus-tcp, modbus-rtu, gpiod or sim");
+            return d;
+        }
+        const auto type = name_in(j["type"], ptr + "/type", "device type", device_types,
+                                  {"modbus-tcp", "modbus-rtu", "gpiod", "sim"});
+        if (!type) {
+            return d;
+        }
+        d.type = *type;
+        switch (d.type) {
+        case device_type::modbus_tcp:
+            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms"});
+            d.host = string_field(j, ptr, "host", true).value_or("");
+            d.port = int_field(j, ptr, "port", 1, 65535, false).value_or(502);
+            d.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(1);
+            d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);
+            break;
+        case device_type::modbus_rtu: {
+            check_fields(j, ptr, {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
+                                 "on_fault", "fault_after_ms"});
+            d.serial_port = string_field(j, ptr, "port", true).value_or("");
+            d.baud = int_field(j, ptr, "baud", 1200, 4000000, false).value_or(115200);
+            static const int standard[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
+            if (std::find(std::begin(standard), std::end(standard), d.baud) == std::end(standard)) {
+                error(ptr + "/baud", "\"baud\" " + std::to_string(d.baud) + " is not a standard rate (9600 … 921600)");
+            }
+            if (j.contains("parity")) {
+                const json& p = j["parity"];
+                if (!p.is_string() || (p != "N" && p != "E" && p != "O")) {
+                    error(ptr + "/parity", "\"parity\" must be \"N\", \"E\" or \"O\"");
+                } else {
+                    d.parity = p.get<std::string>()[0];
+                }
+            }
+            d.data_bits = int_field(j, ptr, "data_bits", 7, 8, false).value_or(8);
+            d.stop_bits = int_field(j, ptr, "stop_bits", 1, 2, false).value_or(1);
+            d.unit = int_field(j, ptr, "unit", 1, 247, false).value_or(1);
+            d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);
+            break;
+        }
+        case device_type::gpiod:
+            check_fields(j, ptr, {"name", "type", "chip", "on_fault", "fault_after_ms"});
+            d.chip = string_field(j, ptr, "chip", true).value_or("");
+            break;
+        case device_type::sim: check_fields(j, ptr, {"name", "type", "on_fault", "fault_after_ms"}); break;
+        }
+        if (j.contains("on_fault")) {
+            if (auto p = name_in(j["on_fault"], ptr + "/on_fault", "fault policy", fault_policies, {"stop", "continue"})) {
+                d.on_fault = *p;
+            }
+        }
+        d.fault_after_ms = int_field(j, ptr, "fault_after_ms", 1, 600000, false).value_or(1000);
+        return d;
+    }
+
+    std::optional<linear_map> parse_map(const json& j, const std::string& ptr) {
+        if (!j.is_object()) {
+            error(ptr, "\"map\" must be an object like {\"in\": [0, 45], \"out\": [1000, 2000]}");
+            return std::nullopt;
+        }
+        check_fields(j, ptr, {"in", "out"});
+        if (!j.contains("in") || !j.contains("out")) {
+            error(ptr, "a map needs both \"in\" (channel units) and \"out\" (device units)");
+            return std::nullopt;
+        }
+        const auto in = numbers<2>(j["in"], ptr + "/in", "\"in\"", -1e9, 1e9);
+        const auto out = numbers<2>(j["out"], ptr + "/out", "\"out\"", -1e12, 1e12);
+        if (!in || !out) {
+            return std::nullopt;
+        }
+        if ((*in)[0] == (*in)[1]) {
+            error(ptr + "/in", "the two \"in\" ends are equal (" + number_text((*in)[0]) + "): the map would divide by zero");
+            return std::nullopt;
+        }
+        return linear_map{(*in)[0], (*in)[1], (*out)[0], (*out)[1]};
+    }
+
+    void parse_register_target(const json& j, const std::string& ptr, const char* address_field, int default_unit,
+                               register_target& t) {
+        t.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(default_unit);
+        if (address_field != nullptr) {
+            t.address = int_field(j, ptr, address_field, 0, 65535, true).value_or(0);
+        }
+        if (j.contains("format")) {
+            if (auto f = name_in(j["format"], ptr + "/format", "register format", formats, {"u16", "s16", "u32", "s32", "f32"})) {
+                t.format = *f;
+            }
+        }
+        if (j.contains("word_order")) {
+            if (auto w = name_in(j["word_order"], ptr + "/word_order", "word order", word_orders, {"high_first", "low_first"})) {
+                t.order = *w;
+            }
+        }
+        if (address_field != nullptr && t.address + register_count(t.format) - 1 > 65535) {
+            error(ptr + "/" + address_field, "a 32-bit value at register " + std::to_string(t.address) +
+                                                 " would run past the last register, 65535");
+        }
+        if (j.contains("map")) {
+            if (auto m = parse_map(j["map"], ptr + "/map")) {
+                t.map = *m;
+            }
+        }
+        if (j.contains("limits")) {
+            const std::string lp = ptr + "/limits";
+            const json& l = j["limits"];
+            if (!l.is_object()) {
+                error(lp, "\"limits\" must be an object like {\"min\": 0, \"max\": 40}");
+            } else {
+                check_fields(l, lp, {"min", "max"});
+                if (!l.contains("min") || !l.contains("max")) {
+                    error(lp, "limits need both \"min\" and \"max\"");
+                } else {
+                    const std::optional<double> lo = number(l["min"], lp + "/min", "\"min\"", -1e9, 1e9);
+                    const std::optional<double> hi = number(l["max"], lp + "/max", "\"max\"", -1e9, 1e9);
+                    if (lo && hi) {
+                        if (lo.value() > hi.value()) {
+                            error(lp, "\"min\" " + number_text(lo.value()) + " is above \"max\" " + number_text(hi.value()));
+                        } else {
+                            t.limits = {true, lo.value(), hi.value()};
+                        }
+                    }
+                }
+            }
+        }
+        if (j.contains("reverse")) {
+            if (!j["reverse"].is_boolean()) {
+                error(ptr + "/reverse", "\"reverse\" must be true or false");
+            } else {
+                t.reverse = j["reverse"].get<bool>();
+            }
+        }
+        if (j.contains("trim")) {
+            t.trim = number(j["trim"], ptr + "/trim", "\"trim\"", -1e6, 1e6).value_or(0);
+        }
+        if (j.contains("max_speed")) {
+            t.max_speed = number(j["max_speed"], ptr + "/max_speed", "\"max_speed\" (units per second)", 0, 1e9).value_or(0);
+        }
+        if (j.contains("max_acceleration")) {
+            t.max_acceleration = number(j["max_acceleration"], ptr + "/max_acceleration",
+                                        "\"max_acceleration\" (units per second²)", 0, 1e12).value_or(0);
+        }
+        if (j.contains("off")) {
+            t.off_word = number(j["off"], ptr + "/off", "\"off\" (the device value written at e-stop \"off\")", -1e12, 1e12).value_or(0);
+        }
+        parse_actuator(j, ptr, t.actuator, false);
+        if (address_field != nullptr && j.contains("safe")) {
+            if (auto v = number(j["safe"], ptr + "/safe", "\"safe\" (the safe pose, channel units)", -1e9, 1e9)) {
+                set_safe(t, *v, ptr + "/safe");
+            }
+        }
+    }
+
+    // "actuator": {"type": "servo", …} on register targets, {"type": "valve", …} on lines and coils.
+    void parse_actuator(const json& j, const std::string& ptr, actuator_model& a, bool digital) {
+        if (!j.contains("actuator")) {
+            return;
+        }
+        const std::string ap = ptr + "/actuator";
+        const json& o = j["actuator"];
+        if (!o.is_object()) {
+            error(ap, "\"actuator\" must be an object like {\"type\": \"servo\", \"seconds_per_60deg\": 0.1}");
+            return;
+        }
+        static const std::map<std::string_view, actuator_kind> kinds = {
+            {"servo", actuator_kind::servo}, {"valve", actuator_kind::valve}, {"none", actuator_kind::none}};
+        if (digital) {
+            check_fields(o, ap, {"type", "min_on_ms", "min_off_ms"});
+        } else {
+            check_fields(o, ap, {"type", "seconds_per_60deg", "deadband_us", "resolution_us", "tracking_error"});
+        }
+        if (o.contains("type")) {
+            const std::vector<std::string_view> allowed = digital ? std::vector<std::string_view>{"valve", "none"}
+                                                                  : std::vector<std::string_view>{"servo", "none"};
+            if (auto k = name_in(o["type"], ap + "/type", "actuator type", kinds, allowed)) {
+                a.kind = *k;
+            }
+        }
+        auto num = [&](const char* name, double lo, double hi, double& out) {
+            if (o.contains(name)) {
+                out = number(o[name], ap + "/" + name, std::string("\"") + name + "\"", lo, hi).value_or(out);
+            }
+        };
+        num("seconds_per_60deg", 0.001, 100, a.seconds_per_60deg);
+        num("deadband_us", 0, 1000, a.deadband_us);
+        num("resolution_us", 0, 1000, a.resolution_us);
+        num("tracking_error", 0, 1e9, a.tracking_error);
+        num("min_on_ms", 0, 60000, a.min_on_ms);
+        num("min_off_ms", 0, 60000, a.min_off_ms);
+    }
+
+    void set_safe(register_target& t, double v, const std::string& where) {
+        if (t.limits.present && (v < t.limits.min || v > t.limits.max)) {
+            error(where, "the safe pose " + number_text(v) + " is outside the limits [" + number_text(t.limits.min) +
+                             ", " + number_text(t.limits.max) + "]");
+            return;
+        }
+        t.has_safe = true;
+        t.safe = v;
+    }
+
+    void parse_estop(const json& j, const std::string& ptr, output_model& o, bool has_safe) {
+        o.estop = has_safe ? estop_action::safe : estop_action::hold;
+        if (j.contains("estop")) {
+            if (auto a = name_in(j["estop"], ptr + "/estop", "e-stop action", estop_actions, {"hold", "safe", "off"})) {
+                if (*a == estop_action::safe && !has_safe) {
+                    error(ptr + "/estop", "\"estop\": \"safe\" needs a safe pose (\"safe\")");
+                }
+                o.estop = *a;
+            }
+        }
+    }
+
+    void parse_input(const json& j, const std::string& ptr, input_model& in, const rig_model& rig,
+                     const std::map<std::string, std::size_t>& device_index) {
+        in.pointer = ptr;
+        if (!j.is_object()) {
+            error(ptr, "an input must be an object like {\"device\": \"pins\", \"line\": 5}");
+            return;
+        }
+        check_fields(j, ptr, {"device", "line", "active", "debounce_ms", "description"});
+        in.device = string_field(j, ptr, "device", true).value_or("");
+        in.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
+        if (j.contains("active")) {
+            const json& a = j["active"];
+            if (!a.is_string() || (a != "high" && a != "low")) {
+                error(ptr + "/active", "\"active\" must be \"high\" or \"low\"");
+            } else {
+                in.active_high = a == "high";
+            }
+        }
+        if (j.contains("debounce_ms")) {
+            in.debounce_ms = number(j["debounce_ms"], ptr + "/debounce_ms", "\"debounce_ms\"", 0, 10000).value_or(20);
+        }
+        if (!in.device.empty()) {
+            const auto it = device_index.find(in.device);
+            if (it == device_index.end()) {
+                error(ptr + "/device", "unknown device \"" + in.device + "\"");
+                return;
+            }
+            const device_type t = rig.devices[it->second].type;
+            if (t != device_type::gpiod && t != device_type::sim) {
+                error(ptr + "/device", "inputs are GPIO lines: \"" + in.device + "\" must be a gpiod (or sim) device");
+                return;
+            }
+        }
+        in.present = true;
+    }
+
+    void parse_inputs(const json& j, const std::string& ptr, rig_model& rig,
+                      const std::map<std::string, std::size_t>& device_index) {
+        if (!j.is_object()) {
+            error(ptr, "\"inputs\" must be an object with \"start\", \"stop\", \"estop\" and/or \"reset\"");
+            return;
+        }
+        check_fields(j, ptr, {"start", "stop", "estop", "reset"});
+        std::pair<const char*, input_model*> roles[] = {{"start", &rig.inputs.start}, {"stop", &rig.inputs.stop},
+                                                        {"estop", &rig.inputs.estop}, {"reset", &rig.inputs.reset}};
+        std::map<std::pair<std::string, int>, std::string> used;
+        for (auto& [name, model] : roles) {
+            if (!j.contains(name)) {
+                continue;
+            }
+            const std::string p = ptr + "/" + name;
+            parse_input(j[name], p, *model, rig, device_index);
+            if (model->present) {
+                const auto [it, fresh] = used.emplace(std::make_pair(model->device, model->line), p);
+                if (!fresh) {
+                    error(p + "/line", "line " + std::to_string(model->line) + " of \"" + model->device +
+                                           "\" is already the input " + it->second);
+                }
+                for (const output_model& o : rig.outputs) {
+                    if (o.kind == output_kind::line && o.device == model->device && o.line == model->line) {
+                        error(p + "/line", "line " + std::to_string(model->line) + " of \"" + model->device +
+                                               "\" is an output (" + o.pointer + ")");
+                    }
+                }
+            }
+        }
+    }
+
+    void parse_digital(const json& j, const std::string& ptr, output_model& o) {
+        if (j.contains("threshold")) {
+            o.threshold = number(j["threshold"], ptr + "/threshold", "\"threshold\"", -1e9, 1e9).value_or(0.5);
+        }
+        if (j.contains("hysteresis")) {
+            o.hysteresis = number(j["hysteresis"], ptr + "/hysteresis", "\"hysteresis\"", 0, 1e9).value_or(0);
+        }
+        if (j.contains("min_on_ms")) {
+            o.min_on_ms = number(j["min_on_ms"], ptr + "/min_on_ms", "\"min_on_ms\"", 0, 3.6e6).value_or(0);
+        }
+        if (j.contains("min_off_ms")) {
+            o.min_off_ms = number(j["min_off_ms"], ptr + "/min_off_ms", "\"min_off_ms\"", 0, 3.6e6).value_or(0);
+        }
+        // A digital output always has a safe level (off unless told): its e-stop defaults to it.
+        if (j.contains("safe")) {
+            if (!j["safe"].is_boolean()) {
+                error(ptr + "/safe", "\"safe\" of a line or coil must be true (on) or false (off)");
+            } else {
+                o.safe_level = j["safe"].get<bool>();
+            }
+        }
+        parse_estop(j, ptr, o, true);
+        parse_actuator(j, ptr, o.valve, true);
+    }
+
+    output_model parse_output(const json& j, const std::string& ptr, const rig_model& rig,
+                              const std::map<std::string, std::size_t>& device_index) {
+        output_model o;
+        o.pointer = ptr;
+        if (!j.is_object()) {
+            error(ptr, "an output must be an object, found " + formats::type_name(j));
+            return o;
+        }
+        o.channel = string_field(j, ptr, "channel", true).value_or("");
+        o.device = string_field(j, ptr, "device", true).value_or("");
+        const device_model* dev = nullptr;
+        if (!o.device.empty()) {
+            const auto it = device_index.find(o.device);
+            if (it == device_index.end()) {
+                std::vector<std::string_view> names;
+                for (const auto& d : rig.devices) {
+                    names.push_back(d.name);
+                }
+                error(ptr + "/device", "unknown device \"" + o.device + "\"" + formats::did_you_mean(o.device, names) +
+                                           "; the rig's devices: " + formats::list_of(names));
+            } else {
+                dev = &rig.devices[it->second];
+            }
+        }
+        const int unit = dev ? dev->unit : 1;
+        const std::vector<std::string_view> common = {"channel", "device", "description"};
+        auto fields = [&](std::vector<std::string_view> more) {
+            more.insert(more.end(), common.begin(), common.end());
+            check_fields(j, ptr, more);
+        };
+        const bool modbus_ok = !dev || is_modbus(dev->type) || dev->type == device_type::sim;
+        if (j.contains("pan") || j.contains("tilt")) {
+            o.kind = output_kind::pan_tilt;
+            fields({"pan", "tilt", "axes", "estop"});
+            for (const char* axis : {"pan", "tilt"}) {
+                const std::string ap = ptr + "/" + axis;
+                if (!j.contains(axis) || !j[axis].is_object()) {
+                    error(j.contains(axis) ? ap : ptr, std::string("a pan-tilt output needs \"") + axis +
+                                                           "\": {\"register\": …, \"map\": …}");
+                    continue;
+                }
+                check_fields(j[axis], ap, {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
+                                           "max_speed", "max_acceleration", "safe", "off", "actuator"});
+                parse_register_target(j[axis], ap, "register", unit, axis[0] == 'p' ? o.pan : o.tilt);
+            }
+            if (j.contains("axes")) {
+                const std::string xp = ptr + "/axes";
+                const json& a = j["axes"];
+                check_fields(a, xp, {"pan", "tilt"});
+                auto axis_of = [&](const char* name, char& out) {
+                    if (a.contains(name)) {
+                        const json& v = a[name];
+                        if (!v.is_string() || v.get<std::string>().size() != 1 || std::string("XYZ").find(v.get<std::string>()[0]) == std::string::npos) {
+                            error(xp + "/" + name, std::string("\"") + name + "\" must be \"X\", \"Y\" or \"Z\"");
+                        } else {
+                            out = v.get<std::string>()[0];
+                        }
+                    }
+                };
+                axis_of("pan", o.pan_axis);
+                axis_of("tilt", o.tilt_axis);
+                if (o.pan_axis == o.tilt_axis) {
+                    error(xp, "pan and tilt must turn about different axes");
+                }
+            }
+            if (o.pan.has_safe != o.tilt.has_safe) {
+                error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
+            }
+            parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
+        } else if (j.contains("registers")) {
+            o.kind = output_kind::rgb;
+            fields({"registers", "unit", "format", "word_order", "map", "limits", "gamma", "max_speed",
+                    "max_acceleration", "safe", "off", "estop", "actuator"});
+            const auto regs = numbers<3>(j["registers"], ptr + "/registers", "\"registers\" [r, g, b]", 0, 65535);
+            // One format, map and limits for the three components; an address each.
+            parse_register_target(j, ptr, nullptr, unit, o.rgb[0]);
+            o.rgb[1] = o.rgb[2] = o.rgb[0];
+            for (std::size_t c = 0; c < 3; ++c) {
+                o.rgb[c].address = regs ? static_cast<int>((*regs)[c]) : 0;
+                if (o.rgb[c].address + register_count(o.rgb[c].format) - 1 > 65535) {
+                    error(ptr + "/registers/" + std::to_string(c), "a 32-bit value there would run past register 65535");
+                }
+            }
+            if (j.contains("gamma")) {
+                o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
+            }
+            if (j.contains("safe")) {
+                if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
+                    for (std::size_t c = 0; c < 3; ++c) {
+                        set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
+                    }
+                }
+            }
+            parse_estop(j, ptr, o, o.rgb[0].has_safe);
+        } else if (j.contains("register")) {
+            o.kind = output_kind::reg;
+            fields({"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim", "max_speed",
+                    "max_acceleration", "safe", "off", "estop", "actuator"});
+            parse_register_target(j, ptr, "register", unit, o.target);
+            parse_estop(j, ptr, o, o.target.has_safe);
+        } else if (j.contains("coil")) {
+            o.kind = output_kind::coil;
+            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
+            o.target.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(unit);
+            o.coil = int_field(j, ptr, "coil", 0, 65535, true).value_or(0);
+            parse_digital(j, ptr, o);
+        } else if (j.contains("line")) {
+            o.kind = output_kind::line;
+            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
+            o.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
+            parse_digital(j, ptr, o);
+            if (dev && dev->type != device_type::gpiod && dev->type != device_type::sim) {
+                error(ptr + "/device", "a \"line\" output needs a gpiod (or sim) device; \"" + dev->name + "\" is Modbus");
+            }
+            return o;
+        } else {
+            error(ptr, "an output needs one of \"register\", \"registers\" (RGB), \"coil\", \"line\" or \"pan\"/\"tilt\"");
+            return o;
+        }
+        if (!modbus_ok) {
+            error(ptr + "/device", "register and coil outputs need a Modbus (or sim) device; \"" + dev->name + "\" is gpiod");
+        }
+        return o;
+    }
+
+    // Registers of two outputs on one device and unit must not overlap; coils and lines must
+    // not repeat.
+    void check_overlaps(const rig_model& rig, const std::map<std::string, std::size_t>&) {
+        struct span_use {
+            int first, last;
+            std::string pointer;
+        };
+        std::map<std::pair<std::string, int>, std::vector<span_use>> registers;
+        std::map<std::tuple<std::string, int, int>, std::string> coils;
+        std::map<std::pair<std::string, int>, std::string> lines;
+        auto use = [&](const output_model& o, const register_target& t, const std::string& where) {
+            const int last = t.address + register_count(t.format) - 1;
+            auto& list = registers[{o.device, t.unit}];
+            for (const span_use& u : list) {
+                if (t.address <= u.last && last >= u.first) {
+                    error(where, "registers " + std::to_string(t.address) + "…" + std::to_string(last) + " on unit " +
+                                     std::to_string(t.unit) + " of \"" + o.device + "\" overlap those of " + u.pointer);
+                    return;
+                }
+            }
+            list.push_back({t.address, last, where});
+        };
+        for (const output_model& o : rig.outputs) {
+            if (o.device.empty()) {
+                continue;
+            }
+            switch (o.kind) {
+            case output_kind::reg: use(o, o.target, o.pointer + "/register"); break;
+            case output_kind::rgb:
+                for (int c = 0; c < 3; ++c) {
+                    use(o, o.rgb[static_cast<std::size_t>(c)], o.pointer + "/registers/" + std::to_string(c));
+                }
+                break;
+            case output_kind::pan_tilt:
+                use(o, o.pan, o.pointer + "/pan/register");
+                use(o, o.tilt, o.pointer + "/tilt/register");
+                break;
+            case output_kind::coil: {
+                const auto [it, fresh] = coils.emplace(std::make_tuple(o.device, o.target.unit, o.coil), o.pointer);
+                if (!fresh) {
+                    error(o.pointer + "/coil", "coil " + std::to_string(o.coil) + " of \"" + o.device + "\" is already driven by " + it->second);
+                }
+                break;
+            }
+            case output_kind::line: {
+                const auto [it, fresh] = lines.emplace(std::make_pair(o.device, o.line), o.pointer);
+                if (!fresh) {
+                    error(o.pointer + "/line", "line " + std::to_string(o.line) + " of \"" + o.device + "\" is already driven by " + it->second);
+                }
+                break;
+            }
+            }
+        }
+    }
+};
+
+const char* required_type(output_kind k) {
+    switch (k) {
+    case output_kind::rgb: return "vec3";
+    case output_kind::pan_tilt: return "quat";
+    default: return "scalar";
+    }
+}
+
+const char* type_word(core::channel_type t) {
+    switch (t) {
+    case core::channel_type::scalar: return "scalar";
+    case core::channel_type::vec3: return "vec3";
+    case core::channel_type::quat: return "quat";
+    }
+    return "?";
+}
+
+} // namespace
+
+rig_load_result load_rig_text(std::string_view text, const std::string& file_name) {
+    rig_load_result result;
+    result.text = text;
+    formats::load_document<rig_model, rig_parser>(result.text, file_name, result.rig, result.problems);
+    return result;
+}
+
+rig_load_result load_rig_file(const std::string& path) {
+    rig_load_result result;
+    const std::optional<std::string> text = formats::read_document_file(path, max_rig_file_bytes, "rig", result.problems);
+    return text ? load_rig_text(*text, path) : result;
+}
+
+std::vector<formats::diagnostic> check_rig_against_show(const rig_model& rig, const show::show_model& show,
+                                                     std::string_view rig_text, const std::string& rig_file) {
+    formats::json_checker checker(rig_file, rig_text);
+    std::vector<std::string_view> names;
+    for (const auto& ch : show.channels) {
+        names.push_back(ch.name);
+    }
+    for (const output_model& o : rig.outputs) {
+        const auto it = std::find_if(show.channels.begin(), show.channels.end(),
+                                     [&](const show::channel_model& ch) { return ch.name == o.channel; });
+        if (it == show.channels.end()) {
+            checker.error(o.pointer + "/channel", "the show has no channel \"" + o.channel + "\"" +
+                                                      formats::did_you_mean(o.channel, names) + "; its channels: " +
+                                                      formats::list_of(names));
+            continue;
+        }
+        const std::string want = required_type(o.kind);
+        if (want != type_word(it->type)) {
+            const char* what = o.kind == output_kind::pan_tilt ? "a pan-tilt output"
+                               : o.kind == output_kind::rgb    ? "an RGB output"
+                                                               : "this output";
+            checker.error(o.pointer + "/channel", std::string(what) + " needs a " + want + " channel; \"" + o.channel +
+                                                      "\" is " + type_word(it->type));
+        }
+    }
+    return checker.take_problems();
+}
+
+show_and_rig load_show_and_rig(const std::string& show_file, const std::string& rig_file) {
+    show_and_rig r;
+    r.show = show::load_show_file(show_file);
+    r.problems = r.show.problems;
+    if (!rig_file.empty()) {
+        r.rig = load_rig_file(rig_file);
+        r.problems.insert(r.problems.end(), r.rig.problems.begin(), r.rig.problems.end());
+        if (r.show.show && r.rig.rig) {
+            const auto cross = check_rig_against_show(*r.rig.rig, *r.show.show, r.rig.text, rig_file);
+            r.problems.insert(r.problems.end(), cross.begin(), cross.end());
+        }
+    }
+    return r;
+}
+
+} // namespace kr::rig

@@ -1,0 +1,134 @@
+#include "kr/formats/show/clip_builder.hpp"
+
+#include "kr/core/number/fixed.hpp"
+#include "kr/core/time.hpp"
+
+namespace kr::show {
+namespace {
+
+template <typename U>
+core::ease_spec<U> to_spec(const ease_model& e) {
+    core::ease_spec<U> s;
+    s.type = e.type;
+    s.mode = e.mode;
+    s.back = core::from_double<U>(e.back);
+    s.amplitude = core::from_double<U>(e.amplitude);
+    s.period = core::from_double<U>(e.period);
+    s.style = e.style;
+    return s;
+}
+
+// Linear extrapolation goes on along a direction (dt, dv) kept in the first key's in handle and
+// the last key's out handle (which no segment uses). The direction is Blender's: by the end
+// key's own interpolation — step holds, linear continues the end segment's slope, anything
+// else follows the key's handle (the auto handles of an end key are flat: it holds).
+template <typename Shape>
+void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
+    using V = decltype(shapes[0].in_dv);
+    const std::size_t n = ch.keys.size();
+    if (n < 2) {
+        shapes[0].in_dt = shapes[0].out_dt = 0; // one key: nothing to follow
+        return;
+    }
+    const key_model& first = ch.keys[0];
+    const key_model& second = ch.keys[1];
+    const key_model& last = ch.keys[n - 1];
+    const key_model& before_last = ch.keys[n - 2];
+    auto set = [](core::micros& dt, V& dv, double seconds, double value) {
+        dt = core::micros_from_seconds(seconds);
+        dv = core::from_double<V>(value);
+    };
+    switch (first.mode) {
+    case core::interp::step:
+    case core::interp::nearest: set(shapes[0].in_dt, shapes[0].in_dv, 0, 0); break;
+    case core::interp::linear: set(shapes[0].in_dt, shapes[0].in_dv, first.t - second.t, first.v[0] - second.v[0]); break;
+    default: break; // the in handle as given (or computed)
+    }
+    switch (last.mode) {
+    case core::interp::step:
+    case core::interp::nearest: set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, 0, 0); break;
+    case core::interp::linear:
+        set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, last.t - before_last.t, last.v[0] - before_last.v[0]);
+        break;
+    default: break; // the out handle as given (or computed)
+    }
+}
+
+} // namespace
+
+template <typename V>
+clip_storage<V> build_clip(const show_model& show) {
+    using U = core::unit_t<V>;
+    using core::from_double;
+    using core::micros_from_seconds;
+    clip_storage<V> clip;
+    for (const channel_model& ch : show.channels) {
+        core::track_desc d;
+        d.type = ch.type;
+        d.channel_mode = ch.mode;
+        d.key_count = static_cast<std::uint32_t>(ch.keys.size());
+        switch (ch.type) {
+        case core::channel_type::scalar:
+            d.first_key = static_cast<std::uint32_t>(clip.scalar_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::scalar_key<V> key;
+                key.t = micros_from_seconds(k.t);
+                key.v = from_double<V>(k.v[0]);
+                key.mode = k.mode;
+                core::scalar_shape<V> shape;
+                shape.in_dt = micros_from_seconds(k.in[0]);
+                shape.in_dv = from_double<V>(k.in[1]);
+                shape.out_dt = micros_from_seconds(k.out[0]);
+                shape.out_dv = from_double<V>(k.out[1]);
+                shape.ease = to_spec<U>(k.ease);
+                clip.scalar_keys.push_back(key);
+                clip.scalar_shapes.push_back(shape);
+            }
+            core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
+                                      d.key_count);
+            d.extend = ch.extend;
+            if (ch.extend == core::extrapolation::linear) {
+                prepare_extrapolation(ch, clip.scalar_shapes.data() + d.first_key);
+            }
+            break;
+        case core::channel_type::vec3:
+            d.first_key = static_cast<std::uint32_t>(clip.vec3_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::vec3_key<V> key;
+                key.t = micros_from_seconds(k.t);
+                key.v = {from_double<V>(k.v[0]), from_double<V>(k.v[1]), from_double<V>(k.v[2])};
+                key.mode = k.mode;
+                key.ease = to_spec<U>(k.ease);
+                clip.vec3_keys.push_back(key);
+            }
+            break;
+        case core::channel_type::quat: {
+            if (ch.mode == core::interp::components) {
+                d.first_key = static_cast<std::uint32_t>(ch.components_first); // a track index
+                d.key_count = 0;
+                break;
+            }
+            d.first_key = static_cast<std::uint32_t>(clip.quat_keys.size());
+            for (const key_model& k : ch.keys) {
+                core::quat_key<U> key;
+                key.t = micros_from_seconds(k.t);
+                key.q = core::normalized(core::quat<U>{from_double<U>(k.q[0]), from_double<U>(k.q[1]),
+                                                        from_double<U>(k.q[2]), from_double<U>(k.q[3])});
+                key.mode = k.mode;
+                clip.quat_keys.push_back(key);
+            }
+            core::prepare_quat_keys(clip.quat_keys.data() + d.first_key, d.key_count);
+            break;
+        }
+        }
+        clip.names.push_back(ch.name);
+        clip.tracks.push_back(d);
+    }
+    return clip;
+}
+
+template clip_storage<float> build_clip<float>(const show_model&);
+template clip_storage<double> build_clip<double>(const show_model&);
+template clip_storage<core::q16_16> build_clip<core::q16_16>(const show_model&);
+
+} // namespace kr::show

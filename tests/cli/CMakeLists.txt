@@ -1,0 +1,30 @@
+# The keyrig command as a user runs it: exit codes, stdout/stderr, CSV shape; keyrig play end to
+# end against a pymodbus slave (its fixture lives in tests/hal) and a kernel GPIO chip.
+add_test(NAME cli.keyrig
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(cli.keyrig PROPERTIES TIMEOUT 120)
+
+set(kr_modbus_slave ${PROJECT_SOURCE_DIR}/tests/support/modbus_slave.py)
+if(KEYRIG_MODBUS)
+    foreach(case curve stall)
+        add_test(NAME player.play_modbus_e2e.${case}
+                 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_modbus_e2e.py $<TARGET_FILE:keyrig>
+                         ${kr_modbus_slave} ${CMAKE_CURRENT_BINARY_DIR}/e2e-${case} ${case})
+        set_tests_properties(player.play_modbus_e2e.${case} PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120
+                             RUN_SERIAL TRUE)
+    endforeach()
+    add_test(NAME player.play_example_rig_e2e
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_example_rig_e2e.py $<TARGET_FILE:keyrig>
+                     ${kr_modbus_slave} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-example)
+    set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
+
+# keyrig play against a real kernel GPIO chip (gpio-sim under qemu; fixture in tests/hal).
+if(KEYRIG_GPIOD)
+    add_test(NAME player.play_gpio_sim
+             COMMAND ${CMAKE_COMMAND} -E env
+                     "KR_GPIO_SIM_EXTRA=$<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples/eyes-and-valve.json ${PROJECT_SOURCE_DIR}/examples/rigs/gpio-led-valve-board.json"
+                     ${PROJECT_SOURCE_DIR}/tests/hal/gpio_sim/run.sh ${CMAKE_BINARY_DIR}/gpio-sim
+                     ${CMAKE_CURRENT_SOURCE_DIR}/gpio_play_check.sh)
+    set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+endif()

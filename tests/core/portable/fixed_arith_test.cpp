@@ -1,0 +1,82 @@
+// Fixed-point arithmetic rules (fixed.hpp), checked on every target: the same raw results are
+// required everywhere, so host and Cortex-M playback agree bit for bit.
+#include "kr/core/number/fixed.hpp"
+#include "kr_test.hpp"
+#include "support/test_rng.hpp"
+
+using kr::core::q16_16;
+using kr::core::q3_29;
+
+KR_TEST(fixed_from_int_and_double) {
+    KR_CHECK(q16_16(3).raw() == 3 * 65536);
+    KR_CHECK(q16_16::from_double(1.5).raw() == 98304);
+    KR_CHECK(q16_16::from_double(-1.5).raw() == -98304);
+    // Ties away from zero: 0.5 LSB above and below zero.
+    KR_CHECK(q16_16::from_double(0.5 / 65536).raw() == 1);
+    KR_CHECK(q16_16::from_double(-0.5 / 65536).raw() == -1);
+    KR_CHECK(q16_16::from_double(1e9).raw() == INT32_MAX);
+    KR_CHECK(q16_16::from_double(-1e9).raw() == INT32_MIN);
+    KR_CHECK(q3_29::from_double(1.0).raw() == (1 << 29));
+}
+
+KR_TEST(fixed_add_sub_saturate) {
+    const q16_16 big = q16_16::from_double(30000);
+    KR_CHECK((big + big).raw() == INT32_MAX);
+    KR_CHECK((-big - big).raw() == INT32_MIN);
+    KR_CHECK((-q16_16::lowest()).raw() == INT32_MAX);
+    KR_CHECK((q16_16(2) - q16_16(5)).raw() == -3 * 65536);
+}
+
+KR_TEST(fixed_multiply_rounds_half_up) {
+    const q16_16 half_lsb = q16_16::from_raw(1);
+    // 1 LSB × 0.5 = 0.5 LSB → rounds up to 1; −1 LSB × 0.5 = −0.5 LSB → rounds up to 0.
+    KR_CHECK((half_lsb * q16_16::from_double(0.5)).raw() == 1);
+    KR_CHECK((-half_lsb * q16_16::from_double(0.5)).raw() == 0);
+    KR_CHECK((q16_16::from_double(1.5) * q16_16::from_double(-2.25)).raw() == q16_16::from_double(-3.375).raw());
+    KR_CHECK((q16_16(200) * q16_16(200)).raw() == INT32_MAX);
+    KR_CHECK((q16_16(200) * q16_16(-200)).raw() == INT32_MIN);
+}
+
+KR_TEST(fixed_divide_rounds_half_away) {
+    // 1 LSB / 2 = 0.5 LSB → 1 (away from zero); −1 LSB / 2 → −1.
+    KR_CHECK((q16_16::from_raw(1) / q16_16(2)).raw() == 1);
+    KR_CHECK((q16_16::from_raw(-1) / q16_16(2)).raw() == -1);
+    KR_CHECK((q16_16(1) / q16_16(3)).raw() == 21845); // 65536/3 = 21845.33
+    KR_CHECK((q16_16(2) / q16_16(3)).raw() == 43691); // 43690.67
+    KR_CHECK((q16_16(-7) / q16_16(2)).raw() == -229376);
+    KR_CHECK((q16_16(1) / q16_16()).raw() == INT32_MAX);
+    KR_CHECK((q16_16(-1) / q16_16()).raw() == INT32_MIN);
+    KR_CHECK((q16_16() / q16_16()).raw() == 0);
+    KR_CHECK((q16_16(30000) / q16_16::from_double(0.001)).raw() == INT32_MAX);
+}
+
+KR_TEST(fixed_divide_matches_exact_quotient) {
+    // Against the exact rational result computed with 64-bit integers (hosted and bare metal).
+    kr::test::test_rng rng(7);
+    for (int n = 0; n < 2000; ++n) {
+        const std::int32_t a = rng.next_i32() >> (rng.next_u64() & 15u);
+        std::int32_t b = rng.next_i32() >> (rng.next_u64() & 15u);
+        if (b == 0) {
+            b = 1;
+        }
+        const std::int64_t num = static_cast<std::int64_t>(a) * 65536;
+        const std::int64_t mag_num = num < 0 ? -num : num;
+        const std::int64_t mag_den = b < 0 ? -static_cast<std::int64_t>(b) : b;
+        std::int64_t q = mag_num / mag_den;
+        if ((mag_num % mag_den) * 2 >= mag_den) {
+            ++q;
+        }
+        if ((num < 0) != (b < 0)) {
+            q = -q;
+        }
+        const std::int64_t expected = q > INT32_MAX ? INT32_MAX : (q < INT32_MIN ? INT32_MIN : q);
+        KR_CHECK((q16_16::from_raw(a) / q16_16::from_raw(b)).raw() == expected);
+    }
+}
+
+KR_TEST(fixed_convert_between_formats) {
+    const q3_29 third = q3_29::from_double(1.0 / 3.0);
+    KR_CHECK(q16_16::convert(third).raw() == 21845);
+    KR_CHECK(q3_29::convert(q16_16(1)).raw() == (1 << 29));
+    KR_CHECK(q3_29::convert(q16_16(5)).raw() == INT32_MAX); // 5 is outside [−4, 4)
+}

@@ -1,0 +1,28 @@
+# Show files, rig files, and the firmware tables keyrig compile writes.
+find_package(GTest REQUIRED)
+add_executable(show_loader_test show_loader_test.cpp)
+target_link_libraries(show_loader_test PRIVATE kr::formats GTest::gtest_main)
+target_compile_definitions(show_loader_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(show_loader_test)
+gtest_discover_tests(show_loader_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
+
+add_executable(rig_loader_test rig_loader_test.cpp)
+target_link_libraries(rig_loader_test PRIVATE kr::formats GTest::gtest_main)
+target_compile_definitions(rig_loader_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(rig_loader_test)
+gtest_discover_tests(rig_loader_test TEST_PREFIX "rig." DISCOVERY_TIMEOUT 30)
+
+# keyrig compile → a header → sampled against the loader's clip.
+set(kr_compiled_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/animatronic_head_clip.hpp)
+add_custom_command(OUTPUT ${kr_compiled_clip}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND keyrig compile ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json -o ${kr_compiled_clip}
+            --namespace animatronic_head
+    DEPENDS keyrig ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
+    COMMENT "keyrig compile examples/animatronic-head.json")
+add_executable(clip_tables_test clip_tables_test.cpp ${kr_compiled_clip})
+target_include_directories(clip_tables_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(clip_tables_test PRIVATE kr::formats GTest::gtest_main)
+target_compile_definitions(clip_tables_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+kr_target_flags(clip_tables_test)
+gtest_discover_tests(clip_tables_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,211 @@
+// Rig files: the examples load (and match the example show), and each rule of a rig is
+// enforced with a positioned message — alone, and against a show.
+#include <gtest/gtest.h>
+
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/show_loader.hpp"
+
+namespace {
+using kr::rig::load_rig_file;
+using kr::rig::load_rig_text;
+
+const std::string examples = KR_EXAMPLES_DIR;
+
+std::string rig_with(const std::string& devices, const std::string& outputs, const std::string& extra = "") {
+    return R"({"keyrig_rig": 1, )" + extra + R"("devices": )" + devices + R"(, "outputs": )" + outputs + "}";
+}
+const std::string bus = R"([{"name": "bus", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1502, "unit": 1},
+                            {"name": "pins", "type": "gpiod", "chip": "gpiochip0"}])";
+
+void expect_problem(const std::vector<kr::formats::diagnostic>& problems, const std::string& pointer, const std::string& words) {
+    std::string all;
+    bool found = false;
+    for (const auto& p : problems) {
+        all += p.to_string() + "\n";
+        found = found || (p.pointer == pointer && p.message.find(words) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "no problem at " << pointer << " saying \"" << words << "\"; got:\n" << all;
+}
+
+void expect_rig_problem(const std::string& text, const std::string& pointer, const std::string& words) {
+    const auto r = load_rig_text(text, "r.json");
+    EXPECT_FALSE(r.rig.has_value());
+    expect_problem(r.problems, pointer, words);
+}
+
+std::vector<kr::formats::diagnostic> against_head_show(const std::string& rig_text) {
+    const auto show = kr::show::load_show_file(examples + "/animatronic-head.json");
+    EXPECT_TRUE(show.show.has_value());
+    const auto rig = load_rig_text(rig_text, "r.json");
+    EXPECT_TRUE(rig.rig.has_value()) << (rig.problems.empty() ? "" : rig.problems[0].to_string());
+    if (!rig.rig || !show.show) {
+        return {};
+    }
+    return kr::rig::check_rig_against_show(*rig.rig, *show.show, rig_text, "r.json");
+}
+
+TEST(RigFiles, ExamplesLoad) {
+    for (const char* name : {"rigs/modbus-servo-board.json", "rigs/gpio-led-valve-board.json", "rigs/pan-tilt-head.json",
+                             "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
+        const auto r = load_rig_file(examples + "/" + name);
+        EXPECT_TRUE(r.rig.has_value()) << name << ": " << (r.problems.empty() ? "" : r.problems[0].to_string());
+    }
+}
+
+TEST(RigFiles, ExampleRigMatchesTheExampleShow) {
+    const auto show = kr::show::load_show_file(examples + "/animatronic-head.json");
+    const auto rig = load_rig_file(examples + "/animatronic-head.rig.json");
+    ASSERT_TRUE(show.show && rig.rig);
+    EXPECT_EQ(rig.rig->outputs.size(), 7u);
+    EXPECT_EQ(rig.rig->rate_hz, 100);
+}
+
+TEST(RigFiles, MapIsLinearFromChannelToDeviceUnits) {
+    const kr::rig::linear_map m{0, 45, 1000, 2000};
+    EXPECT_DOUBLE_EQ(m.apply(0), 1000);
+    EXPECT_DOUBLE_EQ(m.apply(45), 2000);
+    EXPECT_DOUBLE_EQ(m.apply(22.5), 1500);
+}
+
+TEST(RigFiles, UnknownDeviceSuggestsTheNearest) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "buss", "register": 1}])"), "/outputs/0/device",
+                       "unknown device \"buss\" (did you mean \"bus\"?)");
+}
+
+TEST(RigFiles, UnknownChannel) {
+    expect_problem(against_head_show(rig_with(bus, R"([{"channel": "jaws", "device": "bus", "register": 1}])")),
+                   "/outputs/0/channel", "the show has no channel \"jaws\" (did you mean \"jaw\"?)");
+}
+
+TEST(RigFiles, TypeMismatchQuatOnAPlainServo) {
+    expect_problem(against_head_show(rig_with(bus, R"([{"channel": "neck", "device": "bus", "register": 1}])")),
+                   "/outputs/0/channel", "needs a scalar channel; \"neck\" is quat");
+    expect_problem(against_head_show(rig_with(bus, R"([{"channel": "jaw", "device": "bus",
+        "pan": {"register": 1}, "tilt": {"register": 2}}])")), "/outputs/0/channel", "a pan-tilt output needs a quat channel");
+    expect_problem(against_head_show(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "registers": [1, 2, 3]}])")),
+                   "/outputs/0/channel", "an RGB output needs a vec3 channel");
+}
+
+TEST(RigFiles, OutputOnTheWrongKindOfDevice) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "bus", "line": 4}])"), "/outputs/0/device",
+                       "needs a gpiod (or sim) device");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "pins", "register": 4}])"), "/outputs/0/device",
+                       "need a Modbus (or sim) device");
+}
+
+TEST(RigFiles, AddressOutOfRange) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 70000}])"), "/outputs/0/register",
+                       "out of range [0, 65535]");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 65535, "format": "f32"}])"),
+                       "/outputs/0/register", "run past the last register");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 5000}])"), "/outputs/0/line",
+                       "out of range");
+}
+
+TEST(RigFiles, OverlappingRegisters) {
+    // A 32-bit value at 10 takes 10 and 11.
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 10, "format": "u32"},
+                                         {"channel": "brow", "device": "bus", "register": 11}])"),
+                       "/outputs/1/register", "overlap those of /outputs/0/register");
+    // The same address on another unit is fine.
+    const auto ok = load_rig_text(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 10},
+                                                   {"channel": "brow", "device": "bus", "register": 10, "unit": 2}])"), "r.json");
+    EXPECT_TRUE(ok.rig.has_value());
+}
+
+TEST(RigFiles, ALineOrCoilUsedTwice) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 4},
+                                         {"channel": "jaw", "device": "pins", "line": 4}])"),
+                       "/outputs/1/line", "line 4 of \"pins\" is already driven by /outputs/0");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "bus", "coil": 4},
+                                         {"channel": "jaw", "device": "bus", "coil": 4}])"),
+                       "/outputs/1/coil", "coil 4 of \"bus\" is already driven");
+}
+
+TEST(RigFiles, MapWithEqualInEnds) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+                                          "map": {"in": [10, 10], "out": [1000, 2000]}}])"),
+                       "/outputs/0/map/in", "the two \"in\" ends are equal");
+}
+
+TEST(RigFiles, RateOutOfRange) {
+    expect_rig_problem(rig_with(bus, "[]", R"("rate_hz": 0, )"), "/rate_hz", "out of range [1, 1000]");
+    expect_rig_problem(rig_with(bus, "[]", R"("rate_hz": 5000, )"), "/rate_hz", "out of range [1, 1000]");
+    expect_rig_problem(rig_with(bus, "[]", R"("rate_hz": 99.5, )"), "/rate_hz", "whole number");
+}
+
+TEST(RigFiles, DevicesAreChecked) {
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "modbus-rtu", "port": "/dev/ttyUSB0", "baud": 115201}])", "[]"),
+                       "/devices/0/baud", "not a standard rate");
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "modbus-tcp", "host": "h", "port": 0}])", "[]"),
+                       "/devices/0/port", "out of range");
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "sim"}, {"name": "a", "type": "sim"}])", "[]"),
+                       "/devices/1/name", "duplicate device name");
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "canbus"}])", "[]"), "/devices/0/type", "unknown device type");
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "gpiod", "chip": "gpiochip0", "chipp": 1}])", "[]"),
+                       "/devices/0/chipp", "unknown field \"chipp\" (did you mean \"chip\"?)");
+}
+
+TEST(RigFiles, LimitsAndAxes) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 5, "max": 1}}])"),
+                       "/outputs/0/limits", "is above \"max\"");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "axes": {"pan": "Z", "tilt": "Z"},
+                                          "pan": {"register": 1}, "tilt": {"register": 2}}])"),
+                       "/outputs/0/axes", "different axes");
+}
+
+TEST(RigFiles, SafetyFieldsAreRead) {
+    const auto r = load_rig_file(examples + "/animatronic-head.rig.json");
+    ASSERT_TRUE(r.rig);
+    const auto& jaw = r.rig->outputs[0];
+    EXPECT_EQ(jaw.target.max_speed, 120);
+    EXPECT_EQ(jaw.target.max_acceleration, 2000);
+    EXPECT_TRUE(jaw.target.has_safe);
+    EXPECT_EQ(jaw.estop, kr::rig::estop_action::safe);
+    EXPECT_EQ(r.rig->outputs[2].estop, kr::rig::estop_action::off);
+    EXPECT_EQ(r.rig->outputs[3].pan.max_speed, 90);
+    EXPECT_EQ(r.rig->devices[2].on_fault, kr::rig::fault_policy::continue_others);
+    EXPECT_EQ(r.rig->devices[0].fault_after_ms, 500);
+    EXPECT_TRUE(r.rig->inputs.estop.present);
+    EXPECT_FALSE(r.rig->inputs.estop.active_high);
+    EXPECT_EQ(r.rig->inputs.start.line, 5);
+}
+
+TEST(RigFiles, SafetyFieldsAreChecked) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 0, "max": 40}, "safe": 50}])"),
+                       "/outputs/0/safe", "outside the limits");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "safe"}])"),
+                       "/outputs/0/estop", "needs a safe pose");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "stop"}])"),
+                       "/outputs/0/estop", "unknown e-stop action \"stop\"");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "max_speed": -3}])"),
+                       "/outputs/0/max_speed", "out of range");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "pan": {"register": 1, "safe": 0}, "tilt": {"register": 2}}])"),
+                       "/outputs/0", "for both pan and tilt");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 3, "safe": 1}])"),
+                       "/outputs/0/safe", "true (on) or false");
+    expect_rig_problem(rig_with(R"([{"name": "bus", "type": "modbus-tcp", "host": "h", "on_fault": "ignore"}])", "[]"),
+                       "/devices/0/on_fault", "unknown fault policy");
+}
+
+TEST(RigFiles, InputsAreChecked) {
+    const std::string outputs = R"([{"channel": "smile", "device": "pins", "line": 3}])";
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "bus", "line": 1}}, )"),
+                       "/inputs/start/device", "must be a gpiod");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 3}}, )"),
+                       "/inputs/start/line", "is an output");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 4}, "stop": {"device": "pins", "line": 4}}, )"),
+                       "/inputs/stop/line", "already the input /inputs/start");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"estop": {"device": "pins", "line": 4, "active": "lo"}}, )"),
+                       "/inputs/estop/active", "\"high\" or \"low\"");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"go": {"device": "pins", "line": 4}}, )"),
+                       "/inputs/go", "unknown field");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "nowhere", "line": 4}}, )"),
+                       "/inputs/start/device", "unknown device");
+}
+
+TEST(RigFiles, VersionIsRequired) {
+    expect_rig_problem(R"({"devices": [], "outputs": []})", "", "missing \"keyrig_rig\"");
+}
+
+} // namespace
