@@ -162,11 +162,7 @@ int play(const play_options& o) {
             std::cerr << p << "\n";
         }
         std::cerr << "keyrig play: a device could not be opened; nothing was played\n";
-        for (auto& s : devices.sinks) {
-            if (s) {
-                s->release();
-            }
-        }
+        devices.release_all();
         return exit_device_error;
     }
     if (o.realtime) {

@@ -13,14 +13,22 @@ target_link_libraries(kr_hal_sim INTERFACE kr::hal)
 find_package(Threads REQUIRED)
 find_package(PkgConfig)
 
-# The Modbus backend (libmodbus 3.1, Debian's libmodbus-dev).
+# Modbus without a library: frames, request planning, and the I/O worker over any register link
+# (the libmodbus master below, or keyrig sim's simulated slave).
+add_library(kr_hal_modbus STATIC modbus/modbus_output.cpp)
+add_library(kr::hal_modbus ALIAS kr_hal_modbus)
+kr_public_headers(kr_hal_modbus kr/hal/modbus ${CMAKE_CURRENT_SOURCE_DIR}/modbus)
+target_link_libraries(kr_hal_modbus PUBLIC kr::hal Threads::Threads)
+kr_target_flags(kr_hal_modbus)
+
+# The Modbus master on libmodbus 3.1 (Debian's libmodbus-dev): TCP and RTU links.
 if(KEYRIG_MODBUS)
     pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
-    add_library(kr_hal_modbus STATIC modbus/modbus_master.cpp modbus/modbus_output.cpp)
-    add_library(kr::hal_modbus ALIAS kr_hal_modbus)
-    kr_public_headers(kr_hal_modbus kr/hal/modbus ${CMAKE_CURRENT_SOURCE_DIR}/modbus)
-    target_link_libraries(kr_hal_modbus PUBLIC kr::hal Threads::Threads PRIVATE PkgConfig::MODBUS)
-    kr_target_flags(kr_hal_modbus)
+    add_library(kr_hal_libmodbus STATIC libmodbus/modbus_master.cpp)
+    add_library(kr::hal_libmodbus ALIAS kr_hal_libmodbus)
+    kr_public_headers(kr_hal_libmodbus kr/hal/libmodbus ${CMAKE_CURRENT_SOURCE_DIR}/libmodbus)
+    target_link_libraries(kr_hal_libmodbus PUBLIC kr::hal PRIVATE PkgConfig::MODBUS)
+    kr_target_flags(kr_hal_libmodbus)
 endif()
 
 # The GPIO backend (libgpiod 1.6, Debian's libgpiod-dev).

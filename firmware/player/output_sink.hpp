@@ -18,6 +18,7 @@ struct sink_counters {
     std::uint64_t written = 0;   ///< frames that reached the device
     std::uint64_t dropped = 0;   ///< frames that did not (replaced by a newer one, or failed)
     std::uint64_t errors = 0;    ///< failed writes (timeouts, exception replies, disconnects, I/O)
+    std::uint64_t truncated = 0; ///< frames with more values than the sink holds (the rest left out)
 };
 
 class output_sink {

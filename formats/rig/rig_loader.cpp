@@ -5,6 +5,7 @@
 #include <set>
 
 #include "kr/formats/json/json_checker.hpp"
+#include "kr/hal/register_bus.hpp"
 
 namespace kr::rig {
 namespace {
@@ -605,6 +606,32 @@ private:
                 }
                 break;
             }
+            }
+        }
+        // A device's frame holds at most hal::max_frame_registers words and max_frame_coils
+        // coils (the sinks preallocate that much): refuse more here rather than drop at run time.
+        std::map<std::string, std::size_t> words, coil_count;
+        std::map<std::string, std::string> last_pointer;
+        for (const auto& [key, spans] : registers) {
+            for (const span_use& u : spans) {
+                words[key.first] += static_cast<std::size_t>(u.last - u.first + 1);
+                last_pointer[key.first] = u.pointer;
+            }
+        }
+        for (const auto& [key, pointer] : coils) {
+            ++coil_count[std::get<0>(key)];
+        }
+        for (const auto& [device, n] : words) {
+            if (n > hal::max_frame_registers) {
+                error(last_pointer[device], "device \"" + device + "\" has " + std::to_string(n) +
+                                                " registers to write each tick; at most " +
+                                                std::to_string(hal::max_frame_registers) + " fit in a frame");
+            }
+        }
+        for (const auto& [device, n] : coil_count) {
+            if (n > hal::max_frame_coils) {
+                error("/outputs", "device \"" + device + "\" has " + std::to_string(n) + " coils; at most " +
+                                      std::to_string(hal::max_frame_coils) + " fit in a frame");
             }
         }
     }

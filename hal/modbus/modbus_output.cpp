@@ -4,30 +4,44 @@
 
 namespace kr::hal::modbus {
 
-modbus_output::modbus_output(link_settings link, backoff_settings backoff)
-    : m_master(std::move(link)), m_backoff(backoff) {}
-
-modbus_output::~modbus_output() { stop(); }
-
-void modbus_output::start() {
-    if (m_running.exchange(true)) {
-        return;
-    }
+modbus_output::modbus_output(register_link& link, const monotonic_clock& clock, backoff_settings backoff)
+    : m_link(link), m_clock(clock), m_backoff(backoff) {
     m_registers.reserve(output_frame::max_registers);
     m_coils.reserve(output_frame::max_coils);
     m_coil_bits.reserve(output_frame::max_coils);
     m_words.reserve(max_registers_per_request);
     m_plan.reserve(output_frame::max_registers + output_frame::max_coils);
+    m_backoff_us = std::chrono::duration_cast<std::chrono::microseconds>(m_backoff.first).count();
+    m_next_attempt = m_clock.now();
+}
+
+modbus_output::~modbus_output() { stop(); }
+
+void modbus_output::start() {
+    if (m_stopped || m_running.exchange(true)) {
+        return;
+    }
     m_worker = std::thread([this] { run(); });
 }
 
 void modbus_output::stop() {
-    if (!m_running.exchange(false)) {
+    if (m_stopped) {
         return;
     }
-    m_wake.release();
-    m_worker.join();
-    m_master.disconnect();
+    m_stopped = true;
+    if (m_running.exchange(false)) {
+        m_wake.release();
+        m_worker.join();
+    }
+    // A frame taken but never written, or one still in the mailbox, did not reach the device.
+    if (m_have_frame) {
+        m_at_stop.fetch_add(1, std::memory_order_relaxed);
+        m_have_frame = false;
+    }
+    if (m_mailbox.take()) {
+        m_at_stop.fetch_add(1, std::memory_order_relaxed);
+    }
+    m_link.disconnect();
     m_link_up.store(false);
 }
 
@@ -63,7 +77,7 @@ bool modbus_output::write_frame(const output_frame& f) {
         for (std::size_t i = 0; i < r.count; ++i) {
             m_words.push_back(m_registers[r.first + i].value);
         }
-        result = static_cast<register_bus&>(m_master).write_registers(r.unit, r.address, m_words);
+        result = static_cast<register_bus&>(m_link).write_registers(r.unit, r.address, m_words);
         if (result != status::ok) {
             break;
         }
@@ -79,7 +93,7 @@ bool modbus_output::write_frame(const output_frame& f) {
             // std::vector<bool> has no contiguous storage: copy into a bool array.
             bool bits[max_coils_per_request];
             std::copy(m_coil_bits.begin(), m_coil_bits.end(), bits);
-            result = static_cast<register_bus&>(m_master).write_coils(r.unit, r.address, std::span(bits, r.count));
+            result = static_cast<register_bus&>(m_link).write_coils(r.unit, r.address, std::span(bits, r.count));
             if (result != status::ok) {
                 break;
             }
@@ -96,57 +110,57 @@ bool modbus_output::write_frame(const output_frame& f) {
     return false;
 }
 
-void modbus_output::run() {
-    using clock = std::chrono::steady_clock;
-    bool have_frame = false; // a frame taken but not yet written (it waits for the link)
-    bool ever_connected = false;
-    auto backoff = m_backoff.first;
-    auto next_attempt = clock::now();
-    while (m_running.load(std::memory_order_acquire)) {
-        if (!m_master.connected()) {
-            m_link_up.store(false, std::memory_order_relaxed);
-            if (clock::now() >= next_attempt) {
-                if (m_master.connect() == status::ok) {
-                    if (ever_connected) {
-                        m_reconnects.fetch_add(1, std::memory_order_relaxed);
-                    }
-                    ever_connected = true;
-                    backoff = m_backoff.first;
-                    m_link_up.store(true, std::memory_order_relaxed);
-                } else {
-                    next_attempt = clock::now() + backoff;
-                    backoff = std::min(backoff * 2, m_backoff.max);
+bool modbus_output::service() {
+    const core::micros now = m_clock.now();
+    const core::micros max_backoff = std::chrono::duration_cast<std::chrono::microseconds>(m_backoff.max).count();
+    if (!m_link.connected()) {
+        m_link_up.store(false, std::memory_order_relaxed);
+        if (now >= m_next_attempt) {
+            if (m_link.connect() == status::ok) {
+                if (m_ever_connected) {
+                    m_reconnects.fetch_add(1, std::memory_order_relaxed);
                 }
-            }
-        }
-        // The newest frame first: a frame waiting for the link is superseded by a newer one.
-        if (m_mailbox.take()) {
-            if (have_frame) {
-                m_disconnected.fetch_add(1, std::memory_order_relaxed);
-            }
-            have_frame = true;
-        }
-        if (have_frame && m_master.connected()) {
-            const bool ok = write_frame(m_mailbox.front());
-            if (ok || m_master.connected()) {
-                have_frame = false; // written, or failed for a reason other than the link
+                m_ever_connected = true;
+                m_backoff_us = std::chrono::duration_cast<std::chrono::microseconds>(m_backoff.first).count();
+                m_link_up.store(true, std::memory_order_relaxed);
             } else {
-                m_link_up.store(false, std::memory_order_relaxed);
-                next_attempt = clock::now() + backoff;
+                m_next_attempt = m_clock.now() + m_backoff_us;
+                m_backoff_us = std::min(m_backoff_us * 2, max_backoff);
             }
-            continue;
         }
-        // Nothing to do now: sleep until a frame arrives or the next connection attempt.
-        const auto wait = m_master.connected() ? std::chrono::milliseconds(100)
-                                               : std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                     std::max(next_attempt - clock::now(), clock::duration::zero()));
-        (void)m_wake.try_acquire_for(std::max(wait, std::chrono::milliseconds(1)));
     }
-    if (have_frame) {
-        m_at_stop.fetch_add(1, std::memory_order_relaxed);
-    }
+    // The newest frame first: a frame waiting for the link is superseded by a newer one.
     if (m_mailbox.take()) {
-        m_at_stop.fetch_add(1, std::memory_order_relaxed);
+        if (m_have_frame) {
+            m_disconnected.fetch_add(1, std::memory_order_relaxed);
+        }
+        m_have_frame = true;
+    }
+    if (m_have_frame && m_link.connected()) {
+        const bool ok = write_frame(m_mailbox.front());
+        if (ok || m_link.connected()) {
+            m_have_frame = false; // written, or failed for a reason other than the link
+        } else {
+            m_link_up.store(false, std::memory_order_relaxed);
+            m_next_attempt = m_clock.now() + m_backoff_us;
+        }
+        return true;
+    }
+    return false;
+}
+
+core::micros modbus_output::idle_wait() const noexcept {
+    // Nothing to do now: sleep until a frame arrives or the next connection attempt.
+    constexpr core::micros idle = 100'000;
+    const core::micros until_attempt = m_next_attempt - m_clock.now();
+    return std::max<core::micros>(1000, m_link.connected() ? idle : std::min(idle, until_attempt));
+}
+
+void modbus_output::run() {
+    while (m_running.load(std::memory_order_acquire)) {
+        if (!service()) {
+            (void)m_wake.try_acquire_for(std::chrono::microseconds(idle_wait()));
+        }
     }
 }
 

@@ -6,7 +6,7 @@ gtest_discover_tests(hal_sim_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
 find_package(Threads REQUIRED)
 add_executable(hal_modbus_encoding_test modbus_encoding_test.cpp)
-target_link_libraries(hal_modbus_encoding_test PRIVATE kr::hal kr::hal_modbus GTest::gtest_main)
+target_link_libraries(hal_modbus_encoding_test PRIVATE kr::hal_modbus GTest::gtest_main)
 kr_target_flags(hal_modbus_encoding_test)
 gtest_discover_tests(hal_modbus_encoding_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
@@ -19,7 +19,7 @@ if(KEYRIG_MODBUS)
 # Against the independent pymodbus slave (Debian python3-pymodbus) and socat ptys.
 find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(hal_modbus_test modbus_test.cpp)
-target_link_libraries(hal_modbus_test PRIVATE kr::hal_modbus GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(hal_modbus_test PRIVATE kr::hal_modbus kr::hal_libmodbus kr::hal_posix GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(hal_modbus_test PRIVATE KR_MODBUS_SLAVE_SCRIPT="${PROJECT_SOURCE_DIR}/tests/support/modbus_slave.py")
 kr_target_flags(hal_modbus_test)
 # A fixture that fails clearly when the slave's Python side is missing.

@@ -19,8 +19,9 @@
 #include <thread>
 #include <vector>
 
-#include "kr/hal/modbus/modbus_master.hpp"
+#include "kr/hal/libmodbus/modbus_master.hpp"
 #include "kr/hal/modbus/modbus_output.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
 
 namespace {
 using namespace std::chrono_literals;
@@ -174,7 +175,9 @@ TEST_F(ModbusTcp, MasterWritesWhatTheSlaveReceives) {
 
 TEST_F(ModbusTcp, FramesArriveInOrderInTheFewestRequests) {
     const auto slave = start_slave();
-    modbus_output out(tcp());
+    modbus_master master(tcp());
+    posix::posix_clock clock;
+    modbus_output out(master, clock);
     out.start();
     ASSERT_TRUE(wait_for([&] { return out.link_up(); }, 5s));
     constexpr int frames = 30;
@@ -253,7 +256,9 @@ TEST_F(ModbusTcp, LateReplyDoesNotPoisonLaterRequests) {
 
 TEST_F(ModbusTcp, SlaveKilledAndRestartedMidRun) {
     auto slave = start_slave();
-    modbus_output out(tcp(), backoff_settings{10ms, 100ms});
+    modbus_master master(tcp());
+    posix::posix_clock clock;
+    modbus_output out(master, clock, backoff_settings{10ms, 100ms});
     out.start();
     ASSERT_TRUE(wait_for([&] { return out.link_up(); }, 5s));
     std::uint16_t n = 0;

@@ -4,11 +4,11 @@ namespace kr::player {
 
 direct_sink::direct_sink(hal::register_bus* bus, hal::digital_output_bank* lines, std::vector<std::shared_ptr<void>> owned)
     : m_bus(bus), m_lines(lines), m_owned(std::move(owned)), m_line_count(lines ? lines->line_count() : 0) {
-    m_registers.reserve(capacity);
-    m_coils.reserve(capacity);
-    m_plan.reserve(2 * capacity);
-    m_words.reserve(capacity);
-    m_coil_bits = std::make_unique<bool[]>(capacity);
+    m_registers.reserve(hal::max_frame_registers);
+    m_coils.reserve(hal::max_frame_coils);
+    m_plan.reserve(hal::max_frame_registers + hal::max_frame_coils);
+    m_words.reserve(hal::max_frame_registers);
+    m_coil_bits = std::make_unique<bool[]>(hal::max_frame_coils);
     m_levels = std::make_unique<bool[]>(m_line_count + 1);
 }
 
@@ -19,14 +19,18 @@ void direct_sink::do_begin_frame() noexcept {
 }
 
 void direct_sink::do_set_register(std::uint8_t unit, std::uint16_t address, std::uint16_t word) noexcept {
-    if (m_registers.size() < capacity) {
+    if (m_registers.size() < hal::max_frame_registers) {
         m_registers.push_back({unit, address, word});
+    } else {
+        m_frame_truncated = true;
     }
 }
 
 void direct_sink::do_set_coil(std::uint8_t unit, std::uint16_t address, bool on) noexcept {
-    if (m_coils.size() < capacity) {
+    if (m_coils.size() < hal::max_frame_coils) {
         m_coils.push_back({unit, address, on});
+    } else {
+        m_frame_truncated = true;
     }
 }
 
@@ -39,6 +43,8 @@ void direct_sink::do_set_line(std::size_t index, bool level) noexcept {
 
 void direct_sink::do_publish() noexcept {
     ++m_counters.published;
+    m_counters.truncated += m_frame_truncated ? 1 : 0;
+    m_frame_truncated = false;
     bool ok = true;
     if (m_bus != nullptr && !m_registers.empty()) {
         hal::modbus::plan_register_requests(m_registers, m_plan);

@@ -28,11 +28,10 @@ private:
     sink_counters do_counters() const noexcept override { return m_counters; }
     void do_release() noexcept override;
 
-    static constexpr std::size_t capacity = 1024;
     hal::register_bus* m_bus;
     hal::digital_output_bank* m_lines;
     std::vector<std::shared_ptr<void>> m_owned;
-    // Preallocated to `capacity` once; the tick only fills them.
+    // Preallocated to the frame capacity once; the tick only fills them.
     std::vector<hal::modbus::register_value> m_registers;
     std::vector<hal::modbus::coil_value> m_coils;
     std::vector<hal::modbus::request> m_plan;
@@ -41,6 +40,7 @@ private:
     std::unique_ptr<bool[]> m_levels;
     std::size_t m_line_count = 0;
     bool m_lines_touched = false;
+    bool m_frame_truncated = false;
     sink_counters m_counters;
 };
 

@@ -3,11 +3,15 @@
 #include <thread>
 
 #include "kr/firmware/boards/linux/direct_sink.hpp"
-#include "kr/hal/gpiod/gpiod_lines.hpp"
-#include "kr/firmware/boards/linux/modbus_sink.hpp"
+#include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/firmware/player/player.hpp"
 #include "kr/hal/sim/sim_inputs.hpp"
-#include "kr/firmware/boards/linux/simulated_device.hpp"
+#if KEYRIG_HAVE_GPIOD
+#include "kr/hal/gpiod/gpiod_lines.hpp"
+#endif
+#if KEYRIG_HAVE_MODBUS
+#include "kr/hal/libmodbus/modbus_master.hpp"
+#endif
 
 namespace kr::player {
 namespace {
@@ -44,17 +48,25 @@ std::string where(const std::string& rig_file, const rig::device_model& d) {
 
 std::vector<output_sink*> opened_devices::sink_pointers() const {
     std::vector<output_sink*> out;
-    for (const auto& s : sinks) {
-        out.push_back(s.get());
+    for (const opened_device& d : devices) {
+        out.push_back(d.sink.get());
     }
     return out;
 }
 
+void opened_devices::release_all() noexcept {
+    for (opened_device& d : devices) {
+        if (d.sink) {
+            d.sink->release();
+        }
+    }
+}
+
 std::string opened_devices::details(std::size_t device) const {
-    if (device >= sinks.size() || !sinks[device]) {
+    if (device >= devices.size() || !devices[device].sink) {
         return "";
     }
-    if (const modbus_sink* m = device < modbus.size() ? modbus[device] : nullptr) {
+    if (const modbus_sink* m = devices[device].modbus) {
         const hal::modbus::output_counters c = m->details();
         return "requests " + std::to_string(c.requests) + ", reconnects " + std::to_string(c.reconnects) +
                ", dropped: replaced " + std::to_string(c.dropped_replaced) + ", timeout " +
@@ -68,13 +80,11 @@ std::string opened_devices::details(std::size_t device) const {
 opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& rig_file, const hal::monotonic_clock& clock,
                                 triggers& trig) {
     opened_devices out;
-    out.sinks.resize(rig.devices.size());
-    out.inputs.resize(rig.devices.size());
-    out.modbus.resize(rig.devices.size(), nullptr);
-    std::vector<modbus_sink*> connecting;
-    std::vector<const rig::device_model*> connecting_model;
+    out.devices.resize(rig.devices.size());
+    std::vector<std::size_t> connecting; // Modbus devices, by index
     for (std::size_t i = 0; i < rig.devices.size(); ++i) {
         const rig::device_model& d = rig.devices[i];
+        opened_device& dev = out.devices[i];
         const bool drives = drives_something(rig, d.name);
         const auto inputs = inputs_on(rig, d.name);
         std::vector<unsigned> input_lines;
@@ -87,6 +97,7 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             if (!drives) {
                 break;
             }
+#if KEYRIG_HAVE_MODBUS
             hal::modbus::link_settings link;
             link.type = d.type == rig::device_type::modbus_tcp ? hal::modbus::link_settings::kind::tcp
                                                                : hal::modbus::link_settings::kind::rtu;
@@ -98,16 +109,18 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             link.data_bits = d.data_bits;
             link.stop_bits = d.stop_bits;
             link.response_timeout = std::chrono::milliseconds(d.timeout_ms);
-            auto output = std::make_unique<hal::modbus::modbus_output>(link);
-            output->start();
-            auto sink = std::make_unique<modbus_sink>(std::move(output));
-            connecting.push_back(sink.get());
-            out.modbus[i] = sink.get();
-            connecting_model.push_back(&d);
-            out.sinks[i] = std::move(sink);
+            auto sink = std::make_unique<modbus_sink>(std::make_shared<hal::modbus::modbus_master>(link), clock,
+                                                      modbus_sink::worker::thread);
+            dev.modbus = sink.get();
+            dev.sink = std::move(sink);
+            connecting.push_back(i);
+#else
+            out.problems.push_back(where(rig_file, d) + "this keyrig was built without Modbus support (KEYRIG_MODBUS=OFF)");
+#endif
             break;
         }
         case rig::device_type::gpiod: {
+#if KEYRIG_HAVE_GPIOD
             std::shared_ptr<hal::gpiod::output_bank> lines;
             const std::vector<unsigned> offsets = player::line_offsets(rig, d.name);
             if (!offsets.empty()) {
@@ -124,47 +137,51 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
                     out.problems.push_back(where(rig_file, d) + opened.message);
                     break;
                 }
-                out.inputs[i] = std::move(opened.bank);
+                dev.inputs = std::move(opened.bank);
             }
             if (lines) {
                 hal::digital_output_bank* raw = lines.get();
-                out.sinks[i] = std::make_unique<direct_sink>(nullptr, raw, std::vector<std::shared_ptr<void>>{lines});
+                dev.sink = std::make_unique<direct_sink>(nullptr, raw, std::vector<std::shared_ptr<void>>{lines});
             }
+#else
+            out.problems.push_back(where(rig_file, d) + "this keyrig was built without GPIO support (KEYRIG_GPIOD=OFF)");
+#endif
             break;
         }
         case rig::device_type::sim: {
             if (drives) {
-                out.sinks[i] = simulate_device(rig, d.name, clock).sink;
+                dev.sink = simulate_device(rig, d.name, clock).sink;
             }
             if (!input_lines.empty()) {
                 unsigned highest = 0;
                 for (unsigned l : input_lines) {
                     highest = std::max(highest, l);
                 }
-                out.inputs[i] = std::make_shared<hal::sim::sim_inputs>(clock, highest + 1);
+                dev.inputs = std::make_shared<hal::sim::sim_inputs>(clock, highest + 1);
             }
             break;
         }
         }
         // Bind the inputs: a gpiod bank numbers its lines in request order, a sim bank by offset.
-        if (out.inputs[i]) {
+        if (dev.inputs) {
             for (std::size_t n = 0; n < inputs.size(); ++n) {
                 const rig::input_model& in = *inputs[n].second;
                 const std::uint32_t index = d.type == rig::device_type::gpiod ? static_cast<std::uint32_t>(n)
                                                                                : static_cast<std::uint32_t>(in.line);
-                trig.bind(inputs[n].first, {out.inputs[i].get(), index, in.active_high,
+                trig.bind(inputs[n].first, {dev.inputs.get(), index, in.active_high,
                                             static_cast<core::micros>(in.debounce_ms * 1000)});
             }
         }
     }
     // Modbus links connect in the background; each must be up within its tolerance.
-    for (std::size_t n = 0; n < connecting.size(); ++n) {
-        const rig::device_model& d = *connecting_model[n];
+    for (const std::size_t i : connecting) {
+        const rig::device_model& d = rig.devices[i];
+        modbus_sink& sink = *out.devices[i].modbus;
         const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(d.fault_after_ms);
-        while (!connecting[n]->output()->link_up() && std::chrono::steady_clock::now() < give_up) {
+        while (!sink.output()->link_up() && std::chrono::steady_clock::now() < give_up) {
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        if (!connecting[n]->output()->link_up()) {
+        if (!sink.output()->link_up()) {
             const std::string target = d.type == rig::device_type::modbus_tcp ? d.host + ":" + std::to_string(d.port)
                                                                                : d.serial_port;
             out.problems.push_back(where(rig_file, d) + "no Modbus connection to " + target + " within " +

@@ -1,32 +1,41 @@
 // Opens every device a rig names, as the player's sinks and trigger inputs: Modbus TCP/RTU
-// through libmodbus (each on its own I/O worker), GPIO through libgpiod 1.6, and the simulated
-// device (records what it is sent; its inputs never change). Opening happens before the first
-// tick and may block (connecting); a device that cannot be opened is a start-up error that
-// names the device, where it is in the rig, and what went wrong.
+// through libmodbus (each on its own I/O worker thread), GPIO through libgpiod 1.6, and the
+// simulated device (records what it is sent; its inputs never change). Opening happens before
+// the first tick and may block (connecting); a device that cannot be opened is a start-up error
+// that names the device, where it is in the rig, and what went wrong — as is a device whose
+// backend this keyrig was built without (KEYRIG_MODBUS=OFF, KEYRIG_GPIOD=OFF).
 #pragma once
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "kr/hal/monotonic_clock.hpp"
+#include "kr/firmware/boards/linux/modbus_sink.hpp"
 #include "kr/firmware/player/output_sink.hpp"
-#include "kr/formats/rig/rig_model.hpp"
 #include "kr/firmware/player/triggers.hpp"
+#include "kr/formats/rig/rig_model.hpp"
+#include "kr/hal/input_bank.hpp"
+#include "kr/hal/monotonic_clock.hpp"
 
 namespace kr::player {
 
+/// One rig device, opened.
+struct opened_device {
+    std::unique_ptr<output_sink> sink;        ///< null if it drives nothing
+    std::shared_ptr<hal::input_bank> inputs;  ///< null if it has no inputs
+    modbus_sink* modbus = nullptr;            ///< the sink, when it is a Modbus one
+};
+
 struct opened_devices {
-    std::vector<std::unique_ptr<output_sink>> sinks;  ///< one per rig device; null if it drives nothing
-    std::vector<std::shared_ptr<hal::input_bank>> inputs; ///< one per rig device; null if it has no inputs
-    std::vector<std::shared_ptr<void>> keep_alive;     ///< simulated backends
-    std::vector<class modbus_sink*> modbus;            ///< per rig device: its Modbus sink, if it is one
-    std::vector<std::string> problems;                 ///< "rig.json: /devices/0 (\"board\"): …"
+    std::vector<opened_device> devices; ///< in rig order
+    std::vector<std::string> problems;  ///< "rig.json: /devices/0 (\"board\"): …"
     /// Raw pointers for the player, in rig order.
     [[nodiscard]] std::vector<output_sink*> sink_pointers() const;
-    /// A one-line description of each device's accounting for reports.
+    /// A one-line description of a device's accounting for reports ("" if there is nothing more
+    /// to say than the sink's counters).
     [[nodiscard]] std::string details(std::size_t device) const;
+    /// Lets go of every device (lines released, links closed).
+    void release_all() noexcept;
 };
 
 /// Opens the devices and binds the rig's inputs into `trig`. Modbus links must come up within

@@ -3,12 +3,18 @@
 // calls a blocking bus from its I/O worker, never from the tick.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
 #include "kr/hal/status.hpp"
 
 namespace kr::hal {
+
+/// What one device's frame (one tick's values) holds at most: the sinks preallocate this much,
+/// and the rig loader refuses a device with more registers or coils than that.
+inline constexpr std::size_t max_frame_registers = 1024;
+inline constexpr std::size_t max_frame_coils = 1024;
 
 class register_bus {
 public:

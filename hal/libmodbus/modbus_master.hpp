@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <string>
 
-#include "kr/hal/register_bus.hpp"
+#include "kr/hal/register_link.hpp"
 
 struct _modbus; // libmodbus's context; kept out of this header
 
@@ -46,21 +46,21 @@ struct last_error {
     std::string message;
 };
 
-class modbus_master final : public register_bus {
+class modbus_master final : public register_link {
 public:
     explicit modbus_master(link_settings settings);
     ~modbus_master() override;
     modbus_master(const modbus_master&) = delete;
     modbus_master& operator=(const modbus_master&) = delete;
 
-    /// Opens the link. Blocks up to the connect timeout; returns ok, or disconnected / io_error.
-    [[nodiscard]] status connect() noexcept;
-    void disconnect() noexcept;
-    [[nodiscard]] bool connected() const noexcept { return m_connected; }
+    // connect() blocks up to the connect timeout; returns ok, or disconnected / io_error.
     [[nodiscard]] const last_error& error() const noexcept { return m_error; }
     [[nodiscard]] const link_settings& settings() const noexcept { return m_settings; }
 
 private:
+    status do_connect() noexcept override;
+    void do_disconnect() noexcept override;
+    bool do_connected() const noexcept override { return m_connected; }
     status do_write_registers(std::uint8_t unit, std::uint16_t address,
                               std::span<const std::uint16_t> values) noexcept override;
     status do_write_coils(std::uint8_t unit, std::uint16_t address, std::span<const bool> values) noexcept override;

@@ -1,4 +1,4 @@
-#include "kr/hal/modbus/modbus_master.hpp"
+#include "kr/hal/libmodbus/modbus_master.hpp"
 
 #include <modbus.h>
 
@@ -11,7 +11,7 @@ modbus_master::modbus_master(link_settings settings) : m_settings(std::move(sett
 
 modbus_master::~modbus_master() { disconnect(); }
 
-void modbus_master::disconnect() noexcept {
+void modbus_master::do_disconnect() noexcept {
     if (m_ctx != nullptr) {
         modbus_close(m_ctx);
         modbus_free(m_ctx);
@@ -20,8 +20,8 @@ void modbus_master::disconnect() noexcept {
     m_connected = false;
 }
 
-status modbus_master::connect() noexcept {
-    disconnect();
+status modbus_master::do_connect() noexcept {
+    do_disconnect();
     if (m_settings.type == link_settings::kind::tcp) {
         m_ctx = modbus_new_tcp(m_settings.host.c_str(), m_settings.port);
     } else {
