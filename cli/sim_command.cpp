@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "kr/cli/commands.hpp"
+#include "kr/formats/json/json_checker.hpp"
 #include "kr/sim/report.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
@@ -71,8 +73,20 @@ int run_sim_command(const sim_cli_options& o) {
             }
         };
     }
-    const sim::sim_result r = sim::run_sim(*shown.show, *rig, so);
+    // Every request the simulated Modbus slaves accept, as it arrives (streamed: bounded memory).
     std::filesystem::create_directories(o.out);
+    const std::string bus_log = o.out + "/modbus.csv";
+    std::ofstream bus(bus_log, std::ios::binary);
+    bus << "tick,t_s,device,unit,function,address,values\n";
+    so.bus_write = [&](std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write& w) {
+        bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ',' << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
+        for (std::size_t i = 0; i < w.values.size(); ++i) {
+            bus << (i ? " " : "") << w.values[i];
+        }
+        bus << '\n';
+    };
+    const sim::sim_result r = sim::run_sim(*shown.show, *rig, so);
+    bus.close();
     const std::string trace = o.out + "/trace.csv";
     sim::write_trace_csv(r, trace);
     const std::vector<std::string> files = sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out);
@@ -90,7 +104,8 @@ int run_sim_command(const sim_cli_options& o) {
         }
     }
     std::cout << "  report: " << files.front() << "\n  trace:  " << trace << "\n  plots:  " << o.out << "/plots/ ("
-              << files.size() - 1 << " SVG files)\n";
+              << files.size() - 1 << " SVG files)\n  Modbus: " << bus_log
+              << " (every request the simulated slaves received)\n";
     return exit_ok;
 }
 

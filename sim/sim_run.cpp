@@ -7,6 +7,7 @@
 #include "kr/sim/actuator_models.hpp"
 #include "kr/hal/posix/posix_clock.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
+#include "kr/firmware/boards/linux/modbus_sink.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 
 namespace kr::sim {
@@ -25,6 +26,80 @@ double show_length(const show::show_model& show) {
         end = std::max(end, ch.keys.back().t);
     }
     return end;
+}
+
+bool is_modbus(const rig::device_model& d) {
+    return d.type == rig::device_type::modbus_tcp || d.type == rig::device_type::modbus_rtu;
+}
+
+/// The Modbus units the rig's outputs on device `d` address (and the device's own), once each.
+std::vector<std::uint8_t> units_of(const rig::rig_model& rig, const rig::device_model& d) {
+    std::vector<std::uint8_t> units{static_cast<std::uint8_t>(d.unit)};
+    auto add = [&](const rig::register_target& t) { units.push_back(static_cast<std::uint8_t>(t.unit)); };
+    for (const rig::output_model& o : rig.outputs) {
+        if (o.device != d.name) {
+            continue;
+        }
+        switch (o.kind) {
+        case rig::output_kind::reg:
+        case rig::output_kind::coil: add(o.target); break;
+        case rig::output_kind::rgb:
+            for (const auto& t : o.rgb) {
+                add(t);
+            }
+            break;
+        case rig::output_kind::pan_tilt:
+            add(o.pan);
+            add(o.tilt);
+            break;
+        case rig::output_kind::line: break;
+        }
+    }
+    std::sort(units.begin(), units.end());
+    units.erase(std::unique(units.begin(), units.end()), units.end());
+    return units;
+}
+
+/// The simulated slave of a Modbus device: every unit the rig's outputs on it use answers.
+std::shared_ptr<hal::sim::sim_register_bus> simulated_slave(const rig::rig_model& rig, const rig::device_model& d,
+                                                            const hal::monotonic_clock& clock) {
+    auto bus = std::make_shared<hal::sim::sim_register_bus>(clock);
+    const std::vector<std::uint8_t> units = units_of(rig, d);
+    for (const std::uint8_t u : units) {
+        bus->add_unit(u);
+    }
+    bus->set_timing(static_cast<core::micros>(std::llround(d.sim.request_ms * 1000)),
+                    static_cast<core::micros>(d.timeout_ms) * 1000);
+    return bus;
+}
+
+/// The rig's fault windows for device `d`, which count from the first tick at clock time `start`.
+void script_faults(hal::sim::sim_register_bus& bus, const rig::rig_model& rig, const rig::device_model& d,
+                   core::micros start) {
+    const std::vector<std::uint8_t> units = units_of(rig, d);
+    for (const rig::bus_fault& f : d.sim.faults) {
+        const auto from = start + static_cast<core::micros>(std::llround(f.from_s * 1e6));
+        const auto to = start + static_cast<core::micros>(std::llround(f.to_s * 1e6));
+        if (f.what == rig::bus_fault::kind::disconnected) {
+            bus.link_faults().add(from, to, hal::status::disconnected);
+            continue;
+        }
+        const hal::status result =
+            f.what == rig::bus_fault::kind::timeout ? hal::status::timeout : hal::status::exception_reply;
+        for (const std::uint8_t u : units) {
+            bus.faults(u).add(from, to, result);
+        }
+    }
+}
+
+/// What a register target's device holds now, in device units.
+double held_value(const hal::sim::sim_register_bus& bus, const rig::register_target& t) {
+    hal::modbus::encoded_words w;
+    w.count = hal::modbus::register_count(t.format);
+    for (int i = 0; i < w.count; ++i) {
+        w.word[i] = bus.holding_register(static_cast<std::uint8_t>(t.unit), static_cast<std::uint16_t>(t.address + i));
+    }
+    return hal::modbus::decode(w, t.format, t.order);
 }
 
 } // namespace
@@ -73,13 +148,40 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     hal::monotonic_clock& clock = options.realtime ? static_cast<hal::monotonic_clock&>(wall_clock)
                                                    : static_cast<hal::monotonic_clock&>(virtual_clock);
 
-    // Every device simulated: a register bus (all units answer) and its lines.
+    // Modbus devices: the real Modbus sink and worker (stepped after each tick) over a simulated
+    // slave. Other devices: a simulated device (a register bus where all units answer, lines).
     std::vector<std::unique_ptr<player::output_sink>> sinks;
     std::vector<player::output_sink*> raw;
-    for (const rig::device_model& d : rig.devices) {
-        sinks.push_back(player::simulate_device(rig, d.name, clock).sink);
+    std::vector<player::modbus_sink*> modbus(rig.devices.size(), nullptr);
+    std::vector<std::shared_ptr<hal::sim::sim_register_bus>> slaves(rig.devices.size());
+    core::micros start = -1;     // clock time of tick 0
+    std::int64_t current_tick = 0; // the newest published frame is this tick's
+    for (std::size_t i = 0; i < rig.devices.size(); ++i) {
+        const rig::device_model& d = rig.devices[i];
+        if (is_modbus(d)) {
+            slaves[i] = simulated_slave(rig, d, clock);
+            if (options.bus_write) {
+                slaves[i]->observe_writes(
+                    [&options, &start, &current_tick, i](const hal::sim::recorded_write& w) {
+                        options.bus_write(i, current_tick, static_cast<double>(w.at - start) * 1e-6, w);
+                    },
+                    false);
+            } else {
+                slaves[i]->observe_writes({}, false);
+            }
+            auto sink = std::make_unique<player::modbus_sink>(slaves[i], clock, player::modbus_sink::worker::stepped);
+            modbus[i] = sink.get();
+            sinks.push_back(std::move(sink));
+        } else {
+            sinks.push_back(player::simulate_device(rig, d.name, clock).sink);
+        }
         raw.push_back(sinks.back().get());
     }
+    auto device_index = [&](const std::string& name) {
+        return static_cast<std::size_t>(
+            std::find_if(rig.devices.begin(), rig.devices.end(), [&](const rig::device_model& d) { return d.name == name; }) -
+            rig.devices.begin());
+    };
     player::triggers no_inputs; // nobody presses buttons in a simulation: it starts at once
     player::player p(show, rig, raw, no_inputs, options.play, r.rate_hz);
 
@@ -88,11 +190,16 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     std::vector<bool> start_where_sent(p.axis_names().size(), false); // no safe pose: unknown start
     std::vector<valve_model> valves;
     std::vector<std::size_t> digital_outputs;
+    // Per axis: the register target and its simulated slave (null: not a Modbus device).
+    std::vector<const rig::register_target*> axis_target(p.axis_names().size(), nullptr);
+    std::vector<const hal::sim::sim_register_bus*> axis_slave(p.axis_names().size(), nullptr);
+    std::vector<const hal::sim::sim_register_bus*> digital_slave;
     for (std::size_t o = 0; o < rig.outputs.size(); ++o) {
         const rig::output_model& out = rig.outputs[o];
         const auto [first, count] = p.axes_of(o);
         if (out.kind == rig::output_kind::line || out.kind == rig::output_kind::coil) {
             digital_outputs.push_back(o);
+            digital_slave.push_back(out.kind == rig::output_kind::coil ? slaves[device_index(out.device)].get() : nullptr);
             valves.emplace_back(out.valve);
             r.digitals.push_back({out.channel, {}, {}, {}});
             if (resolve_actuator(out, out.target) == rig::actuator_kind::none) {
@@ -106,6 +213,8 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
                                             : out.kind == rig::output_kind::rgb     ? out.rgb[i]
                                             : i == 0                                ? out.pan
                                                                                     : out.tilt;
+            axis_target[a] = &t;
+            axis_slave[a] = slaves[device_index(out.device)].get();
             axis_trace tr;
             tr.name = p.axis_names()[a];
             tr.channel = out.channel;
@@ -132,11 +241,22 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     std::vector<core::limit_counters> before(r.axes.size());
     bool first_tick = true;
     player::tick_loop loop(clock, p, r.rate_hz);
-    core::micros start = -1;
     std::int64_t last_progress = -1;
     loop.set_after_tick([&](std::int64_t k, core::micros t) {
         if (start < 0) {
             start = t - loop.period() * k;
+            for (std::size_t i = 0; i < slaves.size(); ++i) {
+                if (slaves[i]) {
+                    script_faults(*slaves[i], rig, rig.devices[i], start);
+                }
+            }
+        }
+        current_tick = k;
+        // The Modbus workers' turn: each takes the newest frame when its bus is free.
+        for (std::size_t i = 0; i < modbus.size(); ++i) {
+            if (modbus[i] != nullptr && slaves[i]->busy_until() <= clock.now()) {
+                (void)modbus[i]->service();
+            }
         }
         r.time.push_back(static_cast<double>(t - start) * 1e-6);
         r.show_time.push_back(p.show_time());
@@ -147,7 +267,9 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             axis_trace& tr = r.axes[a];
             tr.target.push_back(d.target);
             tr.position.push_back(d.position);
-            tr.device.push_back(d.device_value);
+            // What the device holds: on a Modbus device, what its slave has received so far.
+            const double held = axis_slave[a] ? held_value(*axis_slave[a], *axis_target[a]) : d.device_value;
+            tr.device.push_back(held);
             const bool hit = c.clamped != before[a].clamped || c.speed != before[a].speed ||
                              c.acceleration != before[a].acceleration || c.forced_stop != before[a].forced_stop;
             tr.limit_hit.push_back(hit ? 1 : 0);
@@ -156,7 +278,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
                 if (first_tick && start_where_sent[a]) {
                     servos[a]->reset(d.position); // no safe pose: assume it starts where it is sent
                 }
-                tr.modelled.push_back(servos[a]->step(d.device_value, dt));
+                tr.modelled.push_back(servos[a]->step(held, dt));
             } else {
                 tr.modelled.push_back(d.position);
             }
@@ -165,8 +287,12 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             const player::digital_detail d = p.digital(digital_outputs[i]);
             digital_trace& tr = r.digitals[i];
             tr.value.push_back(d.value);
-            tr.level.push_back(d.level ? 1 : 0);
-            tr.modelled.push_back(valves[i].step(d.level, dt) ? 1 : 0);
+            const rig::output_model& out = rig.outputs[digital_outputs[i]];
+            const bool level = digital_slave[i] ? digital_slave[i]->coil(static_cast<std::uint8_t>(out.target.unit),
+                                                                          static_cast<std::uint16_t>(out.coil))
+                                                : d.level;
+            tr.level.push_back(level ? 1 : 0);
+            tr.modelled.push_back(valves[i].step(level, dt) ? 1 : 0);
         }
         first_tick = false;
         if (options.progress && expected_s > 0) {

@@ -1,6 +1,10 @@
 // keyrig sim's engine: the real player (firmware/player) against the simulated HAL in virtual
-// time — every device of the rig replaced by a simulated one, the clock advancing only as the
-// ticks need — with each output's actuator modelled, and everything recorded per tick.
+// time, the clock advancing only as the ticks need, with each output's actuator modelled and
+// everything recorded per tick. Modbus devices keep their real path — the Modbus sink, the
+// newest-frame mailbox, the I/O worker's request planning and register encoding — with a
+// simulated slave under it in place of libmodbus (its request time and faults from the rig's
+// "sim" settings), so the trace shows what a real slave would hold; other devices (GPIO, sim)
+// are simulated devices that record what they are sent.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +13,7 @@
 #include <vector>
 
 #include "kr/firmware/player/player.hpp"
+#include "kr/hal/sim/sim_register_bus.hpp"
 #include "kr/formats/rig/rig_model.hpp"
 #include "kr/formats/show/show_model.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
@@ -56,6 +61,9 @@ struct sim_options {
     double max_seconds = 86400; ///< stop (with the stop ramp) after this much time
     /// Called now and then with the fraction done (0…1), for a progress bar.
     std::function<void(double)> progress;
+    /// Called with every request a simulated Modbus slave accepts: the device's index in the rig,
+    /// the tick whose frame it carries, seconds since the first tick (the trace's time), the write.
+    std::function<void(std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write&)> bus_write;
 };
 
 /// A rig for a show that has none: every channel on one simulated device, scalars as f32

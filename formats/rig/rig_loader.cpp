@@ -136,7 +136,7 @@ private:
         d.type = *type;
         switch (d.type) {
         case device_type::modbus_tcp:
-            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms"});
+            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms", "sim"});
             d.host = string_field(j, ptr, "host", true).value_or("");
             d.port = int_field(j, ptr, "port", 1, 65535, false).value_or(502);
             d.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(1);
@@ -144,7 +144,7 @@ private:
             break;
         case device_type::modbus_rtu: {
             check_fields(j, ptr, {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
-                                 "on_fault", "fault_after_ms"});
+                                 "on_fault", "fault_after_ms", "sim"});
             d.serial_port = string_field(j, ptr, "port", true).value_or("");
             d.baud = int_field(j, ptr, "baud", 1200, 4000000, false).value_or(115200);
             static const int standard[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
@@ -177,7 +177,69 @@ private:
             }
         }
         d.fault_after_ms = int_field(j, ptr, "fault_after_ms", 1, 600000, false).value_or(1000);
+        if (j.contains("sim") && (d.type == device_type::modbus_tcp || d.type == device_type::modbus_rtu)) {
+            d.sim = parse_bus_simulation(j["sim"], ptr + "/sim");
+        }
         return d;
+    }
+
+    bus_simulation parse_bus_simulation(const json& j, const std::string& ptr) {
+        bus_simulation b;
+        if (!j.is_object()) {
+            error(ptr, "\"sim\" must be an object like {\"request_ms\": 1, \"faults\": [...]}, found " +
+                           formats::type_name(j));
+            return b;
+        }
+        check_fields(j, ptr, {"request_ms", "faults"});
+        if (j.contains("request_ms")) {
+            b.request_ms = number(j["request_ms"], ptr + "/request_ms", "\"request_ms\" (each request's round trip)", 0,
+                                  10000)
+                               .value_or(0);
+        }
+        if (!j.contains("faults")) {
+            return b;
+        }
+        const json& faults = j["faults"];
+        if (!faults.is_array()) {
+            error(ptr + "/faults", "\"faults\" must be an array of {\"from\": s, \"to\": s, \"kind\": …}");
+            return b;
+        }
+        static const std::map<std::string_view, bus_fault::kind> kinds = {
+            {"timeout", bus_fault::kind::timeout},
+            {"disconnected", bus_fault::kind::disconnected},
+            {"exception", bus_fault::kind::exception}};
+        for (std::size_t i = 0; i < faults.size(); ++i) {
+            const std::string fp = ptr + "/faults/" + std::to_string(i);
+            const json& f = faults[i];
+            if (!f.is_object()) {
+                error(fp, "a fault must be an object like {\"from\": 1, \"to\": 1.5, \"kind\": \"timeout\"}");
+                continue;
+            }
+            check_fields(f, fp, {"from", "to", "kind"});
+            bus_fault bf;
+            bf.pointer = fp;
+            const auto from = f.contains("from") ? number(f["from"], fp + "/from", "\"from\" (seconds)", 0, 1e7) : std::nullopt;
+            const auto to = f.contains("to") ? number(f["to"], fp + "/to", "\"to\" (seconds)", 0, 1e7) : std::nullopt;
+            if (!f.contains("from") || !f.contains("to")) {
+                error(fp, "a fault needs \"from\" and \"to\" (seconds since the start of the run)");
+                continue;
+            }
+            if (from && to && *to <= *from) {
+                error(fp + "/to", "\"to\" must be later than \"from\"");
+            }
+            if (!f.contains("kind")) {
+                error(fp, "missing \"kind\": timeout, disconnected or exception");
+                continue;
+            }
+            const auto kind = name_in(f["kind"], fp + "/kind", "fault kind", kinds, {"timeout", "disconnected", "exception"});
+            if (from && to && kind) {
+                bf.from_s = *from;
+                bf.to_s = *to;
+                bf.what = *kind;
+                b.faults.push_back(bf);
+            }
+        }
+        return b;
     }
 
     std::optional<linear_map> parse_map(const json& j, const std::string& ptr) {

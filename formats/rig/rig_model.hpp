@@ -26,6 +26,21 @@ enum class estop_action : std::uint8_t {
     off,  ///< registers: the `off` word (e.g. 0 = no servo pulse, detached); lines and coils: low
 };
 
+/// How keyrig sim simulates a Modbus device's bus (docs/rig-format.md, "Simulating a bus"):
+/// the slave answers every unit the rig's outputs use, each request takes `request_ms`, and in
+/// each fault window every request fails as said (a timeout costs the device's timeout_ms).
+struct bus_fault {
+    enum class kind : std::uint8_t { timeout, disconnected, exception };
+    double from_s = 0; ///< seconds since the start of the run
+    double to_s = 0;   ///< exclusive
+    kind what = kind::timeout;
+    std::string pointer;
+};
+struct bus_simulation {
+    double request_ms = 0;
+    std::vector<bus_fault> faults;
+};
+
 struct device_model {
     std::string name;
     device_type type = device_type::sim;
@@ -41,6 +56,7 @@ struct device_model {
     std::string chip;         ///< gpiod: "gpiochip0" or a path
     fault_policy on_fault = fault_policy::stop_all;
     int fault_after_ms = 1000; ///< lost when no frame has been written for this long
+    bus_simulation sim;        ///< modbus-tcp / modbus-rtu: how keyrig sim simulates the slave
     std::string pointer;      ///< where it is in the file (for later messages)
 };
 

@@ -17,6 +17,11 @@ if(KEYRIG_MODBUS)
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_example_rig_e2e.py $<TARGET_FILE:keyrig>
                      ${kr_modbus_slave} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-example)
     set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
+    # keyrig sim's simulated slave receives, tick for tick, what pymodbus logs from keyrig play.
+    add_test(NAME sim.matches_pymodbus_e2e
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_matches_modbus_e2e.py $<TARGET_FILE:keyrig>
+                     ${kr_modbus_slave} ${CMAKE_CURRENT_BINARY_DIR}/e2e-sim-vs-pymodbus)
+    set_tests_properties(sim.matches_pymodbus_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
 
 # keyrig play against a real kernel GPIO chip (gpio-sim under qemu; fixture in tests/hal).

@@ -131,6 +131,93 @@ TEST(SimRun, ATenMinuteShowRunsInVirtualTime) {
     EXPECT_EQ(f.result.loop.late, 0u) << "virtual time is never late";
 }
 
+// A Modbus device in keyrig sim: the real Modbus sink and worker over a simulated slave.
+const char* ramp_show = R"({"keyrig": 1, "name": "ramp", "channels": [
+  {"name": "arm", "type": "scalar", "interp": "linear", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 100}]}]})";
+std::string modbus_rig(const std::string& sim_settings, const std::string& policy = "continue") {
+    return R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "board", "type": "modbus-tcp", "host": "127.0.0.1",
+      "timeout_ms": 40, "fault_after_ms": 200, "on_fault": ")" + policy + R"(", "sim": )" + sim_settings + R"(}],
+      "outputs": [{"channel": "arm", "device": "board", "register": 7, "map": {"in": [0, 100], "out": [0, 10000]}}]})";
+}
+
+struct bus_run {
+    sim::sim_result result;
+    std::vector<std::int64_t> ticks; ///< the tick of every request the slave accepted
+    std::vector<int> words;
+    explicit bus_run(const std::string& rig_text) {
+        auto s = show::load_show_text(ramp_show, "s.json");
+        auto r = rig::load_rig_text(rig_text, "r.json");
+        EXPECT_TRUE(s.show && r.rig) << (r.problems.empty() ? "" : r.problems[0].to_string());
+        if (!s.show || !r.rig) {
+            return;
+        }
+        sim::sim_options o;
+        o.bus_write = [&](std::size_t, std::int64_t tick, double, const hal::sim::recorded_write& w) {
+            ticks.push_back(tick);
+            words.push_back(w.values.at(0));
+        };
+        result = sim::run_sim(*s.show, *r.rig, o);
+    }
+};
+
+TEST(SimModbus, AFastSlaveGetsEveryFrameAndTheTraceIsWhatItHolds) {
+    bus_run b(modbus_rig(R"({"request_ms": 0.5})"));
+    const sim::sim_result& r = b.result;
+    ASSERT_EQ(b.ticks.size(), r.time.size()) << "one request per tick";
+    for (std::size_t k = 0; k < b.ticks.size(); ++k) {
+        ASSERT_EQ(b.ticks[k], static_cast<std::int64_t>(k));
+        // Tick 0 homes to the first frame; tick k ≥ 1 shows show time (k − 1)/100 s: 100 units
+        // over 2 s, mapped ×100, is 50·(k − 1) words, until the end.
+        const int show_tick = k == 0 ? 0 : static_cast<int>(k) - 1;
+        EXPECT_EQ(b.words[k], std::min<int>(10000, 50 * show_tick));
+        EXPECT_EQ(r.axes[0].device[k], b.words[k]) << "the trace shows what the slave holds";
+    }
+    EXPECT_EQ(r.devices[0].frames.dropped, 0u);
+}
+
+TEST(SimModbus, ASlowSlaveCostsFramesNotTicks) {
+    // 25 ms a request at 100 Hz: the worker is busy for three ticks, the mailbox keeps only the
+    // newest frame, so the slave sees every third tick's frame and the rest are replaced.
+    bus_run b(modbus_rig(R"({"request_ms": 25})"));
+    const sim::sim_result& r = b.result;
+    ASSERT_GT(b.ticks.size(), 50u);
+    for (std::size_t i = 1; i + 1 < b.ticks.size(); ++i) {
+        EXPECT_EQ(b.ticks[i] - b.ticks[i - 1], 3) << "the newest frame when the bus is free again";
+    }
+    EXPECT_EQ(b.words.back(), 10000) << "at release the last frame (the final pose) still goes out";
+    EXPECT_EQ(r.loop.late, 0u);
+    const player::sink_counters c = r.devices[0].frames;
+    EXPECT_EQ(c.written, b.ticks.size());
+    EXPECT_EQ(c.written + c.dropped, c.published);
+    EXPECT_GT(c.dropped, c.written) << "two of every three frames replaced";
+    // Between writes the slave holds the older frame: the trace lags the envelope.
+    EXPECT_EQ(r.axes[0].device[1], r.axes[0].device[0]);
+}
+
+TEST(SimModbus, ADisconnectedSlaveIsLostAndFoundAgain) {
+    bus_run b(modbus_rig(R"({"faults": [{"from": 0.5, "to": 1.0, "kind": "disconnected"}]})"));
+    const sim::sim_result& r = b.result;
+    for (std::size_t i = 0; i < b.ticks.size(); ++i) {
+        const double t = static_cast<double>(b.ticks[i]) / 100;
+        EXPECT_FALSE(t >= 0.5 && t < 1.0) << "nothing reaches the slave while the link is down (tick " << b.ticks[i] << ")";
+    }
+    EXPECT_TRUE(std::any_of(b.ticks.begin(), b.ticks.end(), [](std::int64_t k) { return k > 110; }))
+        << "the worker reconnects after the window";
+    EXPECT_EQ(r.devices[0].losses, 1u) << "lost once: 500 ms without a frame is beyond its 200 ms";
+    EXPECT_FALSE(r.devices[0].lost);
+    EXPECT_EQ(r.final_state, player::player_state::done) << "policy continue: the show went on";
+}
+
+TEST(SimModbus, TimeoutsPastTheToleranceStopTheShowUnderPolicyStop) {
+    bus_run b(modbus_rig(R"({"faults": [{"from": 0.5, "to": 1.5, "kind": "timeout"}]})", "stop"));
+    const sim::sim_result& r = b.result;
+    EXPECT_EQ(r.final_state, player::player_state::fault);
+    EXPECT_EQ(r.reason, player::stop_reason::fault);
+    EXPECT_GT(r.devices[0].frames.errors, 0u) << "the timeouts are counted";
+    // A timed-out request holds the bus for the 40 ms response timeout: a few attempts per window.
+    EXPECT_LT(r.devices[0].frames.errors, 30u);
+}
+
 TEST(SimReport, WritesTheTraceTheReportAndThePlots) {
     run_fixture f(step_show, step_rig);
     const std::string dir = ::testing::TempDir() + "/keyrig-sim-report";
