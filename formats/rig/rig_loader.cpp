@@ -218,13 +218,14 @@ private:
             check_fields(f, fp, {"from", "to", "kind"});
             bus_fault bf;
             bf.pointer = fp;
-            const auto from = f.contains("from") ? number(f["from"], fp + "/from", "\"from\" (seconds)", 0, 1e7) : std::nullopt;
-            const auto to = f.contains("to") ? number(f["to"], fp + "/to", "\"to\" (seconds)", 0, 1e7) : std::nullopt;
             if (!f.contains("from") || !f.contains("to")) {
                 error(fp, "a fault needs \"from\" and \"to\" (seconds since the start of the run)");
                 continue;
             }
-            if (from && to && *to <= *from) {
+            // Plain doubles, not optionals: GCC 12 at -O3 warns (maybe-uninitialized) on the latter.
+            const double from = number(f["from"], fp + "/from", "\"from\" (seconds)", 0, 1e7).value_or(-1);
+            const double to = number(f["to"], fp + "/to", "\"to\" (seconds)", 0, 1e7).value_or(-1);
+            if (from >= 0 && to >= 0 && to <= from) {
                 error(fp + "/to", "\"to\" must be later than \"from\"");
             }
             if (!f.contains("kind")) {
@@ -232,9 +233,9 @@ private:
                 continue;
             }
             const auto kind = name_in(f["kind"], fp + "/kind", "fault kind", kinds, {"timeout", "disconnected", "exception"});
-            if (from && to && kind) {
-                bf.from_s = *from;
-                bf.to_s = *to;
+            if (from >= 0 && to > from && kind) {
+                bf.from_s = from;
+                bf.to_s = to;
                 bf.what = *kind;
                 b.faults.push_back(bf);
             }

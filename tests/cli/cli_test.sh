@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # keyrig's command line as a user meets it: exit codes, what goes to stdout and stderr, the CSV.
-# Usage: cli_test.sh KEYRIG EXAMPLES_DIR
+# Usage: cli_test.sh KEYRIG EXAMPLES_DIR [MODBUS GPIOD]   (ON/OFF: how keyrig was built; default ON ON)
 set -u
 keyrig=$1
 examples=$2
+modbus=${3:-ON}
+gpiod=${4:-ON}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 passed=0
@@ -133,10 +135,18 @@ run play-rig-mismatch 2 "$keyrig" play "$head" --rig "$work/wrong.rig.json"
 check "a rig channel the show lacks is named with its place" stderr_has 'wrong.rig.json:1:[0-9]+: /outputs/0/channel: the show has no channel "nose"'
 printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1, "fault_after_ms": 200}], "outputs": [{"channel": "jaw", "device": "b", "register": 1}]}' >"$work/closed.rig.json"
 run play-no-device 3 "$keyrig" play "$head" --rig "$work/closed.rig.json"
-check "an unreachable Modbus device is exit 3, named" stderr_has '/devices/0 \("b"\): no Modbus connection to 127.0.0.1:1'
+if [ "$modbus" = ON ]; then
+    check "an unreachable Modbus device is exit 3, named" stderr_has '/devices/0 \("b"\): no Modbus connection to 127.0.0.1:1'
+else
+    check "a Modbus device without Modbus support is exit 3, named" stderr_has '/devices/0 \("b"\): this keyrig was built without Modbus support'
+fi
 printf '{"keyrig_rig": 1, "devices": [{"name": "p", "type": "gpiod", "chip": "gpiochip-none"}], "outputs": [{"channel": "smile", "device": "p", "line": 3}]}' >"$work/nochip.rig.json"
 run play-no-chip 3 "$keyrig" play "$head" --rig "$work/nochip.rig.json"
-check "a missing GPIO chip is exit 3, named" stderr_has 'gpiochip-none'
+if [ "$gpiod" = ON ]; then
+    check "a missing GPIO chip is exit 3, named" stderr_has 'gpiochip-none'
+else
+    check "a GPIO device without GPIO support is exit 3, named" stderr_has '/devices/0 \("p"\): this keyrig was built without GPIO support'
+fi
 
 run sim 0 "$keyrig" sim "$head" --rig "$examples/animatronic-head.rig.json" --out "$work/sim"
 check "sim writes the report" [ -s "$work/sim/report.html" ]

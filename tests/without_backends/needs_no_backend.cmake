@@ -1,0 +1,18 @@
+# cmake -DFILE=<executable> -P needs_no_backend.cmake: fails if FILE needs libmodbus or libgpiod
+# (its dynamic section's NEEDED entries, read with readelf).
+execute_process(COMMAND readelf -d ${FILE} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "readelf -d ${FILE} failed")
+endif()
+string(REGEX MATCHALL "NEEDED[^\n]*" needed "${dynamic}")
+foreach(entry IN LISTS needed)
+    message(STATUS "${entry}")
+    if(entry MATCHES "libmodbus|libgpiod")
+        message(FATAL_ERROR "${FILE} needs a backend library: ${entry}")
+    endif()
+endforeach()
+list(LENGTH needed count)
+if(count EQUAL 0)
+    message(FATAL_ERROR "${FILE}: no NEEDED entries read (not a dynamic executable?)")
+endif()
+message(STATUS "${FILE} needs neither libmodbus nor libgpiod")
