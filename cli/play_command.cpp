@@ -130,10 +130,7 @@ int play(const play_options& o) {
     }
     const show::show_load_result& shown = loaded.show;
     const rig::rig_load_result& rigged = loaded.rig;
-    double show_end = 0;
-    for (const auto& ch : shown.show->channels) {
-        show_end = std::max(show_end, ch.keys.back().t);
-    }
+    const double show_end = core::seconds_from_micros(show::show_end(*shown.show));
     auto bad_argument = [](const std::string& message) {
         std::cerr << "keyrig play: " << message << "\n";
         return exit_bad_input;

@@ -20,14 +20,6 @@ double range_of(const rig::register_target& t) {
     return std::abs(t.map.in1 - t.map.in0);
 }
 
-double show_length(const show::show_model& show) {
-    double end = 0;
-    for (const auto& ch : show.channels) {
-        end = std::max(end, ch.keys.back().t);
-    }
-    return end;
-}
-
 bool is_modbus(const rig::device_model& d) {
     return d.type == rig::device_type::modbus_tcp || d.type == rig::device_type::modbus_rtu;
 }
@@ -237,7 +229,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     }
 
     const double dt = 1.0 / r.rate_hz;
-    const double expected_s = show_length(show) * std::max(1, options.play.loops) / options.play.speed;
+    const double expected_s = core::seconds_from_micros(show::show_end(show)) * std::max(1, options.play.loops) / options.play.speed;
     std::vector<core::limit_counters> before(r.axes.size());
     bool first_tick = true;
     player::tick_loop loop(clock, p, r.rate_hz);

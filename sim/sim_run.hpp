@@ -39,7 +39,7 @@ struct digital_trace {
 };
 
 struct sim_result {
-    int rate_hz = 100;
+    int rate_hz = core::default_rate_hz;
     std::vector<double> time;      ///< seconds since start, per tick
     std::vector<double> show_time; ///< show seconds, per tick
     std::vector<player::player_state> state;

@@ -5,16 +5,9 @@
 
 #include "kr/core/motion/pan_tilt.hpp"
 
-namespace kr::rig {
-namespace {
+namespace kr::player {
 
-int axis_index(char axis) { return axis == 'X' ? 0 : (axis == 'Y' ? 1 : 2); }
-
-constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
-
-} // namespace
-
-mapped_register map_register(const register_target& t, double v) noexcept {
+mapped_register map_register(const rig::register_target& t, double v) noexcept {
     mapped_register out;
     if (t.limits.present) {
         const double clamped = std::clamp(v, t.limits.min, t.limits.max);
@@ -30,13 +23,30 @@ mapped_register map_register(const register_target& t, double v) noexcept {
     return out;
 }
 
-std::array<mapped_register, 3> map_rgb(const output_model& o, const std::array<double, 3>& rgb) noexcept {
-    std::array<mapped_register, 3> out;
-    for (std::size_t c = 0; c < 3; ++c) {
-        const double component = std::clamp(rgb[c], 0.0, 1.0);
-        out[c] = map_register(o.rgb[c], o.gamma == 1.0 ? component : std::pow(component, o.gamma));
-    }
+mapped_register off_words(const rig::register_target& t) noexcept {
+    mapped_register out;
+    out.device_value = t.off_word;
+    out.words = hal::modbus::encode(t.off_word, t.format, t.order);
     return out;
+}
+
+double led_level(const rig::output_model& o, double component) noexcept {
+    const double c = std::clamp(component, 0.0, 1.0);
+    return o.gamma == 1.0 ? c : std::pow(c, o.gamma);
+}
+
+mapped_register map_rgb_component(const rig::output_model& o, std::size_t c, double component) noexcept {
+    return map_register(o.rgb[c], led_level(o, component));
+}
+
+std::array<mapped_register, 3> map_rgb(const rig::output_model& o, const std::array<double, 3>& rgb) noexcept {
+    return {map_rgb_component(o, 0, rgb[0]), map_rgb_component(o, 1, rgb[1]), map_rgb_component(o, 2, rgb[2])};
+}
+
+pan_tilt_degrees pan_tilt_targets(const rig::output_model& o, core::quat<double> q, double reference_pan_deg) noexcept {
+    const auto a = core::pan_tilt_from(q, axis_index(o.pan_axis), axis_index(o.tilt_axis));
+    return {core::continuous_angle(reference_pan_deg / degrees_per_radian, a.pan) * degrees_per_radian,
+            a.tilt * degrees_per_radian};
 }
 
 bool digital_output_state::update(double value, core::micros now) noexcept {
@@ -58,17 +68,4 @@ bool digital_output_state::update(double value, core::micros now) noexcept {
     return m_level;
 }
 
-pan_tilt_state::result pan_tilt_state::update(core::quat<double> q) noexcept {
-    const auto a = core::pan_tilt_from(q, axis_index(m_output.pan_axis), axis_index(m_output.tilt_axis));
-    const double pan = m_started ? core::continuous_angle(m_previous_pan, a.pan) : a.pan;
-    m_previous_pan = pan;
-    m_started = true;
-    result r;
-    r.pan_deg = pan * rad_to_deg;
-    r.tilt_deg = a.tilt * rad_to_deg;
-    r.pan = map_register(m_output.pan, r.pan_deg);
-    r.tilt = map_register(m_output.tilt, r.tilt_deg);
-    return r;
-}
-
-} // namespace kr::rig
+} // namespace kr::player

@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
-#include "kr/core/motion/pan_tilt.hpp"
+#include "kr/core/assert.hpp"
 
 namespace kr::player {
 namespace {
 
-constexpr double deg_per_rad = 180.0 / 3.14159265358979323846;
 constexpr double unlimited = 1e15;
-
-int axis_index(char axis) { return axis == 'X' ? 0 : (axis == 'Y' ? 1 : 2); }
 
 core::motion_limits<double> limits_of(const rig::register_target& t, bool unit_range) {
     core::motion_limits<double> l;
@@ -26,16 +22,6 @@ core::motion_limits<double> limits_of(const rig::register_target& t, bool unit_r
     l.max_speed = t.max_speed;
     l.max_acceleration = t.max_acceleration;
     return l;
-}
-
-core::micros show_end(const show::show_model& show) {
-    double end = 0;
-    for (const auto& ch : show.channels) {
-        for (const auto& k : ch.keys) {
-            end = std::max(end, k.t);
-        }
-    }
-    return static_cast<core::micros>(std::llround(end * 1e6));
 }
 
 } // namespace
@@ -78,12 +64,12 @@ std::vector<unsigned> player::line_offsets(const rig::rig_model& rig, const std:
 player::player(const show::show_model& show, const rig::rig_model& rig, std::vector<output_sink*> sinks,
                triggers& inputs, const player_options& options, int rate_hz)
     : m_clip(show::build_clip<double>(show)), m_sinks(std::move(sinks)), m_inputs(inputs), m_options(options),
-      m_rate_hz(rate_hz > 0 ? rate_hz : 100), m_dt(1.0 / static_cast<double>(m_rate_hz)) {
+      m_rate_hz(rate_hz > 0 ? rate_hz : core::default_rate_hz), m_dt(1.0 / static_cast<double>(m_rate_hz)) {
     m_view = m_clip.view();
     m_cursors.resize(m_clip.tracks.size());
     m_samples.resize(m_clip.tracks.size());
-    m_end_us = show_end(show);
-    m_from_us = std::clamp<core::micros>(static_cast<core::micros>(std::llround(options.from_s * 1e6)), 0, m_end_us);
+    m_end_us = show::show_end(show);
+    m_from_us = std::clamp<core::micros>(core::micros_from_seconds(options.from_s), 0, m_end_us);
     m_options.speed = options.speed > 0 ? options.speed : 1.0;
 
     for (const rig::device_model& d : rig.devices) {
@@ -97,12 +83,11 @@ player::player(const show::show_model& show, const rig::rig_model& rig, std::vec
 
     // Count first so that the bindings never move (axis_binding holds its limiter).
     for (const rig::output_model& o : rig.outputs) {
-        output_binding b{&o, 0, 0, m_axes.size(), 0, 0, rig::digital_output_state(o), 0, false};
+        output_binding b{&o, 0, 0, m_axes.size(), 0, 0, digital_output_state(o), 0, false};
         const auto name = std::find(m_clip.names.begin(), m_clip.names.end(), o.channel);
-        if (name == m_clip.names.end()) {
-            // check_rig_against_show reports this to the user; reaching here is a caller's bug.
-            throw std::invalid_argument("rig output " + o.pointer + " drives \"" + o.channel + "\", which the show lacks");
-        }
+        // check_rig_against_show reports a missing channel to the user; reaching here with one
+        // is a caller's bug, a programming error.
+        KR_ASSERT(name != m_clip.names.end());
         b.track = static_cast<std::size_t>(name - m_clip.names.begin());
         const auto dev = std::find_if(rig.devices.begin(), rig.devices.end(),
                                       [&](const rig::device_model& d) { return d.name == o.device; });
@@ -142,10 +127,7 @@ player::player(const show::show_model& show, const rig::rig_model& rig, std::vec
     }
 }
 
-core::micros player::tick_offset(std::int64_t ticks) const noexcept {
-    // Exact for every rate: k·10⁶/rate in integers, so 300 Hz does not drift by 1/3 µs a tick.
-    return ticks * 1'000'000 / m_rate_hz;
-}
+core::micros player::tick_offset(std::int64_t ticks) const noexcept { return core::tick_time(ticks, m_rate_hz); }
 
 void player::tick(std::int64_t k, core::micros now) noexcept {
     handle_inputs(k, now);
@@ -347,11 +329,11 @@ void player::targets_from_samples() noexcept {
             m_axes[o.first_axis + 2].target_value = s.vec.z;
             break;
         case rig::output_kind::pan_tilt: {
-            const auto a = core::pan_tilt_from(s.rot, axis_index(o.model->pan_axis), axis_index(o.model->tilt_axis));
-            axis_binding& pan = m_axes[o.first_axis];
             // Continuous relative to where the pan is, so the head never swings the long way.
-            pan.target_value = core::continuous_angle(pan.limiter.position() / deg_per_rad, a.pan) * deg_per_rad;
-            m_axes[o.first_axis + 1].target_value = a.tilt * deg_per_rad;
+            axis_binding& pan = m_axes[o.first_axis];
+            const pan_tilt_degrees a = pan_tilt_targets(*o.model, s.rot, pan.limiter.position());
+            pan.target_value = a.pan;
+            m_axes[o.first_axis + 1].target_value = a.tilt;
             break;
         }
         case rig::output_kind::coil:
@@ -454,21 +436,19 @@ void player::write_estop_outputs() noexcept {
         }
         for (std::size_t i = 0; i < o.axis_count; ++i) {
             axis_binding& a = m_axes[o.first_axis + i];
-            a.written.words = action == rig::estop_action::off
-                                  ? hal::modbus::encode(a.target->off_word, a.target->format, a.target->order)
-                                  : map_axis(a).words;
+            a.written = action == rig::estop_action::off ? off_words(*a.target) : map_axis(a);
             put_words(*sink, a);
         }
     }
 }
 
-rig::mapped_register player::map_axis(const axis_binding& a) const noexcept {
-    const rig::output_model& o = *m_outputs[a.output].model;
-    double v = a.limiter.position();
-    if (o.kind == rig::output_kind::rgb && o.gamma != 1.0) {
-        v = std::pow(std::clamp(v, 0.0, 1.0), o.gamma); // as rig::map_rgb: gamma before the map
+mapped_register player::map_axis(const axis_binding& a) const noexcept {
+    const output_binding& o = m_outputs[a.output];
+    if (o.model->kind == rig::output_kind::rgb) {
+        const auto component = static_cast<std::size_t>(a.target - o.model->rgb.data());
+        return map_rgb_component(*o.model, component, a.limiter.position());
     }
-    return rig::map_register(*a.target, v);
+    return map_register(*a.target, a.limiter.position());
 }
 
 void player::publish_all() noexcept {
@@ -480,18 +460,18 @@ void player::publish_all() noexcept {
 }
 
 axis_status player::axis(std::size_t i) const noexcept {
-    const axis_binding& a = m_axes.at(i);
+    const axis_binding& a = m_axes[i];
     return {a.limiter.position(), a.limiter.velocity(), a.limiter.counters()};
 }
 
 axis_detail player::detail(std::size_t i) const noexcept {
-    const axis_binding& a = m_axes.at(i);
+    const axis_binding& a = m_axes[i];
     return {a.target_value, a.limiter.position(), hal::modbus::decode(a.written.words, a.target->format, a.target->order),
             a.output};
 }
 
 digital_detail player::digital(std::size_t output) const noexcept {
-    const output_binding& o = m_outputs.at(output);
+    const output_binding& o = m_outputs[output];
     return {o.digital_value, o.level};
 }
 

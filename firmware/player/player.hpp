@@ -97,13 +97,14 @@ public:
     [[nodiscard]] bool estop_tripped() const noexcept { return m_estop_trips > 0; }
 
     [[nodiscard]] const std::vector<std::string>& axis_names() const noexcept { return m_axis_names; }
+    // Indices below axis_names().size() and output_count(): anything else is a caller's bug.
     [[nodiscard]] axis_status axis(std::size_t i) const noexcept;
     [[nodiscard]] axis_detail detail(std::size_t axis) const noexcept;
     [[nodiscard]] digital_detail digital(std::size_t output) const noexcept;
     [[nodiscard]] std::size_t output_count() const noexcept { return m_outputs.size(); }
     /// The axes of rig output `output`: [first, first + count).
     [[nodiscard]] std::pair<std::size_t, std::size_t> axes_of(std::size_t output) const noexcept {
-        return {m_outputs.at(output).first_axis, m_outputs.at(output).axis_count};
+        return {m_outputs[output].first_axis, m_outputs[output].axis_count};
     }
     [[nodiscard]] const std::vector<std::string>& device_names() const noexcept { return m_device_names; }
     [[nodiscard]] device_status device(std::size_t i) const noexcept;
@@ -118,7 +119,7 @@ private:
         core::motion_limiter<double> limiter;
         bool known = false; ///< the position is known (a safe pose, or driven before)
         double target_value = 0;
-        rig::mapped_register written; ///< the last words written
+        mapped_register written; ///< the last words written
     };
     struct output_binding {
         const rig::output_model* model = nullptr;
@@ -127,7 +128,7 @@ private:
         std::size_t first_axis = 0;
         std::size_t axis_count = 0;
         std::size_t line_index = 0;
-        rig::digital_output_state digital;
+        digital_output_state digital;
         double digital_value = 0; ///< what the show asks of a line or coil this tick
         bool level = false;       ///< the level written last
     };
@@ -160,7 +161,7 @@ private:
     void write_outputs(core::micros now, bool digital_safe) noexcept;
     void write_estop_outputs() noexcept;
     void publish_all() noexcept;
-    [[nodiscard]] rig::mapped_register map_axis(const axis_binding& a) const noexcept;
+    [[nodiscard]] mapped_register map_axis(const axis_binding& a) const noexcept;
 
     show::clip_storage<double> m_clip;
     core::clip_view<double> m_view;

@@ -3,7 +3,7 @@
 namespace kr::player {
 
 tick_loop::tick_loop(hal::monotonic_clock& clock, player& p, int rate_hz) noexcept
-    : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : 100) {}
+    : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : core::default_rate_hz) {}
 
 void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {
     // The first tick one period from now: time to settle (page faults, caches) before deadlines count.

@@ -56,10 +56,10 @@ public:
     void set_after_tick(std::function<void(std::int64_t, core::micros)> f) { m_after_tick = std::move(f); }
 
     [[nodiscard]] const loop_stats& stats() const noexcept { return m_stats; }
-    [[nodiscard]] core::micros period() const noexcept { return 1'000'000 / m_rate_hz; }
+    [[nodiscard]] core::micros period() const noexcept { return core::tick_time(1, m_rate_hz); }
 
 private:
-    [[nodiscard]] core::micros offset(std::int64_t k) const noexcept { return k * 1'000'000 / m_rate_hz; }
+    [[nodiscard]] core::micros offset(std::int64_t k) const noexcept { return core::tick_time(k, m_rate_hz); }
 
     hal::monotonic_clock& m_clock;
     player& m_player;

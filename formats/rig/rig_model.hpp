@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "kr/core/time.hpp"
 #include "kr/hal/register_format.hpp"
 
 namespace kr::rig {
@@ -148,7 +149,7 @@ struct inputs_model {
 };
 
 struct rig_model {
-    int rate_hz = 100;
+    int rate_hz = core::default_rate_hz;
     std::vector<device_model> devices;
     std::vector<output_model> outputs;
     inputs_model inputs;

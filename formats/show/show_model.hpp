@@ -9,6 +9,7 @@
 
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
+#include "kr/core/time.hpp"
 
 namespace kr::show {
 
@@ -46,6 +47,17 @@ struct show_model {
     std::string name;
     std::vector<channel_model> channels;
 };
+
+/// Where the show ends: its latest key, to the µs (the player's end, keyrig compile's show_end_us).
+[[nodiscard]] inline core::micros show_end(const show_model& show) noexcept {
+    double end = 0;
+    for (const channel_model& ch : show.channels) {
+        for (const key_model& k : ch.keys) {
+            end = k.t > end ? k.t : end;
+        }
+    }
+    return core::micros_from_seconds(end);
+}
 
 /// Auto-clamped Bézier handles for every scalar key that was given none (see
 /// docs/show-format.md): smooth through the key, flat at local extremes and at the first and

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "kr/core/geometry/euler.hpp"
 #include "kr/firmware/player/output_mapping.hpp"
@@ -10,6 +11,7 @@
 
 namespace {
 using namespace kr::rig;
+using namespace kr::player;
 
 register_target servo() {
     register_target t;
@@ -83,21 +85,27 @@ TEST(OutputMapping, PanTiltFromTheExampleRig) {
     const auto rig = load_rig_file(std::string(KR_EXAMPLES_DIR) + "/rigs/pan-tilt-head.json");
     ASSERT_TRUE(rig.rig);
     const output_model& head = rig.rig->outputs[0];
-    pan_tilt_state s(head);
-    const double d = 3.14159265358979323846 / 180;
+    const double d = std::numbers::pi / 180; // the test's own conversion, not the mapper's
+    auto head_at = [&](double yaw, double pitch, double roll) {
+        return kr::core::from_euler(kr::core::euler_order::zyx, kr::core::vec3<double>{yaw * d, pitch * d, roll * d});
+    };
     // Yaw 30°, pitch 10°, with a roll the head cannot do: pan 30, tilt 10.
-    auto r = s.update(kr::core::from_euler(kr::core::euler_order::zyx, kr::core::vec3<double>{30 * d, 10 * d, 25 * d}));
-    EXPECT_NEAR(r.pan_deg, 30, 1e-9);
-    EXPECT_NEAR(r.tilt_deg, 10, 1e-9);
-    EXPECT_EQ(r.pan.words.word[0], 1833);  // 500 + (30 + 90)·2000/180 = 1833.3
-    EXPECT_EQ(r.tilt.words.word[0], 1611); // 1000 + (10 + 45)·1000/90 = 1611.1
-    // Turning on through 180°: the pan continues (then the limits at ±80° hold it).
-    r = s.update(kr::core::from_euler(kr::core::euler_order::zyx, kr::core::vec3<double>{170 * d, 0, 0}));
-    EXPECT_NEAR(r.pan_deg, 170, 1e-9);
-    r = s.update(kr::core::from_euler(kr::core::euler_order::zyx, kr::core::vec3<double>{-170 * d, 0, 0}));
-    EXPECT_NEAR(r.pan_deg, 190, 1e-9); // not −170: never the long way round
-    EXPECT_TRUE(r.pan.limited);
-    EXPECT_EQ(r.pan.words.word[0], 2389); // clamped at 80°: 500 + 170·2000/180 = 2388.9
+    auto r = pan_tilt_targets(head, head_at(30, 10, 25), 0);
+    EXPECT_NEAR(r.pan, 30, 1e-9);
+    EXPECT_NEAR(r.tilt, 10, 1e-9);
+    EXPECT_EQ(map_register(head.pan, r.pan).words.word[0], 1833);    // 500 + (30 + 90)·2000/180 = 1833.3
+    EXPECT_EQ(map_register(head.tilt, r.tilt).words.word[0], 1611);  // 1000 + (10 + 45)·1000/90 = 1611.1
+    // Turning on through 180°: the pan continues relative to where the pan axis is (then the
+    // limits at ±80° hold it).
+    r = pan_tilt_targets(head, head_at(170, 0, 0), 30);
+    EXPECT_NEAR(r.pan, 170, 1e-9);
+    r = pan_tilt_targets(head, head_at(-170, 0, 0), r.pan);
+    EXPECT_NEAR(r.pan, 190, 1e-9); // not −170: never the long way round
+    const mapped_register pan = map_register(head.pan, r.pan);
+    EXPECT_TRUE(pan.limited);
+    EXPECT_EQ(pan.words.word[0], 2389); // clamped at 80°: 500 + 170·2000/180 = 2388.9
+    // The same orientation from a pan axis that stands at −100°: −170 is the short way.
+    EXPECT_NEAR(pan_tilt_targets(head, head_at(-170, 0, 0), -100).pan, -170, 1e-9);
 }
 
 } // namespace

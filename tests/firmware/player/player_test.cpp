@@ -310,3 +310,42 @@ TEST(Player, ALateWakeUpSkipsTheMissedTicksAndKeepsTheShowOnTime) {
 }
 
 } // namespace
+
+// The mapping the player runs: an RGB output's gamma and a pan-tilt head's continuity, through
+// the player to the bus, against values worked from the rig's definitions by hand.
+TEST(PlayerMapping, RgbComponentsReachTheBusThroughTheirGamma) {
+    const std::string show = R"({"keyrig": 1, "name": "eyes", "channels": [
+      {"name": "eyes", "type": "vec3", "interp": "step", "keys": [{"t": 0, "v": [0.5, 1.0, 0.25]}, {"t": 0.1, "v": [0.5, 1.0, 0.25]}]}]})";
+    const std::string rig = R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "bench", "type": "sim"}],
+      "outputs": [{"channel": "eyes", "device": "bench", "registers": [20, 21, 22], "gamma": 2.2,
+                   "map": {"in": [0, 1], "out": [0, 10000]}}]})";
+    sim_rig r(show, rig);
+    r.run();
+    // 0.5^2.2 = 0.217638, 1^2.2 = 1, 0.25^2.2 = 0.047366, each ×10000 and rounded.
+    EXPECT_EQ(r.series(20).back().value, 2176);
+    EXPECT_EQ(r.series(21).back().value, 10000);
+    EXPECT_EQ(r.series(22).back().value, 474);
+}
+
+TEST(PlayerMapping, APanTiltHeadTurnsOnThroughHalfATurnNotBack) {
+    // Yaw 170° → 190° (written −170°): the short way is on through 180°, not back by 340°.
+    const std::string show = R"({"keyrig": 1, "name": "head", "channels": [
+      {"name": "head", "type": "quat", "interp": "slerp",
+       "keys": [{"t": 0, "euler": {"order": "ZYX", "deg": [170, 0, 0]}}, {"t": 0.2, "euler": {"order": "ZYX", "deg": [-170, 0, 0]}}]}]})";
+    const std::string rig = R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "bench", "type": "sim"}],
+      "outputs": [{"channel": "head", "device": "bench", "axes": {"pan": "Z", "tilt": "Y"},
+                   "pan": {"register": 1, "format": "s16", "map": {"in": [-180, 180], "out": [-1800, 1800]}},
+                   "tilt": {"register": 2, "format": "s16", "map": {"in": [-90, 90], "out": [-900, 900]}}}]})";
+    sim_rig r(show, rig);
+    r.run();
+    const auto pan = r.series(1);
+    ASSERT_FALSE(pan.empty());
+    EXPECT_EQ(pan.front().value, 1700); // 170° at 10 words a degree
+    int previous = pan.front().value;
+    for (const sample_point& p : pan) {
+        const int v = static_cast<std::int16_t>(static_cast<std::uint16_t>(p.value));
+        EXPECT_GE(v, previous) << "the pan only turns one way";
+        previous = v;
+    }
+    EXPECT_EQ(previous, 1900) << "it ends at 190° (the map is linear past its ends), not wrapped to −170°";
+}

@@ -22,4 +22,13 @@ using micros = std::int64_t;
     return static_cast<double>(t) * 1e-6;
 }
 
+/// The tick rate when a rig gives none.
+inline constexpr int default_rate_hz = 100;
+
+/// When tick `k` falls, µs after tick 0, at `rate_hz` ticks a second: k·10⁶/rate in integers, so
+/// 300 Hz does not drift by 1/3 µs a tick and no tick time is ever a running sum.
+[[nodiscard]] constexpr micros tick_time(std::int64_t k, std::int64_t rate_hz) noexcept {
+    return k * 1'000'000 / rate_hz;
+}
+
 } // namespace kr::core
