@@ -32,6 +32,6 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         // Loaders report problems as diagnostics; this is only a last line of defence.
         std::cerr << "keyrig: internal error: " << e.what() << "\n";
-        return 70;
+        return kr::cli::exit_internal_error;
     }
 }

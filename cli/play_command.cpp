@@ -200,7 +200,7 @@ int play(const play_options& o) {
     sigaction(SIGTERM, &action, nullptr);
 
     player::tick_loop loop(clock, p, rate);
-    const auto duration = static_cast<core::micros>(std::llround(o.duration_s * 1e6));
+    const auto duration = core::micros_from_seconds(o.duration_s);
     loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
         if (json_status) {
             take_snapshot(p, stats, mailbox->back());

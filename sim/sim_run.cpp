@@ -60,7 +60,7 @@ std::shared_ptr<hal::sim::sim_register_bus> simulated_slave(const rig::rig_model
     for (const std::uint8_t u : units) {
         bus->add_unit(u);
     }
-    bus->set_timing(static_cast<core::micros>(std::llround(d.sim.request_ms * 1000)),
+    bus->set_timing(core::micros_from_seconds(d.sim.request_ms * 1e-3),
                     static_cast<core::micros>(d.timeout_ms) * 1000);
     return bus;
 }
@@ -70,8 +70,8 @@ void script_faults(hal::sim::sim_register_bus& bus, const rig::rig_model& rig, c
                    core::micros start) {
     const std::vector<std::uint8_t> units = units_of(rig, d);
     for (const rig::bus_fault& f : d.sim.faults) {
-        const auto from = start + static_cast<core::micros>(std::llround(f.from_s * 1e6));
-        const auto to = start + static_cast<core::micros>(std::llround(f.to_s * 1e6));
+        const auto from = start + core::micros_from_seconds(f.from_s);
+        const auto to = start + core::micros_from_seconds(f.to_s);
         if (f.what == rig::bus_fault::kind::disconnected) {
             bus.link_faults().add(from, to, hal::status::disconnected);
             continue;

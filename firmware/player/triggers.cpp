@@ -6,20 +6,11 @@ void triggers::bind(trigger_role role, const trigger_binding& binding) noexcept 
     role_state& r = m_roles[index(role)];
     r = {};
     r.binding = binding;
-    r.level = !binding.active_high; // assume inactive until an edge or a read says otherwise
+    r.line = hal::debounced_line(!binding.active_high); // inactive until an edge or a read says otherwise
 }
 
 bool triggers::accept(role_state& r, const hal::edge_event& e) noexcept {
-    if (r.accepted_once && e.at - r.last_accepted < r.binding.debounce) {
-        return false; // bounce
-    }
-    if (e.rising == r.level) {
-        return false; // no change of the debounced level
-    }
-    r.level = e.rising;
-    r.accepted_once = true;
-    r.last_accepted = e.at;
-    return r.level == r.binding.active_high;
+    return r.line.accept(e.rising, e.at, r.binding.debounce) && r.line.level() == r.binding.active_high;
 }
 
 trigger_events triggers::poll() noexcept {
@@ -63,7 +54,7 @@ trigger_events triggers::poll() noexcept {
             estop.binding.bank->read({m_levels.data(), lines}) == hal::status::ok) {
             out.estop_active = m_levels[estop.binding.line] == estop.binding.active_high;
         } else {
-            out.estop_active = estop.level == estop.binding.active_high;
+            out.estop_active = estop.line.level() == estop.binding.active_high;
         }
         out.estop = out.estop || out.estop_active;
     }

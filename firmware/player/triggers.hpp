@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 
+#include "kr/hal/debounce.hpp"
 #include "kr/hal/input_bank.hpp"
 
 namespace kr::player {
@@ -42,9 +43,7 @@ private:
     static constexpr std::size_t index(trigger_role r) noexcept { return static_cast<std::size_t>(r); }
     struct role_state {
         trigger_binding binding;
-        bool level = false;        ///< debounced raw level
-        bool accepted_once = false;
-        core::micros last_accepted = 0;
+        hal::debounced_line line; ///< the debounced raw level
     };
     /// An accepted edge to active?
     bool accept(role_state& r, const hal::edge_event& e) noexcept;

@@ -118,7 +118,7 @@ open_result<input_bank> input_bank::open(const std::string& chip, const std::vec
     int values[max_lines]{};
     if (gpiod_line_get_value_bulk(bank->m_bulk.get(), values) == 0) {
         for (std::size_t i = 0; i < bank->m_count; ++i) {
-            bank->m_level[i] = values[i] != 0;
+            bank->m_lines[i].set_level(values[i] != 0);
         }
     }
     r.bank = std::move(bank);
@@ -146,15 +146,9 @@ void input_bank::collect() noexcept {
             for (int e = 0; e < n && index < m_count; ++e) {
                 const bool rising = events[e].event_type == GPIOD_LINE_EVENT_RISING_EDGE;
                 const core::micros at = micros_of(events[e].ts);
-                if (rising == m_level[index]) {
-                    continue; // no change from the debounced level (the end of a bounce)
+                if (!m_lines[index].accept(rising, at, m_debounce)) {
+                    continue; // the tail of a bounce, or too soon after the last change
                 }
-                if (m_seen_change[index] && at - m_last_change[index] < m_debounce) {
-                    continue; // too soon after the last change: contact bounce
-                }
-                m_level[index] = rising;
-                m_last_change[index] = at;
-                m_seen_change[index] = true;
                 if (m_pending_count < sizeof m_pending / sizeof m_pending[0]) {
                     m_pending[m_pending_count++] = {static_cast<std::uint32_t>(index), rising, at};
                 }

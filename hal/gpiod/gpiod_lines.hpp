@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "kr/hal/debounce.hpp"
 #include "kr/hal/digital_output_bank.hpp"
 #include "kr/hal/input_bank.hpp"
 
@@ -75,9 +76,7 @@ private:
     std::unique_ptr<gpiod_line_bulk> m_bulk;
     std::size_t m_count = 0;
     core::micros m_debounce = 0;
-    bool m_level[max_lines]{};              ///< debounced level
-    core::micros m_last_change[max_lines]{};
-    bool m_seen_change[max_lines]{};
+    debounced_line m_lines[max_lines]{};
     edge_event m_pending[256]{};            ///< accepted edges not yet taken (oldest first)
     std::size_t m_pending_count = 0;
 };

@@ -169,7 +169,7 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
                 const std::uint32_t index = d.type == rig::device_type::gpiod ? static_cast<std::uint32_t>(n)
                                                                                : static_cast<std::uint32_t>(in.line);
                 trig.bind(inputs[n].first, {dev.inputs.get(), index, in.active_high,
-                                            static_cast<core::micros>(in.debounce_ms * 1000)});
+                                            core::micros_from_seconds(in.debounce_ms * 1e-3)});
             }
         }
     }

@@ -96,7 +96,7 @@ public:
 private:
     void bind(const rig::input_model& in, player::trigger_role role, std::uint32_t line) {
         if (in.present) {
-            trig.bind(role, {&inputs, line, in.active_high, static_cast<core::micros>(in.debounce_ms * 1000)});
+            trig.bind(role, {&inputs, line, in.active_high, core::micros_from_seconds(in.debounce_ms * 1e-3)});
         }
     }
 };
