@@ -115,7 +115,8 @@ void BM_quat_mul_keyrig(benchmark::State& state) {
 }
 void BM_quat_mul_glm(benchmark::State& state) {
     std::vector<glm::dquat> q;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(q[i & (input_count - 1)] * q[(i + 1) & (input_count - 1)]);
@@ -124,7 +125,8 @@ void BM_quat_mul_glm(benchmark::State& state) {
 }
 void BM_quat_mul_eigen(benchmark::State& state) {
     std::vector<Eigen::Quaterniond> q;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         Eigen::Quaterniond r = q[i & (input_count - 1)] * q[(i + 1) & (input_count - 1)];
@@ -134,7 +136,9 @@ void BM_quat_mul_eigen(benchmark::State& state) {
 }
 void BM_quat_mul_keyrig_q3_29(benchmark::State& state) {
     std::vector<quat<q3_29>> q;
-    for (const auto& x : data().q) q.push_back({from_double<q3_29>(x.w), from_double<q3_29>(x.x), from_double<q3_29>(x.y), from_double<q3_29>(x.z)});
+    for (const auto& x : data().q)
+        q.push_back(
+            {from_double<q3_29>(x.w), from_double<q3_29>(x.x), from_double<q3_29>(x.y), from_double<q3_29>(x.z)});
     std::size_t i = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(q[i & (input_count - 1)] * q[(i + 1) & (input_count - 1)]);
@@ -162,8 +166,10 @@ void BM_rotate_sandwich_keyrig(benchmark::State& state) {
 void BM_rotate_glm(benchmark::State& state) {
     std::vector<glm::dquat> q;
     std::vector<glm::dvec3> v;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
-    for (const auto& x : data().v) v.emplace_back(x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().v)
+        v.emplace_back(x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(q[i & (input_count - 1)] * v[i & (input_count - 1)]);
@@ -173,8 +179,10 @@ void BM_rotate_glm(benchmark::State& state) {
 void BM_rotate_eigen(benchmark::State& state) {
     std::vector<Eigen::Quaterniond> q;
     std::vector<Eigen::Vector3d> v;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
-    for (const auto& x : data().v) v.emplace_back(x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().v)
+        v.emplace_back(x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         Eigen::Vector3d r = q[i & (input_count - 1)] * v[i & (input_count - 1)];
@@ -193,7 +201,8 @@ void BM_to_matrix_keyrig(benchmark::State& state) {
 }
 void BM_to_matrix_glm(benchmark::State& state) {
     std::vector<glm::dquat> q;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(glm::mat3_cast(q[i++ & (input_count - 1)]));
@@ -201,7 +210,8 @@ void BM_to_matrix_glm(benchmark::State& state) {
 }
 void BM_to_matrix_eigen(benchmark::State& state) {
     std::vector<Eigen::Quaterniond> q;
-    for (const auto& x : data().q) q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : data().q)
+        q.emplace_back(x.w, x.x, x.y, x.z);
     std::size_t i = 0;
     for (auto _ : state) {
         Eigen::Matrix3d m = q[i++ & (input_count - 1)].toRotationMatrix();
@@ -219,7 +229,8 @@ void BM_to_euler_keyrig(benchmark::State& state) {
 }
 void BM_to_euler_eigen(benchmark::State& state) {
     std::vector<Eigen::Matrix3d> m;
-    for (const auto& x : data().q) m.push_back(Eigen::Quaterniond(x.w, x.x, x.y, x.z).toRotationMatrix());
+    for (const auto& x : data().q)
+        m.push_back(Eigen::Quaterniond(x.w, x.x, x.y, x.z).toRotationMatrix());
     std::size_t i = 0;
     for (auto _ : state) {
         // Eigen extracts from a matrix; ours includes the quaternion→matrix step.

@@ -58,16 +58,23 @@ private:
         const double newton_epsilon = std::min(epsilon, 1e-7);
         for (int i = 0; i < 4; ++i) {
             x2 = sample_x(t2) - x;
-            if (std::fabs(x2) < newton_epsilon) return t2;
+            if (std::fabs(x2) < newton_epsilon)
+                return t2;
             const double d2 = slope_x(t2);
-            if (std::fabs(d2) < 1e-6) break;
+            if (std::fabs(d2) < 1e-6)
+                break;
             t2 = t2 - x2 / d2;
         }
-        if (std::fabs(x2) < epsilon) return t2;
+        if (std::fabs(x2) < epsilon)
+            return t2;
         while (t0 < t1) {
             x2 = sample_x(t2);
-            if (std::fabs(x2 - x) < epsilon) return t2;
-            if (x > x2) t0 = t2; else t1 = t2;
+            if (std::fabs(x2 - x) < epsilon)
+                return t2;
+            if (x > x2)
+                t0 = t2;
+            else
+                t1 = t2;
             t2 = (t1 + t0) * .5;
         }
         return t2;
@@ -76,18 +83,21 @@ private:
     double table[samples];
 };
 
-const double css_curves[][4] = {{0.25, 0.1, 0.25, 1}, {0.42, 0, 1, 1}, {0, 0, 0.58, 1}, {0.42, 0, 0.58, 1}, {0.3, 1.4, 0.6, -0.4}};
+const double css_curves[][4] = {
+    {0.25, 0.1, 0.25, 1}, {0.42, 0, 1, 1}, {0, 0, 0.58, 1}, {0.42, 0, 0.58, 1}, {0.3, 1.4, 0.6, -0.4}};
 constexpr int n_inputs = 1024;
 
 std::vector<double> inputs() {
     std::vector<double> x(n_inputs);
-    for (int i = 0; i < n_inputs; ++i) x[i] = (i * 0.618033988749895) - std::floor(i * 0.618033988749895);
+    for (int i = 0; i < n_inputs; ++i)
+        x[i] = (i * 0.618033988749895) - std::floor(i * 0.618033988749895);
     return x;
 }
 
 void BM_bezier_chromium(benchmark::State& state) {
     std::vector<unit_bezier> curves;
-    for (const auto& c : css_curves) curves.emplace_back(c[0], c[1], c[2], c[3]);
+    for (const auto& c : css_curves)
+        curves.emplace_back(c[0], c[1], c[2], c[3]);
     const auto xs = inputs();
     std::size_t i = 0;
     for (auto _ : state) {
@@ -104,7 +114,8 @@ void BM_bezier_keyrig(benchmark::State& state) {
                                               micros_from_seconds(c[2] - 1), from_double<V>(c[3] - 1)));
     }
     std::vector<unit_t<V>> xs;
-    for (double x : inputs()) xs.push_back(from_double<unit_t<V>>(x));
+    for (double x : inputs())
+        xs.push_back(from_double<unit_t<V>>(x));
     std::size_t i = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(sample_bezier(segs[i % 5], xs[i & (n_inputs - 1)]));
@@ -116,14 +127,19 @@ void BM_bezier_keyrig(benchmark::State& state) {
 std::vector<quat<double>> random_quats() {
     std::vector<quat<double>> q;
     std::uint64_t s = 7;
-    auto next = [&s] { s = s * 6364136223846793005ull + 1442695040888963407ull; return double(s >> 11) / 9007199254740992.0 - 0.5; };
-    for (int i = 0; i < n_inputs + 1; ++i) q.push_back(normalized(quat<double>{next(), next(), next(), next()}));
+    auto next = [&s] {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return double(s >> 11) / 9007199254740992.0 - 0.5;
+    };
+    for (int i = 0; i < n_inputs + 1; ++i)
+        q.push_back(normalized(quat<double>{next(), next(), next(), next()}));
     return q;
 }
 
 void BM_slerp_eigen(benchmark::State& state) {
     std::vector<Eigen::Quaterniond> q;
-    for (const auto& x : random_quats()) q.emplace_back(x.w, x.x, x.y, x.z);
+    for (const auto& x : random_quats())
+        q.emplace_back(x.w, x.x, x.y, x.z);
     const auto xs = inputs();
     std::size_t i = 0;
     for (auto _ : state) {
@@ -138,11 +154,14 @@ void BM_slerp_eigen(benchmark::State& state) {
 template <typename U>
 void BM_slerp_track_keyrig(benchmark::State& state) {
     std::vector<quat<U>> q;
-    for (const auto& x : random_quats()) q.push_back({from_double<U>(x.w), from_double<U>(x.x), from_double<U>(x.y), from_double<U>(x.z)});
+    for (const auto& x : random_quats())
+        q.push_back({from_double<U>(x.w), from_double<U>(x.x), from_double<U>(x.y), from_double<U>(x.z)});
     std::vector<slerp_arc<U>> arcs;
-    for (int k = 0; k < n_inputs; ++k) arcs.push_back(make_slerp_arc(q[k], q[k + 1]));
+    for (int k = 0; k < n_inputs; ++k)
+        arcs.push_back(make_slerp_arc(q[k], q[k + 1]));
     std::vector<U> xs;
-    for (double x : inputs()) xs.push_back(from_double<U>(x));
+    for (double x : inputs())
+        xs.push_back(from_double<U>(x));
     std::size_t i = 0;
     for (auto _ : state) {
         const std::size_t k = i & (n_inputs - 1);
@@ -215,7 +234,8 @@ void BM_random_seek_linear(benchmark::State& state) {
     const micros end = static_cast<micros>(n_keys - 1) * 50000;
     for (auto _ : state) {
         s = s * 6364136223846793005ull + 1442695040888963407ull;
-        sample_clip(clip.view(), static_cast<micros>((s >> 20) % static_cast<std::uint64_t>(end)), std::span(cursors), std::span(out));
+        sample_clip(clip.view(), static_cast<micros>((s >> 20) % static_cast<std::uint64_t>(end)), std::span(cursors),
+                    std::span(out));
         benchmark::DoNotOptimize(out.data());
     }
     state.SetItemsProcessed(state.iterations() * n_channels);
@@ -224,13 +244,16 @@ void BM_random_seek_linear(benchmark::State& state) {
 // Baseline: the same lerp with nothing but arrays (times, values) and a forward index.
 void BM_forward_linear_plain_arrays(benchmark::State& state) {
     std::vector<double> times(n_keys), values(n_channels * n_keys);
-    for (int k = 0; k < n_keys; ++k) times[k] = k * 0.05;
-    for (int i = 0; i < n_channels * n_keys; ++i) values[i] = std::sin(i * 0.3);
+    for (int k = 0; k < n_keys; ++k)
+        times[k] = k * 0.05;
+    for (int i = 0; i < n_channels * n_keys; ++i)
+        values[i] = std::sin(i * 0.3);
     std::vector<double> out(n_channels);
     int seg = 0;
     double t = 0;
     for (auto _ : state) {
-        while (seg + 2 < n_keys && t >= times[seg + 1]) ++seg;
+        while (seg + 2 < n_keys && t >= times[seg + 1])
+            ++seg;
         const double s = (t - times[seg]) / (times[seg + 1] - times[seg]);
         for (int c = 0; c < n_channels; ++c) {
             const double* v = &values[c * n_keys + seg];
@@ -238,7 +261,10 @@ void BM_forward_linear_plain_arrays(benchmark::State& state) {
         }
         benchmark::DoNotOptimize(out.data());
         t += 0.001;
-        if (t >= times[n_keys - 1]) { t = 0; seg = 0; }
+        if (t >= times[n_keys - 1]) {
+            t = 0;
+            seg = 0;
+        }
     }
     state.SetItemsProcessed(state.iterations() * n_channels);
 }

@@ -52,7 +52,8 @@ public:
             const double ratio = s / b;
             std::string goal;
             if (c.max_ratio > 0) {
-                goal = "ratio <= " + std::to_string(c.max_ratio).substr(0, 4) + (ratio <= c.max_ratio ? ": met" : ": NOT met");
+                goal = "ratio <= " + std::to_string(c.max_ratio).substr(0, 4) +
+                       (ratio <= c.max_ratio ? ": met" : ": NOT met");
             }
             if (c.max_ns > 0) {
                 goal = "ns/item <= " + std::to_string(c.max_ns).substr(0, 4) + (s <= c.max_ns ? ": met" : ": NOT met");

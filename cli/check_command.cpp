@@ -28,8 +28,8 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                 keys += ch.keys.size();
                 end = std::max(end, ch.keys.back().t);
             }
-            std::cout << *file << ": ok: " << r.show->channels.size() << " channels, " << keys
-                      << " keys, last key at " << end << " s\n";
+            std::cout << *file << ": ok: " << r.show->channels.size() << " channels, " << keys << " keys, last key at "
+                      << end << " s\n";
             if (!rig_file->empty()) {
                 std::cout << *rig_file << ": ok: " << outputs << " outputs\n";
             }

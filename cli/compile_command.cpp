@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string>
 
-#include "kr/formats/show/clip_builder.hpp"
 #include "kr/cli/commands.hpp"
+#include "kr/formats/show/clip_builder.hpp"
 #include "kr/formats/show/show_loader.hpp"
 
 namespace kr::cli {
@@ -34,7 +34,8 @@ const char* interp_name(core::interp m) {
 }
 
 const char* ease_type_name(core::ease_type t) {
-    static const char* names[] = {"sine", "quad", "cubic", "quart", "quint", "expo", "circ", "back", "bounce", "elastic"};
+    static const char* names[] = {"sine", "quad", "cubic", "quart",  "quint",
+                                  "expo", "circ", "back",  "bounce", "elastic"};
     return names[static_cast<int>(t)];
 }
 const char* ease_mode_name(core::ease_mode m) {
@@ -51,8 +52,9 @@ std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"
 std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
 std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
 std::string ease(const core::ease_spec<q3_29>& e) {
-    return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) + ", ::kr::core::ease_mode::" +
-           ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " + u29(e.period) +
+    return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
+           ", ::kr::core::ease_mode::" + ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " +
+           u29(e.period) +
            ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + "}";
 }
 
@@ -83,15 +85,16 @@ std::string emit(const show::clip_storage<q16_16>& clip, const std::string& ns, 
     o << "inline constexpr ::kr::core::track_desc tracks[] = {\n";
     for (const auto& d : clip.tracks) {
         o << "    {::kr::core::channel_type::" << channel_type_name(d.type) << ", " << mode(d.channel_mode) << ", "
-          << d.first_key << "u, " << d.key_count << "u, ::kr::core::extrapolation::"
-          << (d.extend == core::extrapolation::linear ? "linear" : "constant") << "},\n";
+          << d.first_key << "u, " << d.key_count
+          << "u, ::kr::core::extrapolation::" << (d.extend == core::extrapolation::linear ? "linear" : "constant")
+          << "},\n";
     }
     o << "};\ninline constexpr unsigned track_count = " << clip.tracks.size() << ";\n\n";
     // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.
     o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
     for (const auto& k : clip.scalar_keys) {
-        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", " << mode(k.mode)
-          << "},\n";
+        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
+          << mode(k.mode) << "},\n";
     }
     if (clip.scalar_keys.empty()) {
         o << "    {},\n";
@@ -108,25 +111,26 @@ std::string emit(const show::clip_storage<q16_16>& clip, const std::string& ns, 
     }
     o << "};\ninline constexpr ::kr::core::vec3_key<V> vec3_keys[] = {\n";
     for (const auto& k : clip.vec3_keys) {
-        o << "    {" << us(k.t) << ", {" << v16(k.v.x) << ", " << v16(k.v.y) << ", " << v16(k.v.z) << "}, " << mode(k.mode)
-          << ", " << ease(k.ease) << "},\n";
+        o << "    {" << us(k.t) << ", {" << v16(k.v.x) << ", " << v16(k.v.y) << ", " << v16(k.v.z) << "}, "
+          << mode(k.mode) << ", " << ease(k.ease) << "},\n";
     }
     if (clip.vec3_keys.empty()) {
         o << "    {},\n";
     }
     o << "};\ninline constexpr ::kr::core::quat_key<U> quat_keys[] = {\n";
     for (const auto& k : clip.quat_keys) {
-        o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z) << "}, "
-          << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", " << u29(k.arc.cos_omega) << ", "
-          << (k.arc.flip ? "true" : "false") << "}},\n";
+        o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z)
+          << "}, " << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", "
+          << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}},\n";
     }
     if (clip.quat_keys.empty()) {
         o << "    {},\n";
     }
     o << "};\n\n/// The clip, ready for ::kr::core::sample_clip.\n"
       << "inline constexpr ::kr::core::clip_view<V> view() {\n"
-      << "    return {tracks, {scalar_keys, " << clip.scalar_keys.size() << "}, {scalar_shapes, " << clip.scalar_shapes.size()
-      << "}, {vec3_keys, " << clip.vec3_keys.size() << "}, {quat_keys, " << clip.quat_keys.size() << "}};\n}\n\n"
+      << "    return {tracks, {scalar_keys, " << clip.scalar_keys.size() << "}, {scalar_shapes, "
+      << clip.scalar_shapes.size() << "}, {vec3_keys, " << clip.vec3_keys.size() << "}, {quat_keys, "
+      << clip.quat_keys.size() << "}};\n}\n\n"
       << "} // namespace " << ns << "\n";
     return o.str();
 }
@@ -140,7 +144,8 @@ void add_compile_command(CLI::App& app, std::function<int()>& run) {
         std::string name = "keyrig_clip";
     };
     auto o = std::make_shared<options>();
-    CLI::App* cmd = app.add_subcommand("compile", "Write a show as constant C++ arrays (fixed point) for a firmware image");
+    CLI::App* cmd =
+        app.add_subcommand("compile", "Write a show as constant C++ arrays (fixed point) for a firmware image");
     cmd->add_option("SHOW", o->show, "Show file (JSON)")->required();
     cmd->add_option("-o,--output", o->output, "Header to write, e.g. clip.hpp")->required();
     cmd->add_option("--namespace", o->name, "C++ namespace of the arrays (default keyrig_clip)");

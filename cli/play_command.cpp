@@ -1,7 +1,7 @@
 // keyrig play: a show through a rig on the real clock (docs/cli.md, docs/player.md).
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
-#include <cmath>
 #include <iostream>
 #include <memory>
 #include <semaphore>
@@ -11,15 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "kr/cli/commands.hpp"
-#include "kr/hal/newest_frame_mailbox.hpp"
+#include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/player/player.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
+#include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/show_loader.hpp"
+#include "kr/hal/newest_frame_mailbox.hpp"
 #include "kr/hal/posix/posix_clock.hpp"
 #include "kr/hal/posix/realtime.hpp"
-#include "kr/firmware/boards/linux/rig_devices.hpp"
-#include "kr/formats/rig/rig_loader.hpp"
-#include "kr/formats/json/json_checker.hpp"
-#include "kr/formats/show/show_loader.hpp"
-#include "kr/firmware/player/tick_loop.hpp"
 
 namespace kr::cli {
 namespace {
@@ -98,15 +98,19 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p
     limits = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < s.axis_count; ++i) {
         const core::limit_counters& c = s.axes[i].limits;
-        limits[p.axis_names()[i]] = {{"clamped", c.clamped}, {"speed", c.speed}, {"acceleration", c.acceleration},
+        limits[p.axis_names()[i]] = {{"clamped", c.clamped},
+                                     {"speed", c.speed},
+                                     {"acceleration", c.acceleration},
                                      {"forced_stop", c.forced_stop}};
     }
     auto& devices = j["devices"];
     devices = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < s.device_count; ++i) {
         const player::device_status& d = s.devices[i];
-        devices[p.device_names()[i]] = {{"written", d.frames.written}, {"dropped", d.frames.dropped},
-                                        {"errors", d.frames.errors},   {"lost", d.lost},
+        devices[p.device_names()[i]] = {{"written", d.frames.written},
+                                        {"dropped", d.frames.dropped},
+                                        {"errors", d.frames.errors},
+                                        {"lost", d.lost},
                                         {"losses", d.losses}};
     }
     return j;
@@ -256,8 +260,8 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("SHOW", o->show_file, "Show file (JSON)")->required();
     cmd->add_option("--rig", o->rig_file, "Rig file (JSON): the devices and what each channel drives")->required();
     auto loop_text = std::make_shared<std::string>();
-    CLI::Option* loop = cmd->add_option("--loop", *loop_text, "Play the show N times (--loop=N), or forever (--loop)")
-                            ->expected(0, 1);
+    CLI::Option* loop =
+        cmd->add_option("--loop", *loop_text, "Play the show N times (--loop=N), or forever (--loop)")->expected(0, 1);
     cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)");
     cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
     cmd->add_option("--speed", o->speed, "Playback speed scale (1 = as written)");

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "kr/formats/show/clip_builder.hpp"
 #include "kr/cli/commands.hpp"
+#include "kr/formats/show/clip_builder.hpp"
 #include "kr/formats/show/show_loader.hpp"
 
 namespace kr::cli {
@@ -220,8 +220,9 @@ void add_sample_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--from", o->from, "First time of a range (seconds)");
     cmd->add_option("--to", o->to, "Last time of a range (seconds, inclusive)");
     cmd->add_option("--step", o->step, "Step of the range (seconds, ≥ 1 µs)");
-    cmd->add_option("--numeric", o->numeric, "Number type of the core: double (default), float or fixed "
-                                              "(Q16.16 values, Q3.29 rotations, as on a microcontroller)");
+    cmd->add_option("--numeric", o->numeric,
+                    "Number type of the core: double (default), float or fixed "
+                    "(Q16.16 values, Q3.29 rotations, as on a microcontroller)");
     cmd->add_flag("--raw", o->raw, "With --numeric fixed: the raw words (Q16.16 values, Q3.29 quaternion components)");
     cmd->add_option("--channels", o->channels, "Comma-separated channel names (default: all, in show order)");
     cmd->callback([&run, o] { run = [o] { return run_sample(*o); }; });

@@ -5,16 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "kr/cli/commands.hpp"
 #include "kr/formats/json/json_checker.hpp"
-#include "kr/sim/report.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
+#include "kr/sim/report.hpp"
 #include "kr/sim/sim_run.hpp"
 
 namespace kr::cli {
@@ -41,7 +41,8 @@ int run_sim_command(const sim_cli_options& o) {
     if (!rig) {
         rig = sim::default_rig(*shown.show);
     }
-    if (o.speed <= 0 || o.speed > 100 || o.loops < 1 || o.from_s < 0 || (o.rate_hz != 0 && (o.rate_hz < 1 || o.rate_hz > 1000))) {
+    if (o.speed <= 0 || o.speed > 100 || o.loops < 1 || o.from_s < 0 ||
+        (o.rate_hz != 0 && (o.rate_hz < 1 || o.rate_hz > 1000))) {
         std::cerr << "keyrig sim: --speed must be in (0, 100], --loop ≥ 1, --from ≥ 0, --rate 1…1000\n";
         return exit_bad_input;
     }
@@ -66,7 +67,8 @@ int run_sim_command(const sim_cli_options& o) {
             }
             const int width = 40, done = static_cast<int>(fraction * width);
             std::fprintf(stderr, "\rkeyrig sim [%s%s] %3d%%", std::string(static_cast<std::size_t>(done), '#').c_str(),
-                         std::string(static_cast<std::size_t>(width - done), ' ').c_str(), static_cast<int>(fraction * 100));
+                         std::string(static_cast<std::size_t>(width - done), ' ').c_str(),
+                         static_cast<int>(fraction * 100));
             drew = true;
             if (fraction >= 1) {
                 std::fputc('\n', stderr);
@@ -79,7 +81,8 @@ int run_sim_command(const sim_cli_options& o) {
     std::ofstream bus(bus_log, std::ios::binary);
     bus << "tick,t_s,device,unit,function,address,values\n";
     so.bus_write = [&](std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write& w) {
-        bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ',' << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
+        bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ','
+            << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
         for (std::size_t i = 0; i < w.values.size(); ++i) {
             bus << (i ? " " : "") << w.values[i];
         }
@@ -89,18 +92,20 @@ int run_sim_command(const sim_cli_options& o) {
     bus.close();
     const std::string trace = o.out + "/trace.csv";
     sim::write_trace_csv(r, trace);
-    const std::vector<std::string> files = sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out);
-    std::cout << "keyrig sim: " << r.time.size() << " ticks (" << (r.time.empty() ? 0 : r.time.back()) << " s of virtual time), "
-              << player::to_string(r.final_state) << " (" << player::to_string(r.reason) << ")\n";
+    const std::vector<std::string> files =
+        sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out);
+    std::cout << "keyrig sim: " << r.time.size() << " ticks (" << (r.time.empty() ? 0 : r.time.back())
+              << " s of virtual time), " << player::to_string(r.final_state) << " (" << player::to_string(r.reason)
+              << ")\n";
     std::size_t flagged = 0;
     for (std::size_t a = 0; a < r.axes.size(); ++a) {
         const auto& c = r.axis_final[a].limits;
         const auto spans = sim::tracking_spans(r.axes[a]);
         flagged += spans.size();
         if (c.clamped + c.speed + c.acceleration + c.forced_stop > 0 || !spans.empty()) {
-            std::cout << "  " << r.axes[a].name << ": limits clamped " << c.clamped << ", speed " << c.speed << ", acceleration "
-                      << c.acceleration << ", forced stops " << c.forced_stop << "; " << spans.size()
-                      << " span(s) where the actuator could not keep up\n";
+            std::cout << "  " << r.axes[a].name << ": limits clamped " << c.clamped << ", speed " << c.speed
+                      << ", acceleration " << c.acceleration << ", forced stops " << c.forced_stop << "; "
+                      << spans.size() << " span(s) where the actuator could not keep up\n";
         }
     }
     std::cout << "  report: " << files.front() << "\n  trace:  " << trace << "\n  plots:  " << o.out << "/plots/ ("
@@ -113,7 +118,8 @@ int run_sim_command(const sim_cli_options& o) {
 
 void add_sim_command(CLI::App& app, std::function<int()>& run) {
     auto o = std::make_shared<sim_cli_options>();
-    CLI::App* cmd = app.add_subcommand("sim", "Run a show through a rig on simulated devices in virtual time and write a report");
+    CLI::App* cmd =
+        app.add_subcommand("sim", "Run a show through a rig on simulated devices in virtual time and write a report");
     cmd->add_option("SHOW", o->show_file, "Show file (JSON)")->required();
     cmd->add_option("--rig", o->rig_file, "Rig file (JSON); without one every channel goes to one simulated device");
     cmd->add_option("--out", o->out, "Directory for report.html, trace.csv and plots/ (default: sim-report)");

@@ -6,8 +6,9 @@
 namespace kr::sim {
 
 rig::actuator_kind resolve_actuator(const rig::output_model& output, const rig::register_target& target) noexcept {
-    const rig::actuator_kind k =
-        output.kind == rig::output_kind::line || output.kind == rig::output_kind::coil ? output.valve.kind : target.actuator.kind;
+    const rig::actuator_kind k = output.kind == rig::output_kind::line || output.kind == rig::output_kind::coil
+                                     ? output.valve.kind
+                                     : target.actuator.kind;
     if (k != rig::actuator_kind::automatic) {
         return k;
     }

@@ -10,7 +10,8 @@ namespace kr::sim {
 
 /// The actuator kind an output gets when its rig says "automatic": a servo for a register (or a
 /// pan/tilt axis) whose map's output range reads like a pulse width (400…2600 µs), else none.
-[[nodiscard]] rig::actuator_kind resolve_actuator(const rig::output_model& output, const rig::register_target& target) noexcept;
+[[nodiscard]] rig::actuator_kind resolve_actuator(const rig::output_model& output,
+                                                  const rig::register_target& target) noexcept;
 
 class servo_model {
 public:

@@ -86,15 +86,20 @@ std::string polyline(const frame& f, const std::vector<double>& xs, const std::v
         double lo = ys[i], hi = ys[i];
         std::size_t lo_i = i, hi_i = i, j = i;
         while (j < n && static_cast<long>((f.px(xs[j]) - f.left) / (f.w - f.left - f.right) * columns) == column) {
-            if (ys[j] < lo) lo = ys[j], lo_i = j;
-            if (ys[j] > hi) hi = ys[j], hi_i = j;
+            if (ys[j] < lo)
+                lo = ys[j], lo_i = j;
+            if (ys[j] > hi)
+                hi = ys[j], hi_i = j;
             ++j;
         }
         const std::size_t a = std::min(lo_i, hi_i), b = std::max(lo_i, hi_i);
         pts << fmt(f.px(xs[i]), 6) << ',' << fmt(f.py(ys[i]), 6) << ' ';
-        if (a != i) pts << fmt(f.px(xs[a]), 6) << ',' << fmt(f.py(ys[a]), 6) << ' ';
-        if (b != a) pts << fmt(f.px(xs[b]), 6) << ',' << fmt(f.py(ys[b]), 6) << ' ';
-        if (j - 1 != b && j - 1 != i) pts << fmt(f.px(xs[j - 1]), 6) << ',' << fmt(f.py(ys[j - 1]), 6) << ' ';
+        if (a != i)
+            pts << fmt(f.px(xs[a]), 6) << ',' << fmt(f.py(ys[a]), 6) << ' ';
+        if (b != a)
+            pts << fmt(f.px(xs[b]), 6) << ',' << fmt(f.py(ys[b]), 6) << ' ';
+        if (j - 1 != b && j - 1 != i)
+            pts << fmt(f.px(xs[j - 1]), 6) << ',' << fmt(f.py(ys[j - 1]), 6) << ' ';
         i = j;
     }
     return std::string("<polyline fill=\"none\" stroke=\"") + color + "\" stroke-width=\"1.5\" " + extra +
@@ -109,31 +114,31 @@ std::string axes(const frame& f, const std::string& x_label, const std::string& 
     for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-9; x += xs) {
         s << "<line x1=\"" << fmt(f.px(x), 6) << "\" y1=\"" << f.h - f.bottom << "\" x2=\"" << fmt(f.px(x), 6)
           << "\" y2=\"" << f.top << "\" stroke=\"#eee\"/>"
-          << "<text x=\"" << fmt(f.px(x), 6) << "\" y=\"" << f.h - f.bottom + 14 << "\" font-size=\"11\" text-anchor=\"middle\">"
-          << fmt(x) << "</text>\n";
+          << "<text x=\"" << fmt(f.px(x), 6) << "\" y=\"" << f.h - f.bottom + 14
+          << "\" font-size=\"11\" text-anchor=\"middle\">" << fmt(x) << "</text>\n";
     }
     const double ys = nice_step(f.y1 - f.y0, 5);
     for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-9; y += ys) {
         s << "<line x1=\"" << f.left << "\" y1=\"" << fmt(f.py(y), 6) << "\" x2=\"" << f.w - f.right << "\" y2=\""
           << fmt(f.py(y), 6) << "\" stroke=\"#eee\"/>"
-          << "<text x=\"" << f.left - 6 << "\" y=\"" << fmt(f.py(y) + 4, 6) << "\" font-size=\"11\" text-anchor=\"end\">"
-          << fmt(y) << "</text>\n";
+          << "<text x=\"" << f.left - 6 << "\" y=\"" << fmt(f.py(y) + 4, 6)
+          << "\" font-size=\"11\" text-anchor=\"end\">" << fmt(y) << "</text>\n";
     }
-    s << "<text x=\"" << f.w - f.right << "\" y=\"" << f.h - 4 << "\" font-size=\"11\" text-anchor=\"end\">" << escape(x_label)
-      << "</text>\n";
+    s << "<text x=\"" << f.w - f.right << "\" y=\"" << f.h - 4 << "\" font-size=\"11\" text-anchor=\"end\">"
+      << escape(x_label) << "</text>\n";
     s << "<text x=\"4\" y=\"14\" font-size=\"11\">" << escape(y_label) << "</text>\n";
     return s.str();
 }
 
-std::string bands(const frame& f, const std::vector<double>& time, const std::vector<tick_span>& spans, const char* color,
-                  const char* what) {
+std::string bands(const frame& f, const std::vector<double>& time, const std::vector<tick_span>& spans,
+                  const char* color, const char* what) {
     std::ostringstream s;
     const double half = time.size() > 1 ? (time[1] - time[0]) / 2 : 0.005;
     for (const tick_span& sp : spans) {
         const double a = f.px(time[sp.first] - half), b = f.px(time[sp.last] + half);
-        s << "<rect class=\"" << what << "\" x=\"" << fmt(a, 6) << "\" y=\"" << f.top << "\" width=\"" << fmt(std::max(b - a, 1.0), 6)
-          << "\" height=\"" << f.h - f.top - f.bottom << "\" fill=\"" << color << "\"><title>" << what << " "
-          << fmt(time[sp.first]) << "–" << fmt(time[sp.last]) << " s</title></rect>\n";
+        s << "<rect class=\"" << what << "\" x=\"" << fmt(a, 6) << "\" y=\"" << f.top << "\" width=\""
+          << fmt(std::max(b - a, 1.0), 6) << "\" height=\"" << f.h - f.top - f.bottom << "\" fill=\"" << color
+          << "\"><title>" << what << " " << fmt(time[sp.first]) << "–" << fmt(time[sp.last]) << " s</title></rect>\n";
     }
     return s.str();
 }
@@ -141,7 +146,8 @@ std::string bands(const frame& f, const std::vector<double>& time, const std::ve
 // Where each key of a channel falls on the run's time axis (its first play).
 std::vector<double> key_times(const sim_result& r, const show::show_model& show, const std::string& channel) {
     std::vector<double> out;
-    const auto ch = std::find_if(show.channels.begin(), show.channels.end(), [&](const auto& c) { return c.name == channel; });
+    const auto ch =
+        std::find_if(show.channels.begin(), show.channels.end(), [&](const auto& c) { return c.name == channel; });
     if (ch == show.channels.end()) {
         return out;
     }
@@ -193,15 +199,16 @@ std::string axis_svg(const sim_result& r, const show::show_model& show, const ax
     f.y0 = lo - 0.06 * (hi - lo);
     f.y1 = hi + 0.06 * (hi - lo);
     std::ostringstream s;
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" data-output=\"" << escape(a.name) << "\" viewBox=\"0 0 "
-      << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h << "\" font-family=\"sans-serif\">\n";
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" data-output=\"" << escape(a.name)
+      << "\" viewBox=\"0 0 " << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h
+      << "\" font-family=\"sans-serif\">\n";
     s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     s << bands(f, r.time, limit_spans(a), "rgba(220,40,40,0.18)", "limit");
     s << bands(f, r.time, tracking_spans(a), "rgba(255,150,0,0.30)", "tracking");
     s << axes(f, "time (s)", a.name + (a.unit.empty() ? "" : " (" + a.unit + ")"));
     for (double kt : key_times(r, show, a.channel)) {
-        s << "<path class=\"key\" d=\"M" << fmt(f.px(kt), 6) << ',' << f.top << " l-4,-8 h8 z\" fill=\"#444\"><title>key at "
-          << fmt(kt) << " s</title></path>\n";
+        s << "<path class=\"key\" d=\"M" << fmt(f.px(kt), 6) << ',' << f.top
+          << " l-4,-8 h8 z\" fill=\"#444\"><title>key at " << fmt(kt) << " s</title></path>\n";
     }
     s << polyline(f, r.time, a.target, "#999", "stroke-dasharray=\"4 3\" class=\"sampled\"");
     s << polyline(f, r.time, a.position, "#1f6fd1", "class=\"envelope\"");
@@ -228,14 +235,15 @@ std::string digital_svg(const sim_result& r, const digital_trace& d) {
         modelled.push_back(m + 1.2);
     }
     std::ostringstream s;
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" data-output=\"" << escape(d.name) << "\" viewBox=\"0 0 "
-      << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h << "\" font-family=\"sans-serif\">\n"
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" data-output=\"" << escape(d.name)
+      << "\" viewBox=\"0 0 " << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h
+      << "\" font-family=\"sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << bands(f, r.time, spans_where(d.level.size(), [&](std::size_t i) { return d.level[i] != d.modelled[i]; }),
                "rgba(255,150,0,0.30)", "tracking")
       << axes(f, "time (s)", d.name + ": line (lower), modelled valve (upper)")
-      << polyline(f, r.time, level, "#1f6fd1", "class=\"envelope\"") << polyline(f, r.time, modelled, "#e07b00", "class=\"actuator\"")
-      << "</svg>\n";
+      << polyline(f, r.time, level, "#1f6fd1", "class=\"envelope\"")
+      << polyline(f, r.time, modelled, "#e07b00", "class=\"actuator\"") << "</svg>\n";
     return s.str();
 }
 
@@ -246,11 +254,15 @@ std::string aim_svg(const axis_trace& pan, const axis_trace& tilt, const std::st
     f.h = 360;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (std::size_t i = 0; i < pan.position.size(); ++i) {
-        for (double x : {pan.position[i], pan.modelled[i]}) x0 = std::min(x0, x), x1 = std::max(x1, x);
-        for (double y : {tilt.position[i], tilt.modelled[i]}) y0 = std::min(y0, y), y1 = std::max(y1, y);
+        for (double x : {pan.position[i], pan.modelled[i]})
+            x0 = std::min(x0, x), x1 = std::max(x1, x);
+        for (double y : {tilt.position[i], tilt.modelled[i]})
+            y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
-    if (!(x1 > x0)) x0 -= 1, x1 += 1;
-    if (!(y1 > y0)) y0 -= 1, y1 += 1;
+    if (!(x1 > x0))
+        x0 -= 1, x1 += 1;
+    if (!(y1 > y0))
+        y0 -= 1, y1 += 1;
     f.x0 = x0 - 0.05 * (x1 - x0), f.x1 = x1 + 0.05 * (x1 - x0);
     f.y0 = y0 - 0.05 * (y1 - y0), f.y1 = y1 + 0.05 * (y1 - y0);
     std::ostringstream pts_env, pts_mod;
@@ -260,12 +272,15 @@ std::string aim_svg(const axis_trace& pan, const axis_trace& tilt, const std::st
         pts_mod << fmt(f.px(pan.modelled[i]), 6) << ',' << fmt(f.py(tilt.modelled[i]), 6) << ' ';
     }
     std::ostringstream s;
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot aim\" data-output=\"" << escape(name) << "\" viewBox=\"0 0 "
-      << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h << "\" font-family=\"sans-serif\">\n"
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot aim\" data-output=\"" << escape(name)
+      << "\" viewBox=\"0 0 " << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h
+      << "\" font-family=\"sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << axes(f, "pan (deg)", name + ": tilt (deg) over pan")
-      << "<polyline class=\"envelope\" fill=\"none\" stroke=\"#1f6fd1\" stroke-width=\"1.5\" points=\"" << pts_env.str() << "\"/>\n"
-      << "<polyline class=\"actuator\" fill=\"none\" stroke=\"#e07b00\" stroke-width=\"1\" points=\"" << pts_mod.str() << "\"/>\n"
+      << "<polyline class=\"envelope\" fill=\"none\" stroke=\"#1f6fd1\" stroke-width=\"1.5\" points=\"" << pts_env.str()
+      << "\"/>\n"
+      << "<polyline class=\"actuator\" fill=\"none\" stroke=\"#e07b00\" stroke-width=\"1\" points=\"" << pts_mod.str()
+      << "\"/>\n"
       << "</svg>\n";
     return s.str();
 }
@@ -291,8 +306,8 @@ void write_trace_csv(const sim_result& r, const std::string& path) {
     for (std::size_t i = 0; i < r.time.size(); ++i) {
         const char* state = player::to_string(r.state[i]);
         for (const axis_trace& a : r.axes) {
-            std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%s,%s,%.9g,%.9g,%.9g,%.9g\n", i, r.time[i], r.show_time[i], state,
-                          a.name.c_str(), a.target[i], a.position[i], a.device[i], a.modelled[i]);
+            std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%s,%s,%.9g,%.9g,%.9g,%.9g\n", i, r.time[i], r.show_time[i],
+                          state, a.name.c_str(), a.target[i], a.position[i], a.device[i], a.modelled[i]);
             out << buf;
         }
         for (const digital_trace& d : r.digitals) {
@@ -311,15 +326,17 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
     std::ostringstream html;
     html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>keyrig sim: " << escape(show_name)
          << "</title>\n<style>body{font-family:sans-serif;margin:24px;color:#222}table{border-collapse:collapse}"
-            "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}th{background:#f4f4f4}td:first-child{text-align:left}"
+            "td,th{border:1px solid #ccc;padding:4px "
+            "8px;text-align:right}th{background:#f4f4f4}td:first-child{text-align:left}"
             ".warn{background:#fff1dc}section{margin:24px 0}svg{max-width:100%;height:auto}</style></head><body>\n";
     html << "<h1>keyrig sim: " << escape(show_name) << "</h1>\n<p>" << r.time.size() << " ticks at " << r.rate_hz
          << " Hz (" << fmt(r.time.empty() ? 0 : r.time.back(), 6) << " s, virtual time); ended "
          << player::to_string(r.final_state) << " (" << player::to_string(r.reason) << ").</p>\n";
-    html << "<p>Plots: <span style=\"color:#999\">dashed grey</span> what the show (or homing, or the stop ramp) asked; "
-            "<span style=\"color:#1f6fd1\">blue</span> after the safety envelope, as sent; "
-            "<span style=\"color:#e07b00\">orange</span> the modelled actuator. Red bands: a limit changed the output; "
-            "orange bands: the actuator was further behind than its threshold. Triangles: keys.</p>\n";
+    html
+        << "<p>Plots: <span style=\"color:#999\">dashed grey</span> what the show (or homing, or the stop ramp) asked; "
+           "<span style=\"color:#1f6fd1\">blue</span> after the safety envelope, as sent; "
+           "<span style=\"color:#e07b00\">orange</span> the modelled actuator. Red bands: a limit changed the output; "
+           "orange bands: the actuator was further behind than its threshold. Triangles: keys.</p>\n";
     html << "<h2>Summary</h2>\n<table id=\"summary\"><tr><th>output</th><th>actuator</th><th>clamped</th><th>speed</th>"
             "<th>acceleration</th><th>forced stops</th><th>peak speed (/s)</th><th>peak tracking error</th>"
             "<th>threshold</th><th>flagged (s)</th></tr>\n";
@@ -343,7 +360,8 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
     }
     html << "</table>\n<p>Late ticks " << r.loop.late << ", missed " << r.loop.missed << ". Devices: ";
     for (std::size_t d = 0; d < r.device_names.size(); ++d) {
-        html << escape(r.device_names[d]) << " " << r.devices[d].frames.written << " frames" << (d + 1 < r.device_names.size() ? ", " : "");
+        html << escape(r.device_names[d]) << " " << r.devices[d].frames.written << " frames"
+             << (d + 1 < r.device_names.size() ? ", " : "");
     }
     html << ".</p>\n";
     auto emit = [&](const std::string& name, const std::string& svg) {

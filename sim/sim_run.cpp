@@ -4,11 +4,11 @@
 #include <cmath>
 #include <memory>
 
-#include "kr/sim/actuator_models.hpp"
-#include "kr/hal/posix/posix_clock.hpp"
-#include "kr/hal/sim/sim_clock.hpp"
 #include "kr/firmware/boards/linux/modbus_sink.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
+#include "kr/hal/sim/sim_clock.hpp"
+#include "kr/sim/actuator_models.hpp"
 
 namespace kr::sim {
 namespace {
@@ -60,8 +60,7 @@ std::shared_ptr<hal::sim::sim_register_bus> simulated_slave(const rig::rig_model
     for (const std::uint8_t u : units) {
         bus->add_unit(u);
     }
-    bus->set_timing(core::micros_from_seconds(d.sim.request_ms * 1e-3),
-                    static_cast<core::micros>(d.timeout_ms) * 1000);
+    bus->set_timing(core::micros_from_seconds(d.sim.request_ms * 1e-3), static_cast<core::micros>(d.timeout_ms) * 1000);
     return bus;
 }
 
@@ -146,7 +145,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     std::vector<player::output_sink*> raw;
     std::vector<player::modbus_sink*> modbus(rig.devices.size(), nullptr);
     std::vector<std::shared_ptr<hal::sim::sim_register_bus>> slaves(rig.devices.size());
-    core::micros start = -1;     // clock time of tick 0
+    core::micros start = -1;       // clock time of tick 0
     std::int64_t current_tick = 0; // the newest published frame is this tick's
     for (std::size_t i = 0; i < rig.devices.size(); ++i) {
         const rig::device_model& d = rig.devices[i];
@@ -170,9 +169,9 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
         raw.push_back(sinks.back().get());
     }
     auto device_index = [&](const std::string& name) {
-        return static_cast<std::size_t>(
-            std::find_if(rig.devices.begin(), rig.devices.end(), [&](const rig::device_model& d) { return d.name == name; }) -
-            rig.devices.begin());
+        return static_cast<std::size_t>(std::find_if(rig.devices.begin(), rig.devices.end(),
+                                                     [&](const rig::device_model& d) { return d.name == name; }) -
+                                        rig.devices.begin());
     };
     player::triggers no_inputs; // nobody presses buttons in a simulation: it starts at once
     player::player p(show, rig, raw, no_inputs, options.play, r.rate_hz);
@@ -191,7 +190,8 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
         const auto [first, count] = p.axes_of(o);
         if (out.kind == rig::output_kind::line || out.kind == rig::output_kind::coil) {
             digital_outputs.push_back(o);
-            digital_slave.push_back(out.kind == rig::output_kind::coil ? slaves[device_index(out.device)].get() : nullptr);
+            digital_slave.push_back(out.kind == rig::output_kind::coil ? slaves[device_index(out.device)].get()
+                                                                       : nullptr);
             valves.emplace_back(out.valve);
             r.digitals.push_back({out.channel, {}, {}, {}});
             if (resolve_actuator(out, out.target) == rig::actuator_kind::none) {
@@ -201,10 +201,10 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
         }
         for (std::size_t i = 0; i < count; ++i) {
             const std::size_t a = first + i;
-            const rig::register_target& t = out.kind == rig::output_kind::reg       ? out.target
-                                            : out.kind == rig::output_kind::rgb     ? out.rgb[i]
-                                            : i == 0                                ? out.pan
-                                                                                    : out.tilt;
+            const rig::register_target& t = out.kind == rig::output_kind::reg   ? out.target
+                                            : out.kind == rig::output_kind::rgb ? out.rgb[i]
+                                            : i == 0                            ? out.pan
+                                                                                : out.tilt;
             axis_target[a] = &t;
             axis_slave[a] = slaves[device_index(out.device)].get();
             axis_trace tr;
@@ -229,7 +229,8 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     }
 
     const double dt = 1.0 / r.rate_hz;
-    const double expected_s = core::seconds_from_micros(show::show_end(show)) * std::max(1, options.play.loops) / options.play.speed;
+    const double expected_s =
+        core::seconds_from_micros(show::show_end(show)) * std::max(1, options.play.loops) / options.play.speed;
     std::vector<core::limit_counters> before(r.axes.size());
     bool first_tick = true;
     player::tick_loop loop(clock, p, r.rate_hz);
@@ -281,7 +282,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             tr.value.push_back(d.value);
             const rig::output_model& out = rig.outputs[digital_outputs[i]];
             const bool level = digital_slave[i] ? digital_slave[i]->coil(static_cast<std::uint8_t>(out.target.unit),
-                                                                          static_cast<std::uint16_t>(out.coil))
+                                                                         static_cast<std::uint16_t>(out.coil))
                                                 : d.level;
             tr.level.push_back(level ? 1 : 0);
             tr.modelled.push_back(valves[i].step(level, dt) ? 1 : 0);

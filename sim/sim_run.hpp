@@ -13,18 +13,18 @@
 #include <vector>
 
 #include "kr/firmware/player/player.hpp"
-#include "kr/hal/sim/sim_register_bus.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
 #include "kr/formats/rig/rig_model.hpp"
 #include "kr/formats/show/show_model.hpp"
-#include "kr/firmware/player/tick_loop.hpp"
+#include "kr/hal/sim/sim_register_bus.hpp"
 
 namespace kr::sim {
 
 /// One actuator axis over the run (a register output, an RGB component, a pan or a tilt).
 struct axis_trace {
-    std::string name;        ///< "jaw", "eye_rgb.r", "neck.pan"
-    std::string channel;     ///< the show channel it follows
-    std::string unit;        ///< "deg" for pan/tilt, else "" (channel units)
+    std::string name;    ///< "jaw", "eye_rgb.r", "neck.pan"
+    std::string channel; ///< the show channel it follows
+    std::string unit;    ///< "deg" for pan/tilt, else "" (channel units)
     rig::actuator_kind actuator = rig::actuator_kind::none;
     double tracking_threshold = 0; ///< channel units
     std::vector<double> target, position, device, modelled;

@@ -116,8 +116,8 @@ player::player(const show::show_model& show, const rig::rig_model& rig, std::vec
             break;
         case rig::output_kind::line: {
             const std::vector<unsigned> lines = line_offsets(rig, o.device);
-            b.line_index = static_cast<std::size_t>(std::find(lines.begin(), lines.end(), static_cast<unsigned>(o.line)) -
-                                                    lines.begin());
+            b.line_index = static_cast<std::size_t>(
+                std::find(lines.begin(), lines.end(), static_cast<unsigned>(o.line)) - lines.begin());
             break;
         }
         case rig::output_kind::coil: break;
@@ -316,7 +316,10 @@ void player::enter_estop() noexcept {
     }
 }
 
-void player::sample_at(core::micros show_us) noexcept { core::sample_clip<double>(m_view, show_us, std::span<core::track_cursor>(m_cursors), std::span<core::channel_sample<double>>(m_samples)); }
+void player::sample_at(core::micros show_us) noexcept {
+    core::sample_clip<double>(m_view, show_us, std::span<core::track_cursor>(m_cursors),
+                              std::span<core::channel_sample<double>>(m_samples));
+}
 
 void player::targets_from_samples() noexcept {
     for (output_binding& o : m_outputs) {
@@ -375,7 +378,8 @@ void player::begin_frames() noexcept {
 
 void player::put_level(output_sink& sink, const output_binding& o) noexcept {
     if (o.model->kind == rig::output_kind::coil) {
-        sink.set_coil(static_cast<std::uint8_t>(o.model->target.unit), static_cast<std::uint16_t>(o.model->coil), o.level);
+        sink.set_coil(static_cast<std::uint8_t>(o.model->target.unit), static_cast<std::uint16_t>(o.model->coil),
+                      o.level);
     } else {
         sink.set_line(o.line_index, o.level);
     }
@@ -466,8 +470,8 @@ axis_status player::axis(std::size_t i) const noexcept {
 
 axis_detail player::detail(std::size_t i) const noexcept {
     const axis_binding& a = m_axes[i];
-    return {a.target_value, a.limiter.position(), hal::modbus::decode(a.written.words, a.target->format, a.target->order),
-            a.output};
+    return {a.target_value, a.limiter.position(),
+            hal::modbus::decode(a.written.words, a.target->format, a.target->order), a.output};
 }
 
 digital_detail player::digital(std::size_t output) const noexcept {

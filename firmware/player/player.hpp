@@ -11,18 +11,18 @@
 // tick index, never from a running sum.
 #pragma once
 
-#include <utility>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "kr/formats/show/clip_builder.hpp"
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr/firmware/player/output_mapping.hpp"
 #include "kr/firmware/player/output_sink.hpp"
-#include "kr/formats/rig/rig_model.hpp"
-#include "kr/formats/show/show_model.hpp"
 #include "kr/firmware/player/triggers.hpp"
+#include "kr/formats/rig/rig_model.hpp"
+#include "kr/formats/show/clip_builder.hpp"
+#include "kr/formats/show/show_model.hpp"
 
 namespace kr::player {
 
@@ -63,8 +63,8 @@ struct digital_detail {
 
 struct device_status {
     sink_counters frames;
-    bool lost = false;          ///< no frame written for longer than its tolerance
-    std::uint32_t losses = 0;   ///< times it was lost
+    bool lost = false;        ///< no frame written for longer than its tolerance
+    std::uint32_t losses = 0; ///< times it was lost
 };
 
 class player {
@@ -72,8 +72,8 @@ public:
     /// `sinks`: one per rig device, in the rig's order (null for a device with no outputs).
     /// Lines of a device are numbered in the order of line_outputs(). The show and rig must
     /// have passed check_rig_against_show; rate_hz is the tick rate.
-    player(const show::show_model& show, const rig::rig_model& rig, std::vector<output_sink*> sinks,
-           triggers& inputs, const player_options& options, int rate_hz);
+    player(const show::show_model& show, const rig::rig_model& rig, std::vector<output_sink*> sinks, triggers& inputs,
+           const player_options& options, int rate_hz);
 
     /// The line outputs of `device`, in the order their sink numbers them.
     [[nodiscard]] static std::vector<unsigned> line_offsets(const rig::rig_model& rig, const std::string& device);
@@ -90,7 +90,9 @@ public:
 
     [[nodiscard]] player_state state() const noexcept { return m_state; }
     [[nodiscard]] stop_reason reason() const noexcept { return m_reason; }
-    [[nodiscard]] bool finished() const noexcept { return m_state == player_state::done || m_state == player_state::fault; }
+    [[nodiscard]] bool finished() const noexcept {
+        return m_state == player_state::done || m_state == player_state::fault;
+    }
     /// Show time of the last tick, seconds.
     [[nodiscard]] double show_time() const noexcept { return static_cast<double>(m_show_us) * 1e-6; }
     [[nodiscard]] std::uint32_t plays_completed() const noexcept { return m_plays; }

@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <functional>
 
-#include "kr/hal/monotonic_clock.hpp"
 #include "kr/firmware/player/player.hpp"
+#include "kr/hal/monotonic_clock.hpp"
 
 namespace kr::player {
 

@@ -18,7 +18,7 @@ inline constexpr std::size_t trigger_role_count = 4;
 
 struct trigger_binding {
     hal::input_bank* bank = nullptr;
-    std::uint32_t line = 0;        ///< index within the bank
+    std::uint32_t line = 0; ///< index within the bank
     bool active_high = true;
     core::micros debounce = 20'000;
 };

@@ -18,8 +18,6 @@
 
 namespace kr::formats {
 
-
-
 inline std::size_t edit_distance(std::string_view a, std::string_view b) {
     std::vector<std::size_t> row(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) {
@@ -103,9 +101,9 @@ public:
     void check_fields(const nlohmann::json& obj, const std::string& ptr, const std::vector<std::string_view>& allowed) {
         for (const auto& [name, value] : obj.items()) {
             if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-                error_at_name(ptr + "/" + escape_pointer_token(name),
-                              "unknown field \"" + name + "\"" + did_you_mean(name, allowed) + "; allowed here: " +
-                                  list_of(allowed));
+                error_at_name(ptr + "/" + escape_pointer_token(name), "unknown field \"" + name + "\"" +
+                                                                          did_you_mean(name, allowed) +
+                                                                          "; allowed here: " + list_of(allowed));
             }
         }
     }
@@ -122,15 +120,16 @@ public:
             return std::nullopt;
         }
         if (v < lo || v > hi) {
-            error(ptr, what + " " + number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) + "]");
+            error(ptr,
+                  what + " " + number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) + "]");
             return std::nullopt;
         }
         return v;
     }
 
     template <std::size_t N>
-    std::optional<std::array<double, N>> numbers(const nlohmann::json& j, const std::string& ptr, const std::string& what,
-                                                 double lo, double hi) {
+    std::optional<std::array<double, N>> numbers(const nlohmann::json& j, const std::string& ptr,
+                                                 const std::string& what, double lo, double hi) {
         if (!j.is_array() || j.size() != N) {
             error(ptr, what + " must be an array of " + std::to_string(N) + " numbers, found " +
                            (j.is_array() ? "an array of " + std::to_string(j.size()) : type_name(j)));
@@ -147,8 +146,9 @@ public:
     }
 
     template <typename Map>
-    std::optional<typename Map::mapped_type> name_in(const nlohmann::json& j, const std::string& ptr, const std::string& what,
-                                                     const Map& names, const std::vector<std::string_view>& allowed) {
+    std::optional<typename Map::mapped_type> name_in(const nlohmann::json& j, const std::string& ptr,
+                                                     const std::string& what, const Map& names,
+                                                     const std::vector<std::string_view>& allowed) {
         if (!j.is_string()) {
             error(ptr, what + " must be a string, found " + type_name(j));
             return std::nullopt;
@@ -163,7 +163,6 @@ public:
         return it->second;
     }
 
-
 protected:
     std::string m_file;
     json_positions m_positions;
@@ -173,7 +172,8 @@ protected:
 /// Parses `text`; on a syntax error, or a number too large for a double, adds the problem (with
 /// its line:column) to `problems` and returns nothing.
 [[nodiscard]] std::optional<nlohmann::json> parse_json_document(std::string_view text, const std::string& file_name,
-                                                      const json_positions& positions, std::vector<diagnostic>& problems);
+                                                                const json_positions& positions,
+                                                                std::vector<diagnostic>& problems);
 
 /// Reads a whole file after the checks every document gets: it exists, is not a directory, and
 /// is at most `max_bytes`. On failure adds a position-less problem and returns nothing.

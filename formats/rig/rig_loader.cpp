@@ -10,18 +10,21 @@
 namespace kr::rig {
 namespace {
 
-using nlohmann::json;
 using formats::number_text;
 using hal::modbus::register_count;
 using hal::modbus::register_format;
 using hal::modbus::word_order;
+using nlohmann::json;
 
-const std::map<std::string_view, device_type> device_types = {
-    {"modbus-tcp", device_type::modbus_tcp}, {"modbus-rtu", device_type::modbus_rtu},
-    {"gpiod", device_type::gpiod},           {"sim", device_type::sim}};
-const std::map<std::string_view, register_format> formats = {
-    {"u16", register_format::u16}, {"s16", register_format::s16}, {"u32", register_format::u32},
-    {"s32", register_format::s32}, {"f32", register_format::f32}};
+const std::map<std::string_view, device_type> device_types = {{"modbus-tcp", device_type::modbus_tcp},
+                                                              {"modbus-rtu", device_type::modbus_rtu},
+                                                              {"gpiod", device_type::gpiod},
+                                                              {"sim", device_type::sim}};
+const std::map<std::string_view, register_format> formats = {{"u16", register_format::u16},
+                                                             {"s16", register_format::s16},
+                                                             {"u32", register_format::u32},
+                                                             {"s32", register_format::s32},
+                                                             {"f32", register_format::f32}};
 const std::map<std::string_view, fault_policy> fault_policies = {{"stop", fault_policy::stop_all},
                                                                  {"continue", fault_policy::continue_others}};
 const std::map<std::string_view, estop_action> estop_actions = {
@@ -136,15 +139,17 @@ private:
         d.type = *type;
         switch (d.type) {
         case device_type::modbus_tcp:
-            check_fields(j, ptr, {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms", "sim"});
+            check_fields(j, ptr,
+                         {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms", "sim"});
             d.host = string_field(j, ptr, "host", true).value_or("");
             d.port = int_field(j, ptr, "port", 1, 65535, false).value_or(502);
             d.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(1);
             d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);
             break;
         case device_type::modbus_rtu: {
-            check_fields(j, ptr, {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
-                                 "on_fault", "fault_after_ms", "sim"});
+            check_fields(j, ptr,
+                         {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
+                          "on_fault", "fault_after_ms", "sim"});
             d.serial_port = string_field(j, ptr, "port", true).value_or("");
             d.baud = int_field(j, ptr, "baud", 1200, 4000000, false).value_or(115200);
             static const int standard[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
@@ -172,7 +177,8 @@ private:
         case device_type::sim: check_fields(j, ptr, {"name", "type", "on_fault", "fault_after_ms"}); break;
         }
         if (j.contains("on_fault")) {
-            if (auto p = name_in(j["on_fault"], ptr + "/on_fault", "fault policy", fault_policies, {"stop", "continue"})) {
+            if (auto p =
+                    name_in(j["on_fault"], ptr + "/on_fault", "fault policy", fault_policies, {"stop", "continue"})) {
                 d.on_fault = *p;
             }
         }
@@ -192,9 +198,9 @@ private:
         }
         check_fields(j, ptr, {"request_ms", "faults"});
         if (j.contains("request_ms")) {
-            b.request_ms = number(j["request_ms"], ptr + "/request_ms", "\"request_ms\" (each request's round trip)", 0,
-                                  10000)
-                               .value_or(0);
+            b.request_ms =
+                number(j["request_ms"], ptr + "/request_ms", "\"request_ms\" (each request's round trip)", 0, 10000)
+                    .value_or(0);
         }
         if (!j.contains("faults")) {
             return b;
@@ -232,7 +238,8 @@ private:
                 error(fp, "missing \"kind\": timeout, disconnected or exception");
                 continue;
             }
-            const auto kind = name_in(f["kind"], fp + "/kind", "fault kind", kinds, {"timeout", "disconnected", "exception"});
+            const auto kind =
+                name_in(f["kind"], fp + "/kind", "fault kind", kinds, {"timeout", "disconnected", "exception"});
             if (from >= 0 && to > from && kind) {
                 bf.from_s = from;
                 bf.to_s = to;
@@ -259,7 +266,8 @@ private:
             return std::nullopt;
         }
         if ((*in)[0] == (*in)[1]) {
-            error(ptr + "/in", "the two \"in\" ends are equal (" + number_text((*in)[0]) + "): the map would divide by zero");
+            error(ptr + "/in",
+                  "the two \"in\" ends are equal (" + number_text((*in)[0]) + "): the map would divide by zero");
             return std::nullopt;
         }
         return linear_map{(*in)[0], (*in)[1], (*out)[0], (*out)[1]};
@@ -272,12 +280,14 @@ private:
             t.address = int_field(j, ptr, address_field, 0, 65535, true).value_or(0);
         }
         if (j.contains("format")) {
-            if (auto f = name_in(j["format"], ptr + "/format", "register format", formats, {"u16", "s16", "u32", "s32", "f32"})) {
+            if (auto f = name_in(j["format"], ptr + "/format", "register format", formats,
+                                 {"u16", "s16", "u32", "s32", "f32"})) {
                 t.format = *f;
             }
         }
         if (j.contains("word_order")) {
-            if (auto w = name_in(j["word_order"], ptr + "/word_order", "word order", word_orders, {"high_first", "low_first"})) {
+            if (auto w = name_in(j["word_order"], ptr + "/word_order", "word order", word_orders,
+                                 {"high_first", "low_first"})) {
                 t.order = *w;
             }
         }
@@ -304,7 +314,8 @@ private:
                     const std::optional<double> hi = number(l["max"], lp + "/max", "\"max\"", -1e9, 1e9);
                     if (lo && hi) {
                         if (lo.value() > hi.value()) {
-                            error(lp, "\"min\" " + number_text(lo.value()) + " is above \"max\" " + number_text(hi.value()));
+                            error(lp, "\"min\" " + number_text(lo.value()) + " is above \"max\" " +
+                                          number_text(hi.value()));
                         } else {
                             t.limits = {true, lo.value(), hi.value()};
                         }
@@ -323,14 +334,18 @@ private:
             t.trim = number(j["trim"], ptr + "/trim", "\"trim\"", -1e6, 1e6).value_or(0);
         }
         if (j.contains("max_speed")) {
-            t.max_speed = number(j["max_speed"], ptr + "/max_speed", "\"max_speed\" (units per second)", 0, 1e9).value_or(0);
+            t.max_speed =
+                number(j["max_speed"], ptr + "/max_speed", "\"max_speed\" (units per second)", 0, 1e9).value_or(0);
         }
         if (j.contains("max_acceleration")) {
             t.max_acceleration = number(j["max_acceleration"], ptr + "/max_acceleration",
-                                        "\"max_acceleration\" (units per second²)", 0, 1e12).value_or(0);
+                                        "\"max_acceleration\" (units per second²)", 0, 1e12)
+                                     .value_or(0);
         }
         if (j.contains("off")) {
-            t.off_word = number(j["off"], ptr + "/off", "\"off\" (the device value written at e-stop \"off\")", -1e12, 1e12).value_or(0);
+            t.off_word =
+                number(j["off"], ptr + "/off", "\"off\" (the device value written at e-stop \"off\")", -1e12, 1e12)
+                    .value_or(0);
         }
         parse_actuator(j, ptr, t.actuator, false);
         if (address_field != nullptr && j.contains("safe")) {
@@ -443,8 +458,10 @@ private:
             return;
         }
         check_fields(j, ptr, {"start", "stop", "estop", "reset"});
-        std::pair<const char*, input_model*> roles[] = {{"start", &rig.inputs.start}, {"stop", &rig.inputs.stop},
-                                                        {"estop", &rig.inputs.estop}, {"reset", &rig.inputs.reset}};
+        std::pair<const char*, input_model*> roles[] = {{"start", &rig.inputs.start},
+                                                        {"stop", &rig.inputs.stop},
+                                                        {"estop", &rig.inputs.estop},
+                                                        {"reset", &rig.inputs.reset}};
         std::map<std::pair<std::string, int>, std::string> used;
         for (auto& [name, model] : roles) {
             if (!j.contains(name)) {
@@ -530,12 +547,13 @@ private:
             for (const char* axis : {"pan", "tilt"}) {
                 const std::string ap = ptr + "/" + axis;
                 if (!j.contains(axis) || !j[axis].is_object()) {
-                    error(j.contains(axis) ? ap : ptr, std::string("a pan-tilt output needs \"") + axis +
-                                                           "\": {\"register\": …, \"map\": …}");
+                    error(j.contains(axis) ? ap : ptr,
+                          std::string("a pan-tilt output needs \"") + axis + "\": {\"register\": …, \"map\": …}");
                     continue;
                 }
-                check_fields(j[axis], ap, {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
-                                           "max_speed", "max_acceleration", "safe", "off", "actuator"});
+                check_fields(j[axis], ap,
+                             {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
+                              "max_speed", "max_acceleration", "safe", "off", "actuator"});
                 parse_register_target(j[axis], ap, "register", unit, axis[0] == 'p' ? o.pan : o.tilt);
             }
             if (j.contains("axes")) {
@@ -545,7 +563,8 @@ private:
                 auto axis_of = [&](const char* name, char& out) {
                     if (a.contains(name)) {
                         const json& v = a[name];
-                        if (!v.is_string() || v.get<std::string>().size() != 1 || std::string("XYZ").find(v.get<std::string>()[0]) == std::string::npos) {
+                        if (!v.is_string() || v.get<std::string>().size() != 1 ||
+                            std::string("XYZ").find(v.get<std::string>()[0]) == std::string::npos) {
                             error(xp + "/" + name, std::string("\"") + name + "\" must be \"X\", \"Y\" or \"Z\"");
                         } else {
                             out = v.get<std::string>()[0];
@@ -573,7 +592,8 @@ private:
             for (std::size_t c = 0; c < 3; ++c) {
                 o.rgb[c].address = regs ? static_cast<int>((*regs)[c]) : 0;
                 if (o.rgb[c].address + register_count(o.rgb[c].format) - 1 > 65535) {
-                    error(ptr + "/registers/" + std::to_string(c), "a 32-bit value there would run past register 65535");
+                    error(ptr + "/registers/" + std::to_string(c),
+                          "a 32-bit value there would run past register 65535");
                 }
             }
             if (j.contains("gamma")) {
@@ -605,15 +625,18 @@ private:
             o.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
             parse_digital(j, ptr, o);
             if (dev && dev->type != device_type::gpiod && dev->type != device_type::sim) {
-                error(ptr + "/device", "a \"line\" output needs a gpiod (or sim) device; \"" + dev->name + "\" is Modbus");
+                error(ptr + "/device",
+                      "a \"line\" output needs a gpiod (or sim) device; \"" + dev->name + "\" is Modbus");
             }
             return o;
         } else {
-            error(ptr, "an output needs one of \"register\", \"registers\" (RGB), \"coil\", \"line\" or \"pan\"/\"tilt\"");
+            error(ptr,
+                  "an output needs one of \"register\", \"registers\" (RGB), \"coil\", \"line\" or \"pan\"/\"tilt\"");
             return o;
         }
         if (!modbus_ok) {
-            error(ptr + "/device", "register and coil outputs need a Modbus (or sim) device; \"" + dev->name + "\" is gpiod");
+            error(ptr + "/device",
+                  "register and coil outputs need a Modbus (or sim) device; \"" + dev->name + "\" is gpiod");
         }
         return o;
     }
@@ -658,14 +681,16 @@ private:
             case output_kind::coil: {
                 const auto [it, fresh] = coils.emplace(std::make_tuple(o.device, o.target.unit, o.coil), o.pointer);
                 if (!fresh) {
-                    error(o.pointer + "/coil", "coil " + std::to_string(o.coil) + " of \"" + o.device + "\" is already driven by " + it->second);
+                    error(o.pointer + "/coil", "coil " + std::to_string(o.coil) + " of \"" + o.device +
+                                                   "\" is already driven by " + it->second);
                 }
                 break;
             }
             case output_kind::line: {
                 const auto [it, fresh] = lines.emplace(std::make_pair(o.device, o.line), o.pointer);
                 if (!fresh) {
-                    error(o.pointer + "/line", "line " + std::to_string(o.line) + " of \"" + o.device + "\" is already driven by " + it->second);
+                    error(o.pointer + "/line", "line " + std::to_string(o.line) + " of \"" + o.device +
+                                                   "\" is already driven by " + it->second);
                 }
                 break;
             }
@@ -728,12 +753,13 @@ rig_load_result load_rig_text(std::string_view text, const std::string& file_nam
 
 rig_load_result load_rig_file(const std::string& path) {
     rig_load_result result;
-    const std::optional<std::string> text = formats::read_document_file(path, max_rig_file_bytes, "rig", result.problems);
+    const std::optional<std::string> text =
+        formats::read_document_file(path, max_rig_file_bytes, "rig", result.problems);
     return text ? load_rig_text(*text, path) : result;
 }
 
 std::vector<formats::diagnostic> check_rig_against_show(const rig_model& rig, const show::show_model& show,
-                                                     std::string_view rig_text, const std::string& rig_file) {
+                                                        std::string_view rig_text, const std::string& rig_file) {
     formats::json_checker checker(rig_file, rig_text);
     std::vector<std::string_view> names;
     for (const auto& ch : show.channels) {
@@ -744,8 +770,8 @@ std::vector<formats::diagnostic> check_rig_against_show(const rig_model& rig, co
                                      [&](const show::channel_model& ch) { return ch.name == o.channel; });
         if (it == show.channels.end()) {
             checker.error(o.pointer + "/channel", "the show has no channel \"" + o.channel + "\"" +
-                                                      formats::did_you_mean(o.channel, names) + "; its channels: " +
-                                                      formats::list_of(names));
+                                                      formats::did_you_mean(o.channel, names) +
+                                                      "; its channels: " + formats::list_of(names));
             continue;
         }
         const std::string want = required_type(o.kind);

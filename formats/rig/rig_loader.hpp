@@ -27,8 +27,10 @@ inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
 
 /// A loaded rig against a loaded show: every output's channel exists and has the right type.
 /// Problems point into the rig file (`text` is the rig's text, for positions).
-[[nodiscard]] std::vector<formats::diagnostic> check_rig_against_show(const rig_model& rig, const show::show_model& show,
-                                                                   std::string_view rig_text, const std::string& rig_file);
+[[nodiscard]] std::vector<formats::diagnostic> check_rig_against_show(const rig_model& rig,
+                                                                      const show::show_model& show,
+                                                                      std::string_view rig_text,
+                                                                      const std::string& rig_file);
 
 /// A show and (when `rig_file` is not empty) a rig, each checked alone and then the rig against
 /// the show: every problem of the three checks, in that order.

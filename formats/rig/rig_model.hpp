@@ -16,7 +16,7 @@ enum class device_type : std::uint8_t { modbus_tcp, modbus_rtu, gpiod, sim };
 
 /// What a device's loss does to the show (docs/rig-format.md, "Faults").
 enum class fault_policy : std::uint8_t {
-    stop_all, ///< every output ramps to its safe pose and the player ends in the fault state
+    stop_all,        ///< every output ramps to its safe pose and the player ends in the fault state
     continue_others, ///< the show goes on for the other devices; the loss is counted and reported
 };
 
@@ -46,19 +46,19 @@ struct device_model {
     std::string name;
     device_type type = device_type::sim;
     std::string host = "127.0.0.1"; ///< modbus-tcp
-    int port = 502;                  ///< modbus-tcp
-    std::string serial_port;         ///< modbus-rtu ("port" in the file)
+    int port = 502;                 ///< modbus-tcp
+    std::string serial_port;        ///< modbus-rtu ("port" in the file)
     int baud = 115200;
     char parity = 'N';
     int data_bits = 8;
     int stop_bits = 1;
-    int unit = 1;             ///< Modbus slave id
-    int timeout_ms = 50;      ///< Modbus response timeout
-    std::string chip;         ///< gpiod: "gpiochip0" or a path
+    int unit = 1;        ///< Modbus slave id
+    int timeout_ms = 50; ///< Modbus response timeout
+    std::string chip;    ///< gpiod: "gpiochip0" or a path
     fault_policy on_fault = fault_policy::stop_all;
     int fault_after_ms = 1000; ///< lost when no frame has been written for this long
     bus_simulation sim;        ///< modbus-tcp / modbus-rtu: how keyrig sim simulates the slave
-    std::string pointer;      ///< where it is in the file (for later messages)
+    std::string pointer;       ///< where it is in the file (for later messages)
 };
 
 /// How keyrig sim models the actuator behind an output (docs/rig-format.md, "Actuator models").
@@ -105,8 +105,8 @@ struct register_target {
     double max_speed = 0;        ///< per second
     double max_acceleration = 0; ///< per second²
     bool has_safe = false;
-    double safe = 0;      ///< the safe pose: homing starts here, stopping ends here
-    double off_word = 0;  ///< e-stop "off": this device value is written (default 0)
+    double safe = 0;     ///< the safe pose: homing starts here, stopping ends here
+    double off_word = 0; ///< e-stop "off": this device value is written (default 0)
     actuator_model actuator;
 };
 

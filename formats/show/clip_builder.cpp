@@ -41,7 +41,9 @@ void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
     switch (first.mode) {
     case core::interp::step:
     case core::interp::nearest: set(shapes[0].in_dt, shapes[0].in_dv, 0, 0); break;
-    case core::interp::linear: set(shapes[0].in_dt, shapes[0].in_dv, first.t - second.t, first.v[0] - second.v[0]); break;
+    case core::interp::linear:
+        set(shapes[0].in_dt, shapes[0].in_dv, first.t - second.t, first.v[0] - second.v[0]);
+        break;
     default: break; // the in handle as given (or computed)
     }
     switch (last.mode) {
@@ -113,7 +115,7 @@ clip_storage<V> build_clip(const show_model& show) {
                 core::quat_key<U> key;
                 key.t = micros_from_seconds(k.t);
                 key.q = core::normalized(core::quat<U>{from_double<U>(k.q[0]), from_double<U>(k.q[1]),
-                                                        from_double<U>(k.q[2]), from_double<U>(k.q[3])});
+                                                       from_double<U>(k.q[2]), from_double<U>(k.q[3])});
                 key.mode = k.mode;
                 clip.quat_keys.push_back(key);
             }

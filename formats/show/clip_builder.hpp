@@ -19,9 +19,7 @@ struct clip_storage {
     std::vector<core::vec3_key<V>> vec3_keys;
     std::vector<core::quat_key<core::unit_t<V>>> quat_keys;
 
-    [[nodiscard]] core::clip_view<V> view() const {
-        return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys};
-    }
+    [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys}; }
 };
 
 template <typename V>

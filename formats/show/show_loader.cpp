@@ -15,27 +15,25 @@
 namespace kr::show {
 namespace {
 
-using nlohmann::json;
 using formats::diagnostic;
 using formats::did_you_mean;
 using formats::json_checker;
 using formats::list_of;
 using formats::number_text;
 using formats::type_name;
+using nlohmann::json;
 
 constexpr double deg = 3.14159265358979323846 / 180.0;
 
 const std::map<std::string_view, core::interp> interp_names = {
-    {"step", core::interp::step},       {"nearest", core::interp::nearest},
-    {"linear", core::interp::linear},   {"bezier", core::interp::bezier},
-    {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
-    {"ease", core::interp::ease},       {"slerp", core::interp::slerp},
-    {"nlerp", core::interp::nlerp},
+    {"step", core::interp::step},     {"nearest", core::interp::nearest},   {"linear", core::interp::linear},
+    {"bezier", core::interp::bezier}, {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
+    {"ease", core::interp::ease},     {"slerp", core::interp::slerp},       {"nlerp", core::interp::nlerp},
 };
 const std::map<std::string_view, core::ease_type> ease_type_names = {
-    {"sine", core::ease_type::sine},   {"quad", core::ease_type::quad},     {"cubic", core::ease_type::cubic},
-    {"quart", core::ease_type::quart}, {"quint", core::ease_type::quint},   {"expo", core::ease_type::expo},
-    {"circ", core::ease_type::circ},   {"back", core::ease_type::back},     {"bounce", core::ease_type::bounce},
+    {"sine", core::ease_type::sine},       {"quad", core::ease_type::quad},   {"cubic", core::ease_type::cubic},
+    {"quart", core::ease_type::quart},     {"quint", core::ease_type::quint}, {"expo", core::ease_type::expo},
+    {"circ", core::ease_type::circ},       {"back", core::ease_type::back},   {"bounce", core::ease_type::bounce},
     {"elastic", core::ease_type::elastic},
 };
 const std::map<std::string_view, core::ease_mode> ease_mode_names = {
@@ -115,7 +113,8 @@ public:
             if (!ch.name.empty()) {
                 const auto [it, inserted] = names.emplace(ch.name, ptr);
                 if (!inserted) {
-                    error(ptr + "/name", "duplicate channel name \"" + ch.name + "\" (first used at " + it->second + ")");
+                    error(ptr + "/name",
+                          "duplicate channel name \"" + ch.name + "\" (first used at " + it->second + ")");
                 }
             }
             show.channels.push_back(std::move(ch));
@@ -127,7 +126,8 @@ private:
     // A quat channel made of four scalar channels (w, x, y, z) listed just before it in that
     // order: each component keeps its own curve and the four are normalised per sample — how
     // Blender evaluates quaternion rotations.
-    channel_model parse_components_channel(const json& j, const std::string& ptr, const std::vector<channel_model>& before) {
+    channel_model parse_components_channel(const json& j, const std::string& ptr,
+                                           const std::vector<channel_model>& before) {
         channel_model ch;
         check_fields(j, ptr, {"name", "type", "components", "description"});
         if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
@@ -136,7 +136,8 @@ private:
             ch.name = j["name"].get<std::string>();
         }
         if (!j.contains("type") || j["type"] != "quat") {
-            error(j.contains("type") ? ptr + "/type" : ptr, "a channel with \"components\" must have \"type\": \"quat\"");
+            error(j.contains("type") ? ptr + "/type" : ptr,
+                  "a channel with \"components\" must have \"type\": \"quat\"");
             return ch;
         }
         ch.type = core::channel_type::quat;
@@ -155,7 +156,8 @@ private:
                 return ch;
             }
             const std::string name = names[i].get<std::string>();
-            const auto it = std::find_if(before.begin(), before.end(), [&](const channel_model& c) { return c.name == name; });
+            const auto it =
+                std::find_if(before.begin(), before.end(), [&](const channel_model& c) { return c.name == name; });
             if (it == before.end()) {
                 error(ip, "no channel \"" + name + "\" before this one (the components come first)");
                 return ch;
@@ -190,7 +192,8 @@ private:
 
     std::optional<ease_model> parse_ease(const json& j, const std::string& ptr) {
         if (!j.is_object()) {
-            error(ptr, "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
+            error(ptr,
+                  "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
             return std::nullopt;
         }
         check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period", "style"});
@@ -253,15 +256,17 @@ private:
         } else {
             ch.name = j["name"].get<std::string>();
             if (ch.name.find_first_of(",\"\n\r") != std::string::npos) {
-                error(ptr + "/name", "a channel name may not contain a comma, quote or line break (it becomes a CSV column)");
+                error(ptr + "/name",
+                      "a channel name may not contain a comma, quote or line break (it becomes a CSV column)");
             }
         }
         bool type_known = false;
         if (!j.contains("type")) {
             error(ptr, "missing \"type\": scalar, vec3 or quat");
         } else {
-            static const std::map<std::string_view, core::channel_type> types = {
-                {"scalar", core::channel_type::scalar}, {"vec3", core::channel_type::vec3}, {"quat", core::channel_type::quat}};
+            static const std::map<std::string_view, core::channel_type> types = {{"scalar", core::channel_type::scalar},
+                                                                                 {"vec3", core::channel_type::vec3},
+                                                                                 {"quat", core::channel_type::quat}};
             if (auto t = name_in(j["type"], ptr + "/type", "channel type", types, {"scalar", "vec3", "quat"})) {
                 ch.type = *t;
                 type_known = true;
@@ -273,17 +278,20 @@ private:
         const std::vector<std::string_view> allowed_interps = interps_for(ch.type);
         ch.mode = ch.type == core::channel_type::quat ? core::interp::slerp : core::interp::linear;
         if (j.contains("interp")) {
-            if (auto m = name_in(j["interp"], ptr + "/interp", std::string("interp for a ") + type_word(ch.type) + " channel",
-                                 interp_names, allowed_interps)) {
+            if (auto m = name_in(j["interp"], ptr + "/interp",
+                                 std::string("interp for a ") + type_word(ch.type) + " channel", interp_names,
+                                 allowed_interps)) {
                 ch.mode = *m;
             }
         }
         if (j.contains("extrapolate")) {
             static const std::map<std::string_view, core::extrapolation> extends = {
                 {"constant", core::extrapolation::constant}, {"linear", core::extrapolation::linear}};
-            if (auto e = name_in(j["extrapolate"], ptr + "/extrapolate", "extrapolation", extends, {"constant", "linear"})) {
+            if (auto e =
+                    name_in(j["extrapolate"], ptr + "/extrapolate", "extrapolation", extends, {"constant", "linear"})) {
                 if (*e == core::extrapolation::linear && ch.type != core::channel_type::scalar) {
-                    error(ptr + "/extrapolate", "\"extrapolate\": \"linear\" is for scalar channels; vec3 and quat hold their end keys");
+                    error(ptr + "/extrapolate",
+                          "\"extrapolate\": \"linear\" is for scalar channels; vec3 and quat hold their end keys");
                 } else if (*e == core::extrapolation::linear && ch.mode == core::interp::bezier_n) {
                     error(ptr + "/extrapolate", "\"extrapolate\": \"linear\" does not apply to a bezier_n channel");
                 } else {
@@ -308,7 +316,8 @@ private:
             error(ptr + "/keys", "a channel needs at least one key");
             return ch;
         }
-        if (ch.mode == core::interp::bezier_n && (keys.size() < 2 || keys.size() > static_cast<std::size_t>(core::max_bezier_n))) {
+        if (ch.mode == core::interp::bezier_n &&
+            (keys.size() < 2 || keys.size() > static_cast<std::size_t>(core::max_bezier_n))) {
             error(ptr + "/keys", "a bezier_n channel needs 2 to " + std::to_string(core::max_bezier_n) +
                                      " keys (its control points), found " + std::to_string(keys.size()));
         }
@@ -342,7 +351,8 @@ private:
     }
 
     key_model parse_key(const json& j, const std::string& ptr, const channel_model& ch,
-                        const std::vector<std::string_view>& allowed_interps, const std::optional<ease_model>& channel_ease) {
+                        const std::vector<std::string_view>& allowed_interps,
+                        const std::optional<ease_model>& channel_ease) {
         key_model key;
         key.mode = ch.mode;
         if (!j.is_object()) {
@@ -374,8 +384,9 @@ private:
         if (j.contains("interp")) {
             if (ch.mode == core::interp::bezier_n) {
                 error(ptr + "/interp", "keys of a bezier_n channel are control points of one curve and take no interp");
-            } else if (auto m = name_in(j["interp"], ptr + "/interp", std::string("interp for a ") + type_word(ch.type) + " channel",
-                                        interp_names, allowed_interps)) {
+            } else if (auto m = name_in(j["interp"], ptr + "/interp",
+                                        std::string("interp for a ") + type_word(ch.type) + " channel", interp_names,
+                                        allowed_interps)) {
                 if (*m == core::interp::bezier_n) {
                     error(ptr + "/interp", "bezier_n applies to a whole channel; set it as the channel's interp");
                 } else {
@@ -403,9 +414,11 @@ private:
                 key.v[0] = *v;
             }
             if (j.contains("out")) {
-                if (auto h = numbers<2>(j["out"], ptr + "/out", "\"out\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
+                if (auto h =
+                        numbers<2>(j["out"], ptr + "/out", "\"out\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
                     if ((*h)[0] < 0) {
-                        error(ptr + "/out/0", "an out handle points forward in time: dt must be ≥ 0, found " + number_text((*h)[0]));
+                        error(ptr + "/out/0",
+                              "an out handle points forward in time: dt must be ≥ 0, found " + number_text((*h)[0]));
                     } else if ((*h)[0] > max_time_seconds) {
                         error(ptr + "/out/0", "handle dt is longer than a show can be");
                     }
@@ -414,9 +427,11 @@ private:
                 }
             }
             if (j.contains("in")) {
-                if (auto h = numbers<2>(j["in"], ptr + "/in", "\"in\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
+                if (auto h =
+                        numbers<2>(j["in"], ptr + "/in", "\"in\" handle [dt, dv]", -max_abs_value, max_abs_value)) {
                     if ((*h)[0] > 0) {
-                        error(ptr + "/in/0", "an in handle points back in time: dt must be ≤ 0, found " + number_text((*h)[0]));
+                        error(ptr + "/in/0",
+                              "an in handle points back in time: dt must be ≤ 0, found " + number_text((*h)[0]));
                     }
                     key.in = *h;
                     key.auto_in = false;
@@ -445,7 +460,8 @@ private:
         }
         if (j.contains("q")) {
             if (auto q = numbers<4>(j["q"], ptr + "/q", "\"q\" [w, x, y, z]", -1e6, 1e6)) {
-                const double n = std::sqrt((*q)[0] * (*q)[0] + (*q)[1] * (*q)[1] + (*q)[2] * (*q)[2] + (*q)[3] * (*q)[3]);
+                const double n =
+                    std::sqrt((*q)[0] * (*q)[0] + (*q)[1] * (*q)[1] + (*q)[2] * (*q)[2] + (*q)[3] * (*q)[3]);
                 if (!(n > 1e-9)) {
                     error(ptr + "/q", "a quaternion of zero norm is no rotation");
                     return;
@@ -462,8 +478,9 @@ private:
                             : "\"axis_angle\" must be an object like {\"axis\": [0, 0, 1], \"deg\": 45}");
             return;
         }
-        check_fields(r, rp, euler ? std::vector<std::string_view>{"order", "deg", "rad"}
-                                  : std::vector<std::string_view>{"axis", "deg", "rad"});
+        check_fields(r, rp,
+                     euler ? std::vector<std::string_view>{"order", "deg", "rad"}
+                           : std::vector<std::string_view>{"axis", "deg", "rad"});
         if (r.contains("deg") == r.contains("rad")) {
             error(rp, "give the angle" + std::string(euler ? "s" : "") + " as exactly one of \"deg\" and \"rad\"");
             return;
@@ -483,7 +500,8 @@ private:
                                          "; expected one of XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ");
                 return;
             }
-            const auto a = numbers<3>(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "Euler angles", -limit, limit);
+            const auto a = numbers<3>(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "Euler angles",
+                                      -limit, limit);
             if (!a) {
                 return;
             }
@@ -494,7 +512,8 @@ private:
                 return;
             }
             const auto axis = numbers<3>(r["axis"], rp + "/axis", "\"axis\"", -1e6, 1e6);
-            const auto angle = number(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "the angle", -limit, limit);
+            const auto angle =
+                number(degrees ? r["deg"] : r["rad"], rp + (degrees ? "/deg" : "/rad"), "the angle", -limit, limit);
             if (!axis || !angle) {
                 return;
             }
@@ -507,7 +526,6 @@ private:
         }
         key.q = {q.w, q.x, q.y, q.z};
     }
-
 };
 
 } // namespace

@@ -26,7 +26,7 @@ struct show_load_result {
 inline constexpr std::size_t max_show_file_bytes = 16u * 1024 * 1024;
 
 /// Limits that keep every show playable by every numeric core (the fixed-point one included).
-inline constexpr double max_abs_value = 30000.0;  ///< channel values and handle dv
+inline constexpr double max_abs_value = 30000.0;    ///< channel values and handle dv
 inline constexpr double max_time_seconds = 86400.0; ///< key times: 0 … 24 h
 
 [[nodiscard]] show_load_result load_show_file(const std::string& path);

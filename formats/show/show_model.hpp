@@ -23,13 +23,13 @@ struct ease_model {
 };
 
 struct key_model {
-    double t = 0;                          ///< seconds
-    std::array<double, 3> v{};             ///< scalar: v[0]; vec3: x, y, z
-    std::array<double, 4> q{1, 0, 0, 0};   ///< quat: unit, [w, x, y, z]
+    double t = 0;                             ///< seconds
+    std::array<double, 3> v{};                ///< scalar: v[0]; vec3: x, y, z
+    std::array<double, 4> q{1, 0, 0, 0};      ///< quat: unit, [w, x, y, z]
     core::interp mode = core::interp::linear; ///< the segment starting at this key
-    std::array<double, 2> in{};            ///< Bézier in handle (dt ≤ 0 s, dv), relative
-    std::array<double, 2> out{};           ///< Bézier out handle (dt ≥ 0 s, dv), relative
-    bool auto_in = true;                   ///< handle computed (auto-clamped), not given
+    std::array<double, 2> in{};               ///< Bézier in handle (dt ≤ 0 s, dv), relative
+    std::array<double, 2> out{};              ///< Bézier out handle (dt ≥ 0 s, dv), relative
+    bool auto_in = true;                      ///< handle computed (auto-clamped), not given
     bool auto_out = true;
     ease_model ease;
 };
@@ -37,7 +37,7 @@ struct key_model {
 struct channel_model {
     std::string name;
     core::channel_type type = core::channel_type::scalar;
-    core::interp mode = core::interp::linear; ///< channel default (bezier_n: channel-wide)
+    core::interp mode = core::interp::linear;                   ///< channel default (bezier_n: channel-wide)
     core::extrapolation extend = core::extrapolation::constant; ///< "extrapolate" (scalar channels)
     std::size_t components_first = 0; ///< mode components: the index of the w channel (x, y, z follow)
     std::vector<key_model> keys;

@@ -16,29 +16,31 @@ bool open_lines(const std::string& chip_name, const std::vector<unsigned>& offse
                 gpiod_line_bulk& bulk, Result& result) {
     if (offsets.empty() || offsets.size() > max_lines) {
         result.result = status::invalid;
-        result.message = "a bank needs 1 to " + std::to_string(max_lines) + " lines, got " + std::to_string(offsets.size());
+        result.message =
+            "a bank needs 1 to " + std::to_string(max_lines) + " lines, got " + std::to_string(offsets.size());
         return false;
     }
     chip = gpiod_chip_open_lookup(chip_name.c_str());
     if (chip == nullptr) {
         const int err = errno;
         result.result = err == EACCES ? status::io_error : status::invalid;
-        result.message = "cannot open GPIO chip \"" + chip_name + "\": " +
-                         (err == ENOENT || err == ENODEV ? std::string("no such chip") : errno_text(err));
+        result.message = "cannot open GPIO chip \"" + chip_name +
+                         "\": " + (err == ENOENT || err == ENODEV ? std::string("no such chip") : errno_text(err));
         return false;
     }
     const unsigned lines = gpiod_chip_num_lines(chip);
     for (unsigned offset : offsets) {
         if (offset >= lines) {
             result.result = status::invalid;
-            result.message = "GPIO chip \"" + chip_name + "\" has lines 0…" + std::to_string(lines - 1) + "; there is no line " +
-                             std::to_string(offset);
+            result.message = "GPIO chip \"" + chip_name + "\" has lines 0…" + std::to_string(lines - 1) +
+                             "; there is no line " + std::to_string(offset);
             gpiod_chip_close(chip);
             chip = nullptr;
             return false;
         }
     }
-    if (gpiod_chip_get_lines(chip, const_cast<unsigned*>(offsets.data()), static_cast<unsigned>(offsets.size()), &bulk) != 0) {
+    if (gpiod_chip_get_lines(chip, const_cast<unsigned*>(offsets.data()), static_cast<unsigned>(offsets.size()),
+                             &bulk) != 0) {
         result.result = status::io_error;
         result.message = "cannot get lines of \"" + chip_name + "\": " + errno_text(errno);
         gpiod_chip_close(chip);

@@ -77,7 +77,7 @@ private:
     std::size_t m_count = 0;
     core::micros m_debounce = 0;
     debounced_line m_lines[max_lines]{};
-    edge_event m_pending[256]{};            ///< accepted edges not yet taken (oldest first)
+    edge_event m_pending[256]{}; ///< accepted edges not yet taken (oldest first)
     std::size_t m_pending_count = 0;
 };
 

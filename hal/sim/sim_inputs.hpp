@@ -7,19 +7,21 @@
 #include <optional>
 #include <vector>
 
-#include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/input_bank.hpp"
+#include "kr/hal/monotonic_clock.hpp"
 
 namespace kr::hal::sim {
 
 class sim_inputs final : public input_bank {
 public:
-    sim_inputs(const monotonic_clock& time, std::size_t lines) : m_clock(time), m_levels(lines, false), m_stuck(lines) {}
+    sim_inputs(const monotonic_clock& time, std::size_t lines)
+        : m_clock(time), m_levels(lines, false), m_stuck(lines) {}
 
     /// At time `at`, line `line` changes to `level` (a change to the same level is no edge).
     void script(core::micros at, std::uint32_t line, bool level) {
         m_script.push_back({at, line, level});
-        std::stable_sort(m_script.begin(), m_script.end(), [](const change& a, const change& b) { return a.at < b.at; });
+        std::stable_sort(m_script.begin(), m_script.end(),
+                         [](const change& a, const change& b) { return a.at < b.at; });
     }
     /// A press: down at `at`, up `hold` later.
     void press(core::micros at, std::uint32_t line, core::micros hold) {

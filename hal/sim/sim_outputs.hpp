@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/digital_output_bank.hpp"
+#include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/servo_output_bank.hpp"
 #include "kr/hal/sim/sim_faults.hpp"
 
@@ -23,7 +23,8 @@ struct recorded_frame {
 
 class sim_digital_outputs final : public digital_output_bank {
 public:
-    sim_digital_outputs(const monotonic_clock& time, std::size_t lines) : m_clock(time), m_levels(lines, false), m_stuck(lines) {}
+    sim_digital_outputs(const monotonic_clock& time, std::size_t lines)
+        : m_clock(time), m_levels(lines, false), m_stuck(lines) {}
 
     fault_script& faults() noexcept { return m_faults; }
     /// From now on line `line` stays at `level` whatever is written.

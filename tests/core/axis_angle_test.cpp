@@ -96,7 +96,8 @@ TEST(AxisAngle, FixedPointWithinBoundsOfDouble) {
         expect_same_rotation(as_double(q16), e, 64 * std::ldexp(1.0, -16));
         expect_same_rotation(as_double(q29), e, 64 * std::ldexp(1.0, -29));
         const axis_angle<q3_29> back = to_axis_angle(q29);
-        expect_same_rotation(from_axis_angle(as_double(back.axis), to_double(back.angle)), e, 64 * std::ldexp(1.0, -29));
+        expect_same_rotation(from_axis_angle(as_double(back.axis), to_double(back.angle)), e,
+                             64 * std::ldexp(1.0, -29));
     }
 }
 

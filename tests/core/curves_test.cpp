@@ -125,7 +125,8 @@ void bezier_matches_reference() {
         const auto keys = make_keys<V>({a, b});
         // Reference on the keys exactly as stored (times in µs, handles in µs).
         const ref::point k0{ref::real(keys[0].t) / 1e6L, v0}, k1{ref::real(keys[1].t) / 1e6L, v1};
-        const ref::point out{ref::real(keys.shapes[0].out_dt) / 1e6L, out_dv}, in{ref::real(keys.shapes[1].in_dt) / 1e6L, in_dv};
+        const ref::point out{ref::real(keys.shapes[0].out_dt) / 1e6L, out_dv},
+            in{ref::real(keys.shapes[1].in_dt) / 1e6L, in_dv};
         const double range = std::max({v0, v1, v0 + out_dv, v1 + in_dv}) - std::min({v0, v1, v0 + out_dv, v1 + in_dv});
         for (int i = 0; i <= 50; ++i) {
             const micros t = keys[0].t + (keys[1].t - keys[0].t) * i / 50;
@@ -177,9 +178,9 @@ TEST(Bezier, FloatSolverFindsTheRootEverywhere) { solver_finds_the_root<float>()
 template <typename V>
 void css_cases() {
     // CSS cubic-bezier(x1, y1, x2, y2), including y outside the unit square.
-    const double cases[][4] = {{0, 0, 1.0 / 3, 1}, {1, 0, 0, 1},   {0, 0, 1, 0.5},     {0.42, 0, 0.58, 1},
-                               {0.25, 0.1, 0.25, 1}, {0.5, -0.6, 0.5, 1.6}, {0.1, 1.5, 0.9, -0.5}, {0, 0, 0, 0},
-                               {1, 1, 1, 1}};
+    const double cases[][4] = {{0, 0, 1.0 / 3, 1},    {1, 0, 0, 1},         {0, 0, 1, 0.5},
+                               {0.42, 0, 0.58, 1},    {0.25, 0.1, 0.25, 1}, {0.5, -0.6, 0.5, 1.6},
+                               {0.1, 1.5, 0.9, -0.5}, {0, 0, 0, 0},         {1, 1, 1, 1}};
     for (const auto& c : cases) {
         key_spec a{0, 0, interp::bezier, 0, 0, c[0], c[1]};
         key_spec b{1, 1, interp::bezier, c[2] - 1, c[3] - 1, 0, 0};
@@ -191,7 +192,8 @@ void css_cases() {
             const auto reference = [&](ref::real ts) { return ref::css_bezier(x1, c[1], x2, c[3], ts); };
             const double got = sample_at(keys, t);
             ASSERT_TRUE(std::isfinite(got));
-            ASSERT_TRUE(near_in_time(got, reference, ref::real(t) / 1e6L, time_precision<V>(), range_tolerance<V>() * 2))
+            ASSERT_TRUE(
+                near_in_time(got, reference, ref::real(t) / 1e6L, time_precision<V>(), range_tolerance<V>() * 2))
                 << "cubic-bezier(" << c[0] << ", " << c[1] << ", " << c[2] << ", " << c[3] << ") at " << t;
         }
     }
@@ -231,7 +233,8 @@ void catmull_rom_matches_hermite_reference() {
             const ref::point p3 = seg + 2 < p.size() ? p[seg + 2] : after;
             for (int i = 0; i <= 20; ++i) {
                 const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 20;
-                const double expected = static_cast<double>(ref::catmull_rom(p0, p[seg], p[seg + 1], p3, ref::real(tt) / 1e6L));
+                const double expected =
+                    static_cast<double>(ref::catmull_rom(p0, p[seg], p[seg + 1], p3, ref::real(tt) / 1e6L));
                 ASSERT_NEAR(sample_at(keys, tt), expected, range_tolerance<V>() * std::max(hi - lo, 1.0) * 4)
                     << "case " << n << " segment " << seg << " step " << i;
             }
@@ -282,8 +285,9 @@ TEST(BezierN, FixedMatchesBernsteinSum) { bezier_n_matches_bernstein<q16_16>(); 
 
 template <typename V>
 void easing_matches_penner() {
-    const ease_type types[] = {ease_type::sine, ease_type::quad, ease_type::cubic, ease_type::quart, ease_type::quint,
-                               ease_type::expo, ease_type::circ, ease_type::back, ease_type::bounce, ease_type::elastic};
+    const ease_type types[] = {ease_type::sine,   ease_type::quad,   ease_type::cubic, ease_type::quart,
+                               ease_type::quint,  ease_type::expo,   ease_type::circ,  ease_type::back,
+                               ease_type::bounce, ease_type::elastic};
     const ease_mode modes[] = {ease_mode::in, ease_mode::out, ease_mode::in_out};
     const double params[][3] = {{1.70158, 1, 0.3}, {2.5, 1.4, 0.45}, {0.5, 0.5, 0.15}};
     for (int ti = 0; ti < 10; ++ti) {
@@ -312,7 +316,8 @@ TEST(Easing, FixedMatchesPenner) { easing_matches_penner<q16_16>(); }
 // ---- step, nearest, linear, holds, exact keys ------------------------------------------------------
 
 TEST(Segments, StepNearestLinearAndEndHolds) {
-    const auto keys = make_keys<double>({{1, 10, interp::step}, {2, 20, interp::nearest}, {3, 30, interp::linear}, {5, 50}});
+    const auto keys =
+        make_keys<double>({{1, 10, interp::step}, {2, 20, interp::nearest}, {3, 30, interp::linear}, {5, 50}});
     EXPECT_EQ(sample_at(keys, us(0)), 10);    // before the first key: hold
     EXPECT_EQ(sample_at(keys, us(1.99)), 10); // step holds
     EXPECT_EQ(sample_at(keys, us(2.49)), 20); // nearest: earlier half
@@ -324,11 +329,17 @@ TEST(Segments, StepNearestLinearAndEndHolds) {
 template <typename V>
 void exact_at_keys() {
     test_rng rng(404);
-    const interp modes[] = {interp::step, interp::nearest, interp::linear, interp::bezier, interp::catmull_rom, interp::ease};
+    const interp modes[] = {interp::step,   interp::nearest,     interp::linear,
+                            interp::bezier, interp::catmull_rom, interp::ease};
     std::vector<key_spec> specs;
     double t = 0;
     for (int k = 0; k < 40; ++k) {
-        key_spec s{t, rng.uniform(-1000, 1000), modes[k % 6], -rng.uniform(0, 0.2), rng.uniform(-50, 50), rng.uniform(0, 0.2),
+        key_spec s{t,
+                   rng.uniform(-1000, 1000),
+                   modes[k % 6],
+                   -rng.uniform(0, 0.2),
+                   rng.uniform(-50, 50),
+                   rng.uniform(0, 0.2),
                    rng.uniform(-50, 50)};
         s.ease = ease_type::elastic;
         specs.push_back(s);
@@ -353,7 +364,9 @@ quat<double> random_unit(test_rng& rng) {
 
 ref::lquat to_l(quat<double> q) { return {q.w, q.x, q.y, q.z}; }
 template <typename U>
-ref::lquat to_l(quat<U> q) { return {to_double(q.w), to_double(q.x), to_double(q.y), to_double(q.z)}; }
+ref::lquat to_l(quat<U> q) {
+    return {to_double(q.w), to_double(q.x), to_double(q.y), to_double(q.z)};
+}
 
 TEST(Slerp, MatchesEigenAndGlm) {
     test_rng rng(505);
@@ -365,7 +378,8 @@ TEST(Slerp, MatchesEigenAndGlm) {
         }
         const double s = rng.uniform(0, 1);
         const quat<double> ours = slerp(a, b, s);
-        const Eigen::Quaterniond e = Eigen::Quaterniond(a.w, a.x, a.y, a.z).slerp(s, Eigen::Quaterniond(b.w, b.x, b.y, b.z));
+        const Eigen::Quaterniond e =
+            Eigen::Quaterniond(a.w, a.x, a.y, a.z).slerp(s, Eigen::Quaterniond(b.w, b.x, b.y, b.z));
         EXPECT_NEAR(std::abs(ours.w * e.w() + ours.x * e.x() + ours.y * e.y() + ours.z * e.z()), 1.0, 1e-13);
         EXPECT_LE(static_cast<double>(ref::angle_between(to_l(ours), {e.w(), e.x(), e.y(), e.z()})), 1e-7);
         const glm::dquat g = glm::slerp(glm::dquat(a.w, a.x, a.y, a.z), glm::dquat(b.w, b.x, b.y, b.z), s);
@@ -376,8 +390,8 @@ TEST(Slerp, MatchesEigenAndGlm) {
                               quat<float>{float(b.w), float(b.x), float(b.y), float(b.z)}, float(s));
         EXPECT_LE(static_cast<double>(ref::angle_between(to_l(qf), ref::slerp(to_l(a), to_l(b), s))), 1e-6);
         auto fx = [](double v) { return q3_29::from_double(v); };
-        const auto q29 = slerp(quat<q3_29>{fx(a.w), fx(a.x), fx(a.y), fx(a.z)}, quat<q3_29>{fx(b.w), fx(b.x), fx(b.y), fx(b.z)},
-                               fx(s));
+        const auto q29 = slerp(quat<q3_29>{fx(a.w), fx(a.x), fx(a.y), fx(a.z)},
+                               quat<q3_29>{fx(b.w), fx(b.x), fx(b.y), fx(b.z)}, fx(s));
         EXPECT_LE(static_cast<double>(ref::angle_between(to_l(q29), ref::slerp(to_l(a), to_l(b), s))), 1e-4);
     }
 }
@@ -388,7 +402,8 @@ TEST(Slerp, TakesTheShortestPath) {
     const quat<double> b = normalized(quat<double>{0.2, 0, 0, 0.98});
     const quat<double> h1 = slerp(a, b, 0.5), h2 = slerp(a, -b, 0.5);
     EXPECT_NEAR(std::abs(dot(h1, h2)), 1.0, 1e-15);
-    const Eigen::Quaterniond e = Eigen::Quaterniond::Identity().slerp(0.5, Eigen::Quaterniond(-0.2, 0, 0, -0.98).normalized());
+    const Eigen::Quaterniond e =
+        Eigen::Quaterniond::Identity().slerp(0.5, Eigen::Quaterniond(-0.2, 0, 0, -0.98).normalized());
     EXPECT_NEAR(std::abs(h2.w * e.w() + h2.z * e.z()), 1.0, 1e-15);
 }
 
@@ -405,7 +420,8 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
             const quat<double> q = random_unit(rng);
             quat_key<U> key;
             key.t = us(t);
-            key.q = normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
+            key.q =
+                normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
             key.mode = interp::catmull_rom;
             keys.push_back(key);
             lq.push_back(to_l(q));
@@ -421,8 +437,8 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
             const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
             for (int i = 1; i < 20; ++i) {
                 const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 20;
-                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg], lt[seg + 1], t3,
-                                                                  ref::real(tt) / 1e6L);
+                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg],
+                                                                  lt[seg + 1], t3, ref::real(tt) / 1e6L);
                 track_cursor cursor;
                 const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
                 ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)

@@ -35,8 +35,10 @@ Eigen::Quaterniond eigen_from_euler(euler_order order, vec3<double> e) {
 }
 
 double wrap(double a) {
-    while (a > M_PI) a -= 2 * M_PI;
-    while (a <= -M_PI) a += 2 * M_PI;
+    while (a > M_PI)
+        a -= 2 * M_PI;
+    while (a <= -M_PI)
+        a += 2 * M_PI;
     return a;
 }
 
@@ -83,8 +85,8 @@ TEST_P(EulerOrder, ToEulerMatchesEigenAwayFromLock) {
             EXPECT_GT(a, -M_PI);
             EXPECT_LE(a, M_PI);
         }
-        const Eigen::Vector3d ref = eigen_in_our_range(
-            order, to_eigen(q).toRotationMatrix().eulerAngles(ax.first, ax.second, ax.third));
+        const Eigen::Vector3d ref =
+            eigen_in_our_range(order, to_eigen(q).toRotationMatrix().eulerAngles(ax.first, ax.second, ax.third));
         const double lock_distance = is_proper(order) ? std::sin(ours.y) : std::cos(ours.y);
         if (lock_distance > 1e-3) {
             EXPECT_NEAR(wrap(ours.x - ref[0]), 0, 1e-11);
@@ -100,8 +102,8 @@ TEST_P(EulerOrder, NearAndAtGimbalLockRebuildsTheRotation) {
     const double lock = is_proper(order) ? 0.0 : M_PI / 2;
     const double other_lock = is_proper(order) ? M_PI : -M_PI / 2;
     test_rng rng(67 + static_cast<int>(order));
-    for (double mid : {lock, lock + 1e-6, lock - 1e-6, other_lock, other_lock + 1e-6, other_lock - 1e-6,
-                       lock + 1e-12, other_lock - 1e-12}) {
+    for (double mid : {lock, lock + 1e-6, lock - 1e-6, other_lock, other_lock + 1e-6, other_lock - 1e-6, lock + 1e-12,
+                       other_lock - 1e-12}) {
         for (int n = 0; n < 50; ++n) {
             const vec3<double> e{rng.uniform(-M_PI, M_PI), mid, rng.uniform(-M_PI, M_PI)};
             const Eigen::Quaterniond ref = eigen_from_euler(order, e);
@@ -120,7 +122,8 @@ TEST_P(EulerOrder, FixedPointWithinBoundsOfDouble) {
     const euler_order order = GetParam();
     test_rng rng(79 + static_cast<int>(order));
     for (int n = 0; n < 300; ++n) {
-        const vec3<double> e{rng.uniform(-3, 3), rng.uniform(-1.4, 1.4) + (is_proper(order) ? 1.57 : 0), rng.uniform(-3, 3)};
+        const vec3<double> e{rng.uniform(-3, 3), rng.uniform(-1.4, 1.4) + (is_proper(order) ? 1.57 : 0),
+                             rng.uniform(-3, 3)};
         const Eigen::Quaterniond ref = eigen_from_euler(order, e);
         expect_same_rotation(as_double(from_euler(order, from_double_vec<q16_16>(e))), ref, 64 * std::ldexp(1.0, -16));
         expect_same_rotation(as_double(from_euler(order, from_double_vec<q3_29>(e))), ref, 64 * std::ldexp(1.0, -29));
@@ -134,10 +137,9 @@ TEST_P(EulerOrder, FixedPointWithinBoundsOfDouble) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTwelve, EulerOrder,
-                         ::testing::Values(euler_order::xyz, euler_order::xzy, euler_order::yxz,
-                                           euler_order::yzx, euler_order::zxy, euler_order::zyx,
-                                           euler_order::xyx, euler_order::xzx, euler_order::yxy,
-                                           euler_order::yzy, euler_order::zxz, euler_order::zyz),
+                         ::testing::Values(euler_order::xyz, euler_order::xzy, euler_order::yxz, euler_order::yzx,
+                                           euler_order::zxy, euler_order::zyx, euler_order::xyx, euler_order::xzx,
+                                           euler_order::yxy, euler_order::yzy, euler_order::zxz, euler_order::zyz),
                          [](const auto& param_info) { return std::string(name_of(param_info.param)); });
 
 TEST(Euler, ZyxIsYawPitchRoll) {
@@ -146,9 +148,10 @@ TEST(Euler, ZyxIsYawPitchRoll) {
     expect_vec_near(rotate(q, vec3<double>{1, 0, 0}), Eigen::Vector3d(0, 1, 0), 1e-15);
     // Intrinsic: roll about the body X axis after yaw and pitch.
     const vec3<double> e{0.3, -0.2, 0.9};
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(e.x, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(e.y, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(e.z, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        (Eigen::AngleAxisd(e.x, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(e.y, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(e.z, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     expect_matrix_near(to_matrix(from_euler(euler_order::zyx, e)), r, 1e-15);
 }
 

@@ -19,9 +19,9 @@ constexpr std::int64_t i32_min = INT32_MIN;
 constexpr std::int64_t i32_max = INT32_MAX;
 
 void report(const char* what, const sweep_result& s) {
-    std::printf("  %-22s max error %.4f LSB over %llu inputs (worst at raw %lld, %lld)\n", what,
-                s.max_error_lsb, static_cast<unsigned long long>(s.count),
-                static_cast<long long>(s.worst_raw), static_cast<long long>(s.worst_raw2));
+    std::printf("  %-22s max error %.4f LSB over %llu inputs (worst at raw %lld, %lld)\n", what, s.max_error_lsb,
+                static_cast<unsigned long long>(s.count), static_cast<long long>(s.worst_raw),
+                static_cast<long long>(s.worst_raw2));
 }
 
 sweep_result merge(sweep_result a, const sweep_result& b) {
@@ -48,8 +48,8 @@ sweep_result whole_domain(F f, Ref ref, std::int64_t lo = i32_min, std::int64_t 
 template <int Frac>
 void sqrt_is_correctly_rounded() {
     using fx = fixed<Frac>;
-    const auto s = whole_domain<Frac>([](fx x) { return kr::core::sqrt(x); },
-                                      [](real v) { return std::sqrt(v); }, 0, i32_max, 257);
+    const auto s = whole_domain<Frac>([](fx x) { return kr::core::sqrt(x); }, [](real v) { return std::sqrt(v); }, 0,
+                                      i32_max, 257);
     report("sqrt", s);
     EXPECT_LT(s.max_error_lsb, 0.5);
 }
@@ -57,10 +57,8 @@ void sqrt_is_correctly_rounded() {
 template <int Frac>
 void sin_cos_within_2_lsb() {
     using fx = fixed<Frac>;
-    const auto s = whole_domain<Frac>([](fx x) { return kr::core::sin(x); },
-                                      [](real v) { return std::sin(v); });
-    const auto c = whole_domain<Frac>([](fx x) { return kr::core::cos(x); },
-                                      [](real v) { return std::cos(v); });
+    const auto s = whole_domain<Frac>([](fx x) { return kr::core::sin(x); }, [](real v) { return std::sin(v); });
+    const auto c = whole_domain<Frac>([](fx x) { return kr::core::cos(x); }, [](real v) { return std::cos(v); });
     report("sin", s);
     report("cos", c);
     EXPECT_LE(s.max_error_lsb, 2.0);
@@ -89,10 +87,13 @@ void acos_asin_within_8_lsb() {
     auto asin_f = [](fx x) { return kr::core::asin(x); };
     auto asin_r = [](real v) { return std::asin(v); };
     auto ac = kr::test::sweep_unary<Frac, real>(-one, one, stride, acos_f, acos_r);
-    ac = merge(ac, kr::test::sweep_unary<Frac, real>(one - 200000 > -one ? one - 200000 : -one, one, 1, acos_f, acos_r));
-    ac = merge(ac, kr::test::sweep_unary<Frac, real>(-one, -one + 200000 < one ? -one + 200000 : one, 1, acos_f, acos_r));
+    ac =
+        merge(ac, kr::test::sweep_unary<Frac, real>(one - 200000 > -one ? one - 200000 : -one, one, 1, acos_f, acos_r));
+    ac = merge(ac,
+               kr::test::sweep_unary<Frac, real>(-one, -one + 200000 < one ? -one + 200000 : one, 1, acos_f, acos_r));
     auto as = kr::test::sweep_unary<Frac, real>(-one, one, stride, asin_f, asin_r);
-    as = merge(as, kr::test::sweep_unary<Frac, real>(one - 200000 > -one ? one - 200000 : -one, one, 1, asin_f, asin_r));
+    as =
+        merge(as, kr::test::sweep_unary<Frac, real>(one - 200000 > -one ? one - 200000 : -one, one, 1, asin_f, asin_r));
     report("acos", ac);
     report("asin", as);
     EXPECT_LE(ac.max_error_lsb, 8.0);
@@ -112,7 +113,8 @@ TEST(FixedMath, SqrtOfEverySmallIntegerRadicandIsExactOrNearest) {
     // Every raw below 2^22 in Q16.16: the radicand raw·2^16, checked with integer arithmetic.
     for (std::uint32_t raw = 0; raw < (1u << 22); ++raw) {
         const std::uint64_t n = static_cast<std::uint64_t>(raw) << 16;
-        const auto r = static_cast<std::uint64_t>(kr::core::sqrt(kr::core::q16_16::from_raw(static_cast<std::int32_t>(raw))).raw());
+        const auto r = static_cast<std::uint64_t>(
+            kr::core::sqrt(kr::core::q16_16::from_raw(static_cast<std::int32_t>(raw))).raw());
         // r is nearest iff (r − ½)² ≤ n < (r + ½)², i.e. 4r² − 4r + 1 ≤ 4n < 4r² + 4r + 1.
         ASSERT_LE(4 * r * r - (r > 0 ? 4 * r - 1 : 0), 4 * n + (r == 0 ? 0 : 0)) << raw;
         ASSERT_LT(4 * n, 4 * r * r + 4 * r + 1) << raw;
@@ -139,7 +141,8 @@ void hypot_is_correctly_rounded() {
         const double err = static_cast<double>(std::fabs(static_cast<long double>(r.raw()) - exact));
         worst = err > worst ? err : worst;
         const long double exact2 = std::sqrt(static_cast<long double>(a) * a + static_cast<long double>(b) * b);
-        ASSERT_LT(std::fabs(static_cast<long double>(kr::core::hypot(fx::from_raw(a), fx::from_raw(b)).raw()) - exact2), 0.5L);
+        ASSERT_LT(std::fabs(static_cast<long double>(kr::core::hypot(fx::from_raw(a), fx::from_raw(b)).raw()) - exact2),
+                  0.5L);
     }
     std::printf("  hypot3                 max error %.4f LSB\n", worst);
     EXPECT_LT(worst, 0.5);

@@ -7,9 +7,7 @@
 namespace {
 using kr::core::fixed;
 
-__int128 clamp32(__int128 v) {
-    return v > INT32_MAX ? INT32_MAX : (v < INT32_MIN ? INT32_MIN : v);
-}
+__int128 clamp32(__int128 v) { return v > INT32_MAX ? INT32_MAX : (v < INT32_MIN ? INT32_MIN : v); }
 
 // floor division for __int128 with a positive divisor
 __int128 floor_div(__int128 a, __int128 b) {
@@ -32,8 +30,8 @@ void check_random_operands(std::uint64_t seed) {
         ASSERT_EQ((fa - fb).raw(), clamp32(static_cast<__int128>(a) - b));
         // ×: round half up = floor(p / 2^F + 1/2) = floor((2p + 2^F) / 2^(F+1)).
         const __int128 p = static_cast<__int128>(a) * b;
-        const __int128 expected_mul = floor_div(2 * p + (static_cast<__int128>(1) << Frac),
-                                                static_cast<__int128>(1) << (Frac + 1));
+        const __int128 expected_mul =
+            floor_div(2 * p + (static_cast<__int128>(1) << Frac), static_cast<__int128>(1) << (Frac + 1));
         ASSERT_EQ((fa * fb).raw(), clamp32(expected_mul)) << a << " * " << b;
         if (b != 0) {
             // ÷: nearest, ties away from zero.

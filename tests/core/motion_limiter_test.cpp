@@ -15,9 +15,7 @@ using namespace kr::core;
 motion_limits<double> servo_limits() { return {-90, 90, 300, 2000}; } // 300 °/s, 2000 °/s²
 
 // The least time to move D from rest to rest with speed ≤ v and acceleration ≤ a.
-double bang_bang_time(double d, double v, double a) {
-    return d >= v * v / a ? d / v + v / a : 2 * std::sqrt(d / a);
-}
+double bang_bang_time(double d, double v, double a) { return d >= v * v / a ? d / v + v / a : 2 * std::sqrt(d / a); }
 
 void step_response(double rate_hz, double distance) {
     motion_limiter<double> m(servo_limits(), 0);
@@ -47,8 +45,8 @@ void step_response(double rate_hz, double distance) {
 }
 
 TEST(MotionLimiter, StepResponseMatchesBangBangAt100Hz) {
-    step_response(100, 80);  // reaches full speed
-    step_response(100, 10);  // triangular profile
+    step_response(100, 80); // reaches full speed
+    step_response(100, 10); // triangular profile
 }
 TEST(MotionLimiter, StepResponseMatchesBangBangAt1kHz) {
     step_response(1000, 80);

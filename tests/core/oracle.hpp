@@ -107,13 +107,13 @@ inline std::vector<quat<double>> edge_quats() {
     const double r = std::sqrt(0.5);
     const double s3 = 1 / std::sqrt(3.0);
     std::vector<quat<double>> out = {
-        {1, 0, 0, 0},  {0, 1, 0, 0},   {0, 0, 1, 0},   {0, 0, 0, 1},   {-1, 0, 0, 0},
-        {0, r, r, 0},  {0, r, 0, -r},  {0, 0, r, r},   {0, s3, s3, s3}, {r, r, 0, 0},
-        {r, 0, -r, 0}, {r, 0, 0, r},   {0.5, 0.5, 0.5, 0.5}, {-0.5, 0.5, -0.5, 0.5},
+        {1, 0, 0, 0},  {0, 1, 0, 0},  {0, 0, 1, 0},         {0, 0, 0, 1},           {-1, 0, 0, 0},
+        {0, r, r, 0},  {0, r, 0, -r}, {0, 0, r, r},         {0, s3, s3, s3},        {r, r, 0, 0},
+        {r, 0, -r, 0}, {r, 0, 0, r},  {0.5, 0.5, 0.5, 0.5}, {-0.5, 0.5, -0.5, 0.5},
     };
     for (double angle : {1e-9, 1e-6, 3.141592653589793 - 1e-9, 3.141592653589793 - 1e-6}) {
-        for (vec3<double> axis : {vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}, vec3<double>{0, 0, 1},
-                                  vec3<double>{s3, -s3, s3}}) {
+        for (vec3<double> axis :
+             {vec3<double>{1, 0, 0}, vec3<double>{0, 1, 0}, vec3<double>{0, 0, 1}, vec3<double>{s3, -s3, s3}}) {
             const double h = angle / 2;
             out.push_back({std::cos(h), std::sin(h) * axis.x, std::sin(h) * axis.y, std::sin(h) * axis.z});
         }

@@ -16,8 +16,9 @@ TEST(PanTilt, AnglesAimTheHeadWhereTheOrientationAims) {
             const quat<double> q = random_unit_quat(rng);
             const auto a = pan_tilt_from(q, rig[0], rig[1]);
             const Eigen::Vector3d forward = to_eigen(q) * Eigen::Vector3d::Unit(rig[2]);
-            const Eigen::Vector3d aimed = Eigen::AngleAxisd(a.pan, Eigen::Vector3d::Unit(rig[0])) *
-                                          (Eigen::AngleAxisd(a.tilt, Eigen::Vector3d::Unit(rig[1])) * Eigen::Vector3d::Unit(rig[2]));
+            const Eigen::Vector3d aimed =
+                Eigen::AngleAxisd(a.pan, Eigen::Vector3d::Unit(rig[0])) *
+                (Eigen::AngleAxisd(a.tilt, Eigen::Vector3d::Unit(rig[1])) * Eigen::Vector3d::Unit(rig[2]));
             EXPECT_NEAR((aimed - forward).norm(), 0, 1e-12);
             EXPECT_GE(a.tilt, -M_PI / 2);
             EXPECT_LE(a.tilt, M_PI / 2);
@@ -27,7 +28,8 @@ TEST(PanTilt, AnglesAimTheHeadWhereTheOrientationAims) {
 
 TEST(PanTilt, RollIsDropped) {
     // Pan 40°, tilt −15°, then a roll of 70° about the forward axis: same pan and tilt.
-    const quat<double> q = from_euler(euler_order::zyx, vec3<double>{40 * M_PI / 180, -15 * M_PI / 180, 70 * M_PI / 180});
+    const quat<double> q =
+        from_euler(euler_order::zyx, vec3<double>{40 * M_PI / 180, -15 * M_PI / 180, 70 * M_PI / 180});
     const auto a = pan_tilt_from(q, 2, 1);
     EXPECT_NEAR(a.pan, 40 * M_PI / 180, 1e-12);
     EXPECT_NEAR(a.tilt, -15 * M_PI / 180, 1e-12);

@@ -106,8 +106,10 @@ TEST(Quat, FloatAndFixedProductsAgreeWithGlm) {
         const glm::dquat ref = to_glm(a) * to_glm(b);
         expect_quat_near(as_double(from_double_quat<float>(a) * from_double_quat<float>(b)), ref, 5e-7);
         // Each of the 4 products per component rounds once (½ LSB) after inputs rounded (½ LSB).
-        expect_quat_near(as_double(from_double_quat<q16_16>(a) * from_double_quat<q16_16>(b)), ref, 8 * std::ldexp(1.0, -16));
-        expect_quat_near(as_double(from_double_quat<q3_29>(a) * from_double_quat<q3_29>(b)), ref, 8 * std::ldexp(1.0, -29));
+        expect_quat_near(as_double(from_double_quat<q16_16>(a) * from_double_quat<q16_16>(b)), ref,
+                         8 * std::ldexp(1.0, -16));
+        expect_quat_near(as_double(from_double_quat<q3_29>(a) * from_double_quat<q3_29>(b)), ref,
+                         8 * std::ldexp(1.0, -29));
     }
 }
 

@@ -8,10 +8,9 @@
 #include <vector>
 
 #include "kr/core/tracks/clip.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/mixed_clip.hpp"
 #include "support/test_rng.hpp"
-#include "support/allocation_counter.hpp"
-
 
 namespace {
 using namespace kr::core;
@@ -41,7 +40,8 @@ std::vector<micros> playback_times(micros from, micros to, micros step, micros b
     kr::test::test_rng rng(seed);
     const double margin = static_cast<double>(to - from) / 5;
     for (int i = 0; i < seeks; ++i) {
-        const auto t = static_cast<micros>(rng.uniform(static_cast<double>(from) - margin, static_cast<double>(to) + margin));
+        const auto t =
+            static_cast<micros>(rng.uniform(static_cast<double>(from) - margin, static_cast<double>(to) + margin));
         times.push_back(t);
         times.push_back(t + 1);
     }
@@ -88,8 +88,8 @@ struct fast_path_clip {
 
     fast_path_clip() {
         add({0, 120, 250, 400, 610, 800}, interp::linear, {});
-        add({30, 200, 350, 420, 700, 900, 950},
-            interp::linear, {interp::linear, interp::linear, interp::step, interp::linear, interp::bezier});
+        add({30, 200, 350, 420, 700, 900, 950}, interp::linear,
+            {interp::linear, interp::linear, interp::step, interp::linear, interp::bezier});
         add({100, 300, 500, 650}, interp::linear, {}, extrapolation::linear);
         add({440}, interp::linear, {});
         tracks.push_back({channel_type::scalar, interp::linear, 0, 3}); // keys 0..2 of track 0
@@ -204,7 +204,8 @@ template <typename V>
 void outputs_finite_on_random_clips() {
     using U = unit_t<V>;
     kr::test::test_rng rng(31);
-    const interp modes[] = {interp::step, interp::nearest, interp::linear, interp::bezier, interp::catmull_rom, interp::ease};
+    const interp modes[] = {interp::step,   interp::nearest,     interp::linear,
+                            interp::bezier, interp::catmull_rom, interp::ease};
     for (int n = 0; n < 200; ++n) {
         std::vector<scalar_key<V>> keys;
         std::vector<scalar_shape<V>> shapes;
@@ -273,7 +274,10 @@ long allocations_for_a_million_samples() {
 TEST(Sampler, NoHeapUseOverAMillionSamples) {
     // The counter itself works: a vector allocates.
     const long probe = kr::test::allocations();
-    { std::vector<int> v(10); (void)v; }
+    {
+        std::vector<int> v(10);
+        (void)v;
+    }
     ASSERT_GT(kr::test::allocations(), probe);
     EXPECT_EQ(allocations_for_a_million_samples<double>(), 0);
     EXPECT_EQ(allocations_for_a_million_samples<float>(), 0);

@@ -17,7 +17,8 @@ std::string rig_with(const std::string& devices, const std::string& outputs, con
 const std::string bus = R"([{"name": "bus", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1502, "unit": 1},
                             {"name": "pins", "type": "gpiod", "chip": "gpiochip0"}])";
 
-void expect_problem(const std::vector<kr::formats::diagnostic>& problems, const std::string& pointer, const std::string& words) {
+void expect_problem(const std::vector<kr::formats::diagnostic>& problems, const std::string& pointer,
+                    const std::string& words) {
     std::string all;
     bool found = false;
     for (const auto& p : problems) {
@@ -45,8 +46,9 @@ std::vector<kr::formats::diagnostic> against_head_show(const std::string& rig_te
 }
 
 TEST(RigFiles, ExamplesLoad) {
-    for (const char* name : {"rigs/modbus-servo-board.json", "rigs/gpio-led-valve-board.json", "rigs/pan-tilt-head.json",
-                             "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
+    for (const char* name :
+         {"rigs/modbus-servo-board.json", "rigs/gpio-led-valve-board.json", "rigs/pan-tilt-head.json",
+          "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
         const auto r = load_rig_file(examples + "/" + name);
         EXPECT_TRUE(r.rig.has_value()) << name << ": " << (r.problems.empty() ? "" : r.problems[0].to_string());
     }
@@ -81,7 +83,8 @@ TEST(RigFiles, TypeMismatchQuatOnAPlainServo) {
     expect_problem(against_head_show(rig_with(bus, R"([{"channel": "neck", "device": "bus", "register": 1}])")),
                    "/outputs/0/channel", "needs a scalar channel; \"neck\" is quat");
     expect_problem(against_head_show(rig_with(bus, R"([{"channel": "jaw", "device": "bus",
-        "pan": {"register": 1}, "tilt": {"register": 2}}])")), "/outputs/0/channel", "a pan-tilt output needs a quat channel");
+        "pan": {"register": 1}, "tilt": {"register": 2}}])")),
+                   "/outputs/0/channel", "a pan-tilt output needs a quat channel");
     expect_problem(against_head_show(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "registers": [1, 2, 3]}])")),
                    "/outputs/0/channel", "an RGB output needs a vec3 channel");
 }
@@ -94,8 +97,8 @@ TEST(RigFiles, OutputOnTheWrongKindOfDevice) {
 }
 
 TEST(RigFiles, AddressOutOfRange) {
-    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 70000}])"), "/outputs/0/register",
-                       "out of range [0, 65535]");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 70000}])"),
+                       "/outputs/0/register", "out of range [0, 65535]");
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 65535, "format": "f32"}])"),
                        "/outputs/0/register", "run past the last register");
     expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 5000}])"), "/outputs/0/line",
@@ -109,7 +112,8 @@ TEST(RigFiles, OverlappingRegisters) {
                        "/outputs/1/register", "overlap those of /outputs/0/register");
     // The same address on another unit is fine.
     const auto ok = load_rig_text(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 10},
-                                                   {"channel": "brow", "device": "bus", "register": 10, "unit": 2}])"), "r.json");
+                                                   {"channel": "brow", "device": "bus", "register": 10, "unit": 2}])"),
+                                  "r.json");
     EXPECT_TRUE(ok.rig.has_value());
 }
 
@@ -135,20 +139,23 @@ TEST(RigFiles, RateOutOfRange) {
 }
 
 TEST(RigFiles, DevicesAreChecked) {
-    expect_rig_problem(rig_with(R"([{"name": "a", "type": "modbus-rtu", "port": "/dev/ttyUSB0", "baud": 115201}])", "[]"),
-                       "/devices/0/baud", "not a standard rate");
+    expect_rig_problem(
+        rig_with(R"([{"name": "a", "type": "modbus-rtu", "port": "/dev/ttyUSB0", "baud": 115201}])", "[]"),
+        "/devices/0/baud", "not a standard rate");
     expect_rig_problem(rig_with(R"([{"name": "a", "type": "modbus-tcp", "host": "h", "port": 0}])", "[]"),
                        "/devices/0/port", "out of range");
     expect_rig_problem(rig_with(R"([{"name": "a", "type": "sim"}, {"name": "a", "type": "sim"}])", "[]"),
                        "/devices/1/name", "duplicate device name");
-    expect_rig_problem(rig_with(R"([{"name": "a", "type": "canbus"}])", "[]"), "/devices/0/type", "unknown device type");
+    expect_rig_problem(rig_with(R"([{"name": "a", "type": "canbus"}])", "[]"), "/devices/0/type",
+                       "unknown device type");
     expect_rig_problem(rig_with(R"([{"name": "a", "type": "gpiod", "chip": "gpiochip0", "chipp": 1}])", "[]"),
                        "/devices/0/chipp", "unknown field \"chipp\" (did you mean \"chip\"?)");
 }
 
 TEST(RigFiles, LimitsAndAxes) {
-    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 5, "max": 1}}])"),
-                       "/outputs/0/limits", "is above \"max\"");
+    expect_rig_problem(
+        rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 5, "max": 1}}])"),
+        "/outputs/0/limits", "is above \"max\"");
     expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "axes": {"pan": "Z", "tilt": "Z"},
                                           "pan": {"register": 1}, "tilt": {"register": 2}}])"),
                        "/outputs/0/axes", "different axes");
@@ -172,16 +179,22 @@ TEST(RigFiles, SafetyFieldsAreRead) {
 }
 
 TEST(RigFiles, SafetyFieldsAreChecked) {
-    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 0, "max": 40}, "safe": 50}])"),
-                       "/outputs/0/safe", "outside the limits");
+    expect_rig_problem(
+        rig_with(
+            bus,
+            R"([{"channel": "jaw", "device": "bus", "register": 1, "limits": {"min": 0, "max": 40}, "safe": 50}])"),
+        "/outputs/0/safe", "outside the limits");
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "safe"}])"),
                        "/outputs/0/estop", "needs a safe pose");
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "estop": "stop"}])"),
                        "/outputs/0/estop", "unknown e-stop action \"stop\"");
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "max_speed": -3}])"),
                        "/outputs/0/max_speed", "out of range");
-    expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "pan": {"register": 1, "safe": 0}, "tilt": {"register": 2}}])"),
-                       "/outputs/0", "for both pan and tilt");
+    expect_rig_problem(
+        rig_with(
+            bus,
+            R"([{"channel": "neck", "device": "bus", "pan": {"register": 1, "safe": 0}, "tilt": {"register": 2}}])"),
+        "/outputs/0", "for both pan and tilt");
     expect_rig_problem(rig_with(bus, R"([{"channel": "smile", "device": "pins", "line": 3, "safe": 1}])"),
                        "/outputs/0/safe", "true (on) or false");
     expect_rig_problem(rig_with(R"([{"name": "bus", "type": "modbus-tcp", "host": "h", "on_fault": "ignore"}])", "[]"),
@@ -194,12 +207,15 @@ TEST(RigFiles, InputsAreChecked) {
                        "/inputs/start/device", "must be a gpiod");
     expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 3}}, )"),
                        "/inputs/start/line", "is an output");
-    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "pins", "line": 4}, "stop": {"device": "pins", "line": 4}}, )"),
-                       "/inputs/stop/line", "already the input /inputs/start");
-    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"estop": {"device": "pins", "line": 4, "active": "lo"}}, )"),
-                       "/inputs/estop/active", "\"high\" or \"low\"");
-    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"go": {"device": "pins", "line": 4}}, )"),
-                       "/inputs/go", "unknown field");
+    expect_rig_problem(
+        rig_with(bus, outputs,
+                 R"("inputs": {"start": {"device": "pins", "line": 4}, "stop": {"device": "pins", "line": 4}}, )"),
+        "/inputs/stop/line", "already the input /inputs/start");
+    expect_rig_problem(
+        rig_with(bus, outputs, R"("inputs": {"estop": {"device": "pins", "line": 4, "active": "lo"}}, )"),
+        "/inputs/estop/active", "\"high\" or \"low\"");
+    expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"go": {"device": "pins", "line": 4}}, )"), "/inputs/go",
+                       "unknown field");
     expect_rig_problem(rig_with(bus, outputs, R"("inputs": {"start": {"device": "nowhere", "line": 4}}, )"),
                        "/inputs/start/device", "unknown device");
 }

@@ -10,9 +10,9 @@
 #include "kr/formats/show/show_loader.hpp"
 
 namespace {
-using kr::show::show_load_result;
 using kr::show::load_show_file;
 using kr::show::load_show_text;
+using kr::show::show_load_result;
 
 const std::string examples = KR_EXAMPLES_DIR;
 
@@ -56,8 +56,8 @@ TEST(ShowFiles, MalformedJsonGivesLineAndColumn) {
 
 TEST(ShowFiles, PositionsPointAtTheValue) {
     const show_load_result r = load("{\"keyrig\": 1, \"channels\": [{\"name\": \"c\", \"type\": \"scalar\",\n"
-                               "  \"keys\": [{\"t\": 0, \"v\": 1},\n"
-                               "           {\"t\": \"soon\", \"v\": 2}]}]}");
+                                    "  \"keys\": [{\"t\": 0, \"v\": 1},\n"
+                                    "           {\"t\": \"soon\", \"v\": 2}]}]}");
     expect_problem(r, "/channels/0/keys/1/t", "must be a number, found a string");
     EXPECT_EQ(r.problems[0].where.line, 3);
     EXPECT_EQ(r.problems[0].where.column, 18);
@@ -73,10 +73,11 @@ TEST(ShowFiles, WrongTypes) {
 }
 
 TEST(ShowFiles, UnknownFieldSuggestsTheNearestName) {
-    const show_load_result r = load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "intrep": "step", "keys": [{"t": 0, "v": 1}]}]})");
+    const show_load_result r = load(
+        R"({"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "intrep": "step", "keys": [{"t": 0, "v": 1}]}]})");
     expect_problem(r, "/channels/0/intrep", "unknown field \"intrep\" (did you mean \"interp\"?)");
-    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "value": 1, "v": 1}])")), "/channels/0/keys/0/value",
-                   "unknown field \"value\"");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 0, "value": 1, "v": 1}])")),
+                   "/channels/0/keys/0/value", "unknown field \"value\"");
 }
 
 TEST(ShowFiles, MissingTimeOrValue) {
@@ -86,13 +87,13 @@ TEST(ShowFiles, MissingTimeOrValue) {
 }
 
 TEST(ShowFiles, NonIncreasingTimes) {
-    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 0.5, "v": 2}])")), "/channels/0/keys/1/t",
-                   "must increase strictly");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 0.5, "v": 2}])")),
+                   "/channels/0/keys/1/t", "must increase strictly");
 }
 
 TEST(ShowFiles, DuplicateTimes) {
-    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 1, "v": 2}])")), "/channels/0/keys/1/t",
-                   "repeats the previous key's 1");
+    expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 1, "v": 2}])")),
+                   "/channels/0/keys/1/t", "repeats the previous key's 1");
     expect_problem(load(show_with(R"("type": "scalar")", R"([{"t": 1, "v": 1}, {"t": 1.0000001, "v": 2}])")),
                    "/channels/0/keys/1/t", "at least 1 µs apart");
 }
@@ -128,17 +129,20 @@ TEST(ShowFiles, DuplicateMemberNames) {
 }
 
 TEST(ShowFiles, ZeroNormQuaternion) {
-    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [0, 0, 0, 0]}])")), "/channels/0/keys/0/q", "zero norm");
+    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [0, 0, 0, 0]}])")), "/channels/0/keys/0/q",
+                   "zero norm");
     expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "axis_angle": {"axis": [0, 0, 0], "deg": 10}}])")),
                    "/channels/0/keys/0/axis_angle/axis", "must not be zero");
 }
 
 TEST(ShowFiles, UnknownInterpAndEaseNames) {
-    expect_problem(load(show_with(R"("type": "scalar", "interp": "lienar")", R"([{"t": 0, "v": 1}])")), "/channels/0/interp",
-                   "unknown interp for a scalar channel \"lienar\" (did you mean \"linear\"?)");
-    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1, "ease": {"type": "bounse"}}])")),
-                   "/channels/0/keys/0/ease/type", "unknown ease type \"bounse\" (did you mean \"bounce\"?)");
-    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1, "ease": {"type": "back", "mode": "inout"}}])")),
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "lienar")", R"([{"t": 0, "v": 1}])")),
+                   "/channels/0/interp", "unknown interp for a scalar channel \"lienar\" (did you mean \"linear\"?)");
+    expect_problem(
+        load(show_with(R"("type": "scalar", "interp": "ease")", R"([{"t": 0, "v": 1, "ease": {"type": "bounse"}}])")),
+        "/channels/0/keys/0/ease/type", "unknown ease type \"bounse\" (did you mean \"bounce\"?)");
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "ease")",
+                                  R"([{"t": 0, "v": 1, "ease": {"type": "back", "mode": "inout"}}])")),
                    "/channels/0/keys/0/ease/mode", "unknown ease mode \"inout\"");
     expect_problem(load(show_with(R"("type": "quat", "interp": "linear")", R"([{"t": 0, "q": [1, 0, 0, 0]}])")),
                    "/channels/0/interp", "unknown interp for a quat channel");
@@ -154,8 +158,9 @@ TEST(ShowFiles, BezierHandlesOnAQuatChannel) {
 }
 
 TEST(ShowFiles, HandlesPointingTheWrongWay) {
-    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier")", R"([{"t": 0, "v": 1, "out": [-0.2, 0]}])")),
-                   "/channels/0/keys/0/out/0", "dt must be ≥ 0");
+    expect_problem(
+        load(show_with(R"("type": "scalar", "interp": "bezier")", R"([{"t": 0, "v": 1, "out": [-0.2, 0]}])")),
+        "/channels/0/keys/0/out/0", "dt must be ≥ 0");
     expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier")", R"([{"t": 0, "v": 1, "in": [0.2, 0]}])")),
                    "/channels/0/keys/0/in/0", "dt must be ≤ 0");
 }
@@ -168,26 +173,31 @@ TEST(ShowFiles, BezierNBeyondItsLimit) {
     keys += "]";
     expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier_n")", keys)), "/channels/0/keys",
                    "2 to 64 keys (its control points), found 65");
-    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier_n")", R"([{"t": 0, "v": 1}, {"t": 1, "v": 1, "interp": "step"}])")),
+    expect_problem(load(show_with(R"("type": "scalar", "interp": "bezier_n")",
+                                  R"([{"t": 0, "v": 1}, {"t": 1, "v": 1, "interp": "step"}])")),
                    "/channels/0/keys/1/interp", "take no interp");
 }
 
 TEST(ShowFiles, RotationForms) {
-    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [1, 0, 0, 0], "euler": {"order": "XYZ", "deg": [0, 0, 0]}}])")),
+    expect_problem(load(show_with(R"("type": "quat")",
+                                  R"([{"t": 0, "q": [1, 0, 0, 0], "euler": {"order": "XYZ", "deg": [0, 0, 0]}}])")),
                    "/channels/0/keys/0", "only one of");
     expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "euler": {"order": "XYW", "deg": [0, 0, 0]}}])")),
                    "/channels/0/keys/0/euler/order", "unknown Euler order");
-    expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "euler": {"order": "XYZ", "deg": [0, 0, 0], "rad": [0, 0, 0]}}])")),
+    expect_problem(load(show_with(R"("type": "quat")",
+                                  R"([{"t": 0, "euler": {"order": "XYZ", "deg": [0, 0, 0], "rad": [0, 0, 0]}}])")),
                    "/channels/0/keys/0/euler", "exactly one of \"deg\" and \"rad\"");
 }
 
 TEST(ShowFiles, VersionAndTopLevel) {
     expect_problem(load(R"({"keyrig": 2, "channels": []})"), "/keyrig", "must be 1");
-    expect_problem(load(R"({"channels": [{"name": "c", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]})"), "", "missing \"keyrig\"");
+    expect_problem(load(R"({"channels": [{"name": "c", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]})"), "",
+                   "missing \"keyrig\"");
 }
 
 TEST(ShowFiles, EveryProblemIsReportedNotJustTheFirst) {
-    const show_load_result r = load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": "a"}, {"t": -1, "v": 1}, {"t": 2, "vv": 1}])"));
+    const show_load_result r =
+        load(show_with(R"("type": "scalar")", R"([{"t": 0, "v": "a"}, {"t": -1, "v": 1}, {"t": 2, "vv": 1}])"));
     EXPECT_GE(r.problems.size(), 3u);
 }
 
@@ -207,8 +217,9 @@ double sample(const kr::show::show_model& show, double seconds) {
 }
 
 TEST(AutoHandles, MonotoneKeysNeverOvershoot) {
-    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
-                                        R"([{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 1.5, "v": 30}, {"t": 3, "v": 31}, {"t": 3.2, "v": 80}])"));
+    const auto show = load_ok(show_with(
+        R"("type": "scalar", "interp": "bezier")",
+        R"([{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 1.5, "v": 30}, {"t": 3, "v": 31}, {"t": 3.2, "v": 80}])"));
     const auto& keys = show.channels[0].keys;
     for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
         double previous = keys[i].v[0];
@@ -224,8 +235,9 @@ TEST(AutoHandles, MonotoneKeysNeverOvershoot) {
 }
 
 TEST(AutoHandles, FlatAtExtremesAndAtTheEnds) {
-    const auto show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
-                                        R"([{"t": 0, "v": 5}, {"t": 1, "v": 20}, {"t": 2, "v": 0}, {"t": 4, "v": 0}])"));
+    const auto show =
+        load_ok(show_with(R"("type": "scalar", "interp": "bezier")",
+                          R"([{"t": 0, "v": 5}, {"t": 1, "v": 20}, {"t": 2, "v": 0}, {"t": 4, "v": 0}])"));
     const auto& keys = show.channels[0].keys;
     for (const auto& k : keys) {
         if (&k == &keys[0] || &k == &keys[1] || &k == &keys.back()) {
@@ -265,7 +277,8 @@ TEST(AutoHandles, GivenHandlesAreKept) {
 
 class ShowFilesOnDisk : public ::testing::Test {
 protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("keyrig-loader-test-" + std::to_string(::getpid()));
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("keyrig-loader-test-" + std::to_string(::getpid()));
     void SetUp() override { std::filesystem::create_directories(dir); }
     void TearDown() override { std::filesystem::remove_all(dir); }
 };
@@ -329,8 +342,10 @@ TEST(ShowExtrapolation, LinearFollowsEachEndKeysInterpolation) {
     // lin: slope 10/s before the first key, −6/s after the last. bez: along the first key's in
     // handle (−2 over −0.5 s: 4/s) and the last key's out handle (3 over 0.4 s: 7.5/s). stp:
     // holds. held (no "extrapolate"): holds.
-    const std::vector<std::pair<double, std::vector<double>>> expected = {
-        {0.0, {-10, 5 - 4, 7, 0}}, {-2.5, {-35, 5 - 14, 7, 0}}, {4.5, {4 - 9, 8 + 18.75, 9, 10}}, {2.5, {7, 8 + 3.75, 9, 10}}};
+    const std::vector<std::pair<double, std::vector<double>>> expected = {{0.0, {-10, 5 - 4, 7, 0}},
+                                                                          {-2.5, {-35, 5 - 14, 7, 0}},
+                                                                          {4.5, {4 - 9, 8 + 18.75, 9, 10}},
+                                                                          {2.5, {7, 8 + 3.75, 9, 10}}};
     for (const auto& [t, values] : expected) {
         const auto d = sample_all<double>(*r.show, t);
         const auto f = sample_all<float>(*r.show, t);
@@ -346,10 +361,10 @@ TEST(ShowExtrapolation, LinearFollowsEachEndKeysInterpolation) {
 TEST(ShowExtrapolation, OnlyForScalarChannelsAndNamedValues) {
     expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "vec3", "extrapolate": "linear",
                     "keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [1, 1, 1]}]}]})"),
-                 "/channels/0/extrapolate", "for scalar channels");
+                   "/channels/0/extrapolate", "for scalar channels");
     expect_problem(load(R"({"keyrig": 1, "channels": [{"name": "c", "type": "scalar", "extrapolate": "cyclic",
                     "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}]})"),
-                 "/channels/0/extrapolate", "unknown extrapolation \"cyclic\"");
+                   "/channels/0/extrapolate", "unknown extrapolation \"cyclic\"");
 }
 
 } // namespace
@@ -393,14 +408,16 @@ TEST(ShowComponents, TheComponentsAreFourScalarChannelsInARowJustBefore) {
     auto show = [](const std::string& channels) { return R"({"keyrig": 1, "channels": [)" + channels + "]}"; };
     expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "z", "y"]})")),
                    "/channels/4/components/2", "not the channel after \"x\"");
-    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "nope"]})")),
-                   "/channels/4/components/3", "no channel \"nope\" before this one");
+    expect_problem(
+        load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "nope"]})")),
+        "/channels/4/components/3", "no channel \"nope\" before this one");
     expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "vec3", "components": ["w", "x", "y", "z"]})")),
                    "/channels/4/type", "must have \"type\": \"quat\"");
     expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y"]})")),
                    "/channels/4/components", "four scalar channels");
-    expect_problem(load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "z"], "keys": []})")),
-                   "/channels/4/keys", "unknown field");
+    expect_problem(
+        load(show(w + x + y + z + R"({"name": "q", "type": "quat", "components": ["w", "x", "y", "z"], "keys": []})")),
+        "/channels/4/keys", "unknown field");
 }
 
 } // namespace

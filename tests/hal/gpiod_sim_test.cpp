@@ -94,7 +94,8 @@ TEST(GpiodOnGpioSim, DebounceIgnoresBounces) {
 TEST(GpiodOnGpioSim, MissingChipOrLineIsAClearError) {
     auto chip = output_bank::open("gpiochip7", {0});
     EXPECT_FALSE(chip.bank);
-    EXPECT_NE(chip.message.find("cannot open GPIO chip \"gpiochip7\": no such chip"), std::string::npos) << chip.message;
+    EXPECT_NE(chip.message.find("cannot open GPIO chip \"gpiochip7\": no such chip"), std::string::npos)
+        << chip.message;
     auto line = output_bank::open("gpiochip0", {40});
     EXPECT_FALSE(line.bank);
     EXPECT_NE(line.message.find("there is no line 40"), std::string::npos) << line.message;

@@ -75,7 +75,7 @@ TEST(Mailbox, ConcurrentProducerAndConsumerNeverTearOrGoBack) {
     consumer.join();
     EXPECT_FALSE(torn);
     EXPECT_FALSE(backwards);
-    EXPECT_EQ(last, frames); // the newest frame always arrives
+    EXPECT_EQ(last, frames);                // the newest frame always arrives
     EXPECT_EQ(taken + m.dropped(), frames); // every frame is either taken or counted as dropped
 }
 

@@ -5,8 +5,8 @@
 
 #include <limits>
 
-#include "kr/hal/register_format.hpp"
 #include "kr/hal/modbus/request_batching.hpp"
+#include "kr/hal/register_format.hpp"
 
 namespace {
 using namespace kr::hal::modbus;
@@ -21,7 +21,8 @@ TEST(RegisterFormat, SixteenBitRoundsAndSaturates) {
     EXPECT_EQ(encode(-1, register_format::s16, word_order::high_first).word[0], 0xFFFF);
     EXPECT_EQ(encode(-32768.4, register_format::s16, word_order::high_first).word[0], 0x8000);
     EXPECT_EQ(encode(-2.5, register_format::s16, word_order::high_first).word[0], 0xFFFD); // −3
-    EXPECT_EQ(encode(std::numeric_limits<double>::quiet_NaN(), register_format::u16, word_order::high_first).word[0], 0);
+    EXPECT_EQ(encode(std::numeric_limits<double>::quiet_NaN(), register_format::u16, word_order::high_first).word[0],
+              0);
     EXPECT_EQ(encode(1, register_format::u16, word_order::high_first).count, 1);
 }
 

@@ -118,8 +118,9 @@ std::vector<logged_write> read_log(const std::filesystem::path& path) {
 
 class ModbusTcp : public ::testing::Test {
 protected:
-    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("keyrig-modbus-" + std::to_string(getpid()) + "-" +
-                                                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("keyrig-modbus-" + std::to_string(getpid()) + "-" +
+                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::path log = dir / "slave.jsonl";
     int port = free_port();
 
@@ -130,8 +131,8 @@ protected:
     void TearDown() override { std::filesystem::remove_all(dir); }
 
     std::unique_ptr<child_process> start_slave(std::vector<std::string> extra = {}) {
-        std::vector<std::string> argv = {"/usr/bin/python3", slave_script, "--tcp", std::to_string(port), "--unit", "1",
-                                         "--log", log.string()};
+        std::vector<std::string> argv = {"/usr/bin/python3", slave_script, "--tcp", std::to_string(port),
+                                         "--unit",           "1",          "--log", log.string()};
         argv.insert(argv.end(), extra.begin(), extra.end());
         auto p = std::make_unique<child_process>(argv);
         EXPECT_TRUE(wait_for([&] { return port_accepts(port); }, 10s)) << "the pymodbus slave did not start";
@@ -281,7 +282,8 @@ TEST_F(ModbusTcp, SlaveKilledAndRestartedMidRun) {
     const auto longest_while_down = publish_for(400ms);
     slave = start_slave(); // back on the same port
     publish_for(600ms);
-    ASSERT_TRUE(wait_for([&] { return out.counters().written + out.counters().dropped() == out.counters().published; }, 5s));
+    ASSERT_TRUE(
+        wait_for([&] { return out.counters().written + out.counters().dropped() == out.counters().published; }, 5s));
     out.stop();
     const output_counters c = out.counters();
     expect_all_accounted(c);

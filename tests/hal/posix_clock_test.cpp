@@ -13,7 +13,8 @@ TEST(PosixClock, MatchesClockMonotonic) {
     timespec ts{};
     clock_gettime(CLOCK_MONOTONIC, &ts);
     const auto system = static_cast<kr::core::micros>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-    EXPECT_NEAR(static_cast<double>(static_cast<const kr::hal::monotonic_clock&>(c).now()), static_cast<double>(system), 1e5);
+    EXPECT_NEAR(static_cast<double>(static_cast<const kr::hal::monotonic_clock&>(c).now()), static_cast<double>(system),
+                1e5);
 }
 
 TEST(PosixClock, SleepUntilAnAbsoluteDeadline) {

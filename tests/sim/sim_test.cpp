@@ -3,15 +3,15 @@
 // a servo cannot keep up exactly where the physics says, and the files a person reads.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "kr/sim/actuator_models.hpp"
-#include "kr/sim/report.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
+#include "kr/sim/actuator_models.hpp"
+#include "kr/sim/report.hpp"
 #include "kr/sim/sim_run.hpp"
 
 namespace {
@@ -136,7 +136,8 @@ const char* ramp_show = R"({"keyrig": 1, "name": "ramp", "channels": [
   {"name": "arm", "type": "scalar", "interp": "linear", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 100}]}]})";
 std::string modbus_rig(const std::string& sim_settings, const std::string& policy = "continue") {
     return R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "board", "type": "modbus-tcp", "host": "127.0.0.1",
-      "timeout_ms": 40, "fault_after_ms": 200, "on_fault": ")" + policy + R"(", "sim": )" + sim_settings + R"(}],
+      "timeout_ms": 40, "fault_after_ms": 200, "on_fault": ")" +
+           policy + R"(", "sim": )" + sim_settings + R"(}],
       "outputs": [{"channel": "arm", "device": "board", "register": 7, "map": {"in": [0, 100], "out": [0, 10000]}}]})";
 }
 
@@ -199,7 +200,8 @@ TEST(SimModbus, ADisconnectedSlaveIsLostAndFoundAgain) {
     const sim::sim_result& r = b.result;
     for (std::size_t i = 0; i < b.ticks.size(); ++i) {
         const double t = static_cast<double>(b.ticks[i]) / 100;
-        EXPECT_FALSE(t >= 0.5 && t < 1.0) << "nothing reaches the slave while the link is down (tick " << b.ticks[i] << ")";
+        EXPECT_FALSE(t >= 0.5 && t < 1.0)
+            << "nothing reaches the slave while the link is down (tick " << b.ticks[i] << ")";
     }
     EXPECT_TRUE(std::any_of(b.ticks.begin(), b.ticks.end(), [](std::int64_t k) { return k > 110; }))
         << "the worker reconnects after the window";

@@ -20,7 +20,9 @@ struct sweep_result {
 };
 
 template <typename Real>
-constexpr Real abs_real(Real v) { return v < 0 ? -v : v; }
+constexpr Real abs_real(Real v) {
+    return v < 0 ? -v : v;
+}
 
 /// Runs f over raw inputs lo, lo + stride, … ≤ hi and compares with ref (in Real).
 template <int Frac, typename Real, typename F, typename Ref>
@@ -68,8 +70,8 @@ sweep_result sweep_binary(Rng& rng, std::uint64_t n, F f, Ref ref) {
     // Axes, diagonals and their neighbours, where octant logic changes branch.
     const std::int32_t mags[] = {1, 2, 3, 1000, 65536, 1 << 20, INT32_MAX};
     for (std::int32_t m : mags) {
-        const std::int32_t pts[][2] = {{0, m}, {m, 0}, {0, -m}, {-m, 0}, {m, m}, {-m, m}, {m, -m},
-                                       {-m, -m}, {m, m - 1}, {m - 1, m}, {-m, -(m - 1)}};
+        const std::int32_t pts[][2] = {{0, m},  {m, 0},   {0, -m},    {-m, 0},    {m, m},        {-m, m},
+                                       {m, -m}, {-m, -m}, {m, m - 1}, {m - 1, m}, {-m, -(m - 1)}};
         for (const auto& p : pts) {
             check(p[0], p[1]);
         }

@@ -25,8 +25,8 @@ struct mixed_clip {
     mixed_clip() {
         using core::from_double;
         using core::interp;
-        const core::interp scalar_modes[] = {interp::linear, interp::bezier, interp::step, interp::catmull_rom,
-                                             interp::ease, interp::nearest, interp::bezier, interp::linear};
+        const core::interp scalar_modes[] = {interp::linear, interp::bezier,  interp::step,   interp::catmull_rom,
+                                             interp::ease,   interp::nearest, interp::bezier, interp::linear};
         // Track 0: 8 scalar keys with mixed segment modes; track 1: 6 keys as one bezier_n curve.
         const double t0[] = {0.0, 0.4, 0.7, 1.5, 2.0, 2.6, 3.1, 4.0};
         const double v0[] = {0, 25, -10, 40, 5, 30, -20, 10};
@@ -47,8 +47,8 @@ struct mixed_clip {
             k.t = core::micros_from_seconds(0.5 + 0.6 * i);
             k.v = from_double<V>(i % 2 ? 12.0 : -7.0);
         }
-        const core::interp vec_modes[] = {interp::catmull_rom, interp::linear, interp::ease, interp::step,
-                                          interp::catmull_rom, interp::linear};
+        const core::interp vec_modes[] = {interp::catmull_rom, interp::linear,      interp::ease,
+                                          interp::step,        interp::catmull_rom, interp::linear};
         for (unsigned i = 0; i < vec3_count; ++i) {
             auto& k = vec3s[i];
             k.t = core::micros_from_seconds(0.3 * i * i);
@@ -56,10 +56,10 @@ struct mixed_clip {
             k.mode = vec_modes[i];
             k.ease.type = core::ease_type::cubic;
         }
-        const core::interp quat_modes[] = {interp::slerp, interp::catmull_rom, interp::nlerp, interp::catmull_rom,
-                                           interp::step, interp::slerp};
-        const double axes[][4] = {{1, 0, 0, 0}, {0.9, 0.1, 0.3, -0.2}, {0.2, 0.9, -0.1, 0.3}, {-0.5, 0.5, 0.5, 0.5},
-                                  {0.7, 0, 0.7, 0.1}, {0.95, -0.3, 0, 0}};
+        const core::interp quat_modes[] = {interp::slerp,       interp::catmull_rom, interp::nlerp,
+                                           interp::catmull_rom, interp::step,        interp::slerp};
+        const double axes[][4] = {{1, 0, 0, 0},          {0.9, 0.1, 0.3, -0.2}, {0.2, 0.9, -0.1, 0.3},
+                                  {-0.5, 0.5, 0.5, 0.5}, {0.7, 0, 0.7, 0.1},    {0.95, -0.3, 0, 0}};
         for (unsigned i = 0; i < quat_count; ++i) {
             auto& k = quats[i];
             k.t = core::micros_from_seconds(0.7 * i);

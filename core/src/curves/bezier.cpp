@@ -265,8 +265,8 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
         return one;
     }
     if constexpr (!is_fixed_v<U>) {
-        return solve_fast(seg.fast, s, [](const inverse_guess<U>& g) { return g.u - g.err * g.inv_slope; },
-                          [](U u) { return u; });
+        return solve_fast(
+            seg.fast, s, [](const inverse_guess<U>& g) { return g.u - g.err * g.inv_slope; }, [](U u) { return u; });
     } else {
         const U tol = solve_tolerance<U>();
         const x_curve<U> x{seg.x1, seg.x2};
@@ -341,10 +341,10 @@ V sample_bezier(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
     }
 }
 
-#define KR_INSTANTIATE(V)                                                                          \
-    template bezier_segment<V> make_bezier_segment(micros, V, micros, V, micros, V, micros, V) noexcept; \
-    template unit_t<V> solve_bezier_u(const bezier_segment<V>&, unit_t<V>) noexcept;              \
-    template V bezier_y(const bezier_segment<V>&, unit_t<V>) noexcept;                            \
+#define KR_INSTANTIATE(V)                                                                                              \
+    template bezier_segment<V> make_bezier_segment(micros, V, micros, V, micros, V, micros, V) noexcept;               \
+    template unit_t<V> solve_bezier_u(const bezier_segment<V>&, unit_t<V>) noexcept;                                   \
+    template V bezier_y(const bezier_segment<V>&, unit_t<V>) noexcept;                                                 \
     template V sample_bezier(const bezier_segment<V>&, unit_t<V>) noexcept;
 KR_INSTANTIATE(float)
 KR_INSTANTIATE(double)

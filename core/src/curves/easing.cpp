@@ -154,8 +154,8 @@ unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<
     } else if (spec.mode == ease_mode::in_out) {
         x = s - r; // 2s − 1
     }
-    U f = one;  // Blender's f: the swing's scale
-    U shift;    // Blender's s, relative
+    U f = one;   // Blender's f: the swing's scale
+    U shift;     // Blender's s, relative
     U amp = one; // the amplitude over the change (signed)
     if (a < one) {
         shift = p * from_double<U>(0.25);

@@ -86,8 +86,8 @@ quat<U> slerp_time(quat<U> a, quat<U> b, micros num, micros den) noexcept {
 }
 
 template <typename U>
-quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
-                         micros t3, micros t) noexcept {
+quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2, micros t3,
+                         micros t) noexcept {
     const quat<U> a1 = slerp_time(q0, q1, t - t0, t1 - t0);
     const quat<U> a2 = slerp_time(q1, q2, t - t1, t2 - t1);
     const quat<U> a3 = slerp_time(q2, q3, t - t2, t3 - t2);
@@ -96,13 +96,13 @@ quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros 
     return normalized(slerp_time(b1, b2, t - t1, t2 - t1));
 }
 
-#define KR_INSTANTIATE(U)                                                                          \
-    template slerp_arc<U> make_slerp_arc(quat<U>, quat<U>) noexcept;                              \
-    template quat<U> slerp(quat<U>, quat<U>, const slerp_arc<U>&, U) noexcept;                    \
-    template quat<U> slerp(quat<U>, quat<U>, U) noexcept;                                         \
-    template quat<U> nlerp(quat<U>, quat<U>, U) noexcept;                                         \
-    template quat<U> slerp_time(quat<U>, quat<U>, micros, micros) noexcept;                       \
-    template quat<U> quat_catmull_rom(quat<U>, quat<U>, quat<U>, quat<U>, micros, micros, micros, micros, \
+#define KR_INSTANTIATE(U)                                                                                              \
+    template slerp_arc<U> make_slerp_arc(quat<U>, quat<U>) noexcept;                                                   \
+    template quat<U> slerp(quat<U>, quat<U>, const slerp_arc<U>&, U) noexcept;                                         \
+    template quat<U> slerp(quat<U>, quat<U>, U) noexcept;                                                              \
+    template quat<U> nlerp(quat<U>, quat<U>, U) noexcept;                                                              \
+    template quat<U> slerp_time(quat<U>, quat<U>, micros, micros) noexcept;                                            \
+    template quat<U> quat_catmull_rom(quat<U>, quat<U>, quat<U>, quat<U>, micros, micros, micros, micros,              \
                                       micros) noexcept;
 KR_INSTANTIATE(float)
 KR_INSTANTIATE(double)

@@ -29,8 +29,8 @@ axis_angle<T> to_axis_angle(quat<T> q) noexcept {
     return {{v.x / vn, v.y / vn, v.z / vn}, T(2) * atan2(vn, q.w)};
 }
 
-#define KR_INSTANTIATE(T)                                                                          \
-    template quat<T> from_axis_angle(vec3<T>, T) noexcept;                                         \
+#define KR_INSTANTIATE(T)                                                                                              \
+    template quat<T> from_axis_angle(vec3<T>, T) noexcept;                                                             \
     template axis_angle<T> to_axis_angle(quat<T>) noexcept;
 KR_FOR_EACH_GEOMETRY_SCALAR(KR_INSTANTIATE)
 #undef KR_INSTANTIATE

@@ -88,8 +88,7 @@ bool parse_euler_order(const char* text, euler_order& out) noexcept {
 template <typename T>
 quat<T> from_euler(euler_order order, vec3<T> angles) noexcept {
     const euler_axes ax = axes_of(order);
-    return about_axis(ax.first, angles.x) * about_axis(ax.second, angles.y) *
-           about_axis(ax.third, angles.z);
+    return about_axis(ax.first, angles.x) * about_axis(ax.second, angles.y) * about_axis(ax.third, angles.z);
 }
 
 template <typename T>
@@ -135,9 +134,9 @@ vec3<T> to_euler(quat<T> q, euler_order order) noexcept {
     return to_euler(to_matrix(q), order);
 }
 
-#define KR_INSTANTIATE(T)                                                                          \
-    template quat<T> from_euler(euler_order, vec3<T>) noexcept;                                    \
-    template vec3<T> to_euler(const mat3<T>&, euler_order) noexcept;                               \
+#define KR_INSTANTIATE(T)                                                                                              \
+    template quat<T> from_euler(euler_order, vec3<T>) noexcept;                                                        \
+    template vec3<T> to_euler(const mat3<T>&, euler_order) noexcept;                                                   \
     template vec3<T> to_euler(quat<T>, euler_order) noexcept;
 KR_FOR_EACH_GEOMETRY_SCALAR(KR_INSTANTIATE)
 #undef KR_INSTANTIATE

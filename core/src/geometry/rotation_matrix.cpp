@@ -43,26 +43,22 @@ quat<T> to_quat(const mat3<T>& r) noexcept {
     quat<T> out;
     if (w2 >= x2 && w2 >= y2 && w2 >= z2) {
         const T w = sqrt(w2);
-        out = {w, q * (r.m[2][1] - r.m[1][2]) / w, q * (r.m[0][2] - r.m[2][0]) / w,
-               q * (r.m[1][0] - r.m[0][1]) / w};
+        out = {w, q * (r.m[2][1] - r.m[1][2]) / w, q * (r.m[0][2] - r.m[2][0]) / w, q * (r.m[1][0] - r.m[0][1]) / w};
     } else if (x2 >= y2 && x2 >= z2) {
         const T x = sqrt(x2);
-        out = {q * (r.m[2][1] - r.m[1][2]) / x, x, q * (r.m[0][1] + r.m[1][0]) / x,
-               q * (r.m[0][2] + r.m[2][0]) / x};
+        out = {q * (r.m[2][1] - r.m[1][2]) / x, x, q * (r.m[0][1] + r.m[1][0]) / x, q * (r.m[0][2] + r.m[2][0]) / x};
     } else if (y2 >= z2) {
         const T y = sqrt(y2);
-        out = {q * (r.m[0][2] - r.m[2][0]) / y, q * (r.m[0][1] + r.m[1][0]) / y, y,
-               q * (r.m[1][2] + r.m[2][1]) / y};
+        out = {q * (r.m[0][2] - r.m[2][0]) / y, q * (r.m[0][1] + r.m[1][0]) / y, y, q * (r.m[1][2] + r.m[2][1]) / y};
     } else {
         const T z = sqrt(z2);
-        out = {q * (r.m[1][0] - r.m[0][1]) / z, q * (r.m[0][2] + r.m[2][0]) / z,
-               q * (r.m[1][2] + r.m[2][1]) / z, z};
+        out = {q * (r.m[1][0] - r.m[0][1]) / z, q * (r.m[0][2] + r.m[2][0]) / z, q * (r.m[1][2] + r.m[2][1]) / z, z};
     }
     return canonical(normalized(out));
 }
 
-#define KR_INSTANTIATE(T)                                                                          \
-    template mat3<T> to_matrix(quat<T>) noexcept;                                                  \
+#define KR_INSTANTIATE(T)                                                                                              \
+    template mat3<T> to_matrix(quat<T>) noexcept;                                                                      \
     template quat<T> to_quat(const mat3<T>&) noexcept;
 KR_FOR_EACH_GEOMETRY_SCALAR(KR_INSTANTIATE)
 #undef KR_INSTANTIATE

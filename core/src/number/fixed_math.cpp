@@ -43,11 +43,9 @@ struct sin_cos_q31 {
 sin_cos_q31 sin_cos_of_raw(int32_t raw, int frac) {
     // Quadrant n = round(x · 2/π); an error of one in n only widens |r| slightly past π/4,
     // where the polynomials are still far more accurate than 2^−31.
-    const int64_t n = (static_cast<int64_t>(raw) * two_over_pi_q32 + (int64_t{1} << (frac + 31))) >>
-                      (frac + 32);
+    const int64_t n = (static_cast<int64_t>(raw) * two_over_pi_q32 + (int64_t{1} << (frac + 31))) >> (frac + 32);
     // r = x − n·π/2 in units of 2^−(frac+30): x is exact there, π/2 carries 30 extra bits.
-    const int64_t half_pi = static_cast<int64_t>(
-        (pi_over_2_q62 + (uint64_t{1} << (31 - frac))) >> (32 - frac));
+    const int64_t half_pi = static_cast<int64_t>((pi_over_2_q62 + (uint64_t{1} << (31 - frac))) >> (32 - frac));
     const int64_t r_wide = (static_cast<int64_t>(raw) << 30) - n * half_pi;
     const int64_t r = shift_round(r_wide, frac - 1); // Q31
     const int64_t z = mul_q31(r, r);
@@ -113,9 +111,7 @@ int64_t atan_first_octant_q31(uint32_t num, uint32_t den) {
     return pi_over_4_q31 - atan_poly_q31(ratio_q31(diff, sum));
 }
 
-constexpr uint32_t magnitude(int64_t v) {
-    return static_cast<uint32_t>(v < 0 ? -v : v);
-}
+constexpr uint32_t magnitude(int64_t v) { return static_cast<uint32_t>(v < 0 ? -v : v); }
 
 // atan2 of two values on the same scale, |y|, |x| <= 2^32 − 1; result in Q31, (−π, π].
 int64_t atan2_q31(int64_t y, int64_t x) {
@@ -171,8 +167,8 @@ int64_t exp2_fraction_q31(int64_t f) {
     // e^y with y = f·ln 2 ≤ 0.694, Taylor to y^12: 1 + y(1 + y/2(1 + y/3(…))), written with the
     // coefficients 1/k! so each step is one multiply-add.
     const int64_t y = mul_q31(f, ln2_q31);
-    constexpr int64_t inv_factorial[] = {1073741824, 357913941, 89478485, 17895697, 2982616,
-                                         426088,     53261,     5918,     592,      54,     4};
+    constexpr int64_t inv_factorial[] = {1073741824, 357913941, 89478485, 17895697, 2982616, 426088,
+                                         53261,      5918,      592,      54,       4};
     int64_t h = inv_factorial[10];
     for (int k = 9; k >= 0; --k) {
         h = inv_factorial[k] + mul_q31(y, h);
@@ -273,16 +269,16 @@ fixed<Frac> asin(fixed<Frac> x) noexcept {
     return from_q31<Frac>(atan2_q31(x_q31, sqrt_one_minus_square_q31<Frac>(raw)));
 }
 
-#define KR_INSTANTIATE_FIXED_MATH(F)                                                               \
-    template fixed<F> sqrt(fixed<F>) noexcept;                                                     \
-    template fixed<F> sin(fixed<F>) noexcept;                                                      \
-    template fixed<F> cos(fixed<F>) noexcept;                                                      \
-    template fixed<F> atan2(fixed<F>, fixed<F>) noexcept;                                          \
-    template fixed<F> acos(fixed<F>) noexcept;                                                     \
-    template fixed<F> asin(fixed<F>) noexcept;                                                     \
-    template fixed<F> exp2(fixed<F>) noexcept;                                                     \
-    template fixed<F> hypot(fixed<F>, fixed<F>) noexcept;                                          \
-    template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>) noexcept;                                \
+#define KR_INSTANTIATE_FIXED_MATH(F)                                                                                   \
+    template fixed<F> sqrt(fixed<F>) noexcept;                                                                         \
+    template fixed<F> sin(fixed<F>) noexcept;                                                                          \
+    template fixed<F> cos(fixed<F>) noexcept;                                                                          \
+    template fixed<F> atan2(fixed<F>, fixed<F>) noexcept;                                                              \
+    template fixed<F> acos(fixed<F>) noexcept;                                                                         \
+    template fixed<F> asin(fixed<F>) noexcept;                                                                         \
+    template fixed<F> exp2(fixed<F>) noexcept;                                                                         \
+    template fixed<F> hypot(fixed<F>, fixed<F>) noexcept;                                                              \
+    template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>) noexcept;                                                    \
     template fixed<F> hypot(fixed<F>, fixed<F>, fixed<F>, fixed<F>) noexcept;
 
 KR_INSTANTIATE_FIXED_MATH(16)

@@ -122,8 +122,8 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
             return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
         }
     case interp::catmull_rom:
-        return catmull_rom_segment<P>(keys, i, t, [](const Key& key) { return key.v; },
-                                      [](P a, P b) { return mirror_point(a, b); });
+        return catmull_rom_segment<P>(
+            keys, i, t, [](const Key& key) { return key.v; }, [](P a, P b) { return mirror_point(a, b); });
     default: return lerp_time(k.v, k1.v, elapsed, span);
     }
 }
@@ -131,8 +131,8 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
 } // namespace
 
 template <typename V>
-V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes,
-                      interp channel_mode, micros t, track_cursor& cursor, extrapolation extend) noexcept {
+V sample_scalar_track(std::span<const scalar_key<V>> keys, std::span<const scalar_shape<V>> shapes, interp channel_mode,
+                      micros t, track_cursor& cursor, extrapolation extend) noexcept {
     KR_ASSERT(shapes.size() >= keys.size());
     return sample_point_track<V, V>(keys, shapes.data(), channel_mode, t, cursor, extend);
 }
@@ -162,8 +162,9 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
     case interp::nearest: return 2 * elapsed >= span ? k1.q : k.q;
     case interp::nlerp: return nlerp(k.q, k1.q, unit_ratio<U>(elapsed, span));
     case interp::catmull_rom:
-        return catmull_rom_segment<quat<U>>(keys, i, t, [](const quat_key<U>& key) { return key.q; },
-                                            [](quat<U> a, quat<U> b) { return mirror_rotation(a, b); });
+        return catmull_rom_segment<quat<U>>(
+            keys, i, t, [](const quat_key<U>& key) { return key.q; },
+            [](quat<U> a, quat<U> b) { return mirror_rotation(a, b); });
     default: return slerp(k.q, k1.q, k.arc, unit_ratio<U>(elapsed, span));
     }
 }
@@ -177,24 +178,23 @@ inline constexpr std::uint64_t fast_path_key_limit = (UINT32_MAX - 1) / sizeof(s
 // One channel of any type and mode: sample_clip's general path.
 template <typename V>
 void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cursor& cursor,
-                                      channel_sample<V>* sample) noexcept {
+                    channel_sample<V>* sample) noexcept {
     const track_desc& d = clip.tracks[c];
     switch (d.type) {
     case channel_type::scalar:
         sample[c].scalar = sample_scalar_track(clip.scalar_keys.subspan(d.first_key, d.key_count),
-                                               clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode,
-                                               t, cursor, d.extend);
+                                               clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode, t,
+                                               cursor, d.extend);
         // The licence for the fast path: a track whose segments all start at a key (not
         // bezier_n), that holds its last value, and whose keys were prepared as one range (its
         // last key marks the end, so the fast path never steps past it). Whether the current
         // segment is linear, the key's linear_span says.
-        cursor.fast_offset =
-            d.key_count > 0 && d.channel_mode != interp::bezier_n && d.extend == extrapolation::constant &&
-                    cursor.segment < d.key_count &&
-                    clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX &&
-                    std::uint64_t{d.first_key} + d.key_count <= fast_path_key_limit<V>
-                ? static_cast<std::uint32_t>((d.first_key + cursor.segment) * sizeof(scalar_key<V>))
-                : track_cursor::no_fast_path;
+        cursor.fast_offset = d.key_count > 0 && d.channel_mode != interp::bezier_n &&
+                                     d.extend == extrapolation::constant && cursor.segment < d.key_count &&
+                                     clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX &&
+                                     std::uint64_t{d.first_key} + d.key_count <= fast_path_key_limit<V>
+                                 ? static_cast<std::uint32_t>((d.first_key + cursor.segment) * sizeof(scalar_key<V>))
+                                 : track_cursor::no_fast_path;
         break;
     case channel_type::vec3:
         sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t, cursor);
@@ -288,11 +288,11 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     }
 }
 
-#define KR_INSTANTIATE(V)                                                                          \
-    template V sample_scalar_track(std::span<const scalar_key<V>>, std::span<const scalar_shape<V>>, interp,    \
-                                   micros, track_cursor&, extrapolation) noexcept;                 \
-    template vec3<V> sample_vec3_track(std::span<const vec3_key<V>>, interp, micros, track_cursor&) noexcept; \
-    template void sample_clip(const clip_view<V>&, micros, std::span<track_cursor>,                \
+#define KR_INSTANTIATE(V)                                                                                              \
+    template V sample_scalar_track(std::span<const scalar_key<V>>, std::span<const scalar_shape<V>>, interp, micros,   \
+                                   track_cursor&, extrapolation) noexcept;                                             \
+    template vec3<V> sample_vec3_track(std::span<const vec3_key<V>>, interp, micros, track_cursor&) noexcept;          \
+    template void sample_clip(const clip_view<V>&, micros, std::span<track_cursor>,                                    \
                               std::span<channel_sample<V>>) noexcept;
 KR_INSTANTIATE(float)
 KR_INSTANTIATE(double)

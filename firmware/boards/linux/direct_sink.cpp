@@ -2,7 +2,8 @@
 
 namespace kr::player {
 
-direct_sink::direct_sink(hal::register_bus* bus, hal::digital_output_bank* lines, std::vector<std::shared_ptr<void>> owned)
+direct_sink::direct_sink(hal::register_bus* bus, hal::digital_output_bank* lines,
+                         std::vector<std::shared_ptr<void>> owned)
     : m_bus(bus), m_lines(lines), m_owned(std::move(owned)), m_line_count(lines ? lines->line_count() : 0) {
     m_registers.reserve(hal::max_frame_registers);
     m_coils.reserve(hal::max_frame_coils);

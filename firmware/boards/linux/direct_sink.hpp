@@ -6,10 +6,10 @@
 #include <memory>
 #include <vector>
 
-#include "kr/hal/digital_output_bank.hpp"
-#include "kr/hal/register_bus.hpp"
 #include "kr/firmware/player/output_sink.hpp"
+#include "kr/hal/digital_output_bank.hpp"
 #include "kr/hal/modbus/request_batching.hpp"
+#include "kr/hal/register_bus.hpp"
 
 namespace kr::player {
 

@@ -26,12 +26,13 @@ bool drives_something(const rig::rig_model& rig, const std::string& device) {
 }
 
 /// The rig's inputs on `device`, as (role, line offset) in role order.
-std::vector<std::pair<trigger_role, const rig::input_model*>> inputs_on(const rig::rig_model& rig, const std::string& device) {
+std::vector<std::pair<trigger_role, const rig::input_model*>> inputs_on(const rig::rig_model& rig,
+                                                                        const std::string& device) {
     std::vector<std::pair<trigger_role, const rig::input_model*>> out;
     const std::pair<trigger_role, const rig::input_model*> all[] = {{trigger_role::start, &rig.inputs.start},
-                                                                     {trigger_role::stop, &rig.inputs.stop},
-                                                                     {trigger_role::estop, &rig.inputs.estop},
-                                                                     {trigger_role::reset, &rig.inputs.reset}};
+                                                                    {trigger_role::stop, &rig.inputs.stop},
+                                                                    {trigger_role::estop, &rig.inputs.estop},
+                                                                    {trigger_role::reset, &rig.inputs.reset}};
     for (const auto& [role, in] : all) {
         if (in->present && in->device == device) {
             out.emplace_back(role, in);
@@ -71,14 +72,14 @@ std::string opened_devices::details(std::size_t device) const {
         return "requests " + std::to_string(c.requests) + ", reconnects " + std::to_string(c.reconnects) +
                ", dropped: replaced " + std::to_string(c.dropped_replaced) + ", timeout " +
                std::to_string(c.dropped_timeout) + ", exception " + std::to_string(c.dropped_exception) +
-               ", disconnected " + std::to_string(c.dropped_disconnected) + ", I/O " + std::to_string(c.dropped_io_error) +
-               ", at stop " + std::to_string(c.dropped_at_stop);
+               ", disconnected " + std::to_string(c.dropped_disconnected) + ", I/O " +
+               std::to_string(c.dropped_io_error) + ", at stop " + std::to_string(c.dropped_at_stop);
     }
     return "";
 }
 
-opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& rig_file, const hal::monotonic_clock& clock,
-                                triggers& trig) {
+opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& rig_file,
+                                const hal::monotonic_clock& clock, triggers& trig) {
     opened_devices out;
     out.devices.resize(rig.devices.size());
     std::vector<std::size_t> connecting; // Modbus devices, by index
@@ -115,7 +116,8 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             dev.sink = std::move(sink);
             connecting.push_back(i);
 #else
-            out.problems.push_back(where(rig_file, d) + "this keyrig was built without Modbus support (KEYRIG_MODBUS=OFF)");
+            out.problems.push_back(where(rig_file, d) +
+                                   "this keyrig was built without Modbus support (KEYRIG_MODBUS=OFF)");
 #endif
             break;
         }
@@ -144,7 +146,8 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
                 dev.sink = std::make_unique<direct_sink>(nullptr, raw, std::vector<std::shared_ptr<void>>{lines});
             }
 #else
-            out.problems.push_back(where(rig_file, d) + "this keyrig was built without GPIO support (KEYRIG_GPIOD=OFF)");
+            out.problems.push_back(where(rig_file, d) +
+                                   "this keyrig was built without GPIO support (KEYRIG_GPIOD=OFF)");
 #endif
             break;
         }
@@ -167,9 +170,9 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             for (std::size_t n = 0; n < inputs.size(); ++n) {
                 const rig::input_model& in = *inputs[n].second;
                 const std::uint32_t index = d.type == rig::device_type::gpiod ? static_cast<std::uint32_t>(n)
-                                                                               : static_cast<std::uint32_t>(in.line);
-                trig.bind(inputs[n].first, {dev.inputs.get(), index, in.active_high,
-                                            core::micros_from_seconds(in.debounce_ms * 1e-3)});
+                                                                              : static_cast<std::uint32_t>(in.line);
+                trig.bind(inputs[n].first,
+                          {dev.inputs.get(), index, in.active_high, core::micros_from_seconds(in.debounce_ms * 1e-3)});
             }
         }
     }
@@ -182,8 +185,8 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
         if (!sink.output()->link_up()) {
-            const std::string target = d.type == rig::device_type::modbus_tcp ? d.host + ":" + std::to_string(d.port)
-                                                                               : d.serial_port;
+            const std::string target =
+                d.type == rig::device_type::modbus_tcp ? d.host + ":" + std::to_string(d.port) : d.serial_port;
             out.problems.push_back(where(rig_file, d) + "no Modbus connection to " + target + " within " +
                                    std::to_string(d.fault_after_ms) + " ms (fault_after_ms)");
         }

@@ -21,9 +21,9 @@ namespace kr::player {
 
 /// One rig device, opened.
 struct opened_device {
-    std::unique_ptr<output_sink> sink;        ///< null if it drives nothing
-    std::shared_ptr<hal::input_bank> inputs;  ///< null if it has no inputs
-    modbus_sink* modbus = nullptr;            ///< the sink, when it is a Modbus one
+    std::unique_ptr<output_sink> sink;       ///< null if it drives nothing
+    std::shared_ptr<hal::input_bank> inputs; ///< null if it has no inputs
+    modbus_sink* modbus = nullptr;           ///< the sink, when it is a Modbus one
 };
 
 struct opened_devices {

@@ -5,7 +5,8 @@
 
 namespace kr::player {
 
-simulated_device simulate_device(const rig::rig_model& rig, const std::string& device, const hal::monotonic_clock& clock) {
+simulated_device simulate_device(const rig::rig_model& rig, const std::string& device,
+                                 const hal::monotonic_clock& clock) {
     simulated_device d;
     d.bus = std::make_shared<hal::sim::sim_register_bus>(clock);
     for (int unit = 0; unit < 256; ++unit) {

@@ -7,9 +7,9 @@
 #include <memory>
 #include <string>
 
-#include "kr/hal/monotonic_clock.hpp"
 #include "kr/firmware/player/output_sink.hpp"
 #include "kr/formats/rig/rig_model.hpp"
+#include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/sim/sim_outputs.hpp"
 #include "kr/hal/sim/sim_register_bus.hpp"
 

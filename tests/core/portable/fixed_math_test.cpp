@@ -23,21 +23,17 @@ void check_unary() {
         [](double v) { return v < 0 ? 0.0 : std::sqrt(v); });
     KR_CHECK_NEAR(s.max_error_lsb, 0, 0.5 + 1e-6);
     const auto sn = kr::test::sweep_unary<Frac, double>(
-        INT32_MIN, INT32_MAX, stride_all, [](fx x) { return kr::core::sin(x); },
-        [](double v) { return std::sin(v); });
+        INT32_MIN, INT32_MAX, stride_all, [](fx x) { return kr::core::sin(x); }, [](double v) { return std::sin(v); });
     KR_CHECK_NEAR(sn.max_error_lsb, 0, 2);
     const auto cs = kr::test::sweep_unary<Frac, double>(
-        INT32_MIN, INT32_MAX, stride_all, [](fx x) { return kr::core::cos(x); },
-        [](double v) { return std::cos(v); });
+        INT32_MIN, INT32_MAX, stride_all, [](fx x) { return kr::core::cos(x); }, [](double v) { return std::cos(v); });
     KR_CHECK_NEAR(cs.max_error_lsb, 0, 2);
     const std::int64_t one = fx::one_raw;
     const auto ac = kr::test::sweep_unary<Frac, double>(
-        -one, one, 2 * one / 3001, [](fx x) { return kr::core::acos(x); },
-        [](double v) { return std::acos(v); });
+        -one, one, 2 * one / 3001, [](fx x) { return kr::core::acos(x); }, [](double v) { return std::acos(v); });
     KR_CHECK_NEAR(ac.max_error_lsb, 0, 8);
     const auto as = kr::test::sweep_unary<Frac, double>(
-        -one, one, 2 * one / 3001, [](fx x) { return kr::core::asin(x); },
-        [](double v) { return std::asin(v); });
+        -one, one, 2 * one / 3001, [](fx x) { return kr::core::asin(x); }, [](double v) { return std::asin(v); });
     KR_CHECK_NEAR(as.max_error_lsb, 0, 8);
     kr::test::test_rng rng(42);
     const auto at = kr::test::sweep_binary<Frac, double>(

@@ -53,8 +53,8 @@ void check_same_rotation(quat<T> a, quat<T> b, double tol) {
 
 template <typename T>
 quat<T> random_unit(kr::test::test_rng& rng) {
-    const quat<double> q = normalized(quat<double>{rng.uniform(-1, 1), rng.uniform(-1, 1),
-                                                   rng.uniform(-1, 1), rng.uniform(-1, 1)});
+    const quat<double> q =
+        normalized(quat<double>{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
     return {c<T>(q.w), c<T>(q.x), c<T>(q.y), c<T>(q.z)};
 }
 

@@ -35,21 +35,19 @@ int run_all();
 
 } // namespace kr::test
 
-#define KR_TEST(name)                                                                              \
-    static void kr_test_body_##name();                                                             \
-    static ::kr::test::registrar kr_test_reg_##name{#name, kr_test_body_##name};                  \
+#define KR_TEST(name)                                                                                                  \
+    static void kr_test_body_##name();                                                                                 \
+    static ::kr::test::registrar kr_test_reg_##name{#name, kr_test_body_##name};                                       \
     static void kr_test_body_##name()
 
-#define KR_CHECK(cond)                                                                             \
-    ((cond) ? static_cast<void>(0) : ::kr::test::report_failure(__FILE__, __LINE__, #cond))
+#define KR_CHECK(cond) ((cond) ? static_cast<void>(0) : ::kr::test::report_failure(__FILE__, __LINE__, #cond))
 
-#define KR_CHECK_NEAR(a, b, tol)                                                                   \
-    do {                                                                                           \
-        const double kr_a_ = static_cast<double>(a);                                               \
-        const double kr_b_ = static_cast<double>(b);                                               \
-        const double kr_d_ = kr_a_ > kr_b_ ? kr_a_ - kr_b_ : kr_b_ - kr_a_;                        \
-        if (!(kr_d_ <= static_cast<double>(tol))) {                                                \
-            ::kr::test::report_failure_near(__FILE__, __LINE__, #a " ~ " #b, kr_a_, kr_b_,          \
-                                            static_cast<double>(tol));                            \
-        }                                                                                          \
+#define KR_CHECK_NEAR(a, b, tol)                                                                                       \
+    do {                                                                                                               \
+        const double kr_a_ = static_cast<double>(a);                                                                   \
+        const double kr_b_ = static_cast<double>(b);                                                                   \
+        const double kr_d_ = kr_a_ > kr_b_ ? kr_a_ - kr_b_ : kr_b_ - kr_a_;                                            \
+        if (!(kr_d_ <= static_cast<double>(tol))) {                                                                    \
+            ::kr::test::report_failure_near(__FILE__, __LINE__, #a " ~ " #b, kr_a_, kr_b_, static_cast<double>(tol));  \
+        }                                                                                                              \
     } while (0)

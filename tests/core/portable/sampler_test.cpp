@@ -37,10 +37,12 @@ void compare_with_double(double value_tolerance, double rotation_tolerance) {
         sample_clip(subject.view(), t, std::span<track_cursor>(c_sub), std::span<channel_sample<V>>(s_sub));
         for (unsigned c : {0u, 4u}) {
             const double d = to_double(s_sub[c].scalar) - s_ref[c].scalar;
-            worst_scalar = (d < 0 ? -d : d) / scalar_range > worst_scalar ? (d < 0 ? -d : d) / scalar_range : worst_scalar;
+            worst_scalar =
+                (d < 0 ? -d : d) / scalar_range > worst_scalar ? (d < 0 ? -d : d) / scalar_range : worst_scalar;
         }
         const double dn = to_double(s_sub[1].scalar) - s_ref[1].scalar;
-        worst_scalar = (dn < 0 ? -dn : dn) / bezier_n_range > worst_scalar ? (dn < 0 ? -dn : dn) / bezier_n_range : worst_scalar;
+        worst_scalar =
+            (dn < 0 ? -dn : dn) / bezier_n_range > worst_scalar ? (dn < 0 ? -dn : dn) / bezier_n_range : worst_scalar;
         const double dv[] = {to_double(s_sub[2].vec.x) - s_ref[2].vec.x, to_double(s_sub[2].vec.y) - s_ref[2].vec.y,
                              to_double(s_sub[2].vec.z) - s_ref[2].vec.z};
         for (double d : dv) {
@@ -60,7 +62,8 @@ void exact_at_keys() {
     for (unsigned i = 0; i < 8; ++i) {
         track_cursor c;
         const auto& k = clip.scalars[i];
-        KR_CHECK(sample_scalar_track<V>(std::span(clip.scalars, 8), std::span(clip.shapes, 8), interp::linear, k.t, c) == k.v);
+        KR_CHECK(sample_scalar_track<V>(std::span(clip.scalars, 8), std::span(clip.shapes, 8), interp::linear, k.t,
+                                        c) == k.v);
     }
     for (const auto& k : clip.vec3s) {
         track_cursor c;

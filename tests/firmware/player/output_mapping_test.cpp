@@ -75,8 +75,8 @@ TEST(OutputMapping, DigitalMinimumOnAndOffTimes) {
     o.min_off_ms = 120;
     digital_output_state s(o);
     EXPECT_TRUE(s.update(1, 0));
-    EXPECT_TRUE(s.update(0, 50'000));  // on for 50 ms < 80: stays on
-    EXPECT_FALSE(s.update(0, 80'000)); // 80 ms reached
+    EXPECT_TRUE(s.update(0, 50'000));   // on for 50 ms < 80: stays on
+    EXPECT_FALSE(s.update(0, 80'000));  // 80 ms reached
     EXPECT_FALSE(s.update(1, 150'000)); // off for 70 ms < 120
     EXPECT_TRUE(s.update(1, 200'000));  // 120 ms reached
 }
@@ -93,8 +93,8 @@ TEST(OutputMapping, PanTiltFromTheExampleRig) {
     auto r = pan_tilt_targets(head, head_at(30, 10, 25), 0);
     EXPECT_NEAR(r.pan, 30, 1e-9);
     EXPECT_NEAR(r.tilt, 10, 1e-9);
-    EXPECT_EQ(map_register(head.pan, r.pan).words.word[0], 1833);    // 500 + (30 + 90)·2000/180 = 1833.3
-    EXPECT_EQ(map_register(head.tilt, r.tilt).words.word[0], 1611);  // 1000 + (10 + 45)·1000/90 = 1611.1
+    EXPECT_EQ(map_register(head.pan, r.pan).words.word[0], 1833);   // 500 + (30 + 90)·2000/180 = 1833.3
+    EXPECT_EQ(map_register(head.tilt, r.tilt).words.word[0], 1611); // 1000 + (10 + 45)·1000/90 = 1611.1
     // Turning on through 180°: the pan continues relative to where the pan axis is (then the
     // limits at ±80° hold it).
     r = pan_tilt_targets(head, head_at(170, 0, 0), 30);

@@ -8,12 +8,11 @@
 #include <new>
 
 #include "kr/firmware/player/player.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
-#include "kr/firmware/player/tick_loop.hpp"
 #include "support/allocation_counter.hpp"
-
 
 namespace {
 
@@ -37,7 +36,8 @@ private:
 class quiet_inputs final : public kr::hal::input_bank {
     std::size_t do_line_count() const noexcept override { return 4; }
     kr::hal::status do_read(std::span<bool> levels) noexcept override {
-        for (bool& l : levels) l = false;
+        for (bool& l : levels)
+            l = false;
         return kr::hal::status::ok;
     }
     kr::hal::status do_take_edges(std::span<kr::hal::edge_event>, std::size_t& count) noexcept override {

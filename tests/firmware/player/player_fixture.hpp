@@ -12,13 +12,13 @@
 
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/firmware/player/player.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
 #include "kr/hal/sim/sim_inputs.hpp"
 #include "kr/hal/sim/sim_outputs.hpp"
 #include "kr/hal/sim/sim_register_bus.hpp"
-#include "kr/firmware/player/tick_loop.hpp"
 
 namespace kr::test {
 
@@ -71,7 +71,8 @@ public:
     }
 
     /// The values register `address` (unit `unit`) of device `device` received, in order.
-    [[nodiscard]] std::vector<sample_point> series(std::uint16_t address, std::size_t device = 0, std::uint8_t unit = 1) const {
+    [[nodiscard]] std::vector<sample_point> series(std::uint16_t address, std::size_t device = 0,
+                                                   std::uint8_t unit = 1) const {
         std::vector<sample_point> out;
         for (const hal::sim::recorded_write& w : buses.at(device)->writes()) {
             if (w.coils || w.unit != unit || address < w.address || address >= w.address + w.values.size()) {

@@ -21,16 +21,20 @@ const std::string show_text = R"({"keyrig": 1, "name": "t", "channels": [
 std::string rig_text(const std::string& output_extra = R"("safe": 0,)", const std::string& top_extra = "",
                      const std::string& device_extra = "") {
     return R"({"keyrig_rig": 1, "rate_hz": 100,
-      "devices": [{"name": "bench", "type": "sim")" + device_extra + R"(}],
+      "devices": [{"name": "bench", "type": "sim")" +
+           device_extra + R"(}],
       "outputs": [{"channel": "jaw", "device": "bench", "register": 10,
                    "map": {"in": [0, 100], "out": [0, 10000]}, "limits": {"min": 0, "max": 90},)" +
            output_extra + R"( "max_speed": 100, "max_acceleration": 1000}])" + top_extra + "}";
 }
 
 double show_value(double t) { // the show's curve, by hand
-    if (t <= 0) return 50;
-    if (t <= 1) return 50 + 30 * t;
-    if (t <= 2) return 80 - 60 * (t - 1);
+    if (t <= 0)
+        return 50;
+    if (t <= 1)
+        return 50 + 30 * t;
+    if (t <= 2)
+        return 80 - 60 * (t - 1);
     return 20;
 }
 
@@ -100,7 +104,7 @@ TEST(Player, ClampsToTheLimitsAndCountsEveryHit) {
     }
     EXPECT_EQ(highest, 9000) << "150 asked, 90 is the limit";
     const auto a = r.the_player->axis(0);
-    EXPECT_GT(a.limits.clamped, 90u);  // ~1 s above the limit
+    EXPECT_GT(a.limits.clamped, 90u); // ~1 s above the limit
     EXPECT_GT(a.limits.speed, 0u);
     EXPECT_GT(a.limits.acceleration, 0u);
 }

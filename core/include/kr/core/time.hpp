@@ -18,9 +18,7 @@ using micros = std::int64_t;
     return static_cast<micros>(us >= 0 ? us + 0.5 : us - 0.5);
 }
 
-[[nodiscard]] constexpr double seconds_from_micros(micros t) noexcept {
-    return static_cast<double>(t) * 1e-6;
-}
+[[nodiscard]] constexpr double seconds_from_micros(micros t) noexcept { return static_cast<double>(t) * 1e-6; }
 
 /// The tick rate when a rig gives none.
 inline constexpr int default_rate_hz = 100;

@@ -9,7 +9,9 @@
 
 namespace kr::baremetal::board {
 
-inline volatile std::uint32_t& reg(std::uintptr_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
+inline volatile std::uint32_t& reg(std::uintptr_t address) {
+    return *reinterpret_cast<volatile std::uint32_t*>(address);
+}
 
 #if defined(KR_BOARD_MICROBIT)
 inline constexpr std::uint32_t cpu_hz = 16'000'000;

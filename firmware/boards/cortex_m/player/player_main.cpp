@@ -8,13 +8,14 @@
 // read back, and at the end the envelope's counters — all over semihosting.
 #include <cstdint>
 
-#include "kr/firmware/boards/cortex_m/player/board.hpp"
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr/core/tracks/clip.hpp"
+#include "kr/firmware/boards/cortex_m/player/board.hpp"
 #include "kr/firmware/boards/cortex_m/semihosting.hpp"
 #include "show_clip.hpp"
 
-static_assert(show_clip::track_count >= 5, "the player expects examples/animatronic-head.json: jaw, brow, eye_rgb, neck, smile, …");
+static_assert(show_clip::track_count >= 5,
+              "the player expects examples/animatronic-head.json: jaw, brow, eye_rgb, neck, smile, …");
 
 namespace {
 
@@ -39,7 +40,8 @@ struct line_buffer {
         char digits[24];
         unsigned d = 0;
         const bool negative = v < 0;
-        unsigned long long m = negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
+        unsigned long long m =
+            negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
         do {
             digits[d++] = static_cast<char>('0' + m % 10);
             m /= 10;
@@ -104,7 +106,8 @@ int main() {
         }
         handled = handled + 1; // one tick at a time, in order, even if the printing ran long
         const kr::core::micros t = static_cast<kr::core::micros>(k) * 1'000'000 / rate_hz;
-        kr::core::sample_clip(clip, t, std::span<kr::core::track_cursor>(cursors), std::span<kr::core::channel_sample<q16_16>>(samples));
+        kr::core::sample_clip(clip, t, std::span<kr::core::track_cursor>(cursors),
+                              std::span<kr::core::channel_sample<q16_16>>(samples));
         const q16_16 jaw_out = jaw.step(samples[0].scalar, dt);
         board::servo_write(jaw_pulse(jaw_out));
         board::digital_write(smile_on(samples[4].scalar));

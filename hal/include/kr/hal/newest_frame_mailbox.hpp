@@ -49,9 +49,9 @@ private:
     static constexpr std::uint32_t index_mask = 3;
 
     Frame m_slots[3]{};
-    std::uint32_t m_back = 0;                 // producer only
-    std::uint32_t m_front = 1;                // consumer only
-    std::atomic<std::uint32_t> m_middle{2};   // shared: slot index | fresh_bit
+    std::uint32_t m_back = 0;               // producer only
+    std::uint32_t m_front = 1;              // consumer only
+    std::atomic<std::uint32_t> m_middle{2}; // shared: slot index | fresh_bit
     std::atomic<std::uint64_t> m_dropped{0};
 };
 

@@ -40,13 +40,13 @@ template <typename V, bool = is_fixed_v<V>>
 struct bezier_fast_form {
     static constexpr int pieces = bezier_inverse_pieces;
     static constexpr int inverse_degree = 4;
-    unit_t<V> ax{}, bx{}, cx{};        ///< x(u) = ((ax u + bx) u + cx) u
-    unit_t<V> ax3{}, bx2{};            ///< 3 ax, 2 bx: x′(u) = (ax3 u + bx2) u + cx
-    V ay{}, by{}, cy{};                ///< y(u) = y0 + ((ay u + by) u + cy) u
-    V ay3{}, by2{};                    ///< 3 ay, 2 by: y′(u) = (ay3 u + by2) u + cy
+    unit_t<V> ax{}, bx{}, cx{}; ///< x(u) = ((ax u + bx) u + cx) u
+    unit_t<V> ax3{}, bx2{};     ///< 3 ax, 2 bx: x′(u) = (ax3 u + bx2) u + cx
+    V ay{}, by{}, cy{};         ///< y(u) = y0 + ((ay u + by) u + cy) u
+    V ay3{}, by2{};             ///< 3 ay, 2 by: y′(u) = (ay3 u + by2) u + cy
     /// u ≈ Σ c_i r^i, r = 64 s − k on piece k
     unit_t<V> inverse[pieces > 0 ? pieces : 1][inverse_degree + 1]{};
-    std::uint64_t checked_pieces = 0;  ///< bit k: piece k is not certified (its samples are checked)
+    std::uint64_t checked_pieces = 0; ///< bit k: piece k is not certified (its samples are checked)
 };
 template <typename V>
 struct bezier_fast_form<V, true> {};

@@ -17,8 +17,8 @@
 namespace kr::core {
 
 template <typename P>
-[[nodiscard]] constexpr P catmull_rom_time(P p0, P p1, P p2, P p3, micros t0, micros t1, micros t2,
-                                           micros t3, micros t) noexcept {
+[[nodiscard]] constexpr P catmull_rom_time(P p0, P p1, P p2, P p3, micros t0, micros t1, micros t2, micros t3,
+                                           micros t) noexcept {
     const P a1 = lerp_time(p0, p1, t - t0, t1 - t0);
     const P a2 = lerp_time(p1, p2, t - t1, t2 - t1);
     const P a3 = lerp_time(p2, p3, t - t2, t3 - t2);

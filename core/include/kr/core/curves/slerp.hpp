@@ -26,9 +26,9 @@ template <typename U>
 /// costs one sin/cos pair and no inverse trigonometry.
 template <typename U>
 struct slerp_arc {
-    U omega{};     ///< Ω, radians in [0, π]
-    U sin_omega{}; ///< sin Ω
-    U cos_omega{}; ///< cos Ω = |a·b|
+    U omega{};         ///< Ω, radians in [0, π]
+    U sin_omega{};     ///< sin Ω
+    U cos_omega{};     ///< cos Ω = |a·b|
     bool flip = false; ///< b is used as −b (shortest path)
 };
 
@@ -49,8 +49,8 @@ template <typename U>
 /// Quaternion Catmull–Rom: the Barry–Goldman pyramid of catmull_rom.hpp with slerp_time in
 /// place of lerp_time, knots at the key times. Evaluates the segment [t1, t2] at t.
 template <typename U>
-[[nodiscard]] quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1,
-                                       micros t2, micros t3, micros t) noexcept;
+[[nodiscard]] quat<U> quat_catmull_rom(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
+                                       micros t3, micros t) noexcept;
 
 /// The phantom key beyond an end key q0 with neighbour q1: q0 rotated on past q0 by the same
 /// arc, slerp(q1, q0; 2).

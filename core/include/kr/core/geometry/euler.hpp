@@ -21,10 +21,12 @@
 
 namespace kr::core {
 
+// clang-format off
 enum class euler_order : std::uint8_t {
     xyz, xzy, yxz, yzx, zxy, zyx, // Tait–Bryan
     xyx, xzx, yxy, yzy, zxz, zyz, // proper Euler
 };
+// clang-format on
 
 inline constexpr int euler_order_count = 12;
 

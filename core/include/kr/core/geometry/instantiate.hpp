@@ -4,8 +4,8 @@
 
 #include "kr/core/number/fixed.hpp"
 
-#define KR_FOR_EACH_GEOMETRY_SCALAR(X)                                                             \
-    X(float)                                                                                       \
-    X(double)                                                                                      \
-    X(::kr::core::q16_16)                                                                          \
+#define KR_FOR_EACH_GEOMETRY_SCALAR(X)                                                                                 \
+    X(float)                                                                                                           \
+    X(double)                                                                                                          \
+    X(::kr::core::q16_16)                                                                                              \
     X(::kr::core::q3_29)

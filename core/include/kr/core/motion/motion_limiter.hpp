@@ -36,7 +36,7 @@ namespace kr::core {
 
 template <typename T>
 struct motion_limits {
-    T min{};              ///< position clamp (channel units)
+    T min{}; ///< position clamp (channel units)
     T max{};
     T max_speed{};        ///< units per second; 0 = unlimited
     T max_acceleration{}; ///< units per second²; 0 = unlimited

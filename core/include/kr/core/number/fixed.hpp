@@ -33,8 +33,7 @@ public:
     constexpr fixed() noexcept = default;
 
     /// An integer value, saturating.
-    constexpr explicit fixed(int v) noexcept
-        : m_raw(detail::saturate32(static_cast<std::int64_t>(v) * one_raw)) {}
+    constexpr explicit fixed(int v) noexcept : m_raw(detail::saturate32(static_cast<std::int64_t>(v) * one_raw)) {}
 
     [[nodiscard]] static constexpr fixed from_raw(std::int32_t raw) noexcept {
         fixed f;
@@ -68,9 +67,7 @@ public:
     [[nodiscard]] constexpr double to_double() const noexcept {
         return static_cast<double>(m_raw) / static_cast<double>(one_raw);
     }
-    [[nodiscard]] constexpr float to_float() const noexcept {
-        return static_cast<float>(to_double());
-    }
+    [[nodiscard]] constexpr float to_float() const noexcept { return static_cast<float>(to_double()); }
 
     [[nodiscard]] static constexpr fixed max() noexcept { return from_raw(INT32_MAX); }
     [[nodiscard]] static constexpr fixed lowest() noexcept { return from_raw(INT32_MIN); }

@@ -62,7 +62,6 @@ template <typename V>
 [[nodiscard]] vec3<V> sample_vec3_track(std::span<const vec3_key<V>> keys, interp channel_mode, micros t,
                                         track_cursor& cursor) noexcept;
 template <typename U>
-[[nodiscard]] quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t,
-                                        track_cursor& cursor) noexcept;
+[[nodiscard]] quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cursor& cursor) noexcept;
 
 } // namespace kr::core
