@@ -163,6 +163,28 @@ if command -v script >/dev/null; then
     check "a progress bar on a terminal for a run over a second" stdout_has "keyrig sim [####"
     check "the bar reaches 100 %" stdout_has "100%"
 fi
+# Channel names that would end a C++ string literal early (a final backslash escapes the closing
+# quote: the next name's text becomes code) reach the header escaped.
+cat >"$work/names.json" <<'JSON'
+{"keyrig": 1, "channels": [
+  {"name": "ends in a backslash \\", "type": "scalar", "keys": [{"t": 0, "v": 0}]},
+  {"name": "); int injected_by_show = 42; //", "type": "scalar", "keys": [{"t": 0, "v": 0}]},
+  {"name": "tab\there \\x41 \\101", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]}
+JSON
+run compile-hostile-names 0 "$keyrig" compile "$work/names.json" -o "$work/names.hpp" --namespace names
+cat >"$work/names.cpp" <<'CPP'
+#include <cstdio>
+#include "names.hpp"
+int main() { for (const char* n : names::channel_names) { std::printf("[%s]\n", n); } }
+CPP
+if c++ -std=c++20 -I"$examples/../core/include" -I"$work" "$work/names.cpp" -o "$work/names" 2>"$work/cc-err" &&
+    "$work/names" >"$work/names-out"; then
+    printf '[ends in a backslash \\]\n[); int injected_by_show = 42; //]\n[tab\there \\x41 \\101]\n' >"$work/names-want"
+    check "the names compile back to exactly themselves, nothing injected" cmp -s "$work/names-out" "$work/names-want"
+else
+    ok=1
+    check "the header with hostile names compiles ($(head -c 300 "$work/cc-err"))" false
+fi
 run sim-bad-show 2 "$keyrig" sim "$work/bad.json" --out "$work/sim3"
 check "an invalid show writes no report" [ ! -e "$work/sim3/report.html" ]
 
