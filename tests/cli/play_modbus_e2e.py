@@ -17,13 +17,12 @@ The expected values come from the show's definition (computed here), not from ke
 import json
 import math
 import os
-import socket
 import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port  # noqa: E402
+from checks import Checks, free_port, tcp_open, wait  # noqa: E402
 
 keyrig, slave_script, workdir, case = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
@@ -71,13 +70,7 @@ if case == "stall":
     slave_args += ["--delay-ms", "500", "--delay-first", "1"]
 slave = subprocess.Popen(slave_args)
 try:
-    deadline = time.time() + 10
-    while time.time() < deadline:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                break
-        time.sleep(0.05)
-    else:
+    if not wait(lambda: tcp_open(port), 10):
         print("FAIL: the pymodbus slave did not start")
         sys.exit(1)
 

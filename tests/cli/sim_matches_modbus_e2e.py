@@ -19,13 +19,12 @@ order — never a frame the simulation did not produce.
 import csv
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port  # noqa: E402
+from checks import Checks, free_port, tcp_open, wait  # noqa: E402
 
 keyrig, slave_script, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
@@ -90,13 +89,7 @@ check(per_frame == 5, f"registers 10–11, 20–22, 30–31, 100–101 and coil 
 # 2. The real thing: keyrig play against pymodbus.
 slave = subprocess.Popen(["/usr/bin/python3", slave_script, "--tcp", str(port), "--unit", "1", "--log", log_path])
 try:
-    deadline = time.time() + 10
-    while time.time() < deadline:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                break
-        time.sleep(0.05)
-    else:
+    if not wait(lambda: tcp_open(port), 10):
         print("FAIL: the pymodbus slave did not start")
         sys.exit(1)
     play = subprocess.run([keyrig, "play", show_path, "--rig", rig_path, "--status", "json"], capture_output=True,
