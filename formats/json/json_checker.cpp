@@ -17,6 +17,12 @@ std::string diagnostic::to_string() const {
 
 std::optional<json> parse_json_document(std::string_view text, const std::string& file_name,
                                         const json_positions& positions, std::vector<diagnostic>& problems) {
+    if (const auto& deep = positions.too_deep()) {
+        problems.push_back({file_name, deep->where, deep->pointer,
+                            "nested more than " + std::to_string(json_positions::max_nesting) +
+                                " levels deep (objects and arrays); a show or rig needs only a few"});
+        return std::nullopt;
+    }
     try {
         return json::parse(text.begin(), text.end(), nullptr, true, false);
     } catch (const json::parse_error& e) {

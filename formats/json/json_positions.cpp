@@ -81,10 +81,21 @@ void json_positions::scan_value(const std::string& pointer) {
     }
     m_values.emplace(pointer, m_pos);
     const char c = m_text[m_pos];
+    if ((c == '{' || c == '[') && m_depth == max_nesting) {
+        // Deeper than any show or rig needs: stop here, before recursion (ours or the JSON
+        // parser's) can exhaust the stack, and let the loader refuse the document.
+        m_too_deep = finding{pointer, at_offset(m_pos)};
+        m_failed = true;
+        return;
+    }
     if (c == '{') {
+        ++m_depth;
         scan_object(pointer);
+        --m_depth;
     } else if (c == '[') {
+        ++m_depth;
         scan_array(pointer);
+        --m_depth;
     } else if (c == '"') {
         if (!scan_string(nullptr)) {
             m_failed = true;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +20,10 @@ struct text_position {
 
 class json_positions {
 public:
+    /// Objects and arrays nest at most this deep (a show needs 5); deeper documents are refused
+    /// before they are parsed, so that no recursion can run out of stack.
+    static constexpr int max_nesting = 64;
+
     /// Indexes `text`. Stops quietly at the first syntax error (the JSON parser reports it).
     explicit json_positions(std::string_view text);
 
@@ -35,6 +40,8 @@ public:
     };
     [[nodiscard]] const std::vector<finding>& duplicate_members() const { return m_duplicates; }
     [[nodiscard]] const std::vector<finding>& overflowing_numbers() const { return m_overflows; }
+    /// Where the document first nests deeper than max_nesting, if it does.
+    [[nodiscard]] const std::optional<finding>& too_deep() const { return m_too_deep; }
 
 private:
     void scan_value(const std::string& pointer);
@@ -52,6 +59,8 @@ private:
     std::map<std::string, std::size_t> m_names;
     std::vector<finding> m_duplicates;
     std::vector<finding> m_overflows;
+    std::optional<finding> m_too_deep;
+    int m_depth = 0;
 };
 
 /// RFC 6901 escaping of one reference token ("~" → "~0", "/" → "~1").

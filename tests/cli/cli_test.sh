@@ -185,6 +185,16 @@ else
     ok=1
     check "the header with hostile names compiles ($(head -c 300 "$work/cc-err"))" false
 fi
+# 100 000 nested arrays (400 kB): refused with a position, not a stack overflow.
+python3 -c 'import sys; sys.stdout.write("{\"keyrig\": 1, \"channels\": " + "[" * 100000 + "]" * 100000 + "}")' >"$work/deep.json"
+for cmd in check "sample --at 0"; do
+    run "deep-${cmd%% *}" 2 "$keyrig" $cmd "$work/deep.json"
+    check "$cmd: deep nesting is a positioned error" stderr_has "deep.json:1:[0-9]+: /channels(/0)+: nested more than 64 levels"
+    check "$cmd: nothing on stdout" empty_stdout
+done
+python3 -c 'import sys; sys.stdout.write("{\"keyrig_rig\": 1, \"devices\": " + "[" * 20000 + "]" * 20000 + "}")' >"$work/deep.rig.json"
+run deep-rig 2 "$keyrig" check "$demo" --rig "$work/deep.rig.json"
+check "a deeply nested rig is a positioned error" stderr_has "deep.rig.json:1:[0-9]+: /devices(/0)+: nested more than 64 levels"
 run sim-bad-show 2 "$keyrig" sim "$work/bad.json" --out "$work/sim3"
 check "an invalid show writes no report" [ ! -e "$work/sim3/report.html" ]
 
