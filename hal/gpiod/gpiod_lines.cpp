@@ -76,10 +76,10 @@ core::micros micros_of(const timespec& ts) {
 
 } // namespace
 
-open_result<output_bank> output_bank::open(const std::string& chip, const std::vector<unsigned>& offsets,
-                                           const std::string& consumer) {
-    open_result<output_bank> r;
-    std::unique_ptr<output_bank> bank(new output_bank());
+open_result<gpiod_outputs> gpiod_outputs::open(const std::string& chip, const std::vector<unsigned>& offsets,
+                                               const std::string& consumer) {
+    open_result<gpiod_outputs> r;
+    std::unique_ptr<gpiod_outputs> bank(new gpiod_outputs());
     bank->m_bulk = std::make_unique<gpiod_line_bulk>();
     if (!open_lines(chip, offsets, bank->m_chip, *bank->m_bulk, r)) {
         return r;
@@ -94,19 +94,19 @@ open_result<output_bank> output_bank::open(const std::string& chip, const std::v
     return r;
 }
 
-output_bank::~output_bank() { release(m_chip, m_bulk.get(), m_count); }
+gpiod_outputs::~gpiod_outputs() { release(m_chip, m_bulk.get(), m_count); }
 
-status output_bank::do_write(std::span<const bool> levels) noexcept {
+status gpiod_outputs::do_write(std::span<const bool> levels) noexcept {
     for (std::size_t i = 0; i < m_count; ++i) {
         m_values[i] = levels[i] ? 1 : 0;
     }
     return gpiod_line_set_value_bulk(m_bulk.get(), m_values) == 0 ? status::ok : status::io_error;
 }
 
-open_result<input_bank> input_bank::open(const std::string& chip, const std::vector<unsigned>& offsets,
-                                         std::chrono::microseconds debounce, const std::string& consumer) {
-    open_result<input_bank> r;
-    std::unique_ptr<input_bank> bank(new input_bank());
+open_result<gpiod_inputs> gpiod_inputs::open(const std::string& chip, const std::vector<unsigned>& offsets,
+                                             std::chrono::microseconds debounce, const std::string& consumer) {
+    open_result<gpiod_inputs> r;
+    std::unique_ptr<gpiod_inputs> bank(new gpiod_inputs());
     bank->m_bulk = std::make_unique<gpiod_line_bulk>();
     if (!open_lines(chip, offsets, bank->m_chip, *bank->m_bulk, r)) {
         return r;
@@ -127,10 +127,10 @@ open_result<input_bank> input_bank::open(const std::string& chip, const std::vec
     return r;
 }
 
-input_bank::~input_bank() { release(m_chip, m_bulk.get(), m_count); }
+gpiod_inputs::~gpiod_inputs() { release(m_chip, m_bulk.get(), m_count); }
 
 // Reads every queued kernel event without waiting, debounces, and queues accepted edges.
-void input_bank::collect() noexcept {
+void gpiod_inputs::collect() noexcept {
     for (;;) {
         gpiod_line_bulk ready;
         const timespec no_wait{0, 0};
@@ -159,7 +159,7 @@ void input_bank::collect() noexcept {
     }
 }
 
-status input_bank::do_read(std::span<bool> levels) noexcept {
+status gpiod_inputs::do_read(std::span<bool> levels) noexcept {
     int values[max_lines]{};
     if (gpiod_line_get_value_bulk(m_bulk.get(), values) != 0) {
         return status::io_error;
@@ -170,7 +170,7 @@ status input_bank::do_read(std::span<bool> levels) noexcept {
     return status::ok;
 }
 
-status input_bank::do_take_edges(std::span<edge_event> out, std::size_t& count) noexcept {
+status gpiod_inputs::do_take_edges(std::span<edge_event> out, std::size_t& count) noexcept {
     collect();
     count = out.size() < m_pending_count ? out.size() : m_pending_count;
     for (std::size_t i = 0; i < count; ++i) {

@@ -35,17 +35,17 @@ struct open_result {
     std::string message; ///< what went wrong, naming the chip and line
 };
 
-class output_bank final : public digital_output_bank {
+class gpiod_outputs final : public digital_output_bank {
 public:
     /// Requests `offsets` of `chip` ("gpiochip0", a path, or a label) as outputs, set low.
-    [[nodiscard]] static open_result<output_bank> open(const std::string& chip, const std::vector<unsigned>& offsets,
-                                                       const std::string& consumer = "keyrig");
-    ~output_bank() override;
-    output_bank(const output_bank&) = delete;
-    output_bank& operator=(const output_bank&) = delete;
+    [[nodiscard]] static open_result<gpiod_outputs> open(const std::string& chip, const std::vector<unsigned>& offsets,
+                                                         const std::string& consumer = "keyrig");
+    ~gpiod_outputs() override;
+    gpiod_outputs(const gpiod_outputs&) = delete;
+    gpiod_outputs& operator=(const gpiod_outputs&) = delete;
 
 private:
-    output_bank() = default;
+    gpiod_outputs() = default;
     std::size_t do_line_count() const noexcept override { return m_count; }
     status do_write(std::span<const bool> levels) noexcept override;
 
@@ -55,18 +55,18 @@ private:
     int m_values[max_lines]{};
 };
 
-class input_bank final : public hal::input_bank {
+class gpiod_inputs final : public hal::input_bank {
 public:
     /// Requests `offsets` of `chip` as inputs with both-edge events.
-    [[nodiscard]] static open_result<input_bank> open(const std::string& chip, const std::vector<unsigned>& offsets,
-                                                      std::chrono::microseconds debounce = std::chrono::microseconds{0},
-                                                      const std::string& consumer = "keyrig");
-    ~input_bank() override;
-    input_bank(const input_bank&) = delete;
-    input_bank& operator=(const input_bank&) = delete;
+    [[nodiscard]] static open_result<gpiod_inputs>
+    open(const std::string& chip, const std::vector<unsigned>& offsets,
+         std::chrono::microseconds debounce = std::chrono::microseconds{0}, const std::string& consumer = "keyrig");
+    ~gpiod_inputs() override;
+    gpiod_inputs(const gpiod_inputs&) = delete;
+    gpiod_inputs& operator=(const gpiod_inputs&) = delete;
 
 private:
-    input_bank() = default;
+    gpiod_inputs() = default;
     std::size_t do_line_count() const noexcept override { return m_count; }
     status do_read(std::span<bool> levels) noexcept override;
     status do_take_edges(std::span<edge_event> out, std::size_t& count) noexcept override;

@@ -13,8 +13,8 @@
 
 namespace {
 using namespace kr::hal;
-using kr::hal::gpiod::input_bank;
-using kr::hal::gpiod::output_bank;
+using kr::hal::gpiod::gpiod_inputs;
+using kr::hal::gpiod::gpiod_outputs;
 
 std::string sim_attribute(unsigned line, const char* name) {
     const char* dir = std::getenv("KR_GPIO_SIM_LINES");
@@ -34,7 +34,7 @@ void set_pull(unsigned line, const char* pull) {
 }
 
 TEST(GpiodOnGpioSim, OutputsReadBackThroughTheSimulator) {
-    auto r = output_bank::open("gpiochip0", {0, 1, 2, 5});
+    auto r = gpiod_outputs::open("gpiochip0", {0, 1, 2, 5});
     ASSERT_TRUE(r.bank) << r.message;
     digital_output_bank& bank = *r.bank;
     EXPECT_EQ(sim_value(0), 0); // requested low
@@ -53,7 +53,7 @@ TEST(GpiodOnGpioSim, OutputsReadBackThroughTheSimulator) {
 
 TEST(GpiodOnGpioSim, InputEdgesFromThePullAttribute) {
     set_pull(9, "pull-down");
-    auto r = input_bank::open("gpiochip0", {9, 10});
+    auto r = gpiod_inputs::open("gpiochip0", {9, 10});
     ASSERT_TRUE(r.bank) << r.message;
     kr::hal::input_bank& bank = *r.bank;
     std::array<edge_event, 8> edges{};
@@ -77,7 +77,7 @@ TEST(GpiodOnGpioSim, InputEdgesFromThePullAttribute) {
 
 TEST(GpiodOnGpioSim, DebounceIgnoresBounces) {
     set_pull(11, "pull-down");
-    auto r = input_bank::open("gpiochip0", {11}, std::chrono::milliseconds(50));
+    auto r = gpiod_inputs::open("gpiochip0", {11}, std::chrono::milliseconds(50));
     ASSERT_TRUE(r.bank) << r.message;
     // A press that bounces: up, down, up within a few ms.
     set_pull(11, "pull-up");
@@ -92,24 +92,24 @@ TEST(GpiodOnGpioSim, DebounceIgnoresBounces) {
 }
 
 TEST(GpiodOnGpioSim, MissingChipOrLineIsAClearError) {
-    auto chip = output_bank::open("gpiochip7", {0});
+    auto chip = gpiod_outputs::open("gpiochip7", {0});
     EXPECT_FALSE(chip.bank);
     EXPECT_NE(chip.message.find("cannot open GPIO chip \"gpiochip7\": no such chip"), std::string::npos)
         << chip.message;
-    auto line = output_bank::open("gpiochip0", {40});
+    auto line = gpiod_outputs::open("gpiochip0", {40});
     EXPECT_FALSE(line.bank);
     EXPECT_NE(line.message.find("there is no line 40"), std::string::npos) << line.message;
 }
 
 TEST(GpiodOnGpioSim, BusyLineIsReportedAndReleasedLinesAreFree) {
-    auto first = output_bank::open("gpiochip0", {3});
+    auto first = gpiod_outputs::open("gpiochip0", {3});
     ASSERT_TRUE(first.bank) << first.message;
-    auto second = output_bank::open("gpiochip0", {3});
+    auto second = gpiod_outputs::open("gpiochip0", {3});
     EXPECT_FALSE(second.bank);
     EXPECT_EQ(second.result, status::busy);
     EXPECT_NE(second.message.find("already in use"), std::string::npos) << second.message;
     first.bank.reset(); // released on destruction
-    auto third = output_bank::open("gpiochip0", {3});
+    auto third = gpiod_outputs::open("gpiochip0", {3});
     EXPECT_TRUE(third.bank) << third.message;
 }
 

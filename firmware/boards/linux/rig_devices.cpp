@@ -123,10 +123,10 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
         }
         case rig::device_type::gpiod: {
 #if KEYRIG_HAVE_GPIOD
-            std::shared_ptr<hal::gpiod::output_bank> lines;
+            std::shared_ptr<hal::gpiod::gpiod_outputs> lines;
             const std::vector<unsigned> offsets = player::line_offsets(rig, d.name);
             if (!offsets.empty()) {
-                auto opened = hal::gpiod::output_bank::open(d.chip, offsets);
+                auto opened = hal::gpiod::gpiod_outputs::open(d.chip, offsets);
                 if (!opened.bank) {
                     out.problems.push_back(where(rig_file, d) + opened.message);
                     break;
@@ -134,7 +134,7 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
                 lines = std::move(opened.bank);
             }
             if (!input_lines.empty()) {
-                auto opened = hal::gpiod::input_bank::open(d.chip, input_lines);
+                auto opened = hal::gpiod::gpiod_inputs::open(d.chip, input_lines);
                 if (!opened.bank) {
                     out.problems.push_back(where(rig_file, d) + opened.message);
                     break;
