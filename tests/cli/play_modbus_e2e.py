@@ -22,7 +22,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port, tcp_open, wait  # noqa: E402
+from checks import Checks, free_port, tcp_open, wait, write_case  # noqa: E402
 
 keyrig, slave_script, workdir, case = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
@@ -55,15 +55,7 @@ rig = {"keyrig_rig": 1, "rate_hz": RATE,
            {"channel": "ramp", "device": "board", "register": 10, "map": {"in": [0, 100], "out": [0, 10000]}},
            {"channel": "smooth", "device": "board", "register": 11, "map": {"in": [0, 100], "out": [0, 10000]}},
            {"channel": "valve", "device": "board", "coil": 3}]}
-show_path = os.path.join(workdir, "show.json")
-rig_path = os.path.join(workdir, "rig.json")
-log_path = os.path.join(workdir, "slave.log")
-with open(show_path, "w") as f:
-    json.dump(show, f)
-with open(rig_path, "w") as f:
-    json.dump(rig, f)
-if os.path.exists(log_path):
-    os.remove(log_path)
+show_path, rig_path, log_path = write_case(workdir, show, rig)
 
 slave_args = ["/usr/bin/python3", slave_script, "--tcp", str(port), "--unit", "1", "--log", log_path]
 if case == "stall":

@@ -24,7 +24,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port, tcp_open, wait  # noqa: E402
+from checks import Checks, free_port, tcp_open, wait, write_case  # noqa: E402
 
 keyrig, slave_script, workdir = sys.argv[1:4]
 os.makedirs(workdir, exist_ok=True)
@@ -59,16 +59,8 @@ rig = {"keyrig_rig": 1, "rate_hz": RATE,
             "pan": {"register": 100, "map": {"in": [-90, 90], "out": [500, 2500]}, "max_speed": 120, "safe": 0},
             "tilt": {"register": 101, "map": {"in": [-45, 45], "out": [1000, 2000]}, "safe": 0}},
            {"channel": "valve", "device": "board", "coil": 3}]}
-show_path = os.path.join(workdir, "show.json")
-rig_path = os.path.join(workdir, "rig.json")
-log_path = os.path.join(workdir, "slave.log")
+show_path, rig_path, log_path = write_case(workdir, show, rig)
 sim_dir = os.path.join(workdir, "sim")
-with open(show_path, "w") as f:
-    json.dump(show, f)
-with open(rig_path, "w") as f:
-    json.dump(rig, f)
-if os.path.exists(log_path):
-    os.remove(log_path)
 
 # 1. The simulation: what its slave received, frame by frame (a frame = one tick's requests).
 sim = subprocess.run([keyrig, "sim", show_path, "--rig", rig_path, "--out", sim_dir], capture_output=True, text=True,

@@ -1,5 +1,7 @@
 """Small helpers shared by keyrig's end-to-end test scripts: a failure list that every check
 adds to (the script exits 1 if it is not empty), free TCP ports, and waiting for readiness."""
+import json
+import os
 import socket
 import sys
 import time
@@ -39,3 +41,15 @@ def wait(predicate, seconds):
             return True
         time.sleep(0.05)
     return False
+
+
+def write_case(workdir, show, rig):
+    """Writes show.json and rig.json into workdir and clears a previous slave.log; returns the
+    three paths (show, rig, slave log)."""
+    paths = [os.path.join(workdir, name) for name in ("show.json", "rig.json", "slave.log")]
+    for path, document in zip(paths, (show, rig)):
+        with open(path, "w") as f:
+            json.dump(document, f)
+    if os.path.exists(paths[2]):
+        os.remove(paths[2])
+    return paths
