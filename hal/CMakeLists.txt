@@ -11,7 +11,6 @@ kr_public_headers(kr_hal_sim kr/hal/sim ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(kr_hal_sim INTERFACE kr::hal)
 
 find_package(Threads REQUIRED)
-find_package(PkgConfig)
 
 # Modbus without a library: frames, request planning, and the I/O worker over any register link
 # (the libmodbus master below, or keyrig sim's simulated slave).
@@ -23,6 +22,7 @@ kr_target_flags(kr_hal_modbus)
 
 # The Modbus master on libmodbus 3.1 (Debian's libmodbus-dev): TCP and RTU links.
 if(KEYRIG_MODBUS)
+    find_package(PkgConfig REQUIRED)
     pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
     add_library(kr_hal_libmodbus STATIC libmodbus/modbus_master.cpp)
     add_library(kr::hal_libmodbus ALIAS kr_hal_libmodbus)
@@ -33,6 +33,7 @@ endif()
 
 # The GPIO backend (libgpiod 1.6, Debian's libgpiod-dev).
 if(KEYRIG_GPIOD)
+    find_package(PkgConfig REQUIRED)
     pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
     add_library(kr_hal_gpiod STATIC gpiod/gpiod_lines.cpp)
     add_library(kr::hal_gpiod ALIAS kr_hal_gpiod)
