@@ -164,7 +164,9 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             modbus[i] = sink.get();
             sinks.push_back(std::move(sink));
         } else {
-            sinks.push_back(player::simulate_device(rig, d.name, clock).sink);
+            player::simulated_device sim = player::simulate_device(rig, d.name, clock);
+            sim.bus->observe_writes({}, false); // nobody reads them back here: keep memory bounded
+            sinks.push_back(std::move(sim.sink));
         }
         raw.push_back(sinks.back().get());
     }
