@@ -48,7 +48,9 @@ void modbus_output::stop() {
 void modbus_output::publish() noexcept {
     m_mailbox.publish();
     m_published.fetch_add(1, std::memory_order_relaxed);
-    m_wake.release(); // never blocks: at most wakes the worker
+    if (m_running.load(std::memory_order_relaxed)) {
+        m_wake.release(); // never blocks: at most wakes the worker (stepped: nobody waits)
+    }
 }
 
 output_counters modbus_output::counters() const noexcept {

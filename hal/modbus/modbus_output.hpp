@@ -116,7 +116,9 @@ private:
     const monotonic_clock& m_clock;
     backoff_settings m_backoff;
     newest_frame_mailbox<output_frame> m_mailbox;
-    std::binary_semaphore m_wake{0};
+    // Counting, not binary: releasing a binary semaphore that is already 1 is undefined, and the
+    // tick may publish again before the worker has woken.
+    std::counting_semaphore<> m_wake{0};
     std::atomic<bool> m_running{false}; ///< the worker thread runs
     bool m_stopped = false;
     std::atomic<bool> m_link_up{false};
