@@ -10,5 +10,5 @@ add_executable(keyrig
     sim_command.cpp
 )
 kr_public_headers(keyrig kr/cli)
-target_link_libraries(keyrig PRIVATE kr::formats kr::board_linux kr::sim kr::hal_posix CLI11::CLI11)
+target_link_libraries(keyrig PRIVATE kr::formats kr::firmware_tables kr::board_linux kr::sim kr::hal_posix CLI11::CLI11)
 kr_target_flags(keyrig)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/formats/json/diagnostic.hpp"
 
 namespace kr::cli {
@@ -32,6 +33,11 @@ inline bool report_problems(const std::vector<formats::diagnostic>& problems, co
               << (consequence ? std::string("; ") + consequence : std::string()) << "\n";
     return true;
 }
+
+/// The rig values a fixed-point player cannot hold (rig_tables_builder) as diagnostics in the
+/// rig file (compile, sim --numeric fixed).
+[[nodiscard]] std::vector<formats::diagnostic> fixed_point_diagnostics(
+    const std::vector<player::table_problem>& problems, const std::string& rig_text, const std::string& rig_file);
 
 /// Adds the subcommand; `run` is set to the function that executes it once parsed.
 void add_check_command(CLI::App& app, std::function<int()>& run);

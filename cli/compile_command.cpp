@@ -1,200 +1,70 @@
-// keyrig compile: a show as constant C++ arrays for a microcontroller's flash — the fixed-point
-// clip (Q16.16 values, Q3.29 rotations) exactly as the loader prepares it, so a bare-metal image
-// plays the same numbers as `keyrig sample --numeric fixed`.
+// keyrig compile: a show — and with --rig, the rig — as constant C++ arrays for a
+// microcontroller's flash (firmware/tables): the fixed-point clip exactly as the loader prepares
+// it, and the player's rig tables exactly as `keyrig sim --numeric fixed` builds them.
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "kr/cli/commands.hpp"
-#include "kr/formats/show/clip_builder.hpp"
-#include "kr/formats/show/show_loader.hpp"
+#include "kr/firmware/tables/cpp_text.hpp"
+#include "kr/firmware/tables/firmware_header.hpp"
+#include "kr/formats/rig/rig_loader.hpp"
 
 namespace kr::cli {
-namespace {
 
-using core::q16_16;
-using core::q3_29;
-
-const char* interp_name(core::interp m) {
-    switch (m) {
-    case core::interp::step: return "step";
-    case core::interp::nearest: return "nearest";
-    case core::interp::linear: return "linear";
-    case core::interp::bezier: return "bezier";
-    case core::interp::bezier_n: return "bezier_n";
-    case core::interp::components: return "components";
-    case core::interp::catmull_rom: return "catmull_rom";
-    case core::interp::ease: return "ease";
-    case core::interp::slerp: return "slerp";
-    case core::interp::nlerp: return "nlerp";
+std::vector<formats::diagnostic> fixed_point_diagnostics(const std::vector<player::table_problem>& problems,
+                                                         const std::string& rig_text, const std::string& rig_file) {
+    std::vector<formats::diagnostic> out;
+    if (problems.empty()) {
+        return out;
     }
-    return "linear";
-}
-
-const char* ease_type_name(core::ease_type t) {
-    static const char* names[] = {"sine", "quad", "cubic", "quart",  "quint",
-                                  "expo", "circ", "back",  "bounce", "elastic"};
-    return names[static_cast<int>(t)];
-}
-const char* ease_mode_name(core::ease_mode m) {
-    static const char* names[] = {"in", "out", "in_out"};
-    return names[static_cast<int>(m)];
-}
-const char* channel_type_name(core::channel_type t) {
-    static const char* names[] = {"scalar", "vec3", "quat"};
-    return names[static_cast<int>(t)];
-}
-
-std::string v16(q16_16 v) { return "V::from_raw(" + std::to_string(v.raw()) + ")"; }
-std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"; }
-std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
-std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
-std::string ease(const core::ease_spec<q3_29>& e) {
-    return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
-           ", ::kr::core::ease_mode::" + ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " +
-           u29(e.period) +
-           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + "}";
-}
-
-bool valid_identifier(const std::string& s) {
-    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) {
-        return false;
-    }
-    for (char c : s) {
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) {
-            return false;
-        }
-    }
-    return true;
-}
-
-/// `text` as a C++ string literal: quotes and backslashes escaped, control bytes as three-digit
-/// octal (never hex, whose escapes swallow the digits that follow), so a channel name cannot end
-/// the literal or inject code into the header.
-std::string string_literal(const std::string& text) {
-    std::string out = "\"";
-    for (const char c : text) {
-        const auto b = static_cast<unsigned char>(c);
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (b < 0x20 || b == 0x7f) {
-            const char octal[] = {'\\', static_cast<char>('0' + (b >> 6)), static_cast<char>('0' + ((b >> 3) & 7)),
-                                  static_cast<char>('0' + (b & 7)), '\0'};
-            out += octal;
-        } else {
-            out += c;
-        }
-    }
-    return out + "\"";
-}
-
-/// `text` for a // comment: no line breaks or other control bytes (they would end the comment).
-std::string comment_text(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-        out += static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? '?' : c;
+    const formats::json_positions positions(rig_text);
+    for (const player::table_problem& p : problems) {
+        formats::diagnostic d;
+        d.file = rig_file;
+        d.pointer = p.pointer;
+        d.where = positions.value(p.pointer);
+        d.message = p.message;
+        out.push_back(d);
     }
     return out;
 }
 
-std::string emit(const show::clip_storage<q16_16>& clip, const std::string& ns, const std::string& source) {
-    std::ostringstream o;
-    o << "// Generated by `keyrig compile` from " << comment_text(source) << ". Do not edit: compile the show again.\n"
-      << "// Fixed point: values Q16.16, rotations Q3.29, times in µs; prepared as the loader prepares\n"
-      << "// them, so sampling this clip gives exactly what `keyrig sample --numeric fixed` prints.\n"
-      << "#pragma once\n\n#include <cstdint>\n\n#include \"kr/core/tracks/clip.hpp\"\n\n"
-      << "namespace " << ns << " {\n\nusing V = ::kr::core::q16_16;\nusing U = ::kr::core::q3_29;\n\n";
-    o << "inline constexpr const char* channel_names[] = {";
-    for (std::size_t i = 0; i < clip.names.size(); ++i) {
-        o << (i ? ", " : "") << string_literal(clip.names[i]);
-    }
-    o << "};\n\n";
-    o << "inline constexpr ::kr::core::track_desc tracks[] = {\n";
-    for (const auto& d : clip.tracks) {
-        o << "    {::kr::core::channel_type::" << channel_type_name(d.type) << ", " << mode(d.channel_mode) << ", "
-          << d.first_key << "u, " << d.key_count
-          << "u, ::kr::core::extrapolation::" << (d.extend == core::extrapolation::linear ? "linear" : "constant")
-          << "},\n";
-    }
-    o << "};\ninline constexpr unsigned track_count = " << clip.tracks.size() << ";\n\n";
-    // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.
-    o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
-    for (const auto& k : clip.scalar_keys) {
-        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
-          << mode(k.mode) << "},\n";
-    }
-    if (clip.scalar_keys.empty()) {
-        o << "    {},\n";
-    }
-    o << "};\ninline constexpr ::kr::core::scalar_shape<V> scalar_shapes[] = {\n";
-    for (const auto& s : clip.scalar_shapes) {
-        const auto& b = s.bez;
-        o << "    {" << us(s.in_dt) << ", " << v16(s.in_dv) << ", " << us(s.out_dt) << ", " << v16(s.out_dv) << ", "
-          << ease(s.ease) << ", {" << u29(b.x1) << ", " << u29(b.x2) << ", " << v16(b.y0) << ", " << v16(b.y1) << ", "
-          << v16(b.y2) << ", " << v16(b.y3) << ", {}}},\n";
-    }
-    if (clip.scalar_shapes.empty()) {
-        o << "    {},\n";
-    }
-    o << "};\ninline constexpr ::kr::core::vec3_key<V> vec3_keys[] = {\n";
-    for (const auto& k : clip.vec3_keys) {
-        o << "    {" << us(k.t) << ", {" << v16(k.v.x) << ", " << v16(k.v.y) << ", " << v16(k.v.z) << "}, "
-          << mode(k.mode) << ", " << ease(k.ease) << "},\n";
-    }
-    if (clip.vec3_keys.empty()) {
-        o << "    {},\n";
-    }
-    o << "};\ninline constexpr ::kr::core::quat_key<U> quat_keys[] = {\n";
-    for (const auto& k : clip.quat_keys) {
-        o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z)
-          << "}, " << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", "
-          << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}},\n";
-    }
-    if (clip.quat_keys.empty()) {
-        o << "    {},\n";
-    }
-    o << "};\n\n/// The clip, ready for ::kr::core::sample_clip.\n"
-      << "inline constexpr ::kr::core::clip_view<V> view() {\n"
-      << "    return {tracks, {scalar_keys, " << clip.scalar_keys.size() << "}, {scalar_shapes, "
-      << clip.scalar_shapes.size() << "}, {vec3_keys, " << clip.vec3_keys.size() << "}, {quat_keys, "
-      << clip.quat_keys.size() << "}};\n}\n\n"
-      << "} // namespace " << ns << "\n";
-    return o.str();
-}
-
-} // namespace
-
 void add_compile_command(CLI::App& app, std::function<int()>& run) {
     struct options {
         std::string show;
+        std::string rig;
         std::string output;
         std::string name = "keyrig_clip";
     };
     auto o = std::make_shared<options>();
-    CLI::App* cmd =
-        app.add_subcommand("compile", "Write a show as constant C++ arrays (fixed point) for a firmware image");
+    CLI::App* cmd = app.add_subcommand(
+        "compile", "Write a show (and with --rig its rig) as constant C++ arrays (fixed point) for a firmware image");
     cmd->add_option("SHOW", o->show, "Show file (JSON)")->required();
+    cmd->add_option("--rig", o->rig, "Rig file (JSON): also write the player's rig tables");
     cmd->add_option("-o,--output", o->output, "Header to write, e.g. clip.hpp")->required();
     cmd->add_option("--namespace", o->name, "C++ namespace of the arrays (default keyrig_clip)");
     cmd->callback([&run, o] {
         run = [o] {
-            if (!valid_identifier(o->name)) {
+            if (!tables::valid_identifier(o->name)) {
                 std::cerr << "keyrig compile: --namespace must be a C++ identifier, got \"" << o->name << "\"\n";
                 return exit_bad_input;
             }
-            const show::show_load_result r = show::load_show_file(o->show);
-            if (!r.show) {
-                for (const auto& p : r.problems) {
-                    std::cerr << p.to_string() << "\n";
-                }
+            const rig::show_and_rig loaded = rig::load_show_and_rig(o->show, o->rig);
+            if (report_problems(loaded.problems, "nothing was written")) {
                 return exit_bad_input;
             }
-            const std::string text = emit(show::build_clip<q16_16>(*r.show), o->name, o->show);
+            const rig::rig_model* rig = loaded.rig.rig ? &*loaded.rig.rig : nullptr;
+            const std::string sources = o->show + (rig != nullptr ? " and " + o->rig : std::string());
+            const tables::firmware_header header =
+                tables::write_firmware_header(*loaded.show.show, rig, o->name, sources);
+            if (report_problems(fixed_point_diagnostics(header.problems, loaded.rig.text, o->rig),
+                                "nothing was written")) {
+                return exit_bad_input;
+            }
             std::ofstream out(o->output, std::ios::binary);
-            out << text;
+            out << header.text;
             if (!out) {
                 std::cerr << "keyrig compile: cannot write " << o->output << "\n";
                 return exit_bad_input;

@@ -29,6 +29,7 @@ struct sim_cli_options {
     double from_s = 0;
     double speed = 1;
     int loops = 1;
+    std::string numeric = "double";
 };
 
 int run_sim_command(const sim_cli_options& o) {
@@ -47,7 +48,22 @@ int run_sim_command(const sim_cli_options& o) {
         return exit_bad_input;
     }
 
+    const bool fixed = o.numeric == "fixed";
+    if (fixed && loaded.rig.rig) {
+        // Values the Q16.16 player cannot hold are refused, as keyrig compile refuses them.
+        std::vector<std::string> channels;
+        for (const show::channel_model& c : loaded.show.show->channels) {
+            channels.push_back(c.name);
+        }
+        const auto tables = player::build_rig_tables<core::q16_16>(*rig, channels);
+        if (report_problems(fixed_point_diagnostics(tables.problems, loaded.rig.text, o.rig_file),
+                            "nothing was simulated")) {
+            return exit_bad_input;
+        }
+    }
+
     sim::sim_options so;
+    so.play.fixed_point = fixed;
     so.play.from_s = o.from_s;
     so.play.speed = o.speed;
     so.play.loops = o.loops;
@@ -128,6 +144,10 @@ void add_sim_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
     cmd->add_option("--speed", o->speed, "Playback speed scale");
     cmd->add_option("--loop", o->loops, "Play the show N times");
+    cmd->add_option("--numeric", o->numeric,
+                    "double (default), or fixed: the player in Q16.16 as a microcontroller without an FPU runs it "
+                    "(the words of `keyrig compile --rig`'s firmware)")
+        ->check(CLI::IsMember({"double", "fixed"}));
     cmd->callback([&run, o] { run = [o] { return run_sim_command(*o); }; });
 }
 

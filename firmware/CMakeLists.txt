@@ -5,6 +5,8 @@
 # The player: needs no backend library (it talks to output_sink and hal::input_bank only).
 add_library(kr_player STATIC
     player/player.cpp
+    player/player_core.cpp
+    player/rig_tables_builder.cpp
     player/triggers.cpp
     player/tick_loop.cpp
     player/output_mapping.cpp
@@ -32,3 +34,16 @@ if(KEYRIG_GPIOD)
     target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_GPIOD=1)
 endif()
 kr_target_flags(kr_board_linux)
+
+# The tables a firmware image is built from (`keyrig compile`): the show's clip and the rig's
+# player tables as C++ constants, written from the same builder the PC's player uses.
+add_library(kr_firmware_tables STATIC
+    tables/cpp_text.cpp
+    tables/clip_writer.cpp
+    tables/rig_writer.cpp
+    tables/firmware_header.cpp
+)
+add_library(kr::firmware_tables ALIAS kr_firmware_tables)
+kr_public_headers(kr_firmware_tables kr/firmware/tables ${CMAKE_CURRENT_SOURCE_DIR}/tables)
+target_link_libraries(kr_firmware_tables PUBLIC kr::player kr::formats)
+kr_target_flags(kr_firmware_tables)

@@ -1,61 +1,137 @@
 #include "kr/firmware/player/output_mapping.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "kr/core/motion/pan_tilt.hpp"
+#include "kr/core/number/wide_int.hpp"
 
 namespace kr::player {
+namespace {
 
-mapped_register map_register(const rig::register_target& t, double v) noexcept {
-    mapped_register out;
-    if (t.limits.present) {
-        const double clamped = std::clamp(v, t.limits.min, t.limits.max);
+template <typename T>
+T clamp_to(T v, T lo, T hi) noexcept {
+    return v < lo ? lo : (hi < v ? hi : v);
+}
+
+/// The device value of channel value v (after limits and trim): reverse, then the linear map.
+template <typename T>
+device_number<T> apply_map(const device_map<T>& m, T v, bool reverse) noexcept {
+    if constexpr (core::is_fixed_v<T>) {
+        // In 64 bits: in0 + in1 − v may leave Q16.16 even when each of them is inside it.
+        const std::int64_t from_in0 = reverse ? static_cast<std::int64_t>(m.in1.raw()) - v.raw()
+                                              : static_cast<std::int64_t>(v.raw()) - m.in0.raw();
+        return m.out0 + core::detail::mul_q32_round(from_in0, m.slope_q32);
+    } else {
+        if (reverse) {
+            v = m.in0 + m.in1 - v;
+        }
+        return m.out0 + (v - m.in0) * (m.out1 - m.out0) / (m.in1 - m.in0);
+    }
+}
+
+/// The register words of a device value: rounded to nearest (ties away from zero), saturated.
+template <typename T>
+hal::modbus::encoded_words encode_device(device_number<T> v, hal::modbus::register_format format,
+                                         hal::modbus::word_order order) noexcept {
+    if constexpr (core::is_fixed_v<T>) {
+        if (format == hal::modbus::register_format::f32) {
+            // Exact scaling by a power of two after one rounding to float.
+            return hal::modbus::encode_float(static_cast<float>(v) * (1.0f / static_cast<float>(1 << T::frac_bits)),
+                                             order, false);
+        }
+        constexpr std::int64_t half = std::int64_t{1} << (T::frac_bits - 1);
+        const std::int64_t rounded = v >= 0 ? (v + half) >> T::frac_bits : -((half - v) >> T::frac_bits);
+        return hal::modbus::encode_integer(rounded, format, order);
+    } else {
+        return hal::modbus::encode(v, format, order);
+    }
+}
+
+/// A unit-type angle (Q3.29 radians in fixed point) as a value (Q16.16).
+template <typename T>
+T as_value(core::unit_t<T> u) noexcept {
+    if constexpr (core::is_fixed_v<T>) {
+        return T::convert(u);
+    } else {
+        return u;
+    }
+}
+
+} // namespace
+
+template <typename T>
+mapped_register<T> map_register(const axis_entry<T>& a, T v) noexcept {
+    mapped_register<T> out;
+    if (a.has_limits) {
+        const T clamped = clamp_to(v, a.limits.min, a.limits.max);
         out.limited = clamped != v;
         v = clamped;
     }
-    v += t.trim;
-    if (t.reverse) {
-        v = t.map.in0 + t.map.in1 - v;
+    v = v + a.trim;
+    out.device_value = apply_map(a.map, v, a.reverse);
+    out.words = encode_device<T>(out.device_value, a.format, a.order);
+    return out;
+}
+
+template <typename T>
+mapped_register<T> off_words(const axis_entry<T>& a) noexcept {
+    mapped_register<T> out;
+    out.device_value = a.off_value;
+    out.words = encode_device<T>(a.off_value, a.format, a.order);
+    return out;
+}
+
+template <typename T>
+T led_level(const output_entry<T>& o, T component) noexcept {
+    const T c = clamp_to(component, T(0), T(1));
+    if constexpr (core::is_fixed_v<T>) {
+        if (o.gamma_table == nullptr) {
+            return c;
+        }
+        // gamma_segments = 256 segments over [0, 1]: the top 8 of the 16 fraction bits pick the
+        // segment, the low 8 interpolate within it.
+        constexpr int shift = T::frac_bits - 8;
+        static_assert(gamma_segments == 256 && shift >= 0);
+        const std::int32_t i = c.raw() >> shift;
+        if (i >= gamma_segments) {
+            return T::from_raw(o.gamma_table[gamma_segments]);
+        }
+        const std::int64_t within = c.raw() & ((1 << shift) - 1);
+        const std::int64_t lo = o.gamma_table[i], hi = o.gamma_table[i + 1];
+        return T::from_raw(static_cast<std::int32_t>(lo + core::detail::shift_round((hi - lo) * within, shift)));
+    } else {
+        return o.gamma == 1.0 ? c : std::pow(c, static_cast<T>(o.gamma));
     }
-    out.device_value = t.map.apply(v);
-    out.words = hal::modbus::encode(out.device_value, t.format, t.order);
-    return out;
 }
 
-mapped_register off_words(const rig::register_target& t) noexcept {
-    mapped_register out;
-    out.device_value = t.off_word;
-    out.words = hal::modbus::encode(t.off_word, t.format, t.order);
-    return out;
+template <typename T>
+mapped_register<T> map_rgb_component(const output_entry<T>& o, const axis_entry<T>& component_axis,
+                                     T component) noexcept {
+    return map_register(component_axis, led_level(o, component));
 }
 
-double led_level(const rig::output_model& o, double component) noexcept {
-    const double c = std::clamp(component, 0.0, 1.0);
-    return o.gamma == 1.0 ? c : std::pow(c, o.gamma);
+template <typename T>
+pan_tilt_degrees<T> pan_tilt_targets(const output_entry<T>& o, core::quat<core::unit_t<T>> q,
+                                     T reference_pan_deg) noexcept {
+    const auto a = core::pan_tilt_from(q, o.pan_axis, o.tilt_axis);
+    const T per_radian = core::from_double<T>(degrees_per_radian);
+    return {core::continuous_angle(reference_pan_deg / per_radian, as_value<T>(a.pan)) * per_radian,
+            as_value<T>(a.tilt) * per_radian};
 }
 
-mapped_register map_rgb_component(const rig::output_model& o, std::size_t c, double component) noexcept {
-    return map_register(o.rgb[c], led_level(o, component));
-}
-
-std::array<mapped_register, 3> map_rgb(const rig::output_model& o, const std::array<double, 3>& rgb) noexcept {
-    return {map_rgb_component(o, 0, rgb[0]), map_rgb_component(o, 1, rgb[1]), map_rgb_component(o, 2, rgb[2])};
-}
-
-pan_tilt_degrees pan_tilt_targets(const rig::output_model& o, core::quat<double> q, double reference_pan_deg) noexcept {
-    const auto a = core::pan_tilt_from(q, axis_index(o.pan_axis), axis_index(o.tilt_axis));
-    return {core::continuous_angle(reference_pan_deg / degrees_per_radian, a.pan) * degrees_per_radian,
-            a.tilt * degrees_per_radian};
-}
-
-bool digital_output_state::update(double value, core::micros now) noexcept {
+template <typename T>
+bool digital_output_state<T>::update(T value, core::micros now) noexcept {
     bool wanted = m_level;
     if (value >= m_threshold + m_half_band) {
         wanted = true;
     } else if (value < m_threshold - m_half_band) {
         wanted = false;
     }
+    return update_level(wanted, now);
+}
+
+template <typename T>
+bool digital_output_state<T>::update_level(bool wanted, core::micros now) noexcept {
     if (wanted != m_level) {
         const core::micros held = now - m_last_change;
         const core::micros minimum = m_level ? m_min_on : m_min_off;
@@ -67,5 +143,18 @@ bool digital_output_state::update(double value, core::micros now) noexcept {
     }
     return m_level;
 }
+
+#define KR_INSTANTIATE_OUTPUT_MAPPING(T)                                                                               \
+    template mapped_register<T> map_register<T>(const axis_entry<T>&, T) noexcept;                                     \
+    template mapped_register<T> off_words<T>(const axis_entry<T>&) noexcept;                                           \
+    template T led_level<T>(const output_entry<T>&, T) noexcept;                                                       \
+    template mapped_register<T> map_rgb_component<T>(const output_entry<T>&, const axis_entry<T>&, T) noexcept;        \
+    template pan_tilt_degrees<T> pan_tilt_targets<T>(const output_entry<T>&, core::quat<core::unit_t<T>>, T) noexcept; \
+    template class digital_output_state<T>;
+
+#if !defined(KR_FIXED_POINT_ONLY)
+KR_INSTANTIATE_OUTPUT_MAPPING(double)
+#endif
+KR_INSTANTIATE_OUTPUT_MAPPING(core::q16_16)
 
 } // namespace kr::player

@@ -81,3 +81,28 @@ TEST(Fixed, ConvertRoundsHalfUpAndSaturates) {
 }
 
 } // namespace
+
+namespace {
+
+// mul_q32_round (the fixed-point player's map slope) against the exact 128-bit product.
+TEST(WideInt, MulQ32RoundMatchesExact128BitArithmetic) {
+    kr::test::test_rng rng(77);
+    auto exact = [](std::int64_t a, std::int64_t b) -> __int128 {
+        const __int128 p = static_cast<__int128>(a) * b;
+        const __int128 m = p < 0 ? -p : p;
+        const __int128 q = (m + (static_cast<__int128>(1) << 31)) >> 32; // ties away from zero
+        const __int128 r = p < 0 ? -q : q;
+        return r > INT64_MAX ? INT64_MAX : (r < INT64_MIN ? INT64_MIN : r);
+    };
+    for (int n = 0; n < 200000; ++n) {
+        const auto a = static_cast<std::int64_t>(rng.next_u64()) >> (rng.next_u64() % 63);
+        const auto b = static_cast<std::int64_t>(rng.next_u64()) >> (rng.next_u64() % 63);
+        ASSERT_EQ(static_cast<__int128>(kr::core::detail::mul_q32_round(a, b)), exact(a, b)) << a << " × " << b;
+    }
+    EXPECT_EQ(kr::core::detail::mul_q32_round(3, std::int64_t{1} << 31), 2); // 1.5 → 2
+    EXPECT_EQ(kr::core::detail::mul_q32_round(-3, std::int64_t{1} << 31), -2);
+    EXPECT_EQ(kr::core::detail::mul_q32_round(INT64_MAX, INT64_MAX), INT64_MAX);
+    EXPECT_EQ(kr::core::detail::mul_q32_round(INT64_MIN + 1, INT64_MAX), INT64_MIN);
+}
+
+} // namespace

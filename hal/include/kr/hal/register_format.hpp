@@ -47,11 +47,57 @@ inline double round_saturate(double v, double lo, double hi, bool& saturated) no
 
 } // namespace detail
 
+/// Two words of a 32-bit pattern in the device's word order.
+[[nodiscard]] constexpr encoded_words pack32(std::uint32_t bits, word_order order, bool saturated) noexcept {
+    encoded_words out;
+    out.count = 2;
+    out.saturated = saturated;
+    const auto high = static_cast<std::uint16_t>(bits >> 16);
+    const auto low = static_cast<std::uint16_t>(bits & 0xFFFFu);
+    out.word[0] = order == word_order::high_first ? high : low;
+    out.word[1] = order == word_order::high_first ? low : high;
+    return out;
+}
+
+/// An f32 register pair holding `f`.
+[[nodiscard]] inline encoded_words encode_float(float f, word_order order, bool saturated) noexcept {
+    return pack32(std::bit_cast<std::uint32_t>(f), order, saturated);
+}
+
+/// The register words of an integer device value (already rounded), saturated to the format's
+/// range: what fixed-point players send, with no floating point (f32 excepted).
+[[nodiscard]] inline encoded_words encode_integer(std::int64_t value, register_format format,
+                                                  word_order order) noexcept {
+    auto clamp = [](std::int64_t v, std::int64_t lo, std::int64_t hi, bool& saturated) {
+        saturated = v < lo || v > hi;
+        return v < lo ? lo : (v > hi ? hi : v);
+    };
+    encoded_words out;
+    bool saturated = false;
+    switch (format) {
+    case register_format::u16:
+        out.word[0] = static_cast<std::uint16_t>(clamp(value, 0, 65535, saturated));
+        out.saturated = saturated;
+        return out;
+    case register_format::s16:
+        out.word[0] = static_cast<std::uint16_t>(static_cast<std::int16_t>(clamp(value, -32768, 32767, saturated)));
+        out.saturated = saturated;
+        return out;
+    case register_format::u32:
+        return pack32(static_cast<std::uint32_t>(clamp(value, 0, 4294967295LL, saturated)), order, saturated);
+    case register_format::s32:
+        return pack32(static_cast<std::uint32_t>(static_cast<std::int32_t>(
+                          clamp(value, -2147483648LL, 2147483647LL, saturated))),
+                      order, saturated);
+    case register_format::f32: return encode_float(static_cast<float>(value), order, false);
+    }
+    return out;
+}
+
 /// The register words of `value` (already in register units).
 [[nodiscard]] inline encoded_words encode(double value, register_format format, word_order order) noexcept {
     encoded_words out;
     out.count = register_count(format);
-    std::uint32_t bits = 0;
     switch (format) {
     case register_format::u16:
         out.word[0] = static_cast<std::uint16_t>(detail::round_saturate(value, 0, 65535, out.saturated));
@@ -60,24 +106,19 @@ inline double round_saturate(double v, double lo, double hi, bool& saturated) no
         out.word[0] = static_cast<std::uint16_t>(
             static_cast<std::int16_t>(detail::round_saturate(value, -32768, 32767, out.saturated)));
         return out;
-    case register_format::u32:
-        bits = static_cast<std::uint32_t>(detail::round_saturate(value, 0, 4294967295.0, out.saturated));
-        break;
-    case register_format::s32:
-        bits = static_cast<std::uint32_t>(
-            static_cast<std::int32_t>(detail::round_saturate(value, -2147483648.0, 2147483647.0, out.saturated)));
-        break;
+    case register_format::u32: {
+        const double r = detail::round_saturate(value, 0, 4294967295.0, out.saturated);
+        return pack32(static_cast<std::uint32_t>(r), order, out.saturated);
+    }
+    case register_format::s32: {
+        const double r = detail::round_saturate(value, -2147483648.0, 2147483647.0, out.saturated);
+        return pack32(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)), order, out.saturated);
+    }
     case register_format::f32: {
         const float f = static_cast<float>(value);
-        out.saturated = std::isfinite(value) && !std::isfinite(f);
-        bits = std::bit_cast<std::uint32_t>(f);
-        break;
+        return encode_float(f, order, std::isfinite(value) && !std::isfinite(f));
     }
     }
-    const auto high = static_cast<std::uint16_t>(bits >> 16);
-    const auto low = static_cast<std::uint16_t>(bits & 0xFFFFu);
-    out.word[0] = order == word_order::high_first ? high : low;
-    out.word[1] = order == word_order::high_first ? low : high;
     return out;
 }
 

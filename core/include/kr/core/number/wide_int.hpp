@@ -86,6 +86,32 @@ constexpr std::int64_t shift_round(std::int64_t v, int shift) noexcept {
     return (v + (std::int64_t{1} << (shift - 1))) >> shift;
 }
 
+/// round(a·b / 2³²), ties away from zero, saturated to int64: a 64×64-bit product through
+/// four 32×32 partial products (Cortex-M has no wider multiply), for Q32.32 slopes applied to
+/// 64-bit device values.
+constexpr std::int64_t mul_q32_round(std::int64_t a, std::int64_t b) noexcept {
+    const bool negative = (a < 0) != (b < 0);
+    const std::uint64_t ua = a < 0 ? 0 - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
+    const std::uint64_t ub = b < 0 ? 0 - static_cast<std::uint64_t>(b) : static_cast<std::uint64_t>(b);
+    const std::uint64_t a0 = ua & 0xFFFFFFFFu, a1 = ua >> 32, b0 = ub & 0xFFFFFFFFu, b1 = ub >> 32;
+    const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    // Bits 32…63 of the product, with their carries into bit 64 and up.
+    const std::uint64_t middle = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
+    const std::uint64_t high = p11 + (p01 >> 32) + (p10 >> 32) + (middle >> 32); // bits 64…127
+    const std::int64_t saturated = negative ? INT64_MIN : INT64_MAX;
+    if ((high >> 31) != 0) {
+        return saturated;
+    }
+    std::uint64_t q = (high << 32) | (middle & 0xFFFFFFFFu);
+    if ((p00 & 0xFFFFFFFFu) >= 0x80000000u) {
+        ++q; // the dropped low 32 bits are half or more
+    }
+    if (q > static_cast<std::uint64_t>(INT64_MAX)) {
+        return saturated;
+    }
+    return negative ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
+}
+
 /// Clamp a 64-bit value into int32.
 constexpr std::int32_t saturate32(std::int64_t v) noexcept {
     if (v > INT32_MAX) {

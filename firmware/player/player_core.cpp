@@ -1,0 +1,435 @@
+#include "kr/firmware/player/player_core.hpp"
+
+#include <cmath>
+
+namespace kr::player {
+
+const char* to_string(player_state s) noexcept {
+    switch (s) {
+    case player_state::idle: return "idle";
+    case player_state::homing: return "homing";
+    case player_state::playing: return "playing";
+    case player_state::stopping: return "stopping";
+    case player_state::estop: return "estop";
+    case player_state::fault: return "fault";
+    case player_state::done: return "done";
+    }
+    return "?";
+}
+
+const char* to_string(stop_reason r) noexcept {
+    switch (r) {
+    case stop_reason::none: return "none";
+    case stop_reason::show_end: return "show end";
+    case stop_reason::stop_input: return "stop input";
+    case stop_reason::requested: return "stop requested";
+    case stop_reason::fault: return "device fault";
+    case stop_reason::estop: return "e-stop";
+    }
+    return "?";
+}
+
+template <typename T>
+player_core<T>::player_core(core::clip_view<T> clip, core::micros show_end, const rig_tables<T>& rig,
+                            player_memory<T> memory, std::span<output_sink* const> sinks, triggers& inputs,
+                            const player_options& options) noexcept
+    : m_clip(clip), m_rig(rig), m_memory(memory), m_sinks(sinks), m_inputs(inputs), m_options(options),
+      m_rate_hz(rig.rate_hz > 0 ? rig.rate_hz : core::default_rate_hz),
+      m_dt(core::from_double<T>(1.0 / static_cast<double>(m_rate_hz))), m_end_us(show_end) {
+    const core::micros from = core::micros_from_seconds(options.from_s);
+    m_from_us = from < 0 ? 0 : (from > m_end_us ? m_end_us : from);
+    m_options.speed = options.speed > 0 ? options.speed : 1.0;
+    for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {
+        const axis_entry<T>& a = m_rig.axes[i];
+        axis_state<T>& s = m_memory.axes[i];
+        s.limiter = core::motion_limiter<T>(a.limits, a.has_safe ? a.safe : T(0));
+        s.known = a.has_safe;
+        s.target = s.limiter.position();
+    }
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        m_memory.outputs[i].digital = digital_output_state<T>(m_rig.outputs[i]);
+        m_memory.outputs[i].level = m_rig.outputs[i].safe_level;
+    }
+}
+
+template <typename T>
+void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
+    handle_inputs(now);
+    watch_devices(now);
+    switch (m_state) {
+    case player_state::idle:
+    case player_state::done:
+    case player_state::fault: return; // nothing is driven
+    case player_state::estop:
+        write_estop_outputs();
+        publish_all();
+        return;
+    case player_state::homing:
+        move_axes();
+        write_outputs(now, true);
+        publish_all();
+        if (axes_settled()) {
+            m_state = player_state::playing;
+            m_play_k0 = k + 1; // the next tick shows the first frame, where homing ended
+        }
+        return;
+    case player_state::playing: {
+        const core::micros offset = core::tick_time(k - m_play_k0, m_rate_hz);
+        // Speed 1 stays in integers (no floating point on a microcontroller's tick).
+        const core::micros e = m_options.speed == 1.0
+                                   ? offset
+                                   : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
+        const core::micros length = m_end_us - m_from_us;
+        bool ended = false;
+        if (length <= 0) {
+            m_show_us = m_from_us;
+            ended = true;
+            m_plays = 1;
+        } else {
+            const core::micros play = e / length;
+            if (m_options.loops != 0 && play >= m_options.loops) {
+                m_show_us = m_end_us; // the last frame, exactly
+                ended = true;
+                m_plays = static_cast<std::uint32_t>(m_options.loops);
+            } else {
+                m_show_us = m_from_us + e % length;
+                m_plays = static_cast<std::uint32_t>(play);
+            }
+        }
+        sample_at(m_show_us);
+        targets_from_samples();
+        move_axes();
+        write_outputs(now, false);
+        publish_all();
+        if (ended && !m_options.hold_at_end) {
+            enter_stopping(stop_reason::show_end);
+        }
+        return;
+    }
+    case player_state::stopping:
+        move_axes();
+        write_outputs(now, true);
+        publish_all();
+        if (axes_settled()) {
+            if (m_reason == stop_reason::fault) {
+                m_state = player_state::fault;
+            } else if (m_reason == stop_reason::requested || !m_inputs.bound(trigger_role::start)) {
+                m_state = player_state::done;
+            } else {
+                m_state = player_state::idle; // wait for the next start
+            }
+        }
+        return;
+    }
+}
+
+template <typename T>
+void player_core<T>::handle_inputs(core::micros now) noexcept {
+    const trigger_events ev = m_inputs.poll();
+    if (finished()) {
+        return;
+    }
+    if (ev.estop && m_state != player_state::estop) {
+        enter_estop();
+    }
+    if (m_state == player_state::estop) {
+        if (m_stop_requested) {
+            m_state = player_state::done; // e-stop outputs stay as they are; the reason stays e-stop
+        } else if (ev.reset && !ev.estop_active) {
+            m_state = player_state::idle;
+            m_reason = stop_reason::none;
+            // Without a start input, a reset is the only way to go on: it starts the show again.
+            m_start_requested = !m_inputs.bound(trigger_role::start);
+        }
+        return;
+    }
+    if (m_stop_requested) {
+        if (m_state == player_state::idle) {
+            m_state = player_state::done;
+            m_reason = stop_reason::requested;
+            return;
+        }
+        if (m_state == player_state::stopping) {
+            if (m_reason != stop_reason::fault) {
+                m_reason = stop_reason::requested; // finish the ramp, then end
+            }
+        } else {
+            enter_stopping(stop_reason::requested);
+        }
+        return;
+    }
+    if (ev.stop && (m_state == player_state::homing || m_state == player_state::playing)) {
+        enter_stopping(stop_reason::stop_input);
+        return;
+    }
+    if (m_state == player_state::idle) {
+        const bool automatic = !m_inputs.bound(trigger_role::start) && !m_started_once;
+        if (ev.start || m_start_requested || automatic) {
+            enter_homing(now);
+        }
+        m_start_requested = false;
+    }
+}
+
+template <typename T>
+void player_core<T>::watch_devices(core::micros now) noexcept {
+    for (std::size_t i = 0; i < m_sinks.size() && i < m_rig.devices.size(); ++i) {
+        if (m_sinks[i] == nullptr) {
+            continue;
+        }
+        device_watch& w = m_memory.devices[i];
+        const sink_counters c = m_sinks[i]->counters();
+        if (c.written != w.written) {
+            w.written = c.written;
+            w.published = c.published;
+            w.last_progress = now;
+            w.lost = false;
+            continue;
+        }
+        if (c.published == w.published) {
+            continue; // nothing asked of it since it last wrote (idle, or released)
+        }
+        const device_entry& d = m_rig.devices[i];
+        if (!w.lost && now - w.last_progress > d.fault_after) {
+            w.lost = true;
+            ++w.losses;
+            if (d.on_fault == device_fault_policy::stop_all &&
+                (m_state == player_state::homing || m_state == player_state::playing)) {
+                enter_stopping(stop_reason::fault);
+            } else if (d.on_fault == device_fault_policy::stop_all && m_state == player_state::stopping) {
+                m_reason = stop_reason::fault;
+            }
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::enter_homing(core::micros now) noexcept {
+    m_started_once = true;
+    m_reason = stop_reason::none;
+    m_show_us = m_from_us;
+    m_plays = 0;
+    sample_at(m_from_us);
+    targets_from_samples();
+    for (axis_state<T>& a : m_memory.axes) {
+        if (!a.known) {
+            // Where an axis is at power-up is unknown without a safe pose: it starts at the
+            // first frame (docs/player.md says to give "safe" to get a homing ramp).
+            a.limiter.reset(a.target);
+            a.known = true;
+        }
+    }
+    for (device_watch& w : m_memory.devices) {
+        w.last_progress = now; // a fresh tolerance for every device
+        w.lost = false;
+    }
+    m_state = player_state::homing;
+}
+
+template <typename T>
+void player_core<T>::enter_stopping(stop_reason why) noexcept {
+    m_reason = why;
+    targets_safe();
+    m_state = player_state::stopping;
+}
+
+template <typename T>
+void player_core<T>::enter_estop() noexcept {
+    ++m_estop_trips;
+    m_reason = stop_reason::estop;
+    m_state = player_state::estop;
+    for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {
+        const axis_entry<T>& entry = m_rig.axes[i];
+        axis_state<T>& a = m_memory.axes[i];
+        if (m_rig.outputs[entry.output].estop == estop_response::safe && entry.has_safe) {
+            a.limiter.reset(entry.safe); // at once: an e-stop does not ramp
+            a.target = entry.safe;
+        } else {
+            a.limiter.reset(a.limiter.position()); // hold (or off): stopped where it is
+            a.target = a.limiter.position();
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::sample_at(core::micros show_us) noexcept {
+    core::sample_clip<T>(m_clip, show_us, m_memory.cursors, m_memory.samples);
+}
+
+template <typename T>
+void player_core<T>::targets_from_samples() noexcept {
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        const output_entry<T>& o = m_rig.outputs[i];
+        const core::channel_sample<T>& s = m_memory.samples[o.track];
+        axis_state<T>* axes = m_memory.axes.data() + o.first_axis;
+        switch (o.type) {
+        case output_type::reg: axes[0].target = s.scalar; break;
+        case output_type::rgb:
+            axes[0].target = s.vec.x;
+            axes[1].target = s.vec.y;
+            axes[2].target = s.vec.z;
+            break;
+        case output_type::pan_tilt: {
+            // Continuous relative to where the pan is, so the head never swings the long way.
+            const pan_tilt_degrees<T> a = pan_tilt_targets(o, s.rot, axes[0].limiter.position());
+            axes[0].target = a.pan;
+            axes[1].target = a.tilt;
+            break;
+        }
+        case output_type::coil:
+        case output_type::line: m_memory.outputs[i].value = s.scalar; break;
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::targets_safe() noexcept {
+    for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {
+        axis_state<T>& a = m_memory.axes[i];
+        a.target = m_rig.axes[i].has_safe ? m_rig.axes[i].safe : a.limiter.position();
+    }
+}
+
+template <typename T>
+void player_core<T>::move_axes() noexcept {
+    for (axis_state<T>& a : m_memory.axes) {
+        (void)a.limiter.step(a.target, m_dt);
+    }
+}
+
+template <typename T>
+bool player_core<T>::axes_settled() const noexcept {
+    for (const axis_state<T>& a : m_memory.axes) {
+        const auto& l = a.limiter.limits();
+        const T target = a.target < l.min ? l.min : (l.max < a.target ? l.max : a.target);
+        if (a.limiter.position() != target || a.limiter.velocity() != T(0)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+template <typename T>
+void player_core<T>::begin_frames() noexcept {
+    for (output_sink* s : m_sinks) {
+        if (s != nullptr) {
+            s->begin_frame();
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::put_level(output_sink& sink, const output_entry<T>& o, bool level) noexcept {
+    if (o.type == output_type::coil) {
+        sink.set_coil(o.coil_unit, o.coil, level);
+    } else {
+        sink.set_line(o.line_index, level);
+    }
+}
+
+template <typename T>
+void player_core<T>::put_words(output_sink& sink, const axis_entry<T>& a,
+                               const hal::modbus::encoded_words& w) noexcept {
+    sink.set_register(a.unit, a.address, w.word[0]);
+    if (w.count == 2) {
+        sink.set_register(a.unit, static_cast<std::uint16_t>(a.address + 1), w.word[1]);
+    }
+}
+
+namespace {
+constexpr bool is_digital(output_type t) noexcept { return t == output_type::coil || t == output_type::line; }
+} // namespace
+
+template <typename T>
+void player_core<T>::write_outputs(core::micros now, bool digital_safe) noexcept {
+    begin_frames();
+    for (std::size_t i = 0; i < m_memory.axes.size(); ++i) {
+        m_memory.axes[i].written = map_axis(i);
+    }
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        const output_entry<T>& o = m_rig.outputs[i];
+        output_sink* sink = m_sinks[o.device];
+        if (sink == nullptr) {
+            continue;
+        }
+        if (is_digital(o.type)) {
+            output_state<T>& s = m_memory.outputs[i];
+            s.level = digital_safe ? s.digital.update_level(o.safe_level, now) : s.digital.update(s.value, now);
+            put_level(*sink, o, s.level);
+            continue;
+        }
+        for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
+            put_words(*sink, m_rig.axes[a], m_memory.axes[a].written.words);
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::write_estop_outputs() noexcept {
+    begin_frames();
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        const output_entry<T>& o = m_rig.outputs[i];
+        output_sink* sink = m_sinks[o.device];
+        if (sink == nullptr) {
+            continue;
+        }
+        if (is_digital(o.type)) {
+            output_state<T>& s = m_memory.outputs[i];
+            if (o.estop == estop_response::off) {
+                s.level = false;
+            } else if (o.estop == estop_response::safe) {
+                s.level = o.safe_level;
+            }
+            put_level(*sink, o, s.level);
+            continue;
+        }
+        for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
+            axis_state<T>& s = m_memory.axes[a];
+            s.written = o.estop == estop_response::off ? off_words(m_rig.axes[a]) : map_axis(a);
+            put_words(*sink, m_rig.axes[a], s.written.words);
+        }
+    }
+}
+
+template <typename T>
+mapped_register<T> player_core<T>::map_axis(std::size_t i) const noexcept {
+    const axis_entry<T>& a = m_rig.axes[i];
+    const output_entry<T>& o = m_rig.outputs[a.output];
+    const T position = m_memory.axes[i].limiter.position();
+    if (o.type == output_type::rgb) {
+        return map_rgb_component(o, a, position);
+    }
+    return map_register(a, position);
+}
+
+template <typename T>
+void player_core<T>::publish_all() noexcept {
+    for (output_sink* s : m_sinks) {
+        if (s != nullptr) {
+            s->publish();
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::release_devices() noexcept {
+    for (std::size_t i = 0; i < m_sinks.size(); ++i) {
+        if (m_sinks[i] == nullptr) {
+            continue;
+        }
+        bool first = true;
+        for (std::size_t j = 0; j < i; ++j) {
+            first = first && m_sinks[j] != m_sinks[i];
+        }
+        if (first) {
+            m_sinks[i]->release();
+        }
+    }
+}
+
+#if !defined(KR_FIXED_POINT_ONLY)
+template class player_core<double>;
+#endif
+template class player_core<core::q16_16>;
+
+} // namespace kr::player

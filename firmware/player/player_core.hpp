@@ -1,0 +1,165 @@
+// The player's tick: one show through one rig, in the number type T the device computes in
+// (double on a PC, Q16.16 on a microcontroller without an FPU). It owns no memory and names no
+// file: the clip, the rig tables (rig_tables.hpp) and the state arrays are handed to it, so the
+// same code runs in `keyrig play`/`keyrig sim` (player.hpp builds them from the show and rig
+// files) and in the bare-metal image (firmware/boards/cortex_m, from `keyrig compile`'s tables).
+//
+// States (docs/player.md):
+//
+//   idle ──start──▶ homing ──at first frame──▶ playing ──end / stop──▶ stopping ──settled──▶ idle or done
+//     any ──e-stop──▶ estop (latched) ──reset, line released──▶ idle
+//     a device lost beyond its tolerance, policy "stop" ──▶ stopping ──settled──▶ fault
+//
+// Every tick: read the triggers, sample the show (or take the homing / safe targets), run each
+// actuator axis through its safety envelope (core/motion/motion_limiter.hpp: clamp, speed,
+// acceleration, never overshooting), map to device words (output_mapping.hpp) and publish one
+// frame per device. tick() never blocks, allocates or waits on I/O; show time comes from the
+// tick index, never from a running sum.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "kr/core/motion/motion_limiter.hpp"
+#include "kr/core/tracks/clip.hpp"
+#include "kr/firmware/player/output_mapping.hpp"
+#include "kr/firmware/player/output_sink.hpp"
+#include "kr/firmware/player/rig_tables.hpp"
+#include "kr/firmware/player/triggers.hpp"
+
+namespace kr::player {
+
+enum class player_state : std::uint8_t { idle, homing, playing, stopping, estop, fault, done };
+[[nodiscard]] const char* to_string(player_state s) noexcept;
+
+/// Why the player left playing (or never got there).
+enum class stop_reason : std::uint8_t { none, show_end, stop_input, requested, fault, estop };
+[[nodiscard]] const char* to_string(stop_reason r) noexcept;
+
+struct player_options {
+    double from_s = 0;        ///< start offset into the show
+    double speed = 1;         ///< playback speed scale, > 0
+    int loops = 1;            ///< plays of the show; 0 = forever
+    bool hold_at_end = false; ///< keep the last frame after the end instead of stopping
+    /// Run the player in Q16.16 fixed point (Q3.29 rotations), as a microcontroller without an
+    /// FPU does: the words are those the bare-metal image sends (PC players only).
+    bool fixed_point = false;
+};
+
+/// One actuator axis, as the tick leaves it.
+template <typename T>
+struct axis_state {
+    core::motion_limiter<T> limiter;
+    bool known = false; ///< the position is known (a safe pose, or driven before)
+    T target{};         ///< what the show (or homing / the stop) asks this tick
+    mapped_register<T> written; ///< the last words written
+};
+
+/// One output's digital side (lines and coils).
+template <typename T>
+struct output_state {
+    digital_output_state<T> digital;
+    T value{};          ///< what the show asks of a line or coil this tick
+    bool level = false; ///< the level written last
+};
+
+/// How the player watches one device's frames to notice it is lost.
+struct device_watch {
+    std::uint64_t written = 0;
+    std::uint64_t published = 0;
+    core::micros last_progress = 0;
+    bool lost = false;
+    std::uint32_t losses = 0;
+};
+
+/// The arrays the player works in, one entry per clip track, axis, output and device.
+template <typename T>
+struct player_memory {
+    std::span<core::track_cursor> cursors;
+    std::span<core::channel_sample<T>> samples;
+    std::span<axis_state<T>> axes;
+    std::span<output_state<T>> outputs;
+    std::span<device_watch> devices;
+};
+
+template <typename T>
+class player_core {
+public:
+    /// `sinks`: one per rig device, in the rig's order (null for a device with no outputs);
+    /// `show_end`: the show's last key time. The tables must match the clip (track indices) and
+    /// the memory their sizes.
+    player_core(core::clip_view<T> clip, core::micros show_end, const rig_tables<T>& rig, player_memory<T> memory,
+                std::span<output_sink* const> sinks, triggers& inputs, const player_options& options) noexcept;
+
+    /// Tick number `k` (k = 0, 1, 2, … at start + k·period; skipped numbers are missed ticks),
+    /// at time `now` on the player's clock.
+    void tick(std::int64_t k, core::micros now) noexcept;
+
+    /// Starts now as if the start input fired (idle only). Without a start input the player
+    /// starts by itself on its first tick.
+    void request_start() noexcept { m_start_requested = true; }
+    /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
+    void request_stop() noexcept { m_stop_requested = true; }
+
+    [[nodiscard]] player_state state() const noexcept { return m_state; }
+    [[nodiscard]] stop_reason reason() const noexcept { return m_reason; }
+    [[nodiscard]] bool finished() const noexcept {
+        return m_state == player_state::done || m_state == player_state::fault;
+    }
+    /// Show time of the last tick.
+    [[nodiscard]] core::micros show_us() const noexcept { return m_show_us; }
+    [[nodiscard]] std::uint32_t plays_completed() const noexcept { return m_plays; }
+    [[nodiscard]] bool estop_tripped() const noexcept { return m_estop_trips > 0; }
+
+    [[nodiscard]] const rig_tables<T>& rig() const noexcept { return m_rig; }
+    [[nodiscard]] const axis_state<T>& axis(std::size_t i) const noexcept { return m_memory.axes[i]; }
+    [[nodiscard]] const output_state<T>& output(std::size_t i) const noexcept { return m_memory.outputs[i]; }
+    [[nodiscard]] const device_watch& device(std::size_t i) const noexcept { return m_memory.devices[i]; }
+    [[nodiscard]] output_sink* sink(std::size_t i) const noexcept { return i < m_sinks.size() ? m_sinks[i] : nullptr; }
+
+    /// Releases every device once (lines released, Modbus closed). Not for the tick.
+    void release_devices() noexcept;
+
+private:
+    void handle_inputs(core::micros now) noexcept;
+    void watch_devices(core::micros now) noexcept;
+    void enter_homing(core::micros now) noexcept;
+    void enter_stopping(stop_reason why) noexcept;
+    void enter_estop() noexcept;
+    void sample_at(core::micros show_us) noexcept;
+    /// Targets from the samples (pan continuous relative to where the pan axis is now).
+    void targets_from_samples() noexcept;
+    void targets_safe() noexcept;
+    void move_axes() noexcept;
+    [[nodiscard]] bool axes_settled() const noexcept;
+    void begin_frames() noexcept;
+    void put_level(output_sink& sink, const output_entry<T>& o, bool level) noexcept;
+    void put_words(output_sink& sink, const axis_entry<T>& a, const hal::modbus::encoded_words& w) noexcept;
+    void write_outputs(core::micros now, bool digital_safe) noexcept;
+    void write_estop_outputs() noexcept;
+    void publish_all() noexcept;
+    [[nodiscard]] mapped_register<T> map_axis(std::size_t axis) const noexcept;
+
+    core::clip_view<T> m_clip;
+    rig_tables<T> m_rig;
+    player_memory<T> m_memory;
+    std::span<output_sink* const> m_sinks;
+    triggers& m_inputs;
+    player_options m_options;
+    std::int64_t m_rate_hz;
+    T m_dt;
+    core::micros m_from_us = 0;
+    core::micros m_end_us = 0;
+
+    player_state m_state = player_state::idle;
+    stop_reason m_reason = stop_reason::none;
+    bool m_start_requested = false;
+    bool m_stop_requested = false;
+    bool m_started_once = false;
+    std::int64_t m_play_k0 = 0;
+    core::micros m_show_us = 0;
+    std::uint32_t m_plays = 0;
+    std::uint32_t m_estop_trips = 0;
+};
+
+} // namespace kr::player

@@ -1,0 +1,115 @@
+#include "kr/firmware/tables/clip_writer.hpp"
+
+#include <string>
+
+#include "kr/firmware/tables/cpp_text.hpp"
+
+namespace kr::tables {
+namespace {
+
+using core::q16_16;
+using core::q3_29;
+
+const char* interp_name(core::interp m) {
+    switch (m) {
+    case core::interp::step: return "step";
+    case core::interp::nearest: return "nearest";
+    case core::interp::linear: return "linear";
+    case core::interp::bezier: return "bezier";
+    case core::interp::bezier_n: return "bezier_n";
+    case core::interp::components: return "components";
+    case core::interp::catmull_rom: return "catmull_rom";
+    case core::interp::ease: return "ease";
+    case core::interp::slerp: return "slerp";
+    case core::interp::nlerp: return "nlerp";
+    }
+    return "linear";
+}
+
+const char* ease_type_name(core::ease_type t) {
+    static const char* names[] = {"sine", "quad", "cubic", "quart",  "quint",
+                                  "expo", "circ", "back",  "bounce", "elastic"};
+    return names[static_cast<int>(t)];
+}
+const char* ease_mode_name(core::ease_mode m) {
+    static const char* names[] = {"in", "out", "in_out"};
+    return names[static_cast<int>(m)];
+}
+const char* channel_type_name(core::channel_type t) {
+    static const char* names[] = {"scalar", "vec3", "quat"};
+    return names[static_cast<int>(t)];
+}
+
+std::string v16(q16_16 v) { return "V::from_raw(" + std::to_string(v.raw()) + ")"; }
+std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"; }
+std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
+std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
+std::string ease(const core::ease_spec<q3_29>& e) {
+    return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
+           ", ::kr::core::ease_mode::" + ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " +
+           u29(e.period) +
+           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + "}";
+}
+
+} // namespace
+
+void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::micros show_end) {
+    o << "inline constexpr const char* channel_names[] = {";
+    for (std::size_t i = 0; i < clip.names.size(); ++i) {
+        o << (i ? ", " : "") << string_literal(clip.names[i]);
+    }
+    o << "};\n\n";
+    o << "inline constexpr ::kr::core::track_desc tracks[] = {\n";
+    for (const auto& d : clip.tracks) {
+        o << "    {::kr::core::channel_type::" << channel_type_name(d.type) << ", " << mode(d.channel_mode) << ", "
+          << d.first_key << "u, " << d.key_count
+          << "u, ::kr::core::extrapolation::" << (d.extend == core::extrapolation::linear ? "linear" : "constant")
+          << "},\n";
+    }
+    o << "};\ninline constexpr unsigned track_count = " << clip.tracks.size() << ";\n\n";
+    // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.
+    o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
+    for (const auto& k : clip.scalar_keys) {
+        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
+          << mode(k.mode) << "},\n";
+    }
+    if (clip.scalar_keys.empty()) {
+        o << "    {},\n";
+    }
+    o << "};\ninline constexpr ::kr::core::scalar_shape<V> scalar_shapes[] = {\n";
+    for (const auto& s : clip.scalar_shapes) {
+        const auto& b = s.bez;
+        o << "    {" << us(s.in_dt) << ", " << v16(s.in_dv) << ", " << us(s.out_dt) << ", " << v16(s.out_dv) << ", "
+          << ease(s.ease) << ", {" << u29(b.x1) << ", " << u29(b.x2) << ", " << v16(b.y0) << ", " << v16(b.y1) << ", "
+          << v16(b.y2) << ", " << v16(b.y3) << ", {}}},\n";
+    }
+    if (clip.scalar_shapes.empty()) {
+        o << "    {},\n";
+    }
+    o << "};\ninline constexpr ::kr::core::vec3_key<V> vec3_keys[] = {\n";
+    for (const auto& k : clip.vec3_keys) {
+        o << "    {" << us(k.t) << ", {" << v16(k.v.x) << ", " << v16(k.v.y) << ", " << v16(k.v.z) << "}, "
+          << mode(k.mode) << ", " << ease(k.ease) << "},\n";
+    }
+    if (clip.vec3_keys.empty()) {
+        o << "    {},\n";
+    }
+    o << "};\ninline constexpr ::kr::core::quat_key<U> quat_keys[] = {\n";
+    for (const auto& k : clip.quat_keys) {
+        o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z)
+          << "}, " << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", "
+          << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}},\n";
+    }
+    if (clip.quat_keys.empty()) {
+        o << "    {},\n";
+    }
+    o << "};\n\n/// The clip, ready for ::kr::core::sample_clip.\n"
+      << "inline constexpr ::kr::core::clip_view<V> view() {\n"
+      << "    return {tracks, {scalar_keys, " << clip.scalar_keys.size() << "}, {scalar_shapes, "
+      << clip.scalar_shapes.size() << "}, {vec3_keys, " << clip.vec3_keys.size() << "}, {quat_keys, "
+      << clip.quat_keys.size() << "}};\n}\n\n";
+    o << "/// The show's last key time, µs: where it ends.\ninline constexpr ::kr::core::micros show_end = "
+      << us(show_end) << ";\n\n";
+}
+
+} // namespace kr::tables
