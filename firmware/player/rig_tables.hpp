@@ -77,6 +77,7 @@ struct output_entry {
     std::uint16_t first_axis = 0; ///< its axes: [first_axis, first_axis + axis_count)
     std::uint16_t axis_count = 0;
     std::uint16_t line_index = 0; ///< line: its index in the device's line list
+    std::uint16_t line = 0;       ///< line: its offset on the GPIO chip (a board maps it to a pin)
     std::uint8_t coil_unit = 1;   ///< coil
     std::uint16_t coil = 0;
     bool safe_level = false; ///< line/coil

@@ -135,6 +135,7 @@ output_entry<T> make_output(const rig::output_model& o, range_check& check) {
     }
     e.coil_unit = static_cast<std::uint8_t>(o.target.unit);
     e.coil = static_cast<std::uint16_t>(o.coil);
+    e.line = static_cast<std::uint16_t>(o.line);
     e.safe_level = o.safe_level;
     e.threshold = check.value<T>(o.threshold, o.pointer + "/threshold");
     e.half_band = check.value<T>(o.hysteresis / 2, o.pointer + "/hysteresis");

@@ -35,24 +35,35 @@ function(kr_add_baremetal_test name)
              COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:${name}> -P ${KR_NO_HEAP_CHECK})
 endfunction()
 
-# The bare-metal player: examples/animatronic-head.json compiled into flash by the host's keyrig
-# (passed in by tests/cross as KR_HOST_KEYRIG), played on SysTick, outputs through the board's
-# registers, the jaw through its safety envelope; a test compares what it prints under qemu with
-# `keyrig sample --numeric fixed --raw` and the envelope with the rig's limits and `keyrig sim`
-# (tests/firmware/boards/cortex_m).
+# The player's portable part (the tick, the mapper, the triggers) for the image, in Q16.16 only.
+set(kr_player_dir ${PROJECT_SOURCE_DIR}/firmware/player)
+add_library(kr_player_portable STATIC
+    ${kr_player_dir}/player_core.cpp ${kr_player_dir}/output_mapping.cpp ${kr_player_dir}/triggers.cpp)
+kr_public_headers(kr_player_portable kr/firmware/player ${kr_player_dir})
+target_include_directories(kr_player_portable PUBLIC ${PROJECT_SOURCE_DIR}/hal/include)
+target_compile_definitions(kr_player_portable PRIVATE KR_FIXED_POINT_ONLY=1)
+target_link_libraries(kr_player_portable PUBLIC kr::core)
+kr_target_flags(kr_player_portable CORE)
+
+# The bare-metal player: examples/animatronic-head.json and its rig (examples/animatronic-head.rig.json)
+# compiled into flash by the host's keyrig (passed in by tests/cross as KR_HOST_KEYRIG), played by
+# the player's tick on SysTick, every output through its envelope and map into its device; a test
+# compares what it prints under qemu with `keyrig sim --numeric fixed` tick by tick and with
+# `keyrig sample --numeric fixed --raw` (tests/firmware/boards/cortex_m).
 if(KR_HOST_KEYRIG)
     set(kr_show ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json)
-    set(kr_clip ${CMAKE_CURRENT_BINARY_DIR}/generated/show_clip.hpp)
-    add_custom_command(OUTPUT ${kr_clip}
+    set(kr_rig ${PROJECT_SOURCE_DIR}/examples/animatronic-head.rig.json)
+    set(kr_tables ${CMAKE_CURRENT_BINARY_DIR}/generated/show_tables.hpp)
+    add_custom_command(OUTPUT ${kr_tables}
         COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
-        COMMAND ${KR_HOST_KEYRIG} compile ${kr_show} -o ${kr_clip} --namespace show_clip
-        DEPENDS ${KR_HOST_KEYRIG} ${kr_show}
-        COMMENT "keyrig compile examples/animatronic-head.json (for ${KR_BAREMETAL_BOARD})")
-    add_executable(keyrig_player player/player_main.cpp ${kr_clip})
+        COMMAND ${KR_HOST_KEYRIG} compile ${kr_show} --rig ${kr_rig} -o ${kr_tables} --namespace show_tables
+        DEPENDS ${KR_HOST_KEYRIG} ${kr_show} ${kr_rig}
+        COMMENT "keyrig compile examples/animatronic-head.json --rig … (for ${KR_BAREMETAL_BOARD})")
+    add_executable(keyrig_player player/player_main.cpp ${kr_tables})
     target_include_directories(keyrig_player PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
     string(TOUPPER "${KR_BAREMETAL_BOARD}" kr_board_upper)
     target_compile_definitions(keyrig_player PRIVATE KR_BOARD_${kr_board_upper})
-    target_link_libraries(keyrig_player PRIVATE kr::core kr_baremetal)
+    target_link_libraries(keyrig_player PRIVATE kr_player_portable kr::core kr_baremetal)
     kr_target_flags(keyrig_player CORE)
     target_link_options(keyrig_player PRIVATE
         -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}

@@ -1,153 +1,181 @@
-// The bare-metal player: a show compiled into flash by `keyrig compile` (constant arrays),
-// played with the fixed-point core at 100 ticks a second of SysTick. Each tick samples every
-// channel at show time k/100 s (from the tick index, never accumulated), passes the jaw through
-// its safety envelope (position limits, speed, acceleration: core/motion/motion_limiter.hpp),
-// drives the jaw servo's pulse width and the smile valve's line through the board's registers,
-// and prints the jaw's envelope output; every 25th tick it prints the tick's samples (raw
-// Q16.16 / Q3.29 words, the columns of `keyrig sample --numeric fixed --raw`) and the registers
-// read back, and at the end the envelope's counters — all over semihosting.
+// The bare-metal player: a show and its rig compiled into flash by `keyrig compile --rig`
+// (constant tables), played by the one player tick (firmware/player/player_core.hpp) in Q16.16
+// at the rig's rate on SysTick. Every output of the rig goes through its safety envelope and
+// its map from those tables — nothing here knows the show or the rig — into its device
+// (device_sink.hpp: register images for Modbus devices, the board's pins for GPIO lines).
+//
+// Over semihosting it prints, for the host to check (tests/firmware/boards/cortex_m):
+//   columns,…            what each word column of a tick line is (device/unit/address, line, …)
+//   tick,k,state,show_us,words…,positions…   every tick: what each device holds, each axis's
+//                        envelope output (raw Q16.16)
+//   sample,show_us,raw…  every 250 ms of show time while playing: every track's raw sample
+//   limits,axis,clamped,speed,acceleration,forced_stop   at the end, per axis
+//   end,state,reason,ticks
+#include <cstddef>
 #include <cstdint>
+#include <new>
 
-#include "kr/core/motion/motion_limiter.hpp"
-#include "kr/core/tracks/clip.hpp"
 #include "kr/firmware/boards/cortex_m/player/board.hpp"
+#include "kr/firmware/boards/cortex_m/player/device_sink.hpp"
+#include "kr/firmware/boards/cortex_m/player/text_line.hpp"
 #include "kr/firmware/boards/cortex_m/semihosting.hpp"
-#include "show_clip.hpp"
-
-static_assert(show_clip::track_count >= 5,
-              "the player expects examples/animatronic-head.json: jaw, brow, eye_rgb, neck, smile, …");
+#include "kr/firmware/player/player_core.hpp"
+#include "show_tables.hpp"
 
 namespace {
 
-using kr::core::q16_16;
-namespace board = kr::baremetal::board;
+namespace tables = show_tables;
+using V = kr::core::q16_16;
+using kr::baremetal::text_line;
 
-constexpr std::uint32_t rate_hz = 100;
-constexpr std::uint32_t print_every = 25;
+// C++ has no zero-length arrays.
+constexpr std::size_t at_least_one(std::size_t n) { return n > 0 ? n : 1; }
+
+kr::core::track_cursor g_cursors[at_least_one(tables::track_count)]{};
+kr::core::channel_sample<V> g_samples[at_least_one(tables::track_count)]{};
+kr::player::axis_state<V> g_axes[at_least_one(tables::axis_count)]{};
+kr::player::output_state<V> g_outputs[at_least_one(tables::output_count)]{};
+kr::player::device_watch g_watch[at_least_one(tables::device_count)]{};
+kr::baremetal::device_sink g_devices[at_least_one(tables::device_count)]{};
+kr::player::output_sink* g_sinks[at_least_one(tables::device_count)]{};
+kr::player::triggers g_no_inputs; // no trigger lines on this board: the show starts by itself
 
 volatile std::uint32_t g_ticks = 0;
 
-// Text without printf (newlib's would bring the heap).
-struct line_buffer {
-    char text[256];
-    unsigned n = 0;
-    void put(const char* s) {
-        while (*s != '\0' && n + 1 < sizeof text) {
-            text[n++] = *s++;
-        }
-    }
-    void put(long long v) {
-        char digits[24];
-        unsigned d = 0;
-        const bool negative = v < 0;
-        unsigned long long m =
-            negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
-        do {
-            digits[d++] = static_cast<char>('0' + m % 10);
-            m /= 10;
-        } while (m != 0);
-        if (negative) {
-            digits[d++] = '-';
-        }
-        while (d > 0 && n + 1 < sizeof text) {
-            text[n++] = digits[--d];
-        }
-    }
-    void field(long long v) {
-        put(",");
-        put(v);
-    }
-    const char* done() {
-        text[n] = '\0';
-        return text;
-    }
-};
-
-// The rig's jaw map (examples/animatronic-head.rig.json): 0…45° ↦ 1000…2000 µs, rounded.
-std::uint32_t jaw_pulse(q16_16 jaw_deg) {
-    const q16_16 us = q16_16(1000) + jaw_deg * q16_16(1000) / q16_16(45);
-    return static_cast<std::uint32_t>((us.raw() + (1 << 15)) >> 16);
+void write(text_line& line) {
+    line.put("\n");
+    kr::baremetal::semihost_write(line.text());
 }
 
-// The rig's jaw envelope (examples/animatronic-head.rig.json): 0…40°, 120 °/s, 2000 °/s²,
-// starting at rest in its safe pose, 0°.
-kr::core::motion_limits<q16_16> jaw_limits() { return {q16_16(0), q16_16(40), q16_16(120), q16_16(2000)}; }
-constexpr int jaw_safe_deg = 0;
+/// The word columns: each axis's registers, each line and coil.
+void print_columns() {
+    text_line line;
+    line.put("columns");
+    for (const auto& a : tables::axes) {
+        const auto& o = tables::outputs[a.output];
+        const int words = kr::hal::modbus::register_count(a.format);
+        for (int w = 0; w < words; ++w) {
+            line.put(",").put(tables::device_names[o.device]).put("/").put(static_cast<long long>(a.unit));
+            line.put("/").put(static_cast<long long>(a.address + w));
+        }
+    }
+    for (const auto& o : tables::outputs) {
+        if (o.type == kr::player::output_type::line) {
+            line.put(",line/").put(tables::device_names[o.device]).put("/").put(static_cast<long long>(o.line));
+        } else if (o.type == kr::player::output_type::coil) {
+            line.put(",coil/").put(tables::device_names[o.device]).put("/").put(static_cast<long long>(o.coil_unit));
+            line.put("/").put(static_cast<long long>(o.coil));
+        }
+    }
+    for (std::size_t i = 0; i < tables::axis_count; ++i) {
+        line.put(",position/").put(tables::axis_names[i]);
+    }
+    write(line);
+}
 
-// The smile valve: on at ≥ 0.5.
-bool smile_on(q16_16 v) { return v >= q16_16::from_double(0.5); }
+void print_tick(std::int64_t k, const kr::player::player_core<V>& player) {
+    text_line line;
+    line.put("tick").field(k).field(kr::player::to_string(player.state())).field(player.show_us());
+    for (const auto& a : tables::axes) {
+        const auto& o = tables::outputs[a.output];
+        const int words = kr::hal::modbus::register_count(a.format);
+        for (int w = 0; w < words; ++w) {
+            std::uint16_t word = 0;
+            const bool held = g_devices[o.device].word(a.unit, static_cast<std::uint16_t>(a.address + w), word);
+            line.field(held ? static_cast<long long>(word) : -1);
+        }
+    }
+    for (const auto& o : tables::outputs) {
+        if (o.type == kr::player::output_type::line) {
+            line.field(g_devices[o.device].level(o.line_index) ? 1 : 0);
+        } else if (o.type == kr::player::output_type::coil) {
+            line.field(-1); // coils: the register image holds them, not printed as words
+        }
+    }
+    for (std::size_t i = 0; i < tables::axis_count; ++i) {
+        line.field(player.axis(i).limiter.position().raw());
+    }
+    if (!line.complete()) {
+        kr::baremetal::semihost_write("FAIL: a tick line did not fit the buffer\n");
+    }
+    write(line);
+}
+
+/// Every track's sample as `keyrig sample --numeric fixed --raw` prints it (Q16.16 / Q3.29 words).
+void print_samples(kr::core::micros show_us) {
+    text_line line;
+    line.put("sample").field(show_us);
+    for (std::size_t i = 0; i < tables::track_count; ++i) {
+        const auto& s = g_samples[i];
+        switch (tables::tracks[i].type) {
+        case kr::core::channel_type::scalar: line.field(s.scalar.raw()); break;
+        case kr::core::channel_type::vec3: line.field(s.vec.x.raw()).field(s.vec.y.raw()).field(s.vec.z.raw()); break;
+        case kr::core::channel_type::quat:
+            line.field(s.rot.w.raw()).field(s.rot.x.raw()).field(s.rot.y.raw()).field(s.rot.z.raw());
+            break;
+        }
+    }
+    write(line);
+}
 
 } // namespace
+
+// The devices are static and never deleted; a delete would be a bug (there is no heap).
+void operator delete(void*) noexcept { kr::baremetal::semihost_exit(3); }
+void operator delete(void*, std::size_t) noexcept { kr::baremetal::semihost_exit(3); }
 
 extern "C" void kr_systick_handler() { g_ticks = g_ticks + 1; }
 
 int main() {
-    const auto clip = show_clip::view();
-    kr::core::track_cursor cursors[show_clip::track_count]{};
-    kr::core::channel_sample<q16_16> samples[show_clip::track_count]{};
-    kr::core::micros end = 0;
-    for (const auto& k : show_clip::scalar_keys) {
-        end = k.t > end ? k.t : end;
+    constexpr kr::player::rig_tables<V> rig = tables::rig();
+    for (const auto& o : tables::outputs) {
+        if (o.type == kr::player::output_type::line) {
+            g_devices[o.device].add_line(o.line_index, o.line);
+        }
     }
-    const auto last_tick = static_cast<std::uint32_t>((end + 250'000) * rate_hz / 1'000'000);
+    for (std::size_t d = 0; d < tables::device_count; ++d) {
+        g_sinks[d] = &g_devices[d];
+    }
+    kr::player::player_core<V> player(
+        tables::view(), tables::show_end, rig,
+        {{g_cursors, tables::track_count}, {g_samples, tables::track_count}, {g_axes, tables::axis_count},
+         {g_outputs, tables::output_count}, {g_watch, tables::device_count}},
+        {g_sinks, tables::device_count}, g_no_inputs, kr::player::player_options{});
 
-    kr::core::motion_limiter<q16_16> jaw(jaw_limits(), q16_16(jaw_safe_deg));
-    const q16_16 dt = q16_16::from_double(1.0 / rate_hz); // the tick in seconds, as the envelope steps it
+    text_line hello;
+    hello.put("keyrig bare-metal player on ").put(kr::baremetal::board::name).put(": ");
+    hello.put(static_cast<long long>(tables::output_count)).put(" outputs, ");
+    hello.put(static_cast<long long>(tables::axis_count)).put(" axes, ");
+    hello.put(static_cast<long long>(rig.rate_hz)).put(" Hz");
+    write(hello);
+    print_columns();
 
-    board::digital_init();
-    board::servo_write(jaw_pulse(jaw.position())); // the safe pose before the first tick
-    kr::baremetal::semihost_write(
-        "t_us,jaw,brow,eye_rgb.x,eye_rgb.y,eye_rgb.z,neck.w,neck.x,neck.y,neck.z,smile,jaw_out,servo_us,line\n");
-    board::start_tick(rate_hz);
+    // Homing, the show, and the stop ramp: a bound far beyond them all.
+    const std::int64_t max_ticks = (tables::show_end / 1'000'000 + 120) * rig.rate_hz;
+    kr::baremetal::board::start_tick(static_cast<std::uint32_t>(rig.rate_hz));
     std::uint32_t handled = 0;
-    for (std::uint32_t k = 0; k <= last_tick; ++k) {
+    std::int64_t k = 0;
+    for (; k < max_ticks && !player.finished(); ++k) {
         while (g_ticks == handled) {
-            board::wait_for_interrupt();
+            kr::baremetal::board::wait_for_interrupt();
         }
         handled = handled + 1; // one tick at a time, in order, even if the printing ran long
-        const kr::core::micros t = static_cast<kr::core::micros>(k) * 1'000'000 / rate_hz;
-        kr::core::sample_clip(clip, t, std::span<kr::core::track_cursor>(cursors),
-                              std::span<kr::core::channel_sample<q16_16>>(samples));
-        const q16_16 jaw_out = jaw.step(samples[0].scalar, dt);
-        board::servo_write(jaw_pulse(jaw_out));
-        board::digital_write(smile_on(samples[4].scalar));
-        {
-            line_buffer out; // every tick: the envelope's output, for the host to check
-            out.put("envelope,");
-            out.put(static_cast<long long>(t));
-            out.field(jaw_out.raw());
-            out.put("\n");
-            kr::baremetal::semihost_write(out.done());
-        }
-        if (k % print_every == 0) {
-            line_buffer line;
-            line.put(static_cast<long long>(t));
-            line.field(samples[0].scalar.raw());
-            line.field(samples[1].scalar.raw());
-            line.field(samples[2].vec.x.raw());
-            line.field(samples[2].vec.y.raw());
-            line.field(samples[2].vec.z.raw());
-            line.field(samples[3].rot.w.raw());
-            line.field(samples[3].rot.x.raw());
-            line.field(samples[3].rot.y.raw());
-            line.field(samples[3].rot.z.raw());
-            line.field(samples[4].scalar.raw());
-            line.field(jaw_out.raw());
-            line.field(board::servo_read_back());
-            line.field(board::digital_read_back() ? 1 : 0);
-            line.put("\n");
-            kr::baremetal::semihost_write(line.done());
+        player.tick(k, kr::core::tick_time(k, rig.rate_hz));
+        print_tick(k, player);
+        if (player.state() == kr::player::player_state::playing && player.show_us() % 250'000 == 0) {
+            print_samples(player.show_us());
         }
     }
-    board::stop_tick();
-    const kr::core::limit_counters& n = jaw.counters();
-    line_buffer counts;
-    counts.put("limits,");
-    counts.put(static_cast<long long>(n.clamped));
-    counts.field(n.speed);
-    counts.field(n.acceleration);
-    counts.field(n.forced_stop);
-    counts.put("\n");
-    kr::baremetal::semihost_write(counts.done());
-    return 0;
+    kr::baremetal::board::stop_tick();
+    for (std::size_t i = 0; i < tables::axis_count; ++i) {
+        const kr::core::limit_counters& n = player.axis(i).limiter.counters();
+        text_line counts;
+        counts.put("limits,").put(tables::axis_names[i]).field(n.clamped).field(n.speed);
+        counts.field(n.acceleration).field(n.forced_stop);
+        write(counts);
+    }
+    text_line end;
+    end.put("end,").put(kr::player::to_string(player.state())).field(kr::player::to_string(player.reason())).field(k);
+    write(end);
+    return player.state() == kr::player::player_state::done ? 0 : 1;
 }
