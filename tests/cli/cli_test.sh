@@ -109,6 +109,46 @@ check "namespace rule named" stderr_has "must be a C\+\+ identifier"
 run compile-invalid-show 2 "$keyrig" compile "$work/bad.json" -o "$work/clip3.hpp"
 check "no header for an invalid show" [ ! -e "$work/clip3.hpp" ]
 
+# compile --rig: the rig's player tables beside the clip; the header builds a player on the host.
+headshow=$examples/animatronic-head.json
+headrig=$examples/animatronic-head.rig.json
+run compile-rig 0 "$keyrig" compile "$headshow" --rig "$headrig" -o "$work/tables.hpp" --namespace head
+check "the rig's axes are in the header" grep -q 'inline constexpr unsigned axis_count = 7;' "$work/tables.hpp"
+check "the eyes' gamma table is in the header" grep -q 'inline constexpr std::int32_t gamma_0\[\]' "$work/tables.hpp"
+check "nothing on stdout" empty_stdout
+cat >"$work/tables.cpp" <<'CPP'
+// The compiled tables as the player reads them: the jaw's envelope and map, the eyes' unit range.
+#include <cstdio>
+#include "tables.hpp"
+int main() {
+    constexpr auto rig = head::rig();
+    const auto& jaw = rig.axes[0];
+    std::printf("%s %d %d %d %d %d %d %d\n", head::axis_names[0], jaw.address, jaw.limits.max.raw() >> 16,
+                jaw.limits.max_speed.raw() >> 16, jaw.limits.max_acceleration.raw() >> 16,
+                static_cast<int>(jaw.map.out1 >> 16), rig.axes[2].limits.max.raw(), rig.rate_hz);
+}
+CPP
+# The player's headers under the prefix a firmware build gives them (as kr_public_headers does).
+mkdir -p "$work/include/kr/firmware" && ln -s "$(cd "$examples/../firmware/player" && pwd)" "$work/include/kr/firmware/player"
+if c++ -std=c++20 -I"$examples/../core/include" -I"$examples/../hal/include" -I"$work/include" -I"$work" \
+    "$work/tables.cpp" -o "$work/tables" 2>"$work/cc-err" && "$work/tables" >"$work/tables-out"; then
+    # The rig file's jaw: register 10, limits 0…40, 120 °/s, 2000 °/s², map out 2000; RGB max 1.0.
+    check "the header's tables hold the rig file's values" grep -qx 'jaw 10 40 120 2000 2000 65536 100' "$work/tables-out"
+else
+    ok=1
+    check "the header with the rig compiles ($(head -c 300 "$work/cc-err"))" false
+fi
+sed 's/"max_acceleration": 2000/"max_acceleration": 50000/' "$headrig" >"$work/fast.rig.json"
+run compile-rig-out-of-range 2 "$keyrig" compile "$headshow" --rig "$work/fast.rig.json" -o "$work/fast.hpp"
+check "a value Q16.16 cannot hold is a positioned error" stderr_has 'fast.rig.json:[0-9]+:[0-9]+: /outputs/0/max_acceleration: 50000 is beyond what the fixed-point player holds'
+check "no header is written" [ ! -e "$work/fast.hpp" ]
+run sim-fixed-out-of-range 2 "$keyrig" sim "$headshow" --rig "$work/fast.rig.json" --numeric fixed --out "$work/simfast"
+check "sim --numeric fixed refuses it too" stderr_has '/outputs/0/max_acceleration: 50000 is beyond'
+run sim-double-wide 0 "$keyrig" sim "$headshow" --rig "$work/fast.rig.json" --out "$work/simwide"
+check "in double the same rig simulates" [ -s "$work/simwide/trace.csv" ]
+run sim-bad-numeric 2 "$keyrig" sim "$headshow" --numeric q8 --out "$work/simq8"
+check "--numeric names its choices" stderr_has "double|fixed|numeric"
+
 # keyrig play on the simulated bench rig (every device simulated: runs anywhere).
 head=$examples/animatronic-head.json
 bench=$examples/animatronic-head.bench.rig.json

@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 add_executable(sim_test sim_test.cpp)
 target_link_libraries(sim_test PRIVATE kr_sim GTest::gtest_main)
 kr_target_flags(sim_test)
+target_compile_definitions(sim_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 gtest_discover_tests(sim_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 30)
 
 # The report in headless Chromium: no console messages, every plot present, a screenshot.

@@ -269,3 +269,40 @@ TEST(SimReport, WritesTheTraceTheReportAndThePlots) {
 }
 
 } // namespace
+
+namespace {
+
+// The fixed-point player (what `keyrig compile --rig` firmware runs, and `keyrig sim --numeric
+// fixed` shows) against the double one on the example show and rig: the same states tick by
+// tick, and every register word within the rounding Q16.16 adds — 1 µs on the servos, 3 of
+// 65535 on the LEDs (gamma from a table) —, the envelope within 0.01 channel units.
+TEST(SimFixedPoint, TheQ16PlayerSendsTheDoublePlayersWordsWithinItsRounding) {
+    const auto shown = show::load_show_file(std::string(KR_EXAMPLES_DIR) + "/animatronic-head.json");
+    const auto rigged = rig::load_rig_file(std::string(KR_EXAMPLES_DIR) + "/animatronic-head.rig.json");
+    ASSERT_TRUE(shown.show && rigged.rig);
+    sim::sim_options o;
+    const sim::sim_result d = sim::run_sim(*shown.show, *rigged.rig, o);
+    o.play.fixed_point = true;
+    const sim::sim_result f = sim::run_sim(*shown.show, *rigged.rig, o);
+    ASSERT_EQ(d.time.size(), f.time.size());
+    ASSERT_EQ(d.axes.size(), f.axes.size());
+    EXPECT_EQ(f.final_state, player::player_state::done);
+    double worst_envelope = 0;
+    for (std::size_t k = 0; k < d.time.size(); ++k) {
+        ASSERT_EQ(d.state[k], f.state[k]) << "tick " << k;
+        for (std::size_t a = 0; a < d.axes.size(); ++a) {
+            const bool led = d.axes[a].name.rfind("eye_rgb.", 0) == 0;
+            EXPECT_LE(std::abs(d.axes[a].device[k] - f.axes[a].device[k]), led ? 3 : 1)
+                << d.axes[a].name << " at tick " << k;
+            worst_envelope = std::max(worst_envelope, std::abs(d.axes[a].position[k] - f.axes[a].position[k]));
+        }
+        for (std::size_t i = 0; i < d.digitals.size(); ++i) {
+            EXPECT_EQ(d.digitals[i].level[k], f.digitals[i].level[k]) << d.digitals[i].name << " at tick " << k;
+        }
+    }
+    EXPECT_LT(worst_envelope, 0.01);
+    // The fixed-point run is not the double one by accident: its envelope differs somewhere.
+    EXPECT_GT(worst_envelope, 0.0);
+}
+
+} // namespace
