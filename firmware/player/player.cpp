@@ -25,6 +25,8 @@ struct player_engine {
     std::vector<axis_state<T>> axes;
     std::vector<output_state<T>> outputs;
     std::vector<device_watch> devices;
+    std::vector<core::lookahead_ring<T>> rings;
+    std::vector<T> ring_storage;
     std::vector<output_sink*> sinks;
     player_core<T> core;
 
@@ -32,8 +34,10 @@ struct player_engine {
                   triggers& inputs, const player_options& options, int rate_hz)
         : clip(show::build_clip<T>(show)), rig(build_rig_tables<T>(rig_model, clip.names, rate_hz)),
           cursors(clip.tracks.size()), samples(clip.tracks.size()), axes(rig.axes.size()),
-          outputs(rig.outputs.size()), devices(rig.devices.size()), sinks(one_per_device(std::move(sinks_in), rig)),
-          core(clip.view(), show::show_end(show), rig.view(), {cursors, samples, axes, outputs, devices},
+          outputs(rig.outputs.size()), devices(rig.devices.size()), rings(rig.axes.size() + rig.outputs.size()),
+          ring_storage(lookahead_slots(rig.view())), sinks(one_per_device(std::move(sinks_in), rig)),
+          core(clip.view(), show::show_end(show), rig.view(),
+               {cursors, samples, axes, outputs, devices, rings, ring_storage},
                sinks, inputs, options) {
         for (const output_entry<T>& o : rig.outputs) {
             // check_rig_against_show reports a missing channel to the user; reaching here with

@@ -50,6 +50,105 @@ player_core<T>::player_core(core::clip_view<T> clip, core::micros show_end, cons
         m_memory.outputs[i].digital = digital_output_state<T>(m_rig.outputs[i]);
         m_memory.outputs[i].level = m_rig.outputs[i].safe_level;
     }
+    const std::size_t ring = static_cast<std::size_t>(m_rig.horizon) + 1;
+    for (std::size_t i = 0; i < m_memory.lookahead.size(); ++i) {
+        if ((i + 1) * ring <= m_memory.lookahead_storage.size()) {
+            m_memory.lookahead[i] = core::lookahead_ring<T>(m_memory.lookahead_storage.subspan(i * ring, ring));
+        }
+    }
+    hold_targets();
+}
+
+template <typename T>
+void player_core<T>::hold_targets() noexcept {
+    for (axis_state<T>& a : m_memory.axes) {
+        a.floor = a.ceiling = a.target;
+    }
+}
+
+template <typename T>
+typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j) const noexcept {
+    const core::micros offset = core::tick_time(j - m_play_k0, m_rate_hz);
+    // Speed 1 stays in integers (no floating point on a microcontroller's tick).
+    const core::micros e = m_options.speed == 1.0
+                               ? offset
+                               : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
+    const core::micros length = m_end_us - m_from_us;
+    if (length <= 0) {
+        return {m_from_us, true, 1};
+    }
+    const core::micros play = e / length;
+    if (m_options.loops != 0 && play >= m_options.loops) {
+        return {m_end_us, true, static_cast<std::uint32_t>(m_options.loops)}; // the last frame, exactly
+    }
+    return {m_from_us + e % length, false, static_cast<std::uint32_t>(play)};
+}
+
+template <typename T>
+void player_core<T>::future_targets(std::int64_t j, std::size_t ahead, bool push) noexcept {
+    const std::size_t axes = m_memory.axes.size();
+    if (m_memory.lookahead.size() < axes + m_rig.outputs.size() || m_memory.lookahead.empty() ||
+        m_memory.lookahead[0].size() == 0) {
+        return;
+    }
+    auto ring = [&](std::size_t slot) -> core::lookahead_ring<T>& { return m_memory.lookahead[slot]; };
+    auto put = [&](std::size_t slot, T v) {
+        if (push) {
+            ring(slot).advance(v);
+        } else {
+            ring(slot).set(ahead, v);
+        }
+    };
+    // What the slot holds for the tick before j (the pan's continuity follows it).
+    auto before = [&](std::size_t slot) {
+        if (push) {
+            return ring(slot).newest();
+        }
+        return ahead == 0 ? (slot < axes ? m_memory.axes[slot].limiter.position() : T(0)) : ring(slot).at(ahead - 1);
+    };
+    const show_timing t = playing_time(j);
+    if (t.ended && playing_time(j - 1).ended && !m_options.hold_at_end) {
+        // After the last frame the stop ramp: to the safe pose, or staying where it is.
+        for (std::size_t i = 0; i < axes; ++i) {
+            put(i, m_rig.axes[i].has_safe ? m_rig.axes[i].safe : before(i));
+        }
+        for (std::size_t o = 0; o < m_rig.outputs.size(); ++o) {
+            put(axes + o, before(axes + o));
+        }
+        return;
+    }
+    sample_at(t.show_us);
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        const output_entry<T>& o = m_rig.outputs[i];
+        const core::channel_sample<T>& s = m_memory.samples[o.track];
+        const std::size_t first = o.first_axis;
+        T digital = T(0);
+        switch (o.type) {
+        case output_type::reg: put(first, s.scalar); break;
+        case output_type::rgb:
+            put(first, s.vec.x);
+            put(first + 1, s.vec.y);
+            put(first + 2, s.vec.z);
+            break;
+        case output_type::pan_tilt: {
+            const pan_tilt_degrees<T> a = pan_tilt_targets(o, s.rot, before(first));
+            put(first, a.pan);
+            put(first + 1, a.tilt);
+            break;
+        }
+        case output_type::coil:
+        case output_type::line: digital = s.scalar; break;
+        }
+        put(axes + i, digital);
+    }
+}
+
+template <typename T>
+void player_core<T>::prime_lookahead(std::int64_t k) noexcept {
+    for (std::size_t ahead = 0; ahead <= m_rig.horizon; ++ahead) {
+        future_targets(k + static_cast<std::int64_t>(ahead), ahead, false);
+    }
+    m_primed = true;
 }
 
 template <typename T>
@@ -71,37 +170,42 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         if (axes_settled()) {
             m_state = player_state::playing;
             m_play_k0 = k + 1; // the next tick shows the first frame, where homing ended
+            m_primed = false;
         }
         return;
     case player_state::playing: {
-        const core::micros offset = core::tick_time(k - m_play_k0, m_rate_hz);
-        // Speed 1 stays in integers (no floating point on a microcontroller's tick).
-        const core::micros e = m_options.speed == 1.0
-                                   ? offset
-                                   : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
-        const core::micros length = m_end_us - m_from_us;
-        bool ended = false;
-        if (length <= 0) {
-            m_show_us = m_from_us;
-            ended = true;
-            m_plays = 1;
-        } else {
-            const core::micros play = e / length;
-            if (m_options.loops != 0 && play >= m_options.loops) {
-                m_show_us = m_end_us; // the last frame, exactly
-                ended = true;
-                m_plays = static_cast<std::uint32_t>(m_options.loops);
-            } else {
-                m_show_us = m_from_us + e % length;
-                m_plays = static_cast<std::uint32_t>(play);
-            }
+        if (!m_primed) {
+            prime_lookahead(k);
         }
-        sample_at(m_show_us);
-        targets_from_samples();
+        const show_timing now_t = playing_time(k);
+        m_show_us = now_t.show_us;
+        m_plays = now_t.plays;
+        const std::size_t axes = m_memory.axes.size();
+        const bool looking = m_memory.lookahead.size() >= axes + m_rig.outputs.size() &&
+                             !m_memory.lookahead.empty() && m_memory.lookahead[0].size() > 0;
+        if (looking) {
+            for (std::size_t i = 0; i < axes; ++i) {
+                axis_state<T>& a = m_memory.axes[i];
+                const core::lookahead_ring<T>& ring = m_memory.lookahead[i];
+                a.target = ring.now();
+                const std::size_t n =
+                    m_rig.axes[i].lookahead < ring.size() ? m_rig.axes[i].lookahead : ring.size() - 1;
+                ring.bounds(n, a.floor, a.ceiling);
+            }
+            for (std::size_t o = 0; o < m_rig.outputs.size(); ++o) {
+                m_memory.outputs[o].value = m_memory.lookahead[axes + o].now();
+            }
+        } else { // no look-ahead memory: the present only
+            sample_at(m_show_us);
+            targets_from_samples();
+            hold_targets();
+        }
         move_axes();
         write_outputs(now, false);
         publish_all();
-        if (ended && !m_options.hold_at_end) {
+        // The look-ahead moves on: the targets of the tick `horizon` after the next.
+        future_targets(k + static_cast<std::int64_t>(m_rig.horizon) + 1, 0, true);
+        if (now_t.ended && !m_options.hold_at_end) {
             enter_stopping(stop_reason::show_end);
         }
         return;
@@ -211,6 +315,7 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
     m_plays = 0;
     sample_at(m_from_us);
     targets_from_samples();
+    m_primed = false;
     for (axis_state<T>& a : m_memory.axes) {
         if (!a.known) {
             // Where an axis is at power-up is unknown without a safe pose: it starts at the
@@ -223,13 +328,15 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
         w.last_progress = now; // a fresh tolerance for every device
         w.lost = false;
     }
+    hold_targets();
     m_state = player_state::homing;
 }
 
 template <typename T>
 void player_core<T>::enter_stopping(stop_reason why) noexcept {
     m_reason = why;
-    targets_safe();
+    targets_safe(why == stop_reason::show_end);
+    hold_targets();
     m_state = player_state::stopping;
 }
 
@@ -249,11 +356,13 @@ void player_core<T>::enter_estop() noexcept {
             a.target = a.limiter.position();
         }
     }
+    hold_targets();
 }
 
 template <typename T>
 void player_core<T>::sample_at(core::micros show_us) noexcept {
     core::sample_clip<T>(m_clip, show_us, m_memory.cursors, m_memory.samples);
+    m_sampled_us = show_us;
 }
 
 template <typename T>
@@ -283,17 +392,22 @@ void player_core<T>::targets_from_samples() noexcept {
 }
 
 template <typename T>
-void player_core<T>::targets_safe() noexcept {
+void player_core<T>::targets_safe(bool at_show_end) noexcept {
     for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {
         axis_state<T>& a = m_memory.axes[i];
-        a.target = m_rig.axes[i].has_safe ? m_rig.axes[i].safe : a.limiter.position();
+        if (m_rig.axes[i].has_safe) {
+            a.target = m_rig.axes[i].safe;
+        } else if (!at_show_end) {
+            // No safe pose: it stops where braking at its acceleration limit takes it.
+            a.target = a.limiter.stopping_point(m_dt);
+        } // at the show's end it settles on the last frame (its target now)
     }
 }
 
 template <typename T>
 void player_core<T>::move_axes() noexcept {
     for (axis_state<T>& a : m_memory.axes) {
-        (void)a.limiter.step(a.target, m_dt);
+        (void)a.limiter.step(a.target, m_dt, a.floor, a.ceiling);
     }
 }
 

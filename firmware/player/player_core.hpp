@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <span>
 
+#include "kr/core/motion/lookahead_ring.hpp"
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr/core/tracks/clip.hpp"
 #include "kr/firmware/player/output_mapping.hpp"
@@ -52,6 +53,7 @@ struct axis_state {
     core::motion_limiter<T> limiter;
     bool known = false; ///< the position is known (a safe pose, or driven before)
     T target{};         ///< what the show (or homing / the stop) asks this tick
+    T floor{}, ceiling{}; ///< the lowest and highest target over its look-ahead, this tick
     mapped_register<T> written; ///< the last words written
 };
 
@@ -80,6 +82,10 @@ struct player_memory {
     std::span<axis_state<T>> axes;
     std::span<output_state<T>> outputs;
     std::span<device_watch> devices;
+    /// One ring per axis, then one per output (axes + outputs), and their storage:
+    /// lookahead_slots(rig) entries.
+    std::span<core::lookahead_ring<T>> lookahead;
+    std::span<T> lookahead_storage;
 };
 
 template <typename T>
@@ -108,6 +114,9 @@ public:
     }
     /// Show time of the last tick.
     [[nodiscard]] core::micros show_us() const noexcept { return m_show_us; }
+    /// Show time of the samples taken last (while playing, the look-ahead's newest tick).
+    [[nodiscard]] core::micros sampled_us() const noexcept { return m_sampled_us; }
+    [[nodiscard]] std::span<const core::channel_sample<T>> samples() const noexcept { return m_memory.samples; }
     [[nodiscard]] std::uint32_t plays_completed() const noexcept { return m_plays; }
     [[nodiscard]] bool estop_tripped() const noexcept { return m_estop_trips > 0; }
 
@@ -121,6 +130,18 @@ public:
     void release_devices() noexcept;
 
 private:
+    struct show_timing {
+        core::micros show_us = 0;
+        bool ended = false;
+        std::uint32_t plays = 0;
+    };
+    /// Where tick `j` of this play falls in the show (loops, --from, --speed).
+    [[nodiscard]] show_timing playing_time(std::int64_t j) const noexcept;
+    /// The targets of every axis and output at tick `j`, into the look-ahead `ahead` ticks from
+    /// now (push: as the ring's newest entry, advancing it).
+    void future_targets(std::int64_t j, std::size_t ahead, bool push) noexcept;
+    void prime_lookahead(std::int64_t k) noexcept;
+    void hold_targets() noexcept; ///< the target stays: floor = ceiling = target
     void handle_inputs(core::micros now) noexcept;
     void watch_devices(core::micros now) noexcept;
     void enter_homing(core::micros now) noexcept;
@@ -129,7 +150,7 @@ private:
     void sample_at(core::micros show_us) noexcept;
     /// Targets from the samples (pan continuous relative to where the pan axis is now).
     void targets_from_samples() noexcept;
-    void targets_safe() noexcept;
+    void targets_safe(bool at_show_end) noexcept;
     void move_axes() noexcept;
     [[nodiscard]] bool axes_settled() const noexcept;
     void begin_frames() noexcept;
@@ -156,7 +177,9 @@ private:
     bool m_start_requested = false;
     bool m_stop_requested = false;
     bool m_started_once = false;
+    bool m_primed = false; ///< the look-ahead holds this play's coming targets
     std::int64_t m_play_k0 = 0;
+    core::micros m_sampled_us = 0;
     core::micros m_show_us = 0;
     std::uint32_t m_plays = 0;
     std::uint32_t m_estop_trips = 0;

@@ -62,6 +62,9 @@ struct axis_entry {
     std::uint8_t unit = 1;
     std::uint16_t address = 0;
     device_number<T> off_value{}; ///< the e-stop "off" device value
+    /// How many ticks ahead its envelope looks: the time to stop from its top speed, plus two
+    /// (0: no acceleration limit, nothing to brake for).
+    std::uint16_t lookahead = 0;
 };
 
 /// Number of segments of a fixed-point gamma table (it has gamma_segments + 1 entries).
@@ -103,6 +106,14 @@ struct rig_tables {
     std::span<const axis_entry<T>> axes;
     std::span<const device_entry> devices;
     int rate_hz = core::default_rate_hz;
+    std::uint16_t horizon = 0; ///< the longest look-ahead of any axis, ticks
 };
+
+/// The look-ahead storage a player needs for `rig`: a ring of horizon + 1 targets for every axis
+/// and every output (the digital value of lines and coils).
+template <typename T>
+[[nodiscard]] constexpr std::size_t lookahead_slots(const rig_tables<T>& rig) noexcept {
+    return (static_cast<std::size_t>(rig.horizon) + 1) * (rig.axes.size() + rig.outputs.size());
+}
 
 } // namespace kr::player

@@ -79,7 +79,8 @@ private:
 };
 
 template <typename T>
-axis_entry<T> make_axis(const rig::register_target& t, bool unit_range, range_check& check, const std::string& at) {
+axis_entry<T> make_axis(const rig::register_target& t, bool unit_range, range_check& check, const std::string& at,
+                        int rate_hz) {
     axis_entry<T> a;
     a.has_limits = t.limits.present;
     a.limits.min = t.limits.present ? check.value<T>(t.limits.min, at + "/limits/min") : lowest<T>();
@@ -88,8 +89,18 @@ axis_entry<T> make_axis(const rig::register_target& t, bool unit_range, range_ch
         a.limits.min = std::max(a.limits.min, T(0));
         a.limits.max = std::min(a.limits.max, T(1));
     }
-    a.limits.max_speed = check.value<T>(t.max_speed, at + "/max_speed");
     a.limits.max_acceleration = check.value<T>(t.max_acceleration, at + "/max_acceleration");
+    // The look-ahead: as far as the axis needs to stop from its top speed. Without max_speed the
+    // top speed is what it can stop from within default_lookahead_s; no horizon is longer than
+    // max_lookahead_s (the speed is held to what it covers).
+    double top_speed = t.max_speed;
+    if (t.max_acceleration > 0) {
+        const double longest = t.max_acceleration * (t.max_speed > 0 ? max_lookahead_s : default_lookahead_s);
+        top_speed = t.max_speed > 0 && t.max_speed < longest ? t.max_speed : longest;
+        const double ticks = std::ceil(top_speed / t.max_acceleration * rate_hz - 1e-9) + 2;
+        a.lookahead = static_cast<std::uint16_t>(ticks);
+    }
+    a.limits.max_speed = check.value<T>(top_speed, at + "/max_speed");
     a.has_safe = t.has_safe;
     a.safe = t.has_safe ? check.value<T>(t.safe, at + "/safe") : T(0);
     a.trim = check.value<T>(t.trim, at + "/trim");
@@ -159,9 +170,9 @@ std::vector<std::int32_t> fixed_gamma_table(double gamma) {
 }
 
 template <typename T>
-axis_entry<T> axis_entry_from(const rig::register_target& target, bool unit_range) {
+axis_entry<T> axis_entry_from(const rig::register_target& target, bool unit_range, int rate_hz) {
     range_check none(nullptr);
-    return make_axis<T>(target, unit_range, none, "");
+    return make_axis<T>(target, unit_range, none, "", rate_hz);
 }
 
 template <typename T>
@@ -196,8 +207,9 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
         const auto output_index = static_cast<std::uint16_t>(s.outputs.size());
         auto add_axis = [&](const rig::register_target& t, const std::string& name, bool unit_range,
                             const std::string& at) {
-            axis_entry<T> a = make_axis<T>(t, unit_range, check, at);
+            axis_entry<T> a = make_axis<T>(t, unit_range, check, at, s.rate_hz);
             a.output = output_index;
+            s.horizon = a.lookahead > s.horizon ? a.lookahead : s.horizon;
             s.axes.push_back(a);
             s.axis_names.push_back(name);
             ++e.axis_count;
@@ -234,8 +246,8 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
 template rig_table_storage<double> build_rig_tables<double>(const rig::rig_model&, std::span<const std::string>, int);
 template rig_table_storage<core::q16_16> build_rig_tables<core::q16_16>(const rig::rig_model&,
                                                                         std::span<const std::string>, int);
-template axis_entry<double> axis_entry_from<double>(const rig::register_target&, bool);
-template axis_entry<core::q16_16> axis_entry_from<core::q16_16>(const rig::register_target&, bool);
+template axis_entry<double> axis_entry_from<double>(const rig::register_target&, bool, int);
+template axis_entry<core::q16_16> axis_entry_from<core::q16_16>(const rig::register_target&, bool, int);
 template output_entry<double> output_entry_from<double>(const rig::output_model&);
 template output_entry<core::q16_16> output_entry_from<core::q16_16>(const rig::output_model&);
 

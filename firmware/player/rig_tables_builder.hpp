@@ -33,6 +33,7 @@ struct rig_table_storage {
     /// Rig values the number type cannot hold; empty for double.
     std::vector<table_problem> problems;
     int rate_hz = core::default_rate_hz;
+    std::uint16_t horizon = 0; ///< the longest look-ahead, ticks
 
     rig_table_storage() = default;
     // The outputs point into gamma_tables: moving keeps those buffers, copying would not.
@@ -41,7 +42,7 @@ struct rig_table_storage {
     rig_table_storage(rig_table_storage&&) noexcept = default;
     rig_table_storage& operator=(rig_table_storage&&) noexcept = default;
 
-    [[nodiscard]] rig_tables<T> view() const noexcept { return {outputs, axes, devices, rate_hz}; }
+    [[nodiscard]] rig_tables<T> view() const noexcept { return {outputs, axes, devices, rate_hz, horizon}; }
 };
 
 /// The tables of `rig` for a clip whose tracks are named `channels` (every output's channel
@@ -50,9 +51,16 @@ template <typename T>
 [[nodiscard]] rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const std::string> channels,
                                                    int rate_hz = 0);
 
+/// An axis with max_acceleration and no max_speed looks this far ahead, and is held to the speed
+/// it can stop from within it (max_acceleration × 0.5 s).
+inline constexpr double default_lookahead_s = 0.5;
+/// No look-ahead is longer: an axis is held to the speed it can stop from within it.
+inline constexpr double max_lookahead_s = 10.0;
+
 /// One register target's axis entry (`unit_range`: an RGB component, held to [0, 1]).
 template <typename T>
-[[nodiscard]] axis_entry<T> axis_entry_from(const rig::register_target& target, bool unit_range = false);
+[[nodiscard]] axis_entry<T> axis_entry_from(const rig::register_target& target, bool unit_range = false,
+                                            int rate_hz = core::default_rate_hz);
 
 /// An output's own entry (its track, device and axes left 0; no gamma table).
 template <typename T>

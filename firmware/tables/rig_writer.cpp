@@ -58,7 +58,8 @@ void write_axis(std::ostream& o, const axis_entry<q16_16>& a, const std::string&
       << "}, .format = ::kr::hal::modbus::register_format::" << format_name(a.format)
       << ", .order = ::kr::hal::modbus::word_order::"
       << (a.order == hal::modbus::word_order::high_first ? "high_first" : "low_first") << ", .unit = " << int{a.unit}
-      << ", .address = " << a.address << ", .off_value = " << int64_literal(a.off_value) << "},\n";
+      << ", .address = " << a.address << ", .off_value = " << int64_literal(a.off_value)
+      << ", .lookahead = " << a.lookahead << "},\n";
 }
 
 void write_output(std::ostream& o, const output_entry<q16_16>& e, const std::string& gamma_table) {
@@ -93,7 +94,10 @@ void write_rig(std::ostream& o, const player::rig_table_storage<q16_16>& rig,
         o << "\"\"";
     }
     o << "};\ninline constexpr unsigned axis_count = " << rig.axes.size() << ";\n"
-      << "inline constexpr unsigned output_count = " << rig.outputs.size() << ";\n\n";
+      << "inline constexpr unsigned output_count = " << rig.outputs.size() << ";\n"
+      << "/// The look-ahead: the longest of any axis (ticks), and the ring entries a player needs.\n"
+      << "inline constexpr unsigned horizon = " << rig.horizon << ";\n"
+      << "inline constexpr unsigned lookahead_slots = " << ::kr::player::lookahead_slots(rig.view()) << ";\n\n";
 
     std::vector<std::string> gamma_names(rig.outputs.size(), "nullptr");
     std::size_t tables = 0;
@@ -136,7 +140,7 @@ void write_rig(std::ostream& o, const player::rig_table_storage<q16_16>& rig,
     o << "};\n\n/// The rig, ready for ::kr::player::player_core<V>.\n"
       << "inline constexpr ::kr::player::rig_tables<V> rig() {\n"
       << "    return {{outputs, " << rig.outputs.size() << "}, {axes, " << rig.axes.size() << "}, {devices, "
-      << rig.devices.size() << "}, rate_hz};\n}\n\n";
+      << rig.devices.size() << "}, rate_hz, horizon};\n}\n\n";
 }
 
 } // namespace kr::tables

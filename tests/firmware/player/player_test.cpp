@@ -143,11 +143,15 @@ TEST(Player, StartOffsetAndSpeedScale) {
     const micros t0 = s[1].at;
     for (const sample_point& p : s) {
         const double show_t = 1.0 + 1.2 * static_cast<double>(p.at - t0) * 1e-6;
-        if (show_t <= 2.0 && show_t > 1.4) {
+        // Up to the corner at 2 s, where the look-ahead brakes in time: 72/s stops within
+        // 72²/(2·1000) = 2.6 units, 36 ms of ticks — the show's abrupt stop needs more than the limit.
+        if (show_t <= 1.9 && show_t > 1.4) {
             EXPECT_NEAR(p.value, std::round(show_value(show_t) * 100), 1) << "show t = " << show_t;
         }
     }
-    EXPECT_NEAR(static_cast<double>(s.back().at - t0) * 1e-6, 1.0 / 1.2, 0.02);
+    // 1/1.2 s of play, then settling on the last frame within the acceleration limit (~50 ms):
+    // nowhere near the 1 s an unscaled show would take.
+    EXPECT_NEAR(static_cast<double>(s.back().at - t0) * 1e-6, 1.0 / 1.2 + 0.03, 0.04);
 }
 
 TEST(Player, WaitsForTheStartInputDebouncedAndStopsOnTheStopInput) {

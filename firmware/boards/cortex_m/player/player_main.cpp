@@ -36,6 +36,8 @@ kr::core::channel_sample<V> g_samples[at_least_one(tables::track_count)]{};
 kr::player::axis_state<V> g_axes[at_least_one(tables::axis_count)]{};
 kr::player::output_state<V> g_outputs[at_least_one(tables::output_count)]{};
 kr::player::device_watch g_watch[at_least_one(tables::device_count)]{};
+kr::core::lookahead_ring<V> g_rings[at_least_one(tables::axis_count + tables::output_count)]{};
+V g_ring_storage[at_least_one(tables::lookahead_slots)]{};
 kr::baremetal::device_sink g_devices[at_least_one(tables::device_count)]{};
 kr::player::output_sink* g_sinks[at_least_one(tables::device_count)]{};
 kr::player::triggers g_no_inputs; // no trigger lines on this board: the show starts by itself
@@ -139,7 +141,8 @@ int main() {
     kr::player::player_core<V> player(
         tables::view(), tables::show_end, rig,
         {{g_cursors, tables::track_count}, {g_samples, tables::track_count}, {g_axes, tables::axis_count},
-         {g_outputs, tables::output_count}, {g_watch, tables::device_count}},
+         {g_outputs, tables::output_count}, {g_watch, tables::device_count},
+         {g_rings, tables::axis_count + tables::output_count}, {g_ring_storage, tables::lookahead_slots}},
         {g_sinks, tables::device_count}, g_no_inputs, kr::player::player_options{});
 
     text_line hello;
@@ -155,6 +158,7 @@ int main() {
     kr::baremetal::board::start_tick(static_cast<std::uint32_t>(rig.rate_hz));
     std::uint32_t handled = 0;
     std::int64_t k = 0;
+    kr::core::micros last_printed = -1;
     for (; k < max_ticks && !player.finished(); ++k) {
         while (g_ticks == handled) {
             kr::baremetal::board::wait_for_interrupt();
@@ -162,8 +166,11 @@ int main() {
         handled = handled + 1; // one tick at a time, in order, even if the printing ran long
         player.tick(k, kr::core::tick_time(k, rig.rate_hz));
         print_tick(k, player);
-        if (player.state() == kr::player::player_state::playing && player.show_us() % 250'000 == 0) {
-            print_samples(player.show_us());
+        // The samples the tick took (the look-ahead's newest tick while playing), each 250 ms.
+        if (player.state() == kr::player::player_state::playing && player.sampled_us() % 250'000 == 0 &&
+            player.sampled_us() != last_printed) {
+            last_printed = player.sampled_us();
+            print_samples(player.sampled_us());
         }
     }
     kr::baremetal::board::stop_tick();

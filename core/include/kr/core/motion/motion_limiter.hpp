@@ -47,6 +47,7 @@ struct limit_counters {
     std::uint32_t speed = 0;        ///< ticks held to max_speed
     std::uint32_t acceleration = 0; ///< ticks whose speed change was held to max_acceleration
     std::uint32_t forced_stop = 0;  ///< landings that needed more than max_acceleration
+    std::uint32_t lookahead = 0;    ///< ticks slowed to brake for the show's coming extreme
 };
 
 template <typename T>
@@ -66,7 +67,17 @@ public:
     }
 
     /// One tick of `dt` seconds toward `target`; returns the new position.
-    T step(T target, T dt) noexcept {
+    T step(T target, T dt) noexcept { return step(target, dt, lowest_value(), highest_value()); }
+
+    /// One tick toward `target`, knowing that the target stays within [floor, ceiling] over the
+    /// look-ahead horizon (the lowest and highest it reaches from now until the output could
+    /// have stopped from any speed it may have): the output never heads past them faster than it
+    /// can brake for. Each tick, if moving at the chosen speed and then braking at
+    /// max_acceleration would end beyond the ceiling (or floor), the speed is cut to the
+    /// discrete braking speed for the distance left — never by more than max_acceleration·dt —,
+    /// so the output's stopping point stays within the bounds it saw, and every position it
+    /// takes lies within the target's range over the horizon before or after (docs/player.md).
+    T step(T target, T dt, T floor, T ceiling) noexcept {
         const T zero(0);
         if (target < m_limits.min || target > m_limits.max) {
             ++m_counters.clamped;
@@ -118,6 +129,24 @@ public:
         if (speed_limited) {
             ++m_counters.speed;
         }
+        // 3b. The look-ahead: not faster toward a bound than braking at a allows to stop on it.
+        const bool bounded = floor > lowest_value() || ceiling < highest_value();
+        if (bounded && a > zero && dt > zero) {
+            floor = floor < m_limits.min ? m_limits.min : floor;
+            ceiling = ceiling > m_limits.max ? m_limits.max : ceiling;
+            const T adt = a * dt;
+            const T up = ceiling > m_x ? braking_speed(ceiling - m_x, adt, dt) : zero;
+            const T down = m_x > floor ? braking_speed(m_x - floor, adt, dt) : zero;
+            if (v > up) {
+                const T slowest = m_v - adt; // braking harder than a is not allowed
+                v = up > slowest ? up : slowest;
+                ++m_counters.lookahead;
+            } else if (v < -down) {
+                const T slowest = m_v + adt;
+                v = -down < slowest ? -down : slowest;
+                ++m_counters.lookahead;
+            }
+        }
         // 4. Move, landing exactly on the target rather than passing it.
         const T step = v * dt;
         // It passes the target when it would move past the target's new position in its own
@@ -146,11 +175,42 @@ public:
     }
 
     [[nodiscard]] T position() const noexcept { return m_x; }
+    /// Where braking at max_acceleration from now stops (discrete: v·dt per tick, v falling by
+    /// a·dt; the continuous v²/2a): the position itself without an acceleration limit.
+    [[nodiscard]] T stopping_point(T dt) const noexcept {
+        const T zero(0);
+        const T a = m_limits.max_acceleration;
+        if (!(a > zero) || !(dt > zero) || m_v == zero) {
+            return m_x;
+        }
+        const T speed = abs(m_v);
+        const T adt = a * dt;
+        // m ticks at v − a·dt, v − 2a·dt, … while positive: m·dt·(v − a·dt·(m + 1)/2)
+        const int m = whole_part(speed / adt);
+        const T distance = T(m) * dt * (speed - adt * T(m + 1) * from_double<T>(0.5));
+        T stop = m_v > zero ? m_x + distance : m_x - distance;
+        return stop < m_limits.min ? m_limits.min : (stop > m_limits.max ? m_limits.max : stop);
+    }
     [[nodiscard]] T velocity() const noexcept { return m_v; }
     [[nodiscard]] const limit_counters& counters() const noexcept { return m_counters; }
     [[nodiscard]] const motion_limits<T>& limits() const noexcept { return m_limits; }
 
 private:
+    static T highest_value() noexcept {
+        if constexpr (is_fixed_v<T>) {
+            return T::max();
+        } else {
+            return T(1e300);
+        }
+    }
+    static T lowest_value() noexcept {
+        if constexpr (is_fixed_v<T>) {
+            return T::lowest();
+        } else {
+            return T(-1e300);
+        }
+    }
+
     static int whole_part(T v) noexcept {
         if constexpr (is_fixed_v<T>) {
             return v.raw() >> T::frac_bits;

@@ -1,0 +1,59 @@
+// The targets one axis will be given over the next ticks — now (tick k) and the n after it —,
+// so that its safety envelope can brake in time for what the show does next
+// (motion_limiter::step with floor and ceiling). A ring over storage someone else owns; the
+// player fills it ahead of time from the show (it knows the show's future) and advances it by
+// one tick each tick.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+namespace kr::core {
+
+template <typename T>
+class lookahead_ring {
+public:
+    lookahead_ring() noexcept = default;
+    /// Ticks now … now + storage.size() − 1.
+    explicit lookahead_ring(std::span<T> storage) noexcept : m_slots(storage) {}
+
+    [[nodiscard]] std::size_t size() const noexcept { return m_slots.size(); }
+    /// Every coming tick gets `v` (a target that no longer changes: homing, the stop ramp).
+    void fill(T v) noexcept {
+        for (T& s : m_slots) {
+            s = v;
+        }
+        m_head = 0;
+    }
+    /// The target `ahead` ticks from now (0 = now; below size()).
+    void set(std::size_t ahead, T v) noexcept { m_slots[index(ahead)] = v; }
+    [[nodiscard]] T at(std::size_t ahead) const noexcept { return m_slots[index(ahead)]; }
+    [[nodiscard]] T now() const noexcept { return m_slots[m_head]; }
+    [[nodiscard]] T newest() const noexcept { return at(m_slots.size() - 1); }
+    /// The next tick: now's entry is dropped and `newest` becomes the last one.
+    void advance(T newest) noexcept {
+        m_slots[m_head] = newest;
+        m_head = m_head + 1 == m_slots.size() ? 0 : m_head + 1;
+    }
+    /// The lowest and highest target over now … now + n (n below size()).
+    void bounds(std::size_t n, T& lowest, T& highest) const noexcept {
+        lowest = highest = now();
+        for (std::size_t i = 1; i <= n; ++i) {
+            const T v = at(i);
+            lowest = v < lowest ? v : lowest;
+            highest = highest < v ? v : highest;
+        }
+    }
+
+private:
+    // No division: a Cortex-M0 has no divide instruction.
+    [[nodiscard]] std::size_t index(std::size_t ahead) const noexcept {
+        const std::size_t i = m_head + ahead;
+        return i >= m_slots.size() ? i - m_slots.size() : i;
+    }
+
+    std::span<T> m_slots;
+    std::size_t m_head = 0;
+};
+
+} // namespace kr::core
