@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "kr/core/motion/lookahead_ring.hpp"
 #include "kr/core/number/fixed.hpp"
 #include "kr/firmware/player/output_mapping.hpp"
 
@@ -97,8 +98,7 @@ axis_entry<T> make_axis(const rig::register_target& t, bool unit_range, range_ch
     if (t.max_acceleration > 0) {
         const double longest = t.max_acceleration * (t.max_speed > 0 ? max_lookahead_s : default_lookahead_s);
         top_speed = t.max_speed > 0 && t.max_speed < longest ? t.max_speed : longest;
-        const double ticks = std::ceil(top_speed / t.max_acceleration * rate_hz - 1e-9) + 2;
-        a.lookahead = static_cast<std::uint16_t>(ticks);
+        a.lookahead = static_cast<std::uint16_t>(core::lookahead_ticks(top_speed, t.max_acceleration, rate_hz));
     }
     a.limits.max_speed = check.value<T>(top_speed, at + "/max_speed");
     a.has_safe = t.has_safe;

@@ -9,6 +9,7 @@ set(KR_PORTABLE_TEST_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/fixed_math_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/sampler_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/lookahead_test.cpp
     CACHE INTERNAL "")
 
 if(KR_BAREMETAL)

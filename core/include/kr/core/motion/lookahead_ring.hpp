@@ -10,6 +10,19 @@
 
 namespace kr::core {
 
+/// The look-ahead of an axis, in ticks: the time to stop from `top_speed` at
+/// `max_acceleration`, plus two ticks (the tick it decides in and the one it lands in); 0
+/// without an acceleration limit (the envelope then lands on any target within a tick).
+[[nodiscard]] constexpr int lookahead_ticks(double top_speed, double max_acceleration, int rate_hz) noexcept {
+    if (!(max_acceleration > 0) || !(top_speed > 0) || rate_hz <= 0) {
+        return 0;
+    }
+    const double ticks = top_speed / max_acceleration * rate_hz;
+    auto n = static_cast<int>(ticks);
+    n += static_cast<double>(n) < ticks - 1e-9 ? 1 : 0;
+    return n + 2;
+}
+
 template <typename T>
 class lookahead_ring {
 public:

@@ -31,6 +31,7 @@
 
 #include "kr/core/number/fixed.hpp"
 #include "kr/core/number/scalar.hpp"
+#include "kr/core/number/wide_int.hpp"
 
 namespace kr::core {
 
@@ -48,6 +49,7 @@ struct limit_counters {
     std::uint32_t acceleration = 0; ///< ticks whose speed change was held to max_acceleration
     std::uint32_t forced_stop = 0;  ///< landings that needed more than max_acceleration
     std::uint32_t lookahead = 0;    ///< ticks slowed to brake for the show's coming extreme
+    std::uint32_t passed = 0;       ///< ticks it passed a target coming at it rather than exceed the limit
 };
 
 template <typename T>
@@ -131,19 +133,24 @@ public:
         }
         // 3b. The look-ahead: not faster toward a bound than braking at a allows to stop on it.
         const bool bounded = floor > lowest_value() || ceiling < highest_value();
-        if (bounded && a > zero && dt > zero) {
+        bool late = false; // a bound came closer than braking at a can stop for (it moved)
+        if (bounded) {
             floor = floor < m_limits.min ? m_limits.min : floor;
             ceiling = ceiling > m_limits.max ? m_limits.max : ceiling;
+        }
+        if (bounded && a > zero && dt > zero) {
             const T adt = a * dt;
             const T up = ceiling > m_x ? braking_speed(ceiling - m_x, adt, dt) : zero;
             const T down = m_x > floor ? braking_speed(m_x - floor, adt, dt) : zero;
             if (v > up) {
                 const T slowest = m_v - adt; // braking harder than a is not allowed
                 v = up > slowest ? up : slowest;
+                late = !(up > slowest);
                 ++m_counters.lookahead;
             } else if (v < -down) {
                 const T slowest = m_v + adt;
                 v = -down < slowest ? -down : slowest;
+                late = !(-down < slowest);
                 ++m_counters.lookahead;
             }
         }
@@ -162,15 +169,32 @@ public:
             // Land exactly on the target; the velocity is the distance actually moved this tick
             // (the target's own speed while tracking it, at most a·dt at the end of a braking).
             const T landed = dt > zero ? e / dt : zero;
-            if (a > zero && abs(landed - m_v) > a * dt * from_double<T>(1.000001)) {
-                ++m_counters.forced_stop; // the target came closer than the output could brake for
+            const bool forced = a > zero && abs(landed - m_v) > a * dt * from_double<T>(1.000001);
+            if (!forced || !bounded) {
+                if (forced) {
+                    ++m_counters.forced_stop; // the target came closer than the output could brake for
+                }
+                m_v = landed;
+                m_x = target;
+                return m_x;
             }
-            m_v = landed;
-            m_x = target;
-            return m_x;
+            // With the look-ahead the target is not the bound: landing would need more than the
+            // acceleration limit (a target coming head-on), so the output brakes within the limit
+            // and passes it, staying inside the range the show had over the horizon.
+            ++m_counters.passed;
         }
-        m_x = m_x + step;
-        m_v = v;
+        T moved = step;
+        if (bounded && !late) {
+            // Rounding guard (fixed point rounds every v·dt of a braking): never end a tick
+            // past the bound it was braking for.
+            if (moved > zero && m_x <= ceiling && m_x + moved > ceiling) {
+                moved = ceiling - m_x;
+            } else if (moved < zero && m_x >= floor && m_x + moved < floor) {
+                moved = floor - m_x;
+            }
+        }
+        m_x = m_x + moved;
+        m_v = moved == step ? v : (dt > zero ? moved / dt : zero);
         return m_x;
     }
 
@@ -220,10 +244,39 @@ private:
     }
 
     // b(d) of step 1: the exact discrete braking speed for distance d ≥ 0.
+    // ⌊√(1/4 + 2d/(adt·dt)) − 1/2⌋: the ticks of braking the distance d takes (the largest m
+    // with m(m + 1) ≤ 2d/(a·dt²)).
+    static int braking_ticks(T d, T adt, T dt) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            // In 64-bit integers: at 1 kHz a·dt² is a few Q16.16 steps, far too coarse to divide by.
+            if (d.raw() <= 0 || adt.raw() <= 0 || dt.raw() <= 0) {
+                return 0;
+            }
+            std::uint64_t num = static_cast<std::uint64_t>(d.raw()) << (T::frac_bits + 1); // 2d
+            std::uint64_t den = static_cast<std::uint64_t>(adt.raw()) * static_cast<std::uint64_t>(dt.raw());
+            while (den > 0xFFFFFFFFu) {
+                den >>= 1;
+                num >>= 1;
+            }
+            const detail::udiv_result q = detail::udiv64_32(num, static_cast<std::uint32_t>(den));
+            constexpr std::uint32_t most = 32766; // T(m + 1) must hold
+            if (q.overflow) {
+                return static_cast<int>(most);
+            }
+            std::uint32_t m = detail::isqrt64(q.quotient).root;
+            if (static_cast<std::uint64_t>(m) * (m + 1) > q.quotient) {
+                --m;
+            }
+            return static_cast<int>(m > most ? most : m);
+        } else {
+            const int m = whole_part(sqrt(from_double<T>(0.25) + T(2) * d / (adt * dt)) - from_double<T>(0.5));
+            return m < 0 ? 0 : m;
+        }
+    }
+
     static T braking_speed(T d, T adt, T dt) noexcept {
         const T half = from_double<T>(0.5);
-        int m = whole_part(sqrt(from_double<T>(0.25) + T(2) * d / (adt * dt)) - half);
-        m = m < 0 ? 0 : m;
+        int m = braking_ticks(d, adt, dt);
         for (int attempt = 0; attempt < 3; ++attempt) {
             const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
             const int fits = whole_part(v / adt); // the m that v really has
