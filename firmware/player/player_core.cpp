@@ -206,11 +206,19 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         // The look-ahead moves on: the targets of the tick `horizon` after the next.
         future_targets(k + static_cast<std::int64_t>(m_rig.horizon) + 1, 0, true);
         if (now_t.ended && !m_options.hold_at_end) {
-            enter_stopping(stop_reason::show_end);
+            // The stop ramp starts next tick: this tick's targets (the last frame) stay visible.
+            m_state = player_state::stopping;
+            m_reason = stop_reason::show_end;
+            m_stop_targets_pending = true;
         }
         return;
     }
     case player_state::stopping:
+        if (m_stop_targets_pending) {
+            m_stop_targets_pending = false;
+            targets_safe(m_reason == stop_reason::show_end);
+            hold_targets();
+        }
         move_axes();
         write_outputs(now, true);
         publish_all();
@@ -310,6 +318,7 @@ void player_core<T>::watch_devices(core::micros now) noexcept {
 template <typename T>
 void player_core<T>::enter_homing(core::micros now) noexcept {
     m_started_once = true;
+    m_stop_targets_pending = false;
     m_reason = stop_reason::none;
     m_show_us = m_from_us;
     m_plays = 0;
@@ -335,6 +344,7 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
 template <typename T>
 void player_core<T>::enter_stopping(stop_reason why) noexcept {
     m_reason = why;
+    m_stop_targets_pending = false;
     targets_safe(why == stop_reason::show_end);
     hold_targets();
     m_state = player_state::stopping;
@@ -343,6 +353,7 @@ void player_core<T>::enter_stopping(stop_reason why) noexcept {
 template <typename T>
 void player_core<T>::enter_estop() noexcept {
     ++m_estop_trips;
+    m_stop_targets_pending = false;
     m_reason = stop_reason::estop;
     m_state = player_state::estop;
     for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {

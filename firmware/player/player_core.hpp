@@ -178,6 +178,7 @@ private:
     bool m_stop_requested = false;
     bool m_started_once = false;
     bool m_primed = false; ///< the look-ahead holds this play's coming targets
+    bool m_stop_targets_pending = false; ///< the show ended last tick: the stop ramp's targets next
     std::int64_t m_play_k0 = 0;
     core::micros m_sampled_us = 0;
     core::micros m_show_us = 0;

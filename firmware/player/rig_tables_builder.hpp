@@ -54,8 +54,9 @@ template <typename T>
 /// An axis with max_acceleration and no max_speed looks this far ahead, and is held to the speed
 /// it can stop from within it (max_acceleration × 0.5 s).
 inline constexpr double default_lookahead_s = 0.5;
-/// No look-ahead is longer: an axis is held to the speed it can stop from within it.
-inline constexpr double max_lookahead_s = 10.0;
+/// No look-ahead is longer: an axis is held to the speed it can stop from within it (the ring
+/// of coming targets holds 2 s of ticks at most: 2,000 at 1 kHz).
+inline constexpr double max_lookahead_s = 2.0;
 
 /// One register target's axis entry (`unit_range`: an RGB component, held to [0, 1]).
 template <typename T>

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "kr/core/motion/lookahead_ring.hpp"
+#include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
 #include "kr/sim/actuator_models.hpp"
@@ -305,6 +308,198 @@ TEST(SimFixedPoint, TheQ16PlayerSendsTheDoublePlayersWordsWithinItsRounding) {
     EXPECT_LT(worst_envelope, 0.01);
     // The fixed-point run is not the double one by accident: its envelope differs somewhere.
     EXPECT_GT(worst_envelope, 0.0);
+}
+
+} // namespace
+
+namespace {
+
+// The look-ahead envelope through the whole player (sampling ahead, loops, --from, --speed, the
+// stop ramp): random shows and limits, in double and Q16.16, every tick, against the
+// definitions (not the limiter). See tests/core/portable/lookahead_test.cpp for the
+// envelope alone over many more cases, on every target.
+struct show_rng {
+    std::uint64_t s;
+    std::uint64_t next() {
+        s ^= s >> 12;
+        s ^= s << 25;
+        s ^= s >> 27;
+        return s * 2685821657736338717ull;
+    }
+    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1p-53; }
+    int below(int n) { return static_cast<int>((next() >> 33) % static_cast<std::uint64_t>(n)); }
+};
+
+void random_player_property(bool fixed, std::uint64_t seed, int shows) {
+    show_rng r{seed};
+    static const int rates[] = {50, 100, 250, 500, 1000};
+    static const char* interps[] = {"linear", "step", "bezier", "ease", "catmull_rom"};
+    static const char* eases[] = {"sine", "cubic", "back", "elastic", "bounce"};
+    int checked_ticks = 0;
+    for (int n = 0; n < shows; ++n) {
+        std::ostringstream show;
+        show.precision(17);
+        show << R"({"keyrig": 1, "channels": [{"name": "a", "type": "scalar", "keys": [)";
+        double t = 0;
+        const int keys = 2 + r.below(6);
+        for (int k = 0; k < keys; ++k) {
+            const char* interp = interps[r.below(5)];
+            show << (k ? ", " : "") << R"({"t": )" << t << R"(, "v": )" << r.uniform(-100, 100) << R"(, "interp": ")"
+                 << interp << "\"";
+            if (std::string(interp) == "ease") {
+                show << R"(, "ease": {"type": ")" << eases[r.below(5)] << R"(", "mode": "in_out"})";
+            }
+            show << "}";
+            t += r.uniform(0.02, 0.6);
+        }
+        show << "]}]}";
+        const int mode = n % 4; // speed only, acceleration only, both, neither
+        const double vmax = (mode == 0 || mode == 2) ? r.uniform(20, 400) : 0;
+        const double a = (mode == 1 || mode == 2) ? r.uniform(100, 4000) : 0;
+        const bool limited = r.below(2) == 0;
+        const double low = r.uniform(-110, -20), high = r.uniform(20, 110);
+        const bool safe = r.below(2) == 0;
+        const int rate = rates[r.below(5)];
+        std::ostringstream rig;
+        rig.precision(17);
+        rig << R"({"keyrig_rig": 1, "rate_hz": )" << rate
+            << R"(, "devices": [{"name": "b", "type": "sim"}], "outputs": [{"channel": "a", "device": "b", "register": 1, "format": "f32")";
+        if (limited) {
+            rig << R"(, "limits": {"min": )" << low << R"(, "max": )" << high << "}";
+        }
+        if (vmax > 0) {
+            rig << R"(, "max_speed": )" << vmax;
+        }
+        if (a > 0) {
+            rig << R"(, "max_acceleration": )" << a;
+        }
+        if (safe) {
+            rig << R"(, "safe": 0)";
+        }
+        rig << "}]}";
+        auto s = show::load_show_text(show.str(), "random.json");
+        auto rg = rig::load_rig_text(rig.str(), "random.rig.json");
+        ASSERT_TRUE(s.show && rg.rig) << show.str() << "\n"
+                                      << rig.str() << "\n"
+                                      << (s.problems.empty() ? "" : s.problems[0].to_string())
+                                      << (rg.problems.empty() ? "" : rg.problems[0].to_string());
+        player::player_options o;
+        o.fixed_point = fixed;
+        o.loops = 1 + r.below(2);
+        o.from_s = r.below(3) == 0 ? r.uniform(0, t / 2) : 0;
+        o.speed = r.below(3) == 0 ? r.uniform(0.5, 2) : 1;
+        // The player alone, ticked in virtual time (no device: what it computes is the subject).
+        player::triggers no_inputs;
+        player::player p(*s.show, *rg.rig, {}, no_inputs, o, rate);
+        struct {
+            std::vector<double> target, position;
+        } ax;
+        for (std::int64_t k = 0; !p.finished() && k < 200'000; ++k) {
+            p.tick(k, core::tick_time(k, rate));
+            const player::axis_detail d = p.detail(0);
+            ax.target.push_back(d.target);
+            ax.position.push_back(d.position);
+        }
+        ASSERT_TRUE(p.finished()) << "state " << player::to_string(p.state()) << " target " << ax.target.back()
+                                  << " position " << ax.position.back() << " before "
+                                  << ax.position[ax.position.size() - 2] << " loops " << o.loops << " from "
+                                  << o.from_s << " speed " << o.speed << "\n"
+                                  << show.str() << "\n"
+                                  << rig.str();
+        const double dt = fixed ? core::q16_16::from_double(1.0 / rate).to_double() : 1.0 / rate;
+        // The top speed the rig builder gives the axis (docs/player.md, "The look-ahead").
+        const double top = vmax > 0 ? (a > 0 ? std::min(vmax, a * player::max_lookahead_s) : vmax)
+                                    : a * player::default_lookahead_s;
+        const int horizon = core::lookahead_ticks(top, a, rate);
+        const double lsb = fixed ? 1.0 / 65536 : 1e-9;
+        const double pos_slack = 64 * lsb, v_slack = 16 * lsb / dt;
+        const double vmax_t = fixed ? core::q16_16::from_double(top).to_double() : top;
+        const double a_t = fixed ? core::q16_16::from_double(a).to_double() : a;
+        auto clamped = [&](double v) { return limited ? std::clamp(v, low, high) : v; };
+        const std::size_t ticks = ax.position.size();
+        // The band of each tick, min and max of the clamped targets over k − N … k + N, by
+        // sliding-window extremes (monotonic queues of tick indices).
+        std::vector<double> band_lo(ticks), band_hi(ticks);
+        {
+            std::deque<std::size_t> low_q, high_q;
+            std::size_t entered = 0;
+            for (std::size_t k = 0; k < ticks; ++k) {
+                for (; entered < ticks && entered <= k + static_cast<std::size_t>(horizon); ++entered) {
+                    const double v = clamped(ax.target[entered]);
+                    while (!low_q.empty() && clamped(ax.target[low_q.back()]) >= v) {
+                        low_q.pop_back();
+                    }
+                    while (!high_q.empty() && clamped(ax.target[high_q.back()]) <= v) {
+                        high_q.pop_back();
+                    }
+                    low_q.push_back(entered);
+                    high_q.push_back(entered);
+                }
+                const std::size_t first = k >= static_cast<std::size_t>(horizon) ? k - horizon : 0;
+                while (low_q.front() < first) {
+                    low_q.pop_front();
+                }
+                while (high_q.front() < first) {
+                    high_q.pop_front();
+                }
+                band_lo[k] = clamped(ax.target[low_q.front()]);
+                band_hi[k] = clamped(ax.target[high_q.front()]);
+            }
+        }
+        double v_prev = 0;
+        for (std::size_t k = 1; k < ticks; ++k) {
+            const double x = ax.position[k], x_prev = ax.position[k - 1];
+            const double v = (x - x_prev) / dt;
+            const double lo = band_lo[k], hi = band_hi[k];
+            const std::string what = "show " + std::to_string(n) + " tick " + std::to_string(k) + " of " +
+                                     std::to_string(ticks) + ": x " + std::to_string(x) + " from " +
+                                     std::to_string(x_prev) + ", target " + std::to_string(ax.target[k]) + ", loops " +
+                                     std::to_string(o.loops) + " from_s " + std::to_string(o.from_s) + " speed " +
+                                     std::to_string(o.speed) + "\n" + show.str() + "\n" + rig.str();
+            if (limited) {
+                ASSERT_GE(x, low - pos_slack) << what;
+                ASSERT_LE(x, high + pos_slack) << what;
+            }
+            if (vmax > 0 || a > 0) {
+                ASSERT_LE(std::abs(v), vmax_t + v_slack) << what;
+            }
+            if (a > 0 && k >= 2) {
+                ASSERT_LE(std::abs(v - v_prev), a_t * dt + 2 * v_slack) << what;
+            }
+            if (a > 0) { // without an acceleration limit the envelope lands on its target
+                ASSERT_FALSE(x > x_prev + pos_slack && x > hi + pos_slack) << what << "\nabove " << hi;
+                ASSERT_FALSE(x < x_prev - pos_slack && x < lo - pos_slack) << what << "\nbelow " << lo;
+            }
+            v_prev = v;
+            ++checked_ticks;
+        }
+    }
+    EXPECT_GT(checked_ticks, shows * 50);
+}
+
+TEST(PlayerLookahead, RandomShowsKeepTheLimitsAndNeverOvershootInDouble) { random_player_property(false, 11, 1000); }
+TEST(PlayerLookahead, RandomShowsKeepTheLimitsAndNeverOvershootInQ16) { random_player_property(true, 12, 1000); }
+
+// Issue 16's jaw: 0 → 30° in 0.3 s, held, with only max_acceleration 500: at most 30.05°.
+TEST(SimLookahead, TheJawThatOvershotByHalfNowStopsAtTheShowsPeak) {
+    auto s = show::load_show_text(R"({"keyrig": 1, "channels": [{"name": "jaw", "type": "scalar", "interp": "linear",
+        "keys": [{"t": 0, "v": 0}, {"t": 0.3, "v": 30}, {"t": 0.35, "v": 30.05}, {"t": 1.5, "v": 0}]}]})",
+                                  "jaw.json");
+    auto rg = rig::load_rig_text(R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "b", "type": "sim"}],
+        "outputs": [{"channel": "jaw", "device": "b", "register": 1, "format": "f32",
+                     "limits": {"min": 0, "max": 90}, "max_acceleration": 500}]})",
+                                 "jaw.rig.json");
+    ASSERT_TRUE(s.show && rg.rig);
+    for (const bool fixed : {false, true}) {
+        sim::sim_options o;
+        o.play.fixed_point = fixed;
+        const sim::sim_result res = sim::run_sim(*s.show, *rg.rig, o);
+        const auto& device = res.axes[0].device;
+        const double peak = *std::max_element(device.begin(), device.end());
+        EXPECT_LE(peak, 30.05 + (fixed ? 64.0 / 65536 : 1e-6)) << (fixed ? "Q16.16" : "double");
+        EXPECT_GT(peak, 29.9) << "it does get there";
+        EXPECT_EQ(res.axis_final[0].limits.forced_stop, 0u);
+    }
 }
 
 } // namespace

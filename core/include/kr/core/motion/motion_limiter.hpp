@@ -60,7 +60,9 @@ public:
 
     /// Starts at rest at `position` (e.g. the last known pose at power-up).
     void reset(T position) noexcept {
-        m_x = position;
+        // Within its limits: a position outside them is one the envelope would never send.
+        m_x = position < m_limits.min ? m_limits.min : (position > m_limits.max ? m_limits.max : position);
+        position = m_x;
         m_v = T(0);
         m_previous_target = position;
         m_previous_speed = T(0);
@@ -135,8 +137,9 @@ public:
         const bool bounded = floor > lowest_value() || ceiling < highest_value();
         bool late = false; // a bound came closer than braking at a can stop for (it moved)
         if (bounded) {
-            floor = floor < m_limits.min ? m_limits.min : floor;
-            ceiling = ceiling > m_limits.max ? m_limits.max : ceiling;
+            auto within = [&](T b) { return b < m_limits.min ? m_limits.min : (b > m_limits.max ? m_limits.max : b); };
+            floor = within(floor);
+            ceiling = within(ceiling);
         }
         if (bounded && a > zero && dt > zero) {
             const T adt = a * dt;
@@ -193,7 +196,20 @@ public:
                 moved = floor - m_x;
             }
         }
-        m_x = m_x + moved;
+        if (is_fixed_v<T> && moved == zero && e != zero && abs(e) <= from_double<T>(16.0 / 65536)) {
+            // Fixed point: a few steps of the number type away and moving less than one a tick
+            // (the rounding of v·dt): arrive, or it would wait there for ever.
+            m_v = dt > zero ? e / dt : zero;
+            m_x = target;
+            return m_x;
+        }
+        const T unclamped = m_x + moved;
+        // Rounding may not take it past its limits either.
+        const T x = unclamped < m_limits.min ? m_limits.min : (unclamped > m_limits.max ? m_limits.max : unclamped);
+        if (x != unclamped) {
+            moved = x - m_x;
+        }
+        m_x = x;
         m_v = moved == step ? v : (dt > zero ? moved / dt : zero);
         return m_x;
     }
