@@ -62,12 +62,12 @@ T as_value(core::unit_t<T> u) noexcept {
 template <typename T>
 mapped_register<T> map_register(const axis_entry<T>& a, T v) noexcept {
     mapped_register<T> out;
+    v = v + a.trim;
     if (a.has_limits) {
-        const T clamped = clamp_to(v, a.limits.min, a.limits.max);
+        const T clamped = clamp_to(v, a.trimmed_min, a.trimmed_max);
         out.limited = clamped != v;
         v = clamped;
     }
-    v = v + a.trim;
     out.device_value = apply_map(a.map, v, a.reverse);
     out.words = encode_device<T>(out.device_value, a.format, a.order);
     return out;

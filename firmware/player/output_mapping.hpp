@@ -3,8 +3,8 @@
 // The player calls these every tick — on a PC in double, on a microcontroller in Q16.16 — and
 // nothing else maps an output; they do not allocate.
 //
-// Register targets, in this order: limits (channel units, the show's safe range) → trim (centre
-// adjustment) → reverse (mirror within the map's `in` range) → map (linear to device units) →
+// Register targets, in this order: trim (centre adjustment) → limits (channel units, the safe
+// range of what is sent) → reverse (mirror within the map's `in` range) → map (linear to device units) →
 // encode (round to nearest, ties away from zero, saturate to the format). RGB components are
 // clamped to [0, 1] and raised to `gamma` first (LED brightness is not linear in duty; in fixed
 // point through a table, linear between its 257 entries). Digital outputs switch with

@@ -50,8 +50,11 @@ enum class device_fault_policy : std::uint8_t { stop_all, continue_others };
 template <typename T>
 struct axis_entry {
     std::uint16_t output = 0;        ///< index of the output it belongs to
-    core::motion_limits<T> limits{}; ///< the envelope (min/max are the widest the type holds without limits)
-    bool has_limits = false;         ///< the rig gave limits: the map clamps to them too
+    /// The envelope, in channel units before trim: the rig's limits less the trim (without
+    /// limits the widest the type holds).
+    core::motion_limits<T> limits{};
+    bool has_limits = false; ///< the rig gave limits: the trimmed value is clamped to them
+    T trimmed_min{}, trimmed_max{}; ///< the rig's limits, bounding the value after trim
     bool has_safe = false;
     T safe{};
     T trim{};

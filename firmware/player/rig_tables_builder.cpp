@@ -83,9 +83,13 @@ template <typename T>
 axis_entry<T> make_axis(const rig::register_target& t, bool unit_range, range_check& check, const std::string& at,
                         int rate_hz) {
     axis_entry<T> a;
+    // The limits bound the value after trim, so the envelope keeps the untrimmed value within
+    // them less the trim (docs/rig-format.md: trim → limits → reverse → map).
     a.has_limits = t.limits.present;
-    a.limits.min = t.limits.present ? check.value<T>(t.limits.min, at + "/limits/min") : lowest<T>();
-    a.limits.max = t.limits.present ? check.value<T>(t.limits.max, at + "/limits/max") : unlimited<T>();
+    a.limits.min = t.limits.present ? check.value<T>(t.limits.min - t.trim, at + "/limits/min") : lowest<T>();
+    a.limits.max = t.limits.present ? check.value<T>(t.limits.max - t.trim, at + "/limits/max") : unlimited<T>();
+    a.trimmed_min = t.limits.present ? check.value<T>(t.limits.min, at + "/limits/min") : lowest<T>();
+    a.trimmed_max = t.limits.present ? check.value<T>(t.limits.max, at + "/limits/max") : unlimited<T>();
     if (unit_range) { // RGB components live in [0, 1]
         a.limits.min = std::max(a.limits.min, T(0));
         a.limits.max = std::min(a.limits.max, T(1));

@@ -52,6 +52,7 @@ void write_axis(std::ostream& o, const axis_entry<q16_16>& a, const std::string&
     o << "    // " << comment_text(name) << "\n"
       << "    {.output = " << a.output << ", .limits = {" << v16(a.limits.min) << ", " << v16(a.limits.max) << ", "
       << v16(a.limits.max_speed) << ", " << v16(a.limits.max_acceleration) << "}, .has_limits = " << flag(a.has_limits)
+      << ", .trimmed_min = " << v16(a.trimmed_min) << ", .trimmed_max = " << v16(a.trimmed_max)
       << ", .has_safe = " << flag(a.has_safe) << ", .safe = " << v16(a.safe) << ", .trim = " << v16(a.trim)
       << ", .reverse = " << flag(a.reverse) << ",\n     .map = {" << v16(a.map.in0) << ", " << v16(a.map.in1) << ", "
       << int64_literal(a.map.out0) << ", " << int64_literal(a.map.out1) << ", " << int64_literal(a.map.slope_q32)

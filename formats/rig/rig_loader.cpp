@@ -1,6 +1,7 @@
 #include "kr/formats/rig/rig_loader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -274,7 +275,7 @@ private:
     }
 
     void parse_register_target(const json& j, const std::string& ptr, const char* address_field, int default_unit,
-                               register_target& t) {
+                               register_target& t, bool unit_range = false) {
         t.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(default_unit);
         if (address_field != nullptr) {
             t.address = int_field(j, ptr, address_field, 0, 65535, true).value_or(0);
@@ -352,6 +353,42 @@ private:
             if (auto v = number(j["safe"], ptr + "/safe", "\"safe\" (the safe pose, channel units)", -1e9, 1e9)) {
                 set_safe(t, *v, ptr + "/safe");
             }
+        }
+        check_reachable(t, ptr, unit_range);
+    }
+
+    /// What the limits let reach the device must fit: a trim smaller than the limits' range
+    /// (the limits bound the trimmed value), and the map of the limits within the register
+    /// format (docs/rig-format.md, "From channel value to register").
+    void check_reachable(const register_target& t, const std::string& ptr, bool unit_range) {
+        if (t.limits.present && t.trim != 0 && std::fabs(t.trim) >= t.limits.max - t.limits.min) {
+            error(ptr + "/trim", "\"trim\" " + number_text(t.trim) + " is as large as the range of \"limits\" (" +
+                                     number_text(t.limits.min) + " … " + number_text(t.limits.max) +
+                                     "): no trimmed value could stay within them");
+            return;
+        }
+        double lo = t.limits.present ? t.limits.min : -HUGE_VAL, hi = t.limits.present ? t.limits.max : HUGE_VAL;
+        if (unit_range) {
+            lo = std::max(lo, 0.0);
+            hi = std::min(hi, 1.0);
+        }
+        if (!std::isfinite(lo) || !std::isfinite(hi) || t.format == hal::modbus::register_format::f32) {
+            return; // unbounded values saturate (and are counted); f32 holds any of them
+        }
+        const double d0 = t.map.apply(lo), d1 = t.map.apply(hi);
+        const double d_lo = std::min(d0, d1), d_hi = std::max(d0, d1);
+        double f_lo = 0, f_hi = 65535;
+        switch (t.format) {
+        case hal::modbus::register_format::u16: break;
+        case hal::modbus::register_format::s16: f_lo = -32768, f_hi = 32767; break;
+        case hal::modbus::register_format::u32: f_hi = 4294967295.0; break;
+        case hal::modbus::register_format::s32: f_lo = -2147483648.0, f_hi = 2147483647.0; break;
+        case hal::modbus::register_format::f32: break;
+        }
+        if (d_lo < f_lo - 0.5 || d_hi >= f_hi + 0.5) {
+            error(ptr + "/map", "the limits " + number_text(lo) + " … " + number_text(hi) + " map to " +
+                                    number_text(d_lo) + " … " + number_text(d_hi) + ", beyond what the register format holds (" +
+                                    number_text(f_lo) + " … " + number_text(f_hi) + ")");
         }
     }
 
@@ -587,7 +624,7 @@ private:
                     "max_acceleration", "safe", "off", "estop", "actuator"});
             const auto regs = numbers<3>(j["registers"], ptr + "/registers", "\"registers\" [r, g, b]", 0, 65535);
             // One format, map and limits for the three components; an address each.
-            parse_register_target(j, ptr, nullptr, unit, o.rgb[0]);
+            parse_register_target(j, ptr, nullptr, unit, o.rgb[0], true);
             o.rgb[1] = o.rgb[2] = o.rgb[0];
             for (std::size_t c = 0; c < 3; ++c) {
                 o.rgb[c].address = regs ? static_cast<int>((*regs)[c]) : 0;

@@ -225,3 +225,42 @@ TEST(RigFiles, VersionIsRequired) {
 }
 
 } // namespace
+
+namespace {
+
+// Trim and map stay inside the limits (issue 16): the limits bound what is sent, trim included.
+TEST(RigFiles, ATrimAsLargeAsTheLimitsIsRefused) {
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+        "limits": {"min": 0, "max": 90}, "trim": 1e6}])"),
+                       "/outputs/0/trim", "is as large as the range of \"limits\"");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "neck", "device": "bus", "axes": {"pan": "Z", "tilt": "Y"},
+        "pan": {"register": 1, "limits": {"min": -80, "max": 80}, "trim": -160},
+        "tilt": {"register": 2}}])"),
+                       "/outputs/0/pan/trim", "no trimmed value could stay within them");
+    // A trim smaller than the range loads.
+    EXPECT_TRUE(load_rig_text(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+        "limits": {"min": 0, "max": 90}, "trim": 5}])"),
+                              "r.json")
+                    .rig.has_value());
+}
+
+TEST(RigFiles, LimitsWhoseMapLeavesTheRegisterFormatAreRefused) {
+    // 0…90 ↦ 1000…2000 per 45: 90 ↦ 3000 fits u16, but 0…90 over in [0, 1] out [0, 1000] gives 90000.
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+        "limits": {"min": 0, "max": 90}, "map": {"in": [0, 1], "out": [0, 1000]}}])"),
+                       "/outputs/0/map", "beyond what the register format holds (0 … 65535)");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "format": "s16",
+        "limits": {"min": -10, "max": 10}, "map": {"in": [0, 1], "out": [0, 5000]}}])"),
+                       "/outputs/0/map", "(-32768 … 32767)");
+    // Unsigned formats cannot take a negative device value either.
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+        "limits": {"min": -10, "max": 10}}])"),
+                       "/outputs/0/map", "map to -10 … 10");
+    // Within the format, and f32 (any value), load.
+    EXPECT_TRUE(load_rig_text(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "format": "f32",
+        "limits": {"min": -1e6, "max": 1e6}}])"),
+                              "r.json")
+                    .rig.has_value());
+}
+
+} // namespace

@@ -39,6 +39,18 @@ TEST(OutputMapping, LinearMapRoundedToNearest) {
     EXPECT_EQ(map_register(servo(), 10).words.word[0], 1222); // 1000 + 10·1000/45 = 1222.2
 }
 
+TEST(OutputMapping, TrimComesBeforeTheLimits) {
+    register_target t = servo(); // limits 0…40
+    t.trim = 4.5;
+    EXPECT_EQ(map_register(t, 40).words.word[0], 1889) << "40 + 4.5 is held to 40: 1000 + 40·1000/45";
+    EXPECT_TRUE(map_register(t, 40).limited);
+    EXPECT_EQ(map_register(t, 30).words.word[0], 1767) << "30 + 4.5 = 34.5: 1766.7";
+    // The envelope keeps the untrimmed value within the limits less the trim.
+    const axis_entry<double> a = axis_entry_from<double>(t);
+    EXPECT_DOUBLE_EQ(a.limits.min, -4.5);
+    EXPECT_DOUBLE_EQ(a.limits.max, 35.5);
+}
+
 TEST(OutputMapping, FixedPointGivesTheSameWords) {
     // Q16.16 channel values, 64-bit device values, a Q32.32 slope: the same rounded words.
     EXPECT_EQ(map_fixed(servo(), 22.5).words.word[0], 1500);
