@@ -1,9 +1,14 @@
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "kr/cli/commands.hpp"
+#include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/json/json_positions.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
+#include "kr/formats/show/curve_checks.hpp"
 #include "kr/formats/show/show_loader.hpp"
 
 namespace kr::cli {
@@ -32,6 +37,25 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                       << end << " s\n";
             if (!rig_file->empty()) {
                 std::cout << *rig_file << ": ok: " << outputs << " outputs\n";
+            }
+            // Advice (exit 0): Catmull-Rom segments that swing far past their keys.
+            const auto swings = show::catmull_rom_overshoots(*r.show);
+            if (!swings.empty()) {
+                std::ifstream in(*file, std::ios::binary);
+                std::ostringstream text;
+                text << in.rdbuf();
+                const formats::json_positions positions(text.str());
+                for (const show::curve_overshoot& o : swings) {
+                    formats::diagnostic d;
+                    d.file = *file;
+                    d.pointer = "/channels/" + std::to_string(o.channel) + "/keys/" + std::to_string(o.key);
+                    d.where = positions.value(d.pointer);
+                    d.message = "warning: Catmull-Rom goes " + formats::number_text(o.beyond) +
+                                " past its keys here (" + std::to_string(static_cast<int>(100 * o.beyond / o.range + 0.5)) +
+                                " % of the channel's range): unevenly spaced keys make it swing; \"interp\": "
+                                "\"monotone\" or \"bezier\" stays within them";
+                    std::cerr << d.to_string() << "\n";
+                }
             }
             return exit_ok;
         };

@@ -9,6 +9,7 @@ add_library(kr_formats STATIC
     show/auto_handles.cpp
     show/show_loader.cpp
     show/clip_builder.cpp
+    show/curve_checks.cpp
     rig/rig_loader.cpp
 )
 add_library(kr::formats ALIAS kr_formats)

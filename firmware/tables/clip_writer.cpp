@@ -19,6 +19,7 @@ const char* interp_name(core::interp m) {
     case core::interp::bezier_n: return "bezier_n";
     case core::interp::components: return "components";
     case core::interp::catmull_rom: return "catmull_rom";
+    case core::interp::monotone: return "monotone";
     case core::interp::ease: return "ease";
     case core::interp::slerp: return "slerp";
     case core::interp::nlerp: return "nlerp";

@@ -29,6 +29,7 @@ const std::map<std::string_view, core::interp> interp_names = {
     {"step", core::interp::step},     {"nearest", core::interp::nearest},   {"linear", core::interp::linear},
     {"bezier", core::interp::bezier}, {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
     {"ease", core::interp::ease},     {"slerp", core::interp::slerp},       {"nlerp", core::interp::nlerp},
+    {"monotone", core::interp::monotone},
 };
 const std::map<std::string_view, core::ease_type> ease_type_names = {
     {"sine", core::ease_type::sine},       {"quad", core::ease_type::quad},   {"cubic", core::ease_type::cubic},
@@ -50,8 +51,9 @@ std::vector<std::string_view> keys_of(const Map& m) {
 
 std::vector<std::string_view> interps_for(core::channel_type type) {
     switch (type) {
-    case core::channel_type::scalar: return {"step", "nearest", "linear", "bezier", "bezier_n", "catmull_rom", "ease"};
-    case core::channel_type::vec3: return {"step", "nearest", "linear", "bezier_n", "catmull_rom", "ease"};
+    case core::channel_type::scalar:
+        return {"step", "nearest", "linear", "bezier", "bezier_n", "catmull_rom", "monotone", "ease"};
+    case core::channel_type::vec3: return {"step", "nearest", "linear", "bezier_n", "catmull_rom", "monotone", "ease"};
     case core::channel_type::quat: return {"slerp", "nlerp", "catmull_rom", "step", "nearest"};
     }
     return {};

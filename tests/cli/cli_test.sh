@@ -149,6 +149,18 @@ check "in double the same rig simulates" [ -s "$work/simwide/trace.csv" ]
 run sim-bad-numeric 2 "$keyrig" sim "$headshow" --numeric q8 --out "$work/simq8"
 check "--numeric names its choices" stderr_has "double|fixed|numeric"
 
+# Catmull-Rom on uneven keys swings far past them: check says so (exit 0) and names monotone.
+printf '{"keyrig": 1, "channels": [{"name": "a", "type": "scalar", "interp": "catmull_rom",\n "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 10}, {"t": 1.01, "v": 0}]}]}\n' >"$work/swing.json"
+run check-swing 0 "$keyrig" check "$work/swing.json"
+check "the swing is a positioned warning" stderr_has 'swing.json:2:[0-9]+: /channels/0/keys/0: warning: Catmull-Rom goes 14[0-9.]+ past its keys'
+check "it suggests monotone" stderr_has '"monotone" or "bezier"'
+check "the show is still ok" stdout_has "ok: 1 channels"
+sed 's/catmull_rom/monotone/' "$work/swing.json" >"$work/calm.json"
+run check-monotone 0 "$keyrig" check "$work/calm.json"
+check "monotone: no warning" sh -c "! grep -q warning '$work/err'"
+run sample-monotone 0 "$keyrig" sample "$work/calm.json" --at 0.7
+check "monotone stays within its keys (0 … 10)" sh -c "awk -F, 'NR==2 { exit !(\$2 >= 0 && \$2 <= 10) }' '$work/out'"
+
 # keyrig play on the simulated bench rig (every device simulated: runs anywhere).
 head=$examples/animatronic-head.json
 bench=$examples/animatronic-head.bench.rig.json

@@ -26,3 +26,8 @@ target_link_libraries(clip_tables_test PRIVATE kr::formats GTest::gtest_main)
 target_compile_definitions(clip_tables_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 kr_target_flags(clip_tables_test)
 gtest_discover_tests(clip_tables_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
+
+# "interp": "monotone" against SciPy's PchipInterpolator (an independent implementation).
+add_test(NAME show.monotone_matches_scipy_pchip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/monotone_vs_scipy.py $<TARGET_FILE:keyrig>)
+set_tests_properties(show.monotone_matches_scipy_pchip PROPERTIES TIMEOUT 300)

@@ -5,6 +5,7 @@
 #include "kr/core/assert.hpp"
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/catmull_rom.hpp"
+#include "kr/core/curves/monotone.hpp"
 
 namespace kr::core {
 namespace {
@@ -27,6 +28,26 @@ P catmull_rom_segment(const Keys& keys, std::uint32_t i, micros t, ValueOf value
         return quat_catmull_rom(p0, p1, p2, p3, t0, k1.t, k2.t, t3, t);
     } else {
         return catmull_rom_time(p0, p1, p2, p3, t0, k1.t, k2.t, t3, t);
+    }
+}
+
+// The monotone cubic of segment i (no phantom keys: the ends have their own rule).
+template <typename P, typename Keys>
+P monotone_segment(const Keys& keys, std::uint32_t i, micros t) {
+    const std::uint32_t n = static_cast<std::uint32_t>(keys.size());
+    const bool has_before = i > 0, has_after = i + 2 < n;
+    const auto& k1 = keys[i];
+    const auto& k2 = keys[i + 1];
+    const P p0 = has_before ? keys[i - 1].v : k1.v;
+    const P p3 = has_after ? keys[i + 2].v : k2.v;
+    const micros t0 = has_before ? keys[i - 1].t : k1.t - 1, t3 = has_after ? keys[i + 2].t : k2.t + 1;
+    auto one = [&](auto a0, auto a1, auto a2, auto a3) {
+        return monotone_cubic(a0, a1, a2, a3, t0, k1.t, k2.t, t3, has_before, has_after, t);
+    };
+    if constexpr (requires { k1.v.x; }) {
+        return P{one(p0.x, k1.v.x, k2.v.x, p3.x), one(p0.y, k1.v.y, k2.v.y, p3.y), one(p0.z, k1.v.z, k2.v.z, p3.z)};
+    } else {
+        return one(p0, k1.v, k2.v, p3);
     }
 }
 
@@ -124,6 +145,7 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
     case interp::catmull_rom:
         return catmull_rom_segment<P>(
             keys, i, t, [](const Key& key) { return key.v; }, [](P a, P b) { return mirror_point(a, b); });
+    case interp::monotone: return monotone_segment<P>(keys, i, t);
     default: return lerp_time(k.v, k1.v, elapsed, span);
     }
 }

@@ -16,6 +16,7 @@ enum class interp : std::uint8_t {
     slerp,       ///< spherical linear (quat)
     nlerp,       ///< normalised linear (quat)
     components,  ///< channel-wide (quat): four scalar tracks w, x, y, z, normalised (Blender's way)
+    monotone,    ///< a C1 cubic through the keys that never overshoots them (PCHIP, see monotone.hpp)
 };
 
 enum class channel_type : std::uint8_t { scalar, vec3, quat };
