@@ -16,6 +16,7 @@
 #include "kr/sim/actuator_models.hpp"
 #include "kr/sim/report.hpp"
 #include "kr/sim/sim_run.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using namespace kr;
@@ -318,20 +319,8 @@ namespace {
 // stop ramp): random shows and limits, in double and Q16.16, every tick, against the
 // definitions (not the limiter). See tests/core/portable/lookahead_test.cpp for the
 // envelope alone over many more cases, on every target.
-struct show_rng {
-    std::uint64_t s;
-    std::uint64_t next() {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        return s * 2685821657736338717ull;
-    }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1p-53; }
-    int below(int n) { return static_cast<int>((next() >> 33) % static_cast<std::uint64_t>(n)); }
-};
-
 void random_player_property(bool fixed, std::uint64_t seed, int shows) {
-    show_rng r{seed};
+    kr::test::test_rng r(seed);
     static const int rates[] = {50, 100, 250, 500, 1000};
     static const char* interps[] = {"linear", "step", "bezier", "ease", "catmull_rom"};
     static const char* eases[] = {"sine", "cubic", "back", "elastic", "bounce"};

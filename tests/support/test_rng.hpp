@@ -25,6 +25,9 @@ public:
         return lo + (hi - lo) * unit;
     }
 
+    /// Uniform in 0 … n − 1 (n > 0).
+    constexpr int below(int n) noexcept { return static_cast<int>((next_u64() >> 33) % static_cast<std::uint64_t>(n)); }
+
 private:
     std::uint64_t m_state;
 };

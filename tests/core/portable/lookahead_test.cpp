@@ -15,6 +15,7 @@
 #include "kr/core/motion/lookahead_ring.hpp"
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr_test.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using namespace kr::core;
@@ -29,18 +30,7 @@ constexpr int max_ticks = 1500;
 constexpr int max_horizon = 400;
 #endif
 
-/// xorshift64*: the same numbers on every target.
-struct rng {
-    std::uint64_t s;
-    std::uint64_t next() {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        return s * 2685821657736338717ull;
-    }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1p-53; }
-    int below(int n) { return static_cast<int>((next() >> 33) % static_cast<std::uint64_t>(n)); }
-};
+using rng = kr::test::test_rng;
 
 /// A show-like target, one tick at a time: holds, jumps, ramps and smooth moves between random
 /// values, each lasting a random number of ticks.
@@ -181,7 +171,7 @@ void run_case(rng& r, int mode, case_stats& stats) {
 
 template <typename T>
 void property(std::uint64_t seed) {
-    rng r{seed};
+    rng r(seed);
     case_stats stats;
     for (int mode = 0; mode < 4; ++mode) {
         for (int c = 0; c < cases_per_type; ++c) {
