@@ -42,9 +42,10 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
             const auto swings = show::catmull_rom_overshoots(*r.show);
             if (!swings.empty()) {
                 std::ifstream in(*file, std::ios::binary);
-                std::ostringstream text;
-                text << in.rdbuf();
-                const formats::json_positions positions(text.str());
+                std::ostringstream read;
+                read << in.rdbuf();
+                const std::string text = read.str(); // json_positions keeps a view of it
+                const formats::json_positions positions(text);
                 for (const show::curve_overshoot& o : swings) {
                     formats::diagnostic d;
                     d.file = *file;

@@ -24,6 +24,10 @@ using namespace kr::core;
 constexpr int cases_per_type = 60; // a Cortex-M under qemu (16 KB of RAM on the micro:bit)
 constexpr int max_ticks = 300;
 constexpr int max_horizon = 40;
+#elif defined(__arm__) || defined(__aarch64__)
+constexpr int cases_per_type = 150; // ARM Linux under qemu-user: emulated, many times slower
+constexpr int max_ticks = 1500;
+constexpr int max_horizon = 400;
 #else
 constexpr int cases_per_type = 1000;
 constexpr int max_ticks = 1500;
