@@ -118,29 +118,8 @@ void player_core<T>::future_targets(std::int64_t j, std::size_t ahead, bool push
         return;
     }
     sample_at(t.show_us);
-    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
-        const output_entry<T>& o = m_rig.outputs[i];
-        const core::channel_sample<T>& s = m_memory.samples[o.track];
-        const std::size_t first = o.first_axis;
-        T digital = T(0);
-        switch (o.type) {
-        case output_type::reg: put(first, s.scalar); break;
-        case output_type::rgb:
-            put(first, s.vec.x);
-            put(first + 1, s.vec.y);
-            put(first + 2, s.vec.z);
-            break;
-        case output_type::pan_tilt: {
-            const pan_tilt_degrees<T> a = pan_tilt_targets(o, s.rot, before(first));
-            put(first, a.pan);
-            put(first + 1, a.tilt);
-            break;
-        }
-        case output_type::coil:
-        case output_type::line: digital = s.scalar; break;
-        }
-        put(axes + i, digital);
-    }
+    route_samples([&](std::size_t axis, T v) { put(axis, v); }, [&](std::size_t o, T v) { put(axes + o, v); },
+                  before);
 }
 
 template <typename T>
@@ -377,29 +356,39 @@ void player_core<T>::sample_at(core::micros show_us) noexcept {
 }
 
 template <typename T>
-void player_core<T>::targets_from_samples() noexcept {
+template <typename PutAxis, typename PutOutput, typename PanNow>
+void player_core<T>::route_samples(PutAxis put_axis, PutOutput put_output, PanNow pan_now) const noexcept {
     for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
         const output_entry<T>& o = m_rig.outputs[i];
         const core::channel_sample<T>& s = m_memory.samples[o.track];
-        axis_state<T>* axes = m_memory.axes.data() + o.first_axis;
+        const std::size_t first = o.first_axis;
+        T digital = T(0);
         switch (o.type) {
-        case output_type::reg: axes[0].target = s.scalar; break;
+        case output_type::reg: put_axis(first, s.scalar); break;
         case output_type::rgb:
-            axes[0].target = s.vec.x;
-            axes[1].target = s.vec.y;
-            axes[2].target = s.vec.z;
+            put_axis(first, s.vec.x);
+            put_axis(first + 1, s.vec.y);
+            put_axis(first + 2, s.vec.z);
             break;
         case output_type::pan_tilt: {
-            // Continuous relative to where the pan is, so the head never swings the long way.
-            const pan_tilt_degrees<T> a = pan_tilt_targets(o, s.rot, axes[0].limiter.position());
-            axes[0].target = a.pan;
-            axes[1].target = a.tilt;
+            // Continuous relative to the pan before it, so the head never swings the long way.
+            const pan_tilt_degrees<T> a = pan_tilt_targets(o, s.rot, pan_now(first));
+            put_axis(first, a.pan);
+            put_axis(first + 1, a.tilt);
             break;
         }
         case output_type::coil:
-        case output_type::line: m_memory.outputs[i].value = s.scalar; break;
+        case output_type::line: digital = s.scalar; break;
         }
+        put_output(i, digital);
     }
+}
+
+template <typename T>
+void player_core<T>::targets_from_samples() noexcept {
+    route_samples([&](std::size_t axis, T v) { m_memory.axes[axis].target = v; },
+                  [&](std::size_t o, T v) { m_memory.outputs[o].value = v; },
+                  [&](std::size_t axis) { return m_memory.axes[axis].limiter.position(); });
 }
 
 template <typename T>

@@ -148,6 +148,10 @@ private:
     void enter_stopping(stop_reason why) noexcept;
     void enter_estop() noexcept;
     void sample_at(core::micros show_us) noexcept;
+    /// The samples as targets, one call per axis and one per output (0 for outputs that are not
+    /// digital), in the rig's order; `pan_now(axis)` is the pan the new pan continues from.
+    template <typename PutAxis, typename PutOutput, typename PanNow>
+    void route_samples(PutAxis put_axis, PutOutput put_output, PanNow pan_now) const noexcept;
     /// Targets from the samples (pan continuous relative to where the pan axis is now).
     void targets_from_samples() noexcept;
     void targets_safe(bool at_show_end) noexcept;
