@@ -1,5 +1,5 @@
 # kr::formats — the files people write: JSON machinery (json/), show files (show/), rig files
-# (rig/), and the constant tables `keyrig compile` writes for firmware (firmware_tables/).
+# (rig/). (The constant tables `keyrig compile` writes are the firmware's: firmware/tables/.)
 # Host side: nlohmann-json, exceptions allowed inside, clean diagnostics outside.
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -10,6 +10,7 @@ add_library(kr_formats STATIC
     show/show_loader.cpp
     show/clip_builder.cpp
     show/curve_checks.cpp
+    show/value_range.cpp
     rig/rig_loader.cpp
 )
 add_library(kr::formats ALIAS kr_formats)

@@ -118,8 +118,7 @@ void player_core<T>::future_targets(std::int64_t j, std::size_t ahead, bool push
         return;
     }
     sample_at(t.show_us);
-    route_samples([&](std::size_t axis, T v) { put(axis, v); }, [&](std::size_t o, T v) { put(axes + o, v); },
-                  before);
+    route_samples([&](std::size_t axis, T v) { put(axis, v); }, [&](std::size_t o, T v) { put(axes + o, v); }, before);
 }
 
 template <typename T>
@@ -160,15 +159,14 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         m_show_us = now_t.show_us;
         m_plays = now_t.plays;
         const std::size_t axes = m_memory.axes.size();
-        const bool looking = m_memory.lookahead.size() >= axes + m_rig.outputs.size() &&
-                             !m_memory.lookahead.empty() && m_memory.lookahead[0].size() > 0;
+        const bool looking = m_memory.lookahead.size() >= axes + m_rig.outputs.size() && !m_memory.lookahead.empty() &&
+                             m_memory.lookahead[0].size() > 0;
         if (looking) {
             for (std::size_t i = 0; i < axes; ++i) {
                 axis_state<T>& a = m_memory.axes[i];
                 const core::lookahead_ring<T>& ring = m_memory.lookahead[i];
                 a.target = ring.now();
-                const std::size_t n =
-                    m_rig.axes[i].lookahead < ring.size() ? m_rig.axes[i].lookahead : ring.size() - 1;
+                const std::size_t n = m_rig.axes[i].lookahead < ring.size() ? m_rig.axes[i].lookahead : ring.size() - 1;
                 ring.bounds(n, a.floor, a.ceiling);
             }
             for (std::size_t o = 0; o < m_rig.outputs.size(); ++o) {

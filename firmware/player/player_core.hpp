@@ -51,9 +51,9 @@ struct player_options {
 template <typename T>
 struct axis_state {
     core::motion_limiter<T> limiter;
-    bool known = false; ///< the position is known (a safe pose, or driven before)
-    T target{};         ///< what the show (or homing / the stop) asks this tick
-    T floor{}, ceiling{}; ///< the lowest and highest target over its look-ahead, this tick
+    bool known = false;         ///< the position is known (a safe pose, or driven before)
+    T target{};                 ///< what the show (or homing / the stop) asks this tick
+    T floor{}, ceiling{};       ///< the lowest and highest target over its look-ahead, this tick
     mapped_register<T> written; ///< the last words written
 };
 
@@ -181,7 +181,7 @@ private:
     bool m_start_requested = false;
     bool m_stop_requested = false;
     bool m_started_once = false;
-    bool m_primed = false; ///< the look-ahead holds this play's coming targets
+    bool m_primed = false;               ///< the look-ahead holds this play's coming targets
     bool m_stop_targets_pending = false; ///< the show ended last tick: the stop ramp's targets next
     std::int64_t m_play_k0 = 0;
     core::micros m_sampled_us = 0;

@@ -1,5 +1,8 @@
 #include "kr/formats/show/clip_builder.hpp"
 
+#include <cmath>
+
+#include "kr/core/curves/bezier.hpp"
 #include "kr/core/number/fixed.hpp"
 #include "kr/core/time.hpp"
 
@@ -20,8 +23,9 @@ core::ease_spec<U> to_spec(const ease_model& e) {
 
 // Linear extrapolation goes on along a direction (dt, dv) kept in the first key's in handle and
 // the last key's out handle (which no segment uses). The direction is Blender's: by the end
-// key's own interpolation — step holds, linear continues the end segment's slope, anything
-// else follows the key's handle (the auto handles of an end key are flat: it holds).
+// key's own interpolation — step holds, linear continues the end segment's slope (the core
+// takes it from the two keys, whose change no handle may hold), anything else follows the
+// key's handle (the auto handles of an end key are flat: it holds).
 template <typename Shape>
 void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
     using V = decltype(shapes[0].in_dv);
@@ -31,9 +35,7 @@ void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
         return;
     }
     const key_model& first = ch.keys[0];
-    const key_model& second = ch.keys[1];
     const key_model& last = ch.keys[n - 1];
-    const key_model& before_last = ch.keys[n - 2];
     auto set = [](core::micros& dt, V& dv, double seconds, double value) {
         dt = core::micros_from_seconds(seconds);
         dv = core::from_double<V>(value);
@@ -41,18 +43,34 @@ void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
     switch (first.mode) {
     case core::interp::step:
     case core::interp::nearest: set(shapes[0].in_dt, shapes[0].in_dv, 0, 0); break;
-    case core::interp::linear:
-        set(shapes[0].in_dt, shapes[0].in_dv, first.t - second.t, first.v[0] - second.v[0]);
-        break;
     default: break; // the in handle as given (or computed)
     }
     switch (last.mode) {
     case core::interp::step:
     case core::interp::nearest: set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, 0, 0); break;
-    case core::interp::linear:
-        set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, last.t - before_last.t, last.v[0] - before_last.v[0]);
-        break;
     default: break; // the out handle as given (or computed)
+    }
+}
+
+// An automatic handle reaches as far as its neighbouring key's value, so its change (key to
+// control point) can be twice the value range, which a fixed-point handle cannot hold (the
+// control point itself is in range: the loader checks). Such segments get their control points
+// from the double segment instead of from the saturated handles.
+template <typename Shape>
+void control_points_beyond_handles(const channel_model& ch, Shape* shapes) {
+    using V = decltype(shapes[0].in_dv);
+    const double most = core::to_double(V::max());
+    for (std::size_t i = 0; i + 1 < ch.keys.size(); ++i) {
+        const key_model& a = ch.keys[i];
+        const key_model& b = ch.keys[i + 1];
+        if (a.mode != core::interp::bezier || (std::abs(a.out[1]) <= most && std::abs(b.in[1]) <= most)) {
+            continue;
+        }
+        const auto exact = core::make_bezier_segment<double>(
+            core::micros_from_seconds(a.t), a.v[0], core::micros_from_seconds(a.out[0]), a.out[1],
+            core::micros_from_seconds(b.t), b.v[0], core::micros_from_seconds(b.in[0]), b.in[1]);
+        shapes[i].bez.y1 = core::from_double<V>(exact.y1);
+        shapes[i].bez.y2 = core::from_double<V>(exact.y2);
     }
 }
 
@@ -88,6 +106,9 @@ clip_storage<V> build_clip(const show_model& show) {
             }
             core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
                                       d.key_count);
+            if constexpr (core::is_fixed_v<V>) {
+                control_points_beyond_handles(ch, clip.scalar_shapes.data() + d.first_key);
+            }
             d.extend = ch.extend;
             if (ch.extend == core::extrapolation::linear) {
                 prepare_extrapolation(ch, clip.scalar_shapes.data() + d.first_key);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/show/value_range.hpp"
 
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/geometry/axis_angle.hpp"
@@ -26,10 +27,11 @@ using nlohmann::json;
 constexpr double deg = 3.14159265358979323846 / 180.0;
 
 const std::map<std::string_view, core::interp> interp_names = {
-    {"step", core::interp::step},     {"nearest", core::interp::nearest},   {"linear", core::interp::linear},
-    {"bezier", core::interp::bezier}, {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
-    {"ease", core::interp::ease},     {"slerp", core::interp::slerp},       {"nlerp", core::interp::nlerp},
-    {"monotone", core::interp::monotone},
+    {"step", core::interp::step},         {"nearest", core::interp::nearest},
+    {"linear", core::interp::linear},     {"bezier", core::interp::bezier},
+    {"bezier_n", core::interp::bezier_n}, {"catmull_rom", core::interp::catmull_rom},
+    {"ease", core::interp::ease},         {"slerp", core::interp::slerp},
+    {"nlerp", core::interp::nlerp},       {"monotone", core::interp::monotone},
 };
 const std::map<std::string_view, core::ease_type> ease_type_names = {
     {"sine", core::ease_type::sine},       {"quad", core::ease_type::quad},   {"cubic", core::ease_type::cubic},
@@ -121,10 +123,29 @@ public:
             }
             show.channels.push_back(std::move(ch));
         }
+        if (ok()) { // bounding the curves needs a show that is otherwise whole
+            check_value_range(show);
+        }
         return show;
     }
 
 private:
+    // Every value a show computes stays within ±max_curve_value (value_range.hpp), so the
+    // fixed-point core samples it as double does.
+    void check_value_range(const show_model& show) {
+        for (const range_excess& x : values_beyond_range(show)) {
+            const channel_model& ch = show.channels[x.channel];
+            const std::string what =
+                ch.type == core::channel_type::vec3 ? std::string("its ") + "xyz"[x.component] + " " : std::string();
+            error("/channels/" + std::to_string(x.channel) + "/keys/" + std::to_string(x.key),
+                  (x.extrapolation ? "the channel " + what + "reaches "
+                                   : "between this key and the next the curve " + what + "reaches ") +
+                      number_text(x.value) + ", beyond ±" + number_text(max_curve_value) +
+                      ", the range every value of a show stays within (what keyrig's fixed-point core holds): " +
+                      x.cause);
+        }
+    }
+
     // A quat channel made of four scalar channels (w, x, y, z) listed just before it in that
     // order: each component keeps its own curve and the four are normalised per sample — how
     // Blender evaluates quaternion rotations.

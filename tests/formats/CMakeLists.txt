@@ -31,3 +31,10 @@ gtest_discover_tests(clip_tables_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
 add_test(NAME show.monotone_matches_scipy_pchip
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/monotone_vs_scipy.py $<TARGET_FILE:keyrig>)
 set_tests_properties(show.monotone_matches_scipy_pchip PROPERTIES TIMEOUT 300)
+
+# Every show the loader accepts samples in fixed point as in double (a sweep of every
+# interpolation and ease near the value bound); the others are refused at their key.
+add_executable(value_range_test value_range_test.cpp)
+target_link_libraries(value_range_test PRIVATE kr::formats GTest::gtest_main)
+kr_target_flags(value_range_test)
+gtest_discover_tests(value_range_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)

@@ -63,29 +63,47 @@ U to_unit(V v) {
     }
 }
 
-// v + dv·elapsed/dt: the straight line through a key along (dt, dv), for linear extrapolation.
+// v + dv·elapsed/dt in raw fixed point, dv wide (a change between two keys can need 33 bits):
+// rounded and saturated, without a 64-bit division (Cortex-M0): both times are brought into 31
+// bits together (the ratio kept), then one 64/32 division.
+inline std::int32_t along_raw(std::int32_t v, std::int64_t dv, micros dt, micros elapsed) {
+    const bool negative = (elapsed < 0) != (dt < 0);
+    micros e = elapsed < 0 ? -elapsed : elapsed, d = dt < 0 ? -dt : dt;
+    while (e > INT32_MAX || d > INT32_MAX) {
+        e >>= 1;
+        d >>= 1;
+    }
+    if (d == 0) { // a ratio beyond 2^31: as far as the number type goes
+        const bool up = (dv > 0) != negative;
+        return dv == 0 ? v : (up ? INT32_MAX : INT32_MIN);
+    }
+    const std::int64_t step = detail::muldiv_round_wide(dv, e, d);
+    return detail::add_wide(v, negative ? -step : step);
+}
+
+// The straight line through a key along (dt, dv) — v + dv·elapsed/dt — for linear
+// extrapolation; `to` − `from` is dv when the direction is a segment between two keys.
 template <typename V>
 V along(V v, V dv, micros dt, micros elapsed) {
     if (dt == 0) {
         return v; // no direction: hold
     }
     if constexpr (is_fixed_v<V>) {
-        // dv·e/d rounded and saturated, without a 64-bit division (Cortex-M0): both times are
-        // brought into 31 bits together (the ratio kept), then one 64/32 division.
-        const bool negative = (elapsed < 0) != (dt < 0);
-        micros e = elapsed < 0 ? -elapsed : elapsed, d = dt < 0 ? -dt : dt;
-        while (e > INT32_MAX || d > INT32_MAX) {
-            e >>= 1;
-            d >>= 1;
-        }
-        if (d == 0) { // a ratio beyond 2^31: as far as the number type goes
-            const bool up = (dv.raw() > 0) != negative;
-            return dv.raw() == 0 ? v : V::from_raw(up ? INT32_MAX : INT32_MIN);
-        }
-        const std::int32_t step = detail::muldiv_round(dv.raw(), e, d);
-        return v + V::from_raw(negative ? detail::saturate32(-static_cast<std::int64_t>(step)) : step);
+        return V::from_raw(along_raw(v.raw(), dv.raw(), dt, elapsed));
     } else {
         return v + dv * static_cast<V>(static_cast<double>(elapsed) / static_cast<double>(dt));
+    }
+}
+
+// The line through key `k` and key `other`, `elapsed` from k: linear extrapolation of an end
+// segment, its change taken from the keys themselves (it can be twice the value range).
+template <typename V, typename Key>
+V along_segment(const Key& k, const Key& other, micros elapsed) {
+    if constexpr (is_fixed_v<V>) {
+        return V::from_raw(
+            along_raw(k.v.raw(), detail::wide_difference(other.v.raw(), k.v.raw()), other.t - k.t, elapsed));
+    } else {
+        return along(k.v, other.v - k.v, other.t - k.t, elapsed);
     }
 }
 
@@ -112,8 +130,15 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
     if (t <= k.t || i + 1 == n) {
         if constexpr (is_scalar) {
             if (extend == extrapolation::linear && t != k.t) {
-                return t < k.t ? along(k.v, shapes[0].in_dv, shapes[0].in_dt, t - k.t)
-                               : along(k.v, shapes[n - 1].out_dv, shapes[n - 1].out_dt, t - k.t);
+                // A linear end key continues its segment's line, taken from the two keys (their
+                // change can be twice the value range, which no handle holds); other end keys
+                // follow their handle, which the loader prepared (step and nearest: flat).
+                const bool before = t < k.t;
+                if (k.mode == interp::linear && n > 1) {
+                    return along_segment<V>(k, before ? keys[1] : keys[n - 2], t - k.t);
+                }
+                return before ? along(k.v, shapes[0].in_dv, shapes[0].in_dt, t - k.t)
+                              : along(k.v, shapes[n - 1].out_dv, shapes[n - 1].out_dt, t - k.t);
             }
         }
         return k.v; // before the first key, exactly at a key, or after the last

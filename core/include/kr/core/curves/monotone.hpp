@@ -32,6 +32,18 @@ template <typename V>
     }
 }
 
+/// n / d for values of one sign, as a unit-type ratio (rounded in fixed point).
+template <typename V>
+[[nodiscard]] constexpr unit_t<V> ratio_of(V n, V d) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        const std::int64_t num = n.raw() < 0 ? -static_cast<std::int64_t>(n.raw()) : n.raw();
+        const std::int64_t den = d.raw() < 0 ? -static_cast<std::int64_t>(d.raw()) : d.raw();
+        return unit_t<V>::from_raw(muldiv_round(unit_t<V>::one_raw, num, den));
+    } else {
+        return n / d;
+    }
+}
+
 template <typename V>
 [[nodiscard]] constexpr int sign_of(V v) noexcept {
     return v > V(0) ? 1 : (v < V(0) ? -1 : 0);
@@ -47,9 +59,11 @@ template <typename V>
     if (denominator == V(0)) {
         return V(0);
     }
-    // The smaller one times a ratio in (0, 3]: the ratio's rounding then costs the least.
+    // The smaller one times a ratio in (0, 3] (a, b and the denominator share a sign): the
+    // ratio's rounding then costs the least, and in fixed point the ratio is a unit-type
+    // quotient (Q3.29: 13 more bits than a value's).
     const bool a_larger = (a > V(0) ? a : -a) >= (b > V(0) ? b : -b);
-    return a_larger ? b * (a / denominator) : a * (b / denominator);
+    return a_larger ? scale(b, ratio_of(a, denominator)) : scale(a, ratio_of(b, denominator));
 }
 
 /// The slope at an inner key between a segment of change `before` over span g and one of change
@@ -90,20 +104,46 @@ template <typename V>
 [[nodiscard]] constexpr V monotone_cubic(V p0, V p1, V p2, V p3, micros t0, micros t1, micros t2, micros t3,
                                          bool has_before, bool has_after, micros t) noexcept {
     const micros h = t2 - t1;
-    const V delta = p2 - p1;
-    V tangent1 = delta, tangent2 = delta; // two keys: the straight line
-    if (has_before || has_after) {
-        const micros g = t1 - t0, f = t3 - t2; // the neighbouring segments' spans
-        tangent1 = has_before ? detail::pchip_inner(p1 - p0, g, delta, h, h) : detail::pchip_end(delta, p3 - p2, h, f);
-        tangent2 = has_after ? detail::pchip_inner(delta, h, p3 - p2, f, h)
-                             : detail::pchip_end(delta, p1 - p0, h, g); // the first key's rule, mirrored
-    }
+    // The tangents from the three changes around the segment (as changes over its span).
+    auto tangents = [&](V before, V delta, V after, V& tangent1, V& tangent2) {
+        tangent1 = tangent2 = delta; // two keys: the straight line
+        if (has_before || has_after) {
+            const micros g = t1 - t0, f = t3 - t2; // the neighbouring segments' spans
+            tangent1 = has_before ? detail::pchip_inner(before, g, delta, h, h) : detail::pchip_end(delta, after, h, f);
+            tangent2 = has_after ? detail::pchip_inner(delta, h, after, f, h)
+                                 : detail::pchip_end(delta, before, h, g); // the first key's rule, mirrored
+        }
+    };
     const unit_t<V> s = time_ratio<V>(t - t1, h);
     const unit_t<V> s2 = s * s, s3 = s2 * s;
     const unit_t<V> h01 = s2 + s2 + s2 - (s3 + s3); // 3s² − 2s³
     const unit_t<V> h10 = s3 - (s2 + s2) + s;       // s³ − 2s² + s
     const unit_t<V> h11 = s3 - s2;                  // s³ − s²
-    return p1 + scale(delta, h01) + scale(tangent1, h10) + scale(tangent2, h11);
+    if constexpr (is_fixed_v<V>) {
+        // Two values in range can differ by twice the range, and a tangent is up to three times
+        // a change: the tangents are worked out on eighths of the changes (which Q16.16 holds
+        // for keys within ±30000, tangents and all), the sum is formed in 64 bits, and only
+        // the result is rounded. The eighths cost 3 bits of the tangents, which reach the
+        // value through h10, h11 ≤ 4/27: under 2e-5 of a unit.
+        constexpr int shift = 3;
+        auto eighth = [](std::int64_t change) {
+            return V::from_raw(detail::saturate32(detail::shift_round(change, shift)));
+        };
+        const std::int64_t delta = detail::wide_difference(p2.raw(), p1.raw());
+        V tangent1{}, tangent2{};
+        tangents(eighth(detail::wide_difference(p1.raw(), p0.raw())), eighth(delta),
+                 eighth(detail::wide_difference(p3.raw(), p2.raw())), tangent1, tangent2);
+        // |delta| < 2^32 times h01 ≤ 2^29; tangents < 2^31 times |h10|, |h11| < 2^27, times 8: < 2^63.
+        const std::int64_t sum = delta * h01.raw() + ((static_cast<std::int64_t>(tangent1.raw()) * h10.raw() +
+                                                       static_cast<std::int64_t>(tangent2.raw()) * h11.raw())
+                                                      << shift);
+        return V::from_raw(detail::add_wide(p1.raw(), detail::shift_round(sum, unit_t<V>::frac_bits)));
+    } else {
+        const V delta = p2 - p1;
+        V tangent1{}, tangent2{};
+        tangents(p1 - p0, delta, p3 - p2, tangent1, tangent2);
+        return p1 + scale(delta, h01) + scale(tangent1, h10) + scale(tangent2, h11);
+    }
 }
 
 } // namespace kr::core

@@ -43,10 +43,15 @@ template <typename V>
 
 namespace detail {
 
-/// round(x · num / den) for den > 0 and |x| < 2^31, without 64-bit division; results beyond
-/// int32 saturate. Spans over 31 bits are halved together first, which needs |num| < den·2^31.
-constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64_t den) noexcept {
-    // Reduce the time span to 32 bits first (keeps the ratio to ~2^−31 relative).
+/// What muldiv_round_wide returns for a quotient beyond 32 bits: far past any Q-format raw
+/// value, with the quotient's sign, so a sum with one saturates the right way.
+inline constexpr std::int64_t muldiv_beyond = std::int64_t{1} << 40;
+
+/// round(x · num / den) for den > 0 and |x| < 2^32 (the difference of two 32-bit raw values),
+/// without 64-bit division, as a 64-bit integer: exact when the quotient fits 32 bits, else
+/// ±muldiv_beyond. Rounding: half away from zero. Spans over 31 bits are halved together first
+/// (the ratio kept to ~2^−31 relative), which needs |num| < den·2^31.
+constexpr std::int64_t muldiv_round_wide(std::int64_t x, std::int64_t num, std::int64_t den) noexcept {
     while (den > INT32_MAX || num > INT32_MAX || num < -INT32_MAX) {
         den >>= 1;
         num /= 2;
@@ -54,18 +59,32 @@ constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64
     if (den <= 0) {
         return x;
     }
-    const std::int64_t p = static_cast<std::int64_t>(x) * num;
+    const std::int64_t p = x * num; // |x| < 2^32, |num| < 2^31: within 63 bits
     const bool negative = p < 0;
     const std::uint64_t mag = negative ? 0 - static_cast<std::uint64_t>(p) : static_cast<std::uint64_t>(p);
     const auto d = udiv64_32(mag, static_cast<std::uint32_t>(den));
     if (d.overflow) {
-        return negative ? INT32_MIN : INT32_MAX;
+        return negative ? -muldiv_beyond : muldiv_beyond;
     }
     std::int64_t q = d.quotient;
     if (static_cast<std::uint64_t>(d.remainder) * 2 >= static_cast<std::uint64_t>(den)) {
         ++q;
     }
-    return saturate32(negative ? -q : q);
+    return negative ? -q : q;
+}
+
+/// round(x · num / den) as muldiv_round_wide, saturated to int32.
+constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64_t den) noexcept {
+    return saturate32(muldiv_round_wide(x, num, den));
+}
+
+/// a + d for a raw value a and a wide step d, saturated: a step between two raw values can need
+/// 33 bits even when the sum fits 32.
+constexpr std::int32_t add_wide(std::int32_t a, std::int64_t d) noexcept { return saturate32(a + d); }
+
+/// b − a of two raw values, exactly (33 bits).
+constexpr std::int64_t wide_difference(std::int32_t b, std::int32_t a) noexcept {
+    return static_cast<std::int64_t>(b) - a;
 }
 
 } // namespace detail
@@ -87,23 +106,28 @@ template <typename V>
 }
 
 /// The value on the line through (0, a) and (den, b) at num: a + (b − a)·num/den. For fixed
-/// point the product and quotient are exact before one final rounding; floating point uses
-/// (1 − s)·a + s·b, which is exact at both ends.
+/// point the difference is kept in 33 bits (two values in range can be further apart than the
+/// range) and the product and quotient are exact before one final rounding and saturation;
+/// floating point uses (1 − s)·a + s·b, which is exact at both ends.
 template <typename V>
 [[nodiscard]] constexpr V lerp_time(V a, V b, micros num, micros den) noexcept {
     if constexpr (is_fixed_v<V>) {
-        return a + V::from_raw(detail::muldiv_round((b - a).raw(), num, den));
+        return V::from_raw(
+            detail::add_wide(a.raw(), detail::muldiv_round_wide(detail::wide_difference(b.raw(), a.raw()), num, den)));
     } else {
         const V s = static_cast<V>(static_cast<double>(num) / static_cast<double>(den));
         return (V(1) - s) * a + s * b;
     }
 }
 
-/// (1 − s)·a + s·b for a unit-type parameter s.
+/// (1 − s)·a + s·b for a unit-type parameter s. Fixed point: a + (b − a)·s with the difference
+/// in 33 bits, so the only saturation is of a result beyond the range.
 template <typename V>
 [[nodiscard]] constexpr V lerp(V a, V b, unit_t<V> s) noexcept {
     if constexpr (is_fixed_v<V>) {
-        return a + scale(b - a, s);
+        // |b − a| < 2^32 and |s| ≤ 2^31 raw: the product stays within 63 bits.
+        const std::int64_t p = detail::wide_difference(b.raw(), a.raw()) * s.raw();
+        return V::from_raw(detail::add_wide(a.raw(), detail::shift_round(p, unit_t<V>::frac_bits)));
     } else {
         return (V(1) - s) * a + s * b;
     }
