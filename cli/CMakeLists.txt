@@ -12,3 +12,7 @@ add_executable(keyrig
 kr_public_headers(keyrig kr/cli)
 target_link_libraries(keyrig PRIVATE kr::formats kr::firmware_tables kr::board_linux kr::sim kr::hal_posix CLI11::CLI11)
 kr_target_flags(keyrig)
+if(KEYRIG_AUDIO)
+    target_link_libraries(keyrig PRIVATE kr::audio_file)
+    target_compile_definitions(keyrig PRIVATE KR_HAVE_AUDIO=1)
+endif()

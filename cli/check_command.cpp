@@ -5,6 +5,9 @@
 #include <string>
 
 #include "kr/cli/commands.hpp"
+#if defined(KR_HAVE_AUDIO)
+#include "kr/formats/audio/audio_file.hpp"
+#endif
 #include "kr/formats/json/json_checker.hpp"
 #include "kr/formats/json/json_positions.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
@@ -33,8 +36,27 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                 keys += ch.keys.size();
                 end = std::max(end, ch.keys.back().t);
             }
+            std::string audio_line;
+            if (r.show->audio) {
+#if defined(KR_HAVE_AUDIO)
+                const auto checked = formats::check_show_audio(*r.show->audio, *file);
+                if (const auto* d = std::get_if<formats::diagnostic>(&checked)) {
+                    report_problems({*d});
+                    return exit_bad_input;
+                }
+                const formats::audio_info& a = std::get<formats::audio_info>(checked);
+                std::ostringstream line;
+                line << r.show->audio->file << ": ok: " << a.seconds() << " s, " << a.sample_rate << " Hz, "
+                     << a.channels << (a.channels == 1 ? " channel" : " channels") << " (" << a.format
+                     << "), starting at " << r.show->audio->offset << " s of show time\n";
+                audio_line = line.str();
+#else
+                audio_line = r.show->audio->file + ": not opened (this keyrig was built without audio: -DKEYRIG_AUDIO=OFF)\n";
+#endif
+            }
             std::cout << *file << ": ok: " << r.show->channels.size() << " channels, " << keys << " keys, last key at "
-                      << end << " s\n";
+                      << end << " s\n"
+                      << audio_line;
             if (!rig_file->empty()) {
                 std::cout << *rig_file << ": ok: " << outputs << " outputs\n";
             }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -80,7 +81,7 @@ public:
             error("", "a show must be a JSON object, found " + type_name(root));
             return show;
         }
-        check_fields(root, "", {"keyrig", "name", "description", "channels"});
+        check_fields(root, "", {"keyrig", "name", "description", "audio", "channels"});
         if (!root.contains("keyrig")) {
             error("", "missing \"keyrig\": the format version, 1");
         } else if (!root["keyrig"].is_number_integer() || root["keyrig"].get<long long>() != 1) {
@@ -95,6 +96,9 @@ public:
         }
         if (root.contains("description") && !root["description"].is_string()) {
             error("/description", "\"description\" must be a string");
+        }
+        if (root.contains("audio")) {
+            show.audio = parse_audio(root["audio"]);
         }
         if (!root.contains("channels")) {
             error("", "missing \"channels\": an array of channels");
@@ -130,6 +134,43 @@ public:
     }
 
 private:
+    // "audio": {"file": "voice.wav", "offset": 0}. The file itself is opened by whoever plays or
+    // checks it (formats/audio): the loader only knows where it is.
+    std::optional<audio_model> parse_audio(const json& j) {
+        if (!j.is_object()) {
+            error("/audio", "\"audio\" must be an object like {\"file\": \"voice.wav\", \"offset\": 0}, found " +
+                                type_name(j));
+            return std::nullopt;
+        }
+        check_fields(j, "/audio", {"file", "offset"});
+        audio_model a;
+        bool good = true;
+        if (!j.contains("file")) {
+            error("/audio", "missing \"file\": the audio file (WAV, FLAC, Ogg/Opus or MP3), relative to the show");
+            good = false;
+        } else if (!j["file"].is_string() || j["file"].get<std::string>().empty()) {
+            error("/audio/file", "\"file\" must be a non-empty string");
+            good = false;
+        } else {
+            a.file = j["file"].get<std::string>();
+            if (a.file.find('\0') != std::string::npos) {
+                error("/audio/file", "\"file\" must not contain a NUL character");
+                good = false;
+            }
+            a.where = positions().value("/audio/file");
+            const std::filesystem::path p(a.file);
+            a.path = p.is_absolute() ? a.file : (std::filesystem::path(m_file).parent_path() / p).string();
+        }
+        if (j.contains("offset")) {
+            if (auto v = number(j["offset"], "/audio/offset", "\"offset\"", -86400, 86400)) {
+                a.offset = *v;
+            } else {
+                good = false;
+            }
+        }
+        return good ? std::optional(a) : std::nullopt;
+    }
+
     // Every value a show computes stays within ±max_curve_value (value_range.hpp), so the
     // fixed-point core samples it as double does.
     void check_value_range(const show_model& show) {

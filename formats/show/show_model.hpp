@@ -4,12 +4,14 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
 #include "kr/core/time.hpp"
+#include "kr/formats/json/diagnostic.hpp"
 
 namespace kr::show {
 
@@ -43,9 +45,18 @@ struct channel_model {
     std::vector<key_model> keys;
 };
 
+/// The show's soundtrack: motion locked to it (`keyrig play` follows the sound card's clock).
+struct audio_model {
+    std::string file;   ///< as written in the show
+    std::string path;   ///< where it is: relative paths are taken from the show file's folder
+    double offset = 0;  ///< show time (s) at which the audio's first sample plays; may be negative
+    formats::text_position where; ///< of /audio/file in the show, for problems with the file itself
+};
+
 struct show_model {
     std::string name;
     std::vector<channel_model> channels;
+    std::optional<audio_model> audio;
 };
 
 /// Where the show ends: its latest key, to the µs (the player's end, keyrig compile's show_end_us).

@@ -1,6 +1,7 @@
 # The keyrig command as a user runs it: exit codes, stdout/stderr, CSV shape; keyrig play end to
 # end against a pymodbus slave (its fixture lives in tests/hal) and a kernel GPIO chip.
-set(kr_backends "$<IF:$<BOOL:${KEYRIG_MODBUS}>,ON,OFF>" "$<IF:$<BOOL:${KEYRIG_GPIOD}>,ON,OFF>")
+set(kr_backends "$<IF:$<BOOL:${KEYRIG_MODBUS}>,ON,OFF>" "$<IF:$<BOOL:${KEYRIG_GPIOD}>,ON,OFF>"
+                "$<IF:$<BOOL:${KEYRIG_AUDIO}>,ON,OFF>")
 add_test(NAME cli.keyrig
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples ${kr_backends})
 set_tests_properties(cli.keyrig PROPERTIES TIMEOUT 120)

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # keyrig's command line as a user meets it: exit codes, what goes to stdout and stderr, the CSV.
-# Usage: cli_test.sh KEYRIG EXAMPLES_DIR [MODBUS GPIOD]   (ON/OFF: how keyrig was built; default ON ON)
+# Usage: cli_test.sh KEYRIG EXAMPLES_DIR [MODBUS GPIOD AUDIO]   (ON/OFF: how keyrig was built; default ON)
 set -u
 keyrig=$1
 examples=$2
 modbus=${3:-ON}
 gpiod=${4:-ON}
+audio=${5:-ON}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 passed=0
@@ -249,6 +250,39 @@ run deep-rig 2 "$keyrig" check "$demo" --rig "$work/deep.rig.json"
 check "a deeply nested rig is a positioned error" stderr_has "deep.rig.json:1:[0-9]+: /devices(/0)+: nested more than 64 levels"
 run sim-bad-show 2 "$keyrig" sim "$work/bad.json" --out "$work/sim3"
 check "an invalid show writes no report" [ ! -e "$work/sim3/report.html" ]
+
+# The show's audio: written here by Python's wave module (an encoder independent of libsndfile).
+python3 -c '
+import math, struct, sys, wave
+w = wave.open(sys.argv[1], "wb"); w.setnchannels(1); w.setsampwidth(2); w.setframerate(22050)
+w.writeframes(b"".join(struct.pack("<h", int(9000 * math.sin(i / 10))) for i in range(33075))); w.close()
+' "$work/voice.wav"
+printf 'RIFF\x24\x00\x00\x00WAVEnot audio at all' >"$work/noise.wav"
+audio_show() { # audio_show FILE AUDIO_JSON
+    printf '{"keyrig": 1,\n "audio": %s,\n "channels": [{"name": "jaw", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]}\n' "$2" >"$1"
+}
+audio_show "$work/with-voice.json" '{"file": "voice.wav", "offset": -0.25}'
+audio_show "$work/with-missing.json" '{"file": "gone.wav"}'
+audio_show "$work/with-noise.json" '{"file": "noise.wav"}'
+audio_show "$work/with-number.json" '{"file": "voice.wav", "offset": "soon"}'
+audio_show "$work/with-nothing.json" '{"offset": 1}'
+if [ "$audio" = ON ]; then
+    run check-audio 0 "$keyrig" check "$work/with-voice.json"
+    check "check reports the audio's length, rate and channels" stdout_has "voice.wav: ok: 1.5 s, 22050 Hz, 1 channel"
+    check "and where it starts" stdout_has "starting at -0.25 s of show time"
+    run check-audio-missing 2 "$keyrig" check "$work/with-missing.json"
+    check "a missing audio file is an error at /audio/file" stderr_has "with-missing.json:2:20: /audio/file: cannot open the audio .*gone.wav"
+    check "nothing on stdout" empty_stdout
+    run check-audio-noise 2 "$keyrig" check "$work/with-noise.json"
+    check "a file that is not audio is an error at /audio/file" stderr_has "with-noise.json:2:20: /audio/file: cannot open the audio"
+else
+    run check-audio-off 0 "$keyrig" check "$work/with-voice.json"
+    check "without audio support check says it did not open the audio" stdout_has "voice.wav: not opened"
+fi
+run check-audio-offset 2 "$keyrig" check "$work/with-number.json"
+check "offset must be a number" stderr_has "with-number.json:2:43: /audio/offset: \"offset\" must be a number"
+run check-audio-no-file 2 "$keyrig" check "$work/with-nothing.json"
+check "audio needs a file" stderr_has "/audio: missing \"file\""
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
