@@ -51,7 +51,8 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                      << "), starting at " << r.show->audio->offset << " s of show time\n";
                 audio_line = line.str();
 #else
-                audio_line = r.show->audio->file + ": not opened (this keyrig was built without audio: -DKEYRIG_AUDIO=OFF)\n";
+                audio_line =
+                    r.show->audio->file + ": not opened (this keyrig was built without audio: -DKEYRIG_AUDIO=OFF)\n";
 #endif
             }
             std::cout << *file << ": ok: " << r.show->channels.size() << " channels, " << keys << " keys, last key at "
@@ -74,7 +75,8 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                     d.pointer = "/channels/" + std::to_string(o.channel) + "/keys/" + std::to_string(o.key);
                     d.where = positions.value(d.pointer);
                     d.message = "warning: Catmull-Rom goes " + formats::number_text(o.beyond) +
-                                " past its keys here (" + std::to_string(static_cast<int>(100 * o.beyond / o.range + 0.5)) +
+                                " past its keys here (" +
+                                std::to_string(static_cast<int>(100 * o.beyond / o.range + 0.5)) +
                                 " % of the channel's range): unevenly spaced keys make it swing; \"interp\": "
                                 "\"monotone\" or \"bezier\" stays within them";
                     std::cerr << d.to_string() << "\n";

@@ -10,6 +10,7 @@ add_library(kr_player STATIC
     player/triggers.cpp
     player/tick_loop.cpp
     player/output_mapping.cpp
+    player/audio_clock.cpp
 )
 add_library(kr::player ALIAS kr_player)
 kr_public_headers(kr_player kr/firmware/player ${CMAKE_CURRENT_SOURCE_DIR}/player)

@@ -33,12 +33,11 @@ struct player_engine {
     player_engine(const show::show_model& show, const rig::rig_model& rig_model, std::vector<output_sink*> sinks_in,
                   triggers& inputs, const player_options& options, int rate_hz)
         : clip(show::build_clip<T>(show)), rig(build_rig_tables<T>(rig_model, clip.names, rate_hz)),
-          cursors(clip.tracks.size()), samples(clip.tracks.size()), axes(rig.axes.size()),
-          outputs(rig.outputs.size()), devices(rig.devices.size()), rings(rig.axes.size() + rig.outputs.size()),
+          cursors(clip.tracks.size()), samples(clip.tracks.size()), axes(rig.axes.size()), outputs(rig.outputs.size()),
+          devices(rig.devices.size()), rings(rig.axes.size() + rig.outputs.size()),
           ring_storage(lookahead_slots(rig.view())), sinks(one_per_device(std::move(sinks_in), rig)),
           core(clip.view(), show::show_end(show), rig.view(),
-               {cursors, samples, axes, outputs, devices, rings, ring_storage},
-               sinks, inputs, options) {
+               {cursors, samples, axes, outputs, devices, rings, ring_storage}, sinks, inputs, options) {
         for (const output_entry<T>& o : rig.outputs) {
             // check_rig_against_show reports a missing channel to the user; reaching here with
             // one is a caller's bug, a programming error.
@@ -92,7 +91,31 @@ player::player(const show::show_model& show, const rig::rig_model& rig, std::vec
 player::~player() = default;
 
 void player::tick(std::int64_t k, core::micros now) noexcept {
-    std::visit([&](auto& e) { e->core.tick(k, now); }, m_engine);
+    std::visit(
+        [&](auto& e) {
+            auto& core = e->core;
+            if (m_audio && core.state() == player_state::playing) {
+                m_audio->on_tick(k - core.play_first_tick(), now); // this tick's show time, from the card
+            }
+            core.tick(k, now);
+            if (m_card != nullptr) {
+                const bool playing = core.state() == player_state::playing;
+                if (playing && !m_card_playing) { // a play begins next tick: so does its sound
+                    m_audio->restart();
+                    (void)m_card->start();
+                } else if (!playing && m_card_playing) {
+                    m_card->stop();
+                }
+                m_card_playing = playing;
+            }
+        },
+        m_engine);
+}
+
+void player::follow_audio(hal::audio_output& card, const audio_clock_options& options) {
+    m_card = &card;
+    m_audio = std::make_unique<audio_clock>(card, options);
+    std::visit([&](auto& e) { e->core.set_timebase(m_audio.get()); }, m_engine);
 }
 void player::request_start() noexcept {
     std::visit([](auto& e) { e->core.request_start(); }, m_engine);

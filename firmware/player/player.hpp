@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "kr/firmware/player/audio_clock.hpp"
 #include "kr/firmware/player/player_core.hpp"
 #include "kr/firmware/player/triggers.hpp"
 #include "kr/formats/rig/rig_model.hpp"
@@ -63,7 +64,6 @@ public:
     player(const player&) = delete;
     player& operator=(const player&) = delete;
 
-
     /// The line outputs of `device`, in the order their sink numbers them.
     [[nodiscard]] static std::vector<unsigned> line_offsets(const rig::rig_model& rig, const std::string& device);
 
@@ -76,6 +76,12 @@ public:
     void request_start() noexcept;
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept;
+    /// Locks show time to `card`, which plays the show's soundtrack stream (soundtrack_stream):
+    /// started when a play begins, stopped when it ends; the show clock follows its position
+    /// (audio_clock.hpp). `card` must outlive the player. Call before the first tick.
+    void follow_audio(hal::audio_output& card, const audio_clock_options& options);
+    /// The audio clock, when following audio (else null).
+    [[nodiscard]] const audio_clock* audio() const noexcept { return m_audio.get(); }
 
     [[nodiscard]] player_state state() const noexcept;
     [[nodiscard]] stop_reason reason() const noexcept;
@@ -108,6 +114,9 @@ private:
     std::vector<std::string> m_axis_names;
     std::vector<std::string> m_device_names;
     std::vector<std::pair<std::size_t, std::size_t>> m_axes_of;
+    hal::audio_output* m_card = nullptr;
+    std::unique_ptr<audio_clock> m_audio;
+    bool m_card_playing = false;
 };
 
 } // namespace kr::player

@@ -68,11 +68,16 @@ void player_core<T>::hold_targets() noexcept {
 
 template <typename T>
 typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j) const noexcept {
-    const core::micros offset = core::tick_time(j - m_play_k0, m_rate_hz);
-    // Speed 1 stays in integers (no floating point on a microcontroller's tick).
-    const core::micros e = m_options.speed == 1.0
-                               ? offset
-                               : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
+    core::micros e = 0;
+    if (m_timebase != nullptr) {
+        e = m_timebase->elapsed(j - m_play_k0);
+    } else {
+        const core::micros offset = core::tick_time(j - m_play_k0, m_rate_hz);
+        // Speed 1 stays in integers (no floating point on a microcontroller's tick).
+        e = m_options.speed == 1.0
+                ? offset
+                : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
+    }
     const core::micros length = m_end_us - m_from_us;
     if (length <= 0) {
         return {m_from_us, true, 1};
@@ -152,6 +157,10 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         }
         return;
     case player_state::playing: {
+        if (m_timebase != nullptr && m_timebase->generation() != m_timebase_generation) {
+            m_timebase_generation = m_timebase->generation();
+            m_primed = false; // the timebase jumped: the look-ahead's times are no longer the play's
+        }
         if (!m_primed) {
             prime_lookahead(k);
         }

@@ -25,6 +25,7 @@
 #include "kr/core/tracks/clip.hpp"
 #include "kr/firmware/player/output_mapping.hpp"
 #include "kr/firmware/player/output_sink.hpp"
+#include "kr/firmware/player/play_timebase.hpp"
 #include "kr/firmware/player/rig_tables.hpp"
 #include "kr/firmware/player/triggers.hpp"
 
@@ -106,8 +107,13 @@ public:
     void request_start() noexcept { m_start_requested = true; }
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept { m_stop_requested = true; }
+    /// Show time from `timebase` instead of the tick index (null: the tick index at --speed).
+    /// It must outlive the player; set it before the play starts.
+    void set_timebase(const play_timebase* timebase) noexcept { m_timebase = timebase; }
 
     [[nodiscard]] player_state state() const noexcept { return m_state; }
+    /// The tick the current play's first frame is shown at (playing and after).
+    [[nodiscard]] std::int64_t play_first_tick() const noexcept { return m_play_k0; }
     [[nodiscard]] stop_reason reason() const noexcept { return m_reason; }
     [[nodiscard]] bool finished() const noexcept {
         return m_state == player_state::done || m_state == player_state::fault;
@@ -184,6 +190,8 @@ private:
     bool m_primed = false;               ///< the look-ahead holds this play's coming targets
     bool m_stop_targets_pending = false; ///< the show ended last tick: the stop ramp's targets next
     std::int64_t m_play_k0 = 0;
+    const play_timebase* m_timebase = nullptr;
+    std::uint32_t m_timebase_generation = 0; ///< the timebase's generation the look-ahead was sampled in
     core::micros m_sampled_us = 0;
     core::micros m_show_us = 0;
     std::uint32_t m_plays = 0;

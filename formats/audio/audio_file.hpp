@@ -17,7 +17,7 @@ struct audio_info {
     std::int64_t frames = 0; ///< samples per channel
     int sample_rate = 0;     ///< Hz
     int channels = 0;
-    std::string format;      ///< e.g. "WAV, 16-bit PCM"
+    std::string format; ///< e.g. "WAV, 16-bit PCM"
 
     [[nodiscard]] double seconds() const { return sample_rate > 0 ? static_cast<double>(frames) / sample_rate : 0; }
 };

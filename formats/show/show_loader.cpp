@@ -138,8 +138,8 @@ private:
     // checks it (formats/audio): the loader only knows where it is.
     std::optional<audio_model> parse_audio(const json& j) {
         if (!j.is_object()) {
-            error("/audio", "\"audio\" must be an object like {\"file\": \"voice.wav\", \"offset\": 0}, found " +
-                                type_name(j));
+            error("/audio",
+                  "\"audio\" must be an object like {\"file\": \"voice.wav\", \"offset\": 0}, found " + type_name(j));
             return std::nullopt;
         }
         check_fields(j, "/audio", {"file", "offset"});

@@ -47,9 +47,9 @@ struct channel_model {
 
 /// The show's soundtrack: motion locked to it (`keyrig play` follows the sound card's clock).
 struct audio_model {
-    std::string file;   ///< as written in the show
-    std::string path;   ///< where it is: relative paths are taken from the show file's folder
-    double offset = 0;  ///< show time (s) at which the audio's first sample plays; may be negative
+    std::string file;             ///< as written in the show
+    std::string path;             ///< where it is: relative paths are taken from the show file's folder
+    double offset = 0;            ///< show time (s) at which the audio's first sample plays; may be negative
     formats::text_position where; ///< of /audio/file in the show, for problems with the file itself
 };
 

@@ -17,3 +17,9 @@ target_link_libraries(output_mapping_test PRIVATE kr::player GTest::gtest_main)
 target_compile_definitions(output_mapping_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 kr_target_flags(output_mapping_test)
 gtest_discover_tests(output_mapping_test TEST_PREFIX "rig." DISCOVERY_TIMEOUT 30)
+
+# The show clock locked to a (simulated) sound card.
+add_executable(audio_clock_test audio_clock_test.cpp)
+target_link_libraries(audio_clock_test PRIVATE kr::player kr::board_linux kr::hal_sim GTest::gtest_main)
+kr_target_flags(audio_clock_test)
+gtest_discover_tests(audio_clock_test TEST_PREFIX "player." DISCOVERY_TIMEOUT 30)
