@@ -14,6 +14,11 @@
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/player/player.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
+#if defined(KR_HAVE_AUDIO)
+#include "kr/formats/audio/audio_file.hpp"
+#include "kr/formats/audio/soundtrack_stream.hpp"
+#include "kr/hal/alsa/alsa_output.hpp"
+#endif
 #include "kr/formats/json/json_checker.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
@@ -41,6 +46,9 @@ struct play_options {
     bool hold = false;
     bool realtime = false;
     int priority = 50;
+    std::string audio_device = "default";
+    double audio_latency_ms = 0;
+    bool no_audio = false;
 };
 
 /// What the loop hands the printer once a second: plain data, fixed size.
@@ -56,9 +64,13 @@ struct status_snapshot {
     player::axis_status axes[max_axes];
     std::size_t device_count = 0;
     player::device_status devices[max_devices];
+    bool audio = false;
+    player::audio_clock_stats audio_clock;
+    hal::audio_counters audio_card;
 };
 
-void take_snapshot(const player::player& p, const player::loop_stats& loop, status_snapshot& s) noexcept {
+void take_snapshot(const player::player& p, const player::loop_stats& loop, status_snapshot& s,
+                   const hal::audio_output* card) noexcept {
     s.state = p.state();
     s.reason = p.reason();
     s.show_time = p.show_time();
@@ -71,6 +83,11 @@ void take_snapshot(const player::player& p, const player::loop_stats& loop, stat
     s.device_count = std::min(p.device_names().size(), status_snapshot::max_devices);
     for (std::size_t i = 0; i < s.device_count; ++i) {
         s.devices[i] = p.device(i);
+    }
+    s.audio = card != nullptr && p.audio() != nullptr;
+    if (s.audio) {
+        s.audio_clock = p.audio()->stats();
+        s.audio_card = card->counters();
     }
 }
 
@@ -113,6 +130,19 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p
                                         {"lost", d.lost},
                                         {"losses", d.losses}};
     }
+    if (s.audio) {
+        // The show clock follows the sound card (docs/player.md: clock sources).
+        j["clock"] = "audio";
+        j["audio"] = {{"locked", s.audio_clock.locked},
+                      {"error_us", s.audio_clock.last_error},
+                      {"rate_ppm", std::round((s.audio_clock.rate_ratio - 1) * 1e6 * 10) / 10},
+                      {"jumps", s.audio_clock.jumps},
+                      {"readings", s.audio_clock.readings},
+                      {"rejected", s.audio_clock.rejected},
+                      {"underruns", s.audio_card.underruns}};
+    } else {
+        j["clock"] = "ticks";
+    }
     return j;
 }
 
@@ -153,6 +183,45 @@ int play(const play_options& o) {
     if (rate < 1 || rate > 1000) {
         return bad_argument("--rate must be 1 … 1000 Hz");
     }
+    if (!(o.audio_latency_ms >= 0 && o.audio_latency_ms <= 2000)) {
+        return bad_argument("--audio-latency-ms must be 0 … 2000");
+    }
+
+    // The soundtrack: decoded through once before anything moves (a bad file is the user's).
+    const bool with_audio = shown.show->audio.has_value() && !o.no_audio;
+    if (shown.show->audio && o.no_audio) {
+        std::cerr << "keyrig play: warning: --no-audio: the show's audio is not played; show time follows the tick "
+                     "clock\n";
+    }
+#if defined(KR_HAVE_AUDIO)
+    std::unique_ptr<formats::soundtrack_stream> soundtrack;
+    if (with_audio) {
+        if (o.speed != 1) {
+            return bad_argument("--speed " + formats::number_text(o.speed) +
+                                " with the show's audio: the sound plays at its own speed (give --no-audio to play "
+                                "the motion alone at another speed)");
+        }
+        const auto checked = formats::check_show_audio(*shown.show->audio, o.show_file);
+        if (const auto* d = std::get_if<formats::diagnostic>(&checked)) {
+            report_problems({*d}, "nothing was played");
+            return exit_bad_input;
+        }
+        auto opened = formats::audio_file::open(shown.show->audio->path);
+        if (auto* why = std::get_if<std::string>(&opened)) {
+            std::cerr << "keyrig play: cannot open the audio \"" << shown.show->audio->path << "\": " << *why << "\n";
+            return exit_bad_input;
+        }
+        soundtrack = std::make_unique<formats::soundtrack_stream>(std::move(std::get<formats::audio_file>(opened)),
+                                                                  shown.show->audio->offset, o.from_s, show_end,
+                                                                  static_cast<std::uint32_t>(o.loops));
+    }
+#else
+    if (with_audio) {
+        std::cerr << "keyrig play: this keyrig was built without audio (-DKEYRIG_AUDIO=OFF): give --no-audio to play "
+                     "the motion on the tick clock\n";
+        return exit_device_error;
+    }
+#endif
 
     // 2. Devices. A device that cannot be opened stops us before the first tick.
     hal::posix::posix_clock clock;
@@ -166,6 +235,26 @@ int play(const play_options& o) {
         devices.release_all();
         return exit_device_error;
     }
+#if defined(KR_HAVE_AUDIO)
+    // The sound card: none is a device error like any other (before the first tick).
+    std::unique_ptr<hal::alsa::alsa_output> card;
+    if (soundtrack) {
+        hal::alsa::alsa_options ao;
+        ao.device = o.audio_device;
+        auto opened = hal::alsa::alsa_output::open(ao, *soundtrack);
+        if (auto* why = std::get_if<std::string>(&opened)) {
+            std::cerr << "keyrig play: " << *why << "\n"
+                      << "keyrig play: no sound card to play the show's audio; nothing was played (--audio-device "
+                         "NAME picks another, --no-audio plays the motion on the tick clock)\n";
+            devices.release_all();
+            return exit_device_error;
+        }
+        card = std::move(std::get<std::unique_ptr<hal::alsa::alsa_output>>(opened));
+    }
+    hal::audio_output* const card_used = card.get();
+#else
+    hal::audio_output* const card_used = nullptr;
+#endif
     if (o.realtime) {
         const hal::posix::realtime_result rt = hal::posix::enable_realtime(o.priority);
         if (!rt.warning.empty()) {
@@ -179,6 +268,12 @@ int play(const play_options& o) {
     po.loops = o.loops;
     po.hold_at_end = o.hold;
     player::player p(*shown.show, *rigged.rig, devices.sink_pointers(), trig, po, rate);
+    if (card_used != nullptr) {
+        player::audio_clock_options co;
+        co.tick_rate_hz = rate;
+        co.latency_us = static_cast<core::micros>(std::llround(o.audio_latency_ms * 1000));
+        p.follow_audio(*card_used, co);
+    }
 
     // 3. Status lines: the loop hands a snapshot over without waiting; this thread prints.
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
@@ -207,7 +302,7 @@ int play(const play_options& o) {
     const auto duration = core::micros_from_seconds(o.duration_s);
     loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
         if (json_status) {
-            take_snapshot(p, stats, mailbox->back());
+            take_snapshot(p, stats, mailbox->back(), card_used);
             mailbox->publish();
             fresh.release();
         }
@@ -221,7 +316,7 @@ int play(const play_options& o) {
     // 4. Let go of the hardware, then say what happened.
     p.release_devices();
     auto final_snapshot = std::make_unique<status_snapshot>();
-    take_snapshot(p, loop.stats(), *final_snapshot);
+    take_snapshot(p, loop.stats(), *final_snapshot, card_used);
     const int code = exit_code_for(p);
     if (json_status) {
         nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
@@ -232,6 +327,12 @@ int play(const play_options& o) {
                   << ") after " << loop.stats().ticks << " ticks; show time " << p.show_time() << " s, "
                   << loop.stats().late << " late, " << loop.stats().missed << " missed, max lateness "
                   << loop.stats().max_lateness << " µs\n";
+        if (final_snapshot->audio) {
+            const auto& a = final_snapshot->audio_clock;
+            std::cerr << "  audio: locked to the sound card, " << a.jumps << " jump" << (a.jumps == 1 ? "" : "s")
+                      << " (the first lock included), rate " << (a.rate_ratio - 1) * 1e6 << " ppm, last error "
+                      << a.last_error << " µs, " << final_snapshot->audio_card.underruns << " underruns\n";
+        }
         for (std::size_t i = 0; i < p.device_names().size(); ++i) {
             const auto d = p.device(i);
             std::cerr << "  device " << p.device_names()[i] << ": " << d.frames.written << " frames written, "
@@ -269,6 +370,11 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--status", o->status, "json: one status line per second on stdout, and a summary")
         ->check(CLI::IsMember({"json"}));
     cmd->add_flag("--hold", o->hold, "At the end of the show hold the last frame (until stopped)");
+    cmd->add_option("--audio-device", o->audio_device,
+                    "ALSA device that plays the show's audio, whose clock the show follows (default: default)");
+    cmd->add_option("--audio-latency-ms", o->audio_latency_ms,
+                    "How long after the card plays a sample it is heard (DAC, amplifier): the motion waits as much");
+    cmd->add_flag("--no-audio", o->no_audio, "Do not play the show's audio: show time follows the tick clock");
     cmd->add_flag("--realtime", o->realtime, "mlockall and SCHED_FIFO (warns if not permitted)");
     cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime (1…99)")->check(CLI::Range(1, 99));
     cmd->callback([&run, o, loop, loop_text] {

@@ -45,8 +45,9 @@ public:
 
     /// Starts a play: the show time is 0 until the card reports.
     void restart() noexcept;
-    /// Tick `j` of the play runs at monotonic time `now`: takes the card's newest reading and
-    /// settles the show time of this tick (call before the player's tick).
+    /// Tick `j` of the play is due at monotonic time `now` (its deadline, as the tick loop
+    /// gives it): takes the card's newest reading and settles the show time of this tick (call
+    /// before the player's tick).
     void on_tick(std::int64_t j, core::micros now) noexcept;
 
     [[nodiscard]] core::micros elapsed(std::int64_t j) const noexcept override;

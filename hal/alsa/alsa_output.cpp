@@ -24,10 +24,15 @@ namespace {
 
 std::string alsa_error(const char* what, int rc) { return std::string(what) + ": " + snd_strerror(rc); }
 
+// libasound prints its own complaints to stderr (a missing card: eight lines of config
+// evaluation); keyrig says what went wrong itself, once.
+void quiet(const char*, int, const char*, int, const char*, ...) {}
+
 } // namespace
 
 std::variant<std::unique_ptr<alsa_output>, std::string> alsa_output::open(const alsa_options& options,
                                                                           audio_stream& stream) {
+    snd_lib_error_set_handler(quiet);
     auto p = std::make_unique<pcm>();
     int rc = snd_pcm_open(&p->handle, options.device.c_str(), SND_PCM_STREAM_PLAYBACK, 0);
     if (rc < 0) {
@@ -116,6 +121,7 @@ void alsa_output::run() noexcept {
     bool was_playing = false;
     std::int64_t next = 0; // the stream frame written next
     std::uint64_t sequence = 0;
+    core::micros last_at = 0; // the newest reading's time (readings only go forward)
     auto recover = [&](long rc) {
         if (rc == -EPIPE) {
             m_underruns.fetch_add(1, std::memory_order_relaxed);
@@ -135,6 +141,7 @@ void alsa_output::run() noexcept {
             snd_pcm_drop(h);
             snd_pcm_prepare(h);
             next = 0;
+            last_at = 0;
             was_playing = true;
         }
         const snd_pcm_sframes_t avail = snd_pcm_avail_update(h);
@@ -164,12 +171,17 @@ void alsa_output::run() noexcept {
         if (snd_pcm_status(h, st) == 0 && snd_pcm_status_get_state(st) == SND_PCM_STATE_RUNNING) {
             snd_htimestamp_t ts{};
             snd_pcm_status_get_htstamp(st, &ts);
-            audio_position& p = m_positions.back();
-            p.frame = next - snd_pcm_status_get_delay(st);
-            p.at = static_cast<core::micros>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
-            p.sequence = ++sequence;
-            m_positions.publish();
-            m_readings.fetch_add(1, std::memory_order_relaxed);
+            const core::micros at = static_cast<core::micros>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+            // Right after the start the driver has no timestamp yet (0): not a reading.
+            if (at > last_at) {
+                audio_position& p = m_positions.back();
+                p.frame = next - snd_pcm_status_get_delay(st);
+                p.at = at;
+                p.sequence = ++sequence;
+                m_positions.publish();
+                m_readings.fetch_add(1, std::memory_order_relaxed);
+                last_at = at;
+            }
         }
     }
     snd_pcm_drop(h);

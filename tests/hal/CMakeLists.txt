@@ -30,15 +30,31 @@ gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
                      PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
 endif()
 
+# Debian's kernel and a busybox initramfs for qemu (the gpio-sim module built beside them):
+# the guest the GPIO and the ALSA tests boot.
+set(KR_GPIO_SIM_DIR ${CMAKE_BINARY_DIR}/gpio-sim)
+if(KEYRIG_GPIOD OR KEYRIG_AUDIO)
+add_test(NAME hal.gpio_sim.prepare
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/prepare.sh ${KR_GPIO_SIM_DIR})
+set_tests_properties(hal.gpio_sim.prepare PROPERTIES FIXTURES_SETUP gpio_sim TIMEOUT 900)
+endif()
+
+if(KEYRIG_AUDIO)
+# The show clock locked to a real ALSA card: snd-aloop in that kernel, its clock shifted by
+# +1000, 0 and −1000 ppm, 120 s each (about 7 minutes; the suite's log keeps the audio-lock lines).
+add_executable(audio_lock_run aloop/audio_lock_run.cpp)
+target_link_libraries(audio_lock_run PRIVATE kr::player kr::hal_alsa kr::hal_posix)
+kr_target_flags(audio_lock_run)
+add_test(NAME hal.alsa.audio_lock_aloop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:audio_lock_run> 120)
+set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
+
 if(KEYRIG_GPIOD)
 # libgpiod against a real kernel GPIO chip (gpio-sim) under qemu-system-x86_64.
 add_executable(hal_gpiod_sim_test gpiod_sim_test.cpp)
 target_link_libraries(hal_gpiod_sim_test PRIVATE kr::hal_gpiod GTest::gtest_main)
 kr_target_flags(hal_gpiod_sim_test)
-set(KR_GPIO_SIM_DIR ${CMAKE_BINARY_DIR}/gpio-sim)
-add_test(NAME hal.gpio_sim.prepare
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/prepare.sh ${KR_GPIO_SIM_DIR})
-set_tests_properties(hal.gpio_sim.prepare PROPERTIES FIXTURES_SETUP gpio_sim TIMEOUT 900)
 add_test(NAME hal.gpiod.kernel_gpio_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:hal_gpiod_sim_test>)
 set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)

@@ -173,3 +173,4 @@ TEST(PlayerAudio, TheMotionFollowsTheSoundAndEndsWithIt) {
 }
 
 } // namespace
+
