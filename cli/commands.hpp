@@ -36,8 +36,9 @@ inline bool report_problems(const std::vector<formats::diagnostic>& problems, co
 
 /// The rig values a fixed-point player cannot hold (rig_tables_builder) as diagnostics in the
 /// rig file (compile, sim --numeric fixed).
-[[nodiscard]] std::vector<formats::diagnostic> fixed_point_diagnostics(
-    const std::vector<player::table_problem>& problems, const std::string& rig_text, const std::string& rig_file);
+[[nodiscard]] std::vector<formats::diagnostic>
+fixed_point_diagnostics(const std::vector<player::table_problem>& problems, const std::string& rig_text,
+                        const std::string& rig_file);
 
 /// Adds the subcommand; `run` is set to the function that executes it once parsed.
 void add_check_command(CLI::App& app, std::function<int()>& run);
@@ -45,5 +46,8 @@ void add_sample_command(CLI::App& app, std::function<int()>& run);
 void add_compile_command(CLI::App& app, std::function<int()>& run);
 void add_play_command(CLI::App& app, std::function<int()>& run);
 void add_sim_command(CLI::App& app, std::function<int()>& run);
+#if defined(KR_HAVE_AUDIO)
+void add_jaw_command(CLI::App& app, std::function<int()>& run);
+#endif
 
 } // namespace kr::cli

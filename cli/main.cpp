@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
     kr::cli::add_compile_command(app, run);
     kr::cli::add_play_command(app, run);
     kr::cli::add_sim_command(app, run);
+#if defined(KR_HAVE_AUDIO)
+    kr::cli::add_jaw_command(app, run);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

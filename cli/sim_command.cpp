@@ -11,6 +11,9 @@
 #include <string>
 
 #include "kr/cli/commands.hpp"
+#if defined(KR_HAVE_AUDIO)
+#include "kr/formats/audio/audio_file.hpp"
+#endif
 #include "kr/formats/json/json_checker.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
@@ -30,6 +33,8 @@ struct sim_cli_options {
     double speed = 1;
     int loops = 1;
     std::string numeric = "double";
+    bool no_audio = false;
+    double audio_rate_ppm = 0;
 };
 
 int run_sim_command(const sim_cli_options& o) {
@@ -62,7 +67,35 @@ int run_sim_command(const sim_cli_options& o) {
         }
     }
 
+    // The show's audio: its clock leads the play (a simulated card), and its envelope the report.
+    std::optional<sim::audio_envelope> envelope;
     sim::sim_options so;
+    if (shown.show->audio && !o.no_audio) {
+#if defined(KR_HAVE_AUDIO)
+        if (o.speed != 1) {
+            std::cerr << "keyrig sim: --speed " << formats::number_text(o.speed)
+                      << " with the show's audio: the sound plays at its own speed (give --no-audio to simulate the "
+                         "motion alone at another speed)\n";
+            return exit_bad_input;
+        }
+        const auto checked = formats::check_show_audio(*shown.show->audio, o.show_file);
+        if (const auto* d = std::get_if<formats::diagnostic>(&checked)) {
+            report_problems({*d}, "nothing was simulated");
+            return exit_bad_input;
+        }
+        auto opened = formats::audio_file::open(shown.show->audio->path);
+        if (auto* file = std::get_if<formats::audio_file>(&opened)) {
+            envelope = sim::audio_envelope{shown.show->audio->offset, 0.01, formats::peak_envelope(*file, 0.01),
+                                           shown.show->audio->file};
+            so.follow_audio = true;
+            so.audio_sample_rate = static_cast<std::uint32_t>(file->info().sample_rate);
+            so.audio_rate_error_ppm = o.audio_rate_ppm;
+        }
+#else
+        std::cerr << "keyrig sim: warning: built without audio (-DKEYRIG_AUDIO=OFF): the show's audio is not read; "
+                     "show time follows the tick clock\n";
+#endif
+    }
     so.play.fixed_point = fixed;
     so.play.from_s = o.from_s;
     so.play.speed = o.speed;
@@ -109,10 +142,16 @@ int run_sim_command(const sim_cli_options& o) {
     const std::string trace = o.out + "/trace.csv";
     sim::write_trace_csv(r, trace);
     const std::vector<std::string> files =
-        sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out);
+        sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out,
+                          envelope ? &*envelope : nullptr);
     std::cout << "keyrig sim: " << r.time.size() << " ticks (" << (r.time.empty() ? 0 : r.time.back())
               << " s of virtual time), " << player::to_string(r.final_state) << " (" << player::to_string(r.reason)
               << ")\n";
+    if (r.followed_audio) {
+        std::cout << "  clock: a simulated sound card playing " << shown.show->audio->file << " ("
+                  << formats::number_text(o.audio_rate_ppm) << " ppm), " << r.audio_clock.jumps
+                  << " jump(s), the first lock included\n";
+    }
     std::size_t flagged = 0;
     for (std::size_t a = 0; a < r.axes.size(); ++a) {
         const auto& c = r.axis_final[a].limits;
@@ -148,6 +187,10 @@ void add_sim_command(CLI::App& app, std::function<int()>& run) {
                     "double (default), or fixed: the player in Q16.16 as a microcontroller without an FPU runs it "
                     "(the words of `keyrig compile --rig`'s firmware)")
         ->check(CLI::IsMember({"double", "fixed"}));
+    cmd->add_flag("--no-audio", o->no_audio, "Ignore the show's audio: show time follows the tick clock");
+    cmd->add_option("--audio-rate-ppm", o->audio_rate_ppm,
+                    "The simulated sound card's clock error (+ runs fast), as a cheap card's might be (default 0)")
+        ->check(CLI::Range(-10000.0, 10000.0));
     cmd->callback([&run, o] { run = [o] { return run_sim_command(*o); }; });
 }
 

@@ -11,6 +11,7 @@ add_library(kr_formats STATIC
     show/clip_builder.cpp
     show/curve_checks.cpp
     show/value_range.cpp
+    audio/jaw_from_voice.cpp
     rig/rig_loader.cpp
 )
 add_library(kr::formats ALIAS kr_formats)

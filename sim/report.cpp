@@ -285,6 +285,32 @@ std::string aim_svg(const axis_trace& pan, const axis_trace& tilt, const std::st
     return s.str();
 }
 
+// The audio's peak level at each tick: what the card played then (silent unless playing).
+std::string audio_svg(const sim_result& r, const audio_envelope& a) {
+    frame f;
+    f.h = 140;
+    f.x1 = std::max(r.time.empty() ? 1.0 : r.time.back(), 1e-3);
+    f.y0 = 0;
+    f.y1 = 1.05;
+    std::vector<double> level(r.time.size(), 0.0);
+    for (std::size_t i = 0; i < r.time.size(); ++i) {
+        if (r.state[i] != player::player_state::playing || a.peak.empty() || !(a.step_s > 0)) {
+            continue;
+        }
+        const double at = (r.show_time[i] - a.offset_s) / a.step_s;
+        if (at >= 0 && at < static_cast<double>(a.peak.size())) {
+            level[i] = a.peak[static_cast<std::size_t>(at)];
+        }
+    }
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\" data-output=\"audio\" viewBox=\"0 0 " << f.w << ' '
+      << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h << "\" font-family=\"sans-serif\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << axes(f, "time (s)", "audio: " + a.file + " (peak level)")
+      << polyline(f, r.time, level, "#6a3d9a", "class=\"audio\"") << "</svg>\n";
+    return s.str();
+}
+
 } // namespace
 
 std::vector<tick_span> tracking_spans(const axis_trace& a) {
@@ -319,7 +345,7 @@ void write_trace_csv(const sim_result& r, const std::string& path) {
 }
 
 std::vector<std::string> write_report(const sim_result& r, const show::show_model& show, const std::string& show_name,
-                                      const std::string& dir) {
+                                      const std::string& dir, const audio_envelope* audio) {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(dir) / "plots");
     std::vector<std::string> written;
@@ -364,12 +390,20 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
              << (d + 1 < r.device_names.size() ? ", " : "");
     }
     html << ".</p>\n";
+    if (r.followed_audio) {
+        html << "<p>Show time followed the simulated sound card playing the show's audio (" << r.audio_clock.jumps
+             << " jump" << (r.audio_clock.jumps == 1 ? "" : "s") << ", the first lock included; last error "
+             << r.audio_clock.last_error << " µs).</p>\n";
+    }
     auto emit = [&](const std::string& name, const std::string& svg) {
         html << "<section><h2>" << escape(name) << "</h2>\n" << svg << "</section>\n";
         const std::string path = (fs::path(dir) / "plots" / (file_name(name) + ".svg")).string();
         std::ofstream(path) << svg;
         written.push_back(path);
     };
+    if (audio != nullptr) {
+        emit("audio", audio_svg(r, *audio));
+    }
     for (const axis_trace& a : r.axes) {
         emit(a.name, axis_svg(r, show, a));
     }

@@ -24,8 +24,17 @@ struct tick_span {
 /// Long format: tick,time_s,show_time_s,state,output,sampled,envelope,device,actuator
 void write_trace_csv(const sim_result& r, const std::string& path);
 
-/// report.html and plots/<output>.svg in `dir`; returns the paths written.
+/// The loudness of the show's audio over its own time: the peak |sample| (0…1) of each step.
+struct audio_envelope {
+    double offset_s = 0; ///< show time of the audio's first sample
+    double step_s = 0.01;
+    std::vector<float> peak;
+    std::string file;    ///< as the show names it
+};
+
+/// report.html and plots/<output>.svg in `dir`; returns the paths written. With `audio`, the
+/// first plot is the audio's envelope as the play heard it (by each tick's show time).
 std::vector<std::string> write_report(const sim_result& r, const show::show_model& show, const std::string& show_name,
-                                      const std::string& dir);
+                                      const std::string& dir, const audio_envelope* audio = nullptr);
 
 } // namespace kr::sim

@@ -7,6 +7,7 @@
 #include "kr/firmware/boards/linux/modbus_sink.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/hal/posix/posix_clock.hpp"
+#include "kr/hal/sim/sim_audio_output.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
 #include "kr/sim/actuator_models.hpp"
 
@@ -177,6 +178,15 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     };
     player::triggers no_inputs; // nobody presses buttons in a simulation: it starts at once
     player::player p(show, rig, raw, no_inputs, options.play, r.rate_hz);
+    hal::sim::sim_audio_options card_options;
+    card_options.sample_rate = options.audio_sample_rate;
+    card_options.rate_error_ppm = options.audio_rate_error_ppm;
+    hal::sim::sim_audio_output card(clock, card_options);
+    if (options.follow_audio) {
+        player::audio_clock_options co;
+        co.tick_rate_hz = r.rate_hz;
+        p.follow_audio(card, co);
+    }
 
     // The traces and the actuator models, one per axis and per digital output.
     std::vector<std::unique_ptr<servo_model>> servos(p.axis_names().size());
@@ -312,6 +322,10 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
     }
     r.final_state = p.state();
     r.reason = p.reason();
+    r.followed_audio = p.audio() != nullptr;
+    if (r.followed_audio) {
+        r.audio_clock = p.audio()->stats();
+    }
     if (options.progress) {
         options.progress(1.0);
     }

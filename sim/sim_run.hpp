@@ -52,6 +52,8 @@ struct sim_result {
     std::vector<player::device_status> devices;
     player::player_state final_state = player::player_state::done;
     player::stop_reason reason = player::stop_reason::none;
+    bool followed_audio = false;           ///< show time came from the simulated card
+    player::audio_clock_stats audio_clock; ///< its clock at the end
 };
 
 struct sim_options {
@@ -61,6 +63,11 @@ struct sim_options {
     double max_seconds = 86400; ///< stop (with the stop ramp) after this much time
     /// Called now and then with the fraction done (0…1), for a progress bar.
     std::function<void(double)> progress;
+    /// Show time from a simulated sound card playing the show's audio (hal/sim/sim_audio_output.hpp)
+    /// instead of the tick index, as keyrig play follows a real one.
+    bool follow_audio = false;
+    std::uint32_t audio_sample_rate = 48000;
+    double audio_rate_error_ppm = 0; ///< the simulated card's clock: + runs fast
     /// Called with every request a simulated Modbus slave accepts: the device's index in the rig,
     /// the tick whose frame it carries, seconds since the first tick (the trace's time), the write.
     std::function<void(std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write&)> bus_write;

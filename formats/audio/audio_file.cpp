@@ -2,6 +2,8 @@
 
 #include <sndfile.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace kr::formats {
@@ -65,6 +67,29 @@ bool audio_file::seek(std::int64_t frame) noexcept { return sf_seek(m_handle->fi
 
 std::string audio_file::error() const {
     return sf_error(m_handle->file) == SF_ERR_NO_ERROR ? std::string() : std::string(sf_strerror(m_handle->file));
+}
+
+std::vector<float> peak_envelope(audio_file& file, double step_s) {
+    const audio_info& info = file.info();
+    const auto step = std::max<std::int64_t>(1, static_cast<std::int64_t>(step_s * info.sample_rate + 0.5));
+    const auto channels = static_cast<std::size_t>(info.channels);
+    std::vector<float> block(static_cast<std::size_t>(step) * channels);
+    std::vector<float> peaks;
+    if (!file.seek(0)) {
+        return peaks;
+    }
+    while (true) {
+        const std::int64_t n = file.read(block.data(), step);
+        if (n <= 0) {
+            break;
+        }
+        float peak = 0;
+        for (std::size_t i = 0; i < static_cast<std::size_t>(n) * channels; ++i) {
+            peak = std::max(peak, std::abs(block[i]));
+        }
+        peaks.push_back(std::min(peak, 1.0f));
+    }
+    return peaks;
 }
 
 std::variant<audio_info, diagnostic> check_show_audio(const show::audio_model& audio, const std::string& show_file) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "kr/formats/json/diagnostic.hpp"
 #include "kr/formats/show/show_model.hpp"
@@ -47,6 +48,9 @@ private:
     std::unique_ptr<handle> m_handle;
     audio_info m_info;
 };
+
+/// The peak |sample| (0…1, over all channels) of each `step_s` of the file, from its start.
+std::vector<float> peak_envelope(audio_file& file, double step_s);
 
 /// Opens the show's audio and decodes it to the end, so that a file that is missing, is not
 /// audio or is corrupt half-way is found before a show starts. A problem is a diagnostic at the

@@ -273,6 +273,11 @@ if [ "$audio" = ON ]; then
     run check-audio-missing 2 "$keyrig" check "$work/with-missing.json"
     check "a missing audio file is an error at /audio/file" stderr_has "with-missing.json:2:20: /audio/file: cannot open the audio .*gone.wav"
     check "nothing on stdout" empty_stdout
+    run sim-audio 0 "$keyrig" sim "$work/with-voice.json" --out "$work/sim-audio"
+    check "sim follows a simulated sound card" stdout_has "clock: a simulated sound card playing voice.wav"
+    check "the report's first plot is the audio" sh -c "grep -o 'data-output=\"[^\"]*\"' '$work/sim-audio/report.html' | head -n 1 | grep -q audio"
+    run sim-audio-speed 2 "$keyrig" sim "$work/with-voice.json" --out "$work/sim-audio2" --speed 2
+    check "sim --speed with audio is refused" stderr_has "with the show's audio"
     run check-audio-noise 2 "$keyrig" check "$work/with-noise.json"
     check "a file that is not audio is an error at /audio/file" stderr_has "with-noise.json:2:20: /audio/file: cannot open the audio"
 else

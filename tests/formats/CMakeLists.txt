@@ -38,3 +38,11 @@ add_executable(value_range_test value_range_test.cpp)
 target_link_libraries(value_range_test PRIVATE kr::formats GTest::gtest_main)
 kr_target_flags(value_range_test)
 gtest_discover_tests(value_range_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
+
+# keyrig jaw on recordings whose sounds and silences are known (synthetic bursts, espeak-ng words).
+if(KEYRIG_AUDIO)
+    add_test(NAME show.jaw_from_voice
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/jaw_from_voice.py $<TARGET_FILE:keyrig>
+                     ${CMAKE_CURRENT_BINARY_DIR}/jaw-work)
+    set_tests_properties(show.jaw_from_voice PROPERTIES TIMEOUT 300)
+endif()

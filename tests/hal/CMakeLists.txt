@@ -46,8 +46,13 @@ add_executable(audio_lock_run aloop/audio_lock_run.cpp)
 target_link_libraries(audio_lock_run PRIVATE kr::player kr::hal_alsa kr::hal_posix)
 kr_target_flags(audio_lock_run)
 add_test(NAME hal.alsa.audio_lock_aloop
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:audio_lock_run> 120)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} lock $<TARGET_FILE:audio_lock_run> 120)
 set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
+# keyrig play itself with a show's audio on that card (0.1 % fast): it plays, locks, ends.
+add_test(NAME player.play_audio_aloop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} play $<TARGET_FILE:keyrig>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/aloop/jaw-to-a-tone.json ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
+set_tests_properties(player.play_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 if(KEYRIG_GPIOD)
