@@ -20,6 +20,7 @@ channels, normalised per sample as Blender does (for a pan-tilt output in the ri
 """
 
 import json
+import os
 import math
 
 bl_info = {
@@ -115,6 +116,31 @@ def export_fcurve(fcurve, fps, frame_start):
     return channel
 
 
+def export_sound(scene):
+    """The scene's sound strip as the show's audio ({"file": absolute path, "offset": s}), or None.
+    keyrig plays one file whole from its first sample, at the offset: a trimmed, retimed or
+    second sound strip is refused rather than exported as a different sound."""
+    editor = scene.sequence_editor
+    if editor is None:
+        return None
+    sounds = [s for s in editor.sequences_all if s.type == "SOUND" and not s.mute]
+    if not sounds:
+        return None
+    if len(sounds) > 1:
+        raise ExportError("%d sound strips (%s): keyrig plays one; mute the others" %
+                          (len(sounds), ", ".join(s.name for s in sounds)))
+    strip = sounds[0]
+    where = "sound strip %s" % strip.name
+    if strip.frame_offset_start != 0 or strip.frame_offset_end != 0:
+        raise ExportError(where + " is trimmed: keyrig plays the file whole; trim the file instead")
+    if abs(getattr(strip, "pitch", 1.0) - 1.0) > 1e-9 or abs(getattr(strip, "speed_factor", 1.0) - 1.0) > 1e-9:
+        raise ExportError(where + " is played faster or slower: keyrig plays sound at its own speed")
+    import bpy
+    fps = scene.render.fps / scene.render.fps_base
+    # Its first sample plays at the strip's start frame: show time 0 is the scene's first frame.
+    return {"file": bpy.path.abspath(strip.sound.filepath), "offset": (strip.frame_start - scene.frame_start) / fps}
+
+
 def export_action(obj, scene):
     if obj is None or obj.animation_data is None or obj.animation_data.action is None:
         raise ExportError("the active object has no action to export")
@@ -135,13 +161,19 @@ def export_action(obj, scene):
     names = [c["name"] for c in channels]
     if len(set(names)) != len(names):
         raise ExportError("two F-curves map to the same channel name")
-    return {"keyrig": 1, "name": action.name, "description": f"exported from Blender {obj.name} at {fps:g} fps",
-            "channels": channels}
+    show = {"keyrig": 1, "name": action.name, "description": f"exported from Blender {obj.name} at {fps:g} fps"}
+    audio = export_sound(scene)
+    if audio is not None:
+        show["audio"] = audio
+    show["channels"] = channels
+    return show
 
 
 def export_active(path):
     import bpy
     show = export_action(bpy.context.view_layer.objects.active, bpy.context.scene)
+    if "audio" in show:  # as the show file finds it: relative to the show's folder
+        show["audio"]["file"] = os.path.relpath(show["audio"]["file"], os.path.dirname(os.path.abspath(path)))
     with open(path, "w", encoding="utf-8") as f:
         json.dump(show, f, indent=1)
     return show

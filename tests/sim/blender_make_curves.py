@@ -99,6 +99,18 @@ for frame, q in [(1, (1, 0, 0, 0)), (18, (0.8, 0.2, -0.3, 0.47)), (44, (0.2, -0.
     obj.rotation_quaternion = q
     obj.keyframe_insert("rotation_quaternion", frame=frame)
 
+# The scene's soundtrack: a sound strip starting at frame 13 (0.48 s into the scene), a WAV made
+# here by Python's wave module.
+import math, struct, wave
+voice = os.path.join(out_dir, "voice.wav")
+with wave.open(voice, "wb") as w:
+    w.setnchannels(1)
+    w.setsampwidth(2)
+    w.setframerate(22050)
+    w.writeframes(b"".join(struct.pack("<h", int(8000 * math.sin(i / 7))) for i in range(22050)))
+scene.sequence_editor_create()
+scene.sequence_editor.sequences.new_sound("voice", voice, 1, 13)
+
 show = keyrig_export.export_active(os.path.join(out_dir, "show.json"))
 frames = [1 - 10 + 0.25 * i for i in range(4 * 70)]  # frames −9 … 60.75
 expected = {"fps": 25, "frame_start": 1, "frames": frames, "curves": {}}

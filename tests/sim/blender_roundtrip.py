@@ -30,6 +30,13 @@ if run.returncode != 0 or not os.path.exists(os.path.join(workdir, "expected.jso
 expected = json.load(open(os.path.join(workdir, "expected.json")))
 refused = "keyrig-blender: refused:" in run.stdout and "modifiers are not supported" in run.stdout
 print(("ok  " if refused else "FAIL") + " an F-curve with a modifier is refused with a message naming the curve")
+# The sound strip: the show's audio, relative to the show, starting where the strip starts.
+exported = json.load(open(os.path.join(workdir, "show.json")))
+audio_ok = exported.get("audio") == {"file": "voice.wav", "offset": 0.48}
+print(("ok  " if audio_ok else "FAIL") + " the sound strip is the show's audio: %s" % exported.get("audio"))
+checked = subprocess.run([keyrig, "check", os.path.join(workdir, "show.json")], capture_output=True, text=True)
+audio_ok = audio_ok and checked.returncode == 0 and "voice.wav: ok: 1 s, 22050 Hz, 1 channel" in checked.stdout
+print(("ok  " if audio_ok else "FAIL") + " keyrig check opens it: " + (checked.stdout + checked.stderr).strip().replace("\n", "; "))
 fps, start = expected["fps"], expected["frame_start"]
 times = [(f - start) / fps for f in expected["frames"]]
 at = ",".join(repr(t) for t in times)
@@ -66,5 +73,6 @@ ok = worst <= 1e-5
 failures += not ok
 print(f"{'ok  ' if ok else 'FAIL'} orientation (normalised components) worst {worst:.2e}")
 failures += not refused
+failures += not audio_ok
 print(f"{len(expected['curves'])} curves, {len(times)} frames each: {failures} failure(s)")
 sys.exit(1 if failures else 0)
