@@ -11,6 +11,8 @@ add_library(kr_player STATIC
     player/tick_loop.cpp
     player/output_mapping.cpp
     player/audio_clock.cpp
+    player/reference_line.cpp
+    player/clock_follower.cpp
 )
 add_library(kr::player ALIAS kr_player)
 kr_public_headers(kr_player kr/firmware/player ${CMAKE_CURRENT_SOURCE_DIR}/player)

@@ -16,7 +16,9 @@
 #include <array>
 #include <cstdint>
 
+#include "kr/firmware/player/clock_follower.hpp"
 #include "kr/firmware/player/play_timebase.hpp"
+#include "kr/firmware/player/reference_line.hpp"
 #include "kr/hal/audio_output.hpp"
 
 namespace kr::player {
@@ -50,39 +52,21 @@ public:
     /// before the player's tick).
     void on_tick(std::int64_t j, core::micros now) noexcept;
 
-    [[nodiscard]] core::micros elapsed(std::int64_t j) const noexcept override;
-    [[nodiscard]] std::uint32_t generation() const noexcept override { return m_generation; }
-    [[nodiscard]] const audio_clock_stats& stats() const noexcept { return m_stats; }
+    [[nodiscard]] core::micros elapsed(std::int64_t j) const noexcept override { return m_follower.elapsed(j); }
+    [[nodiscard]] std::uint32_t generation() const noexcept override { return m_follower.generation(); }
+    [[nodiscard]] audio_clock_stats stats() const noexcept;
 
     /// The fitted line: the show time (µs of the stream) heard at monotonic time t; false
     /// before there are enough readings.
     [[nodiscard]] bool heard_at(core::micros t, double& show_us) const noexcept;
 
 private:
-    struct reading {
-        core::micros at;
-        std::int64_t frame;
-    };
-    void add(const hal::audio_position& p) noexcept;
-    void fit() noexcept;
-
     const hal::audio_output& m_card;
     audio_clock_options m_options;
-    double m_period_us;
-    static constexpr std::size_t capacity = 1024; // 2 s of readings at up to 500 per second
-    std::array<reading, capacity> m_window{};
-    std::size_t m_first = 0, m_count = 0;
+    reference_line m_line;
+    clock_follower m_follower;
     std::uint64_t m_sequence = 0;
-    // The line: frame(t) = m_a + m_b·(t − m_t0), in frames and µs.
-    bool m_fitted = false;
-    core::micros m_t0 = 0;
-    double m_a = 0, m_b = 0;
-    // The show time of the current tick and how fast it advances per tick.
-    std::int64_t m_tick = -1;
-    double m_show_us = 0;
-    double m_advance_us = 0;
-    std::uint32_t m_generation = 0;
-    audio_clock_stats m_stats;
+    std::uint64_t m_readings = 0;
 };
 
 } // namespace kr::player

@@ -1,0 +1,53 @@
+// Where an outside clock is, from its readings: (monotonic time, its position in µs) pairs —
+// a sound card's playback position, a timecode's frame starts. A least-squares line through the
+// readings of the last window, fitted twice (the second time without the readings more than
+// `outlier_us` off the first line), gives the position at any moment at the clock's true rate.
+// A reading further than `jump_us` off the line means the clock jumped (a seek, a stall): the
+// readings before it go.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "kr/core/time.hpp"
+
+namespace kr::player {
+
+class reference_line {
+public:
+    reference_line(core::micros window_us, core::micros outlier_us, core::micros jump_us) noexcept
+        : m_window_us(window_us), m_outlier_us(outlier_us), m_jump_us(jump_us) {}
+
+    void clear() noexcept;
+    /// A reading; refits. Returns true when it jumped (the window was cleared for it).
+    bool add(core::micros at, double position_us) noexcept;
+    /// The position at monotonic time t: from the line once there are 4 readings, else from the
+    /// newest reading at the last fitted rate; false without readings.
+    [[nodiscard]] bool at(core::micros t, double& position_us) const noexcept;
+    [[nodiscard]] bool fitted() const noexcept { return m_fitted; }
+    [[nodiscard]] std::size_t count() const noexcept { return m_count; }
+    /// Position µs per monotonic µs (1 for a clock exactly on time).
+    [[nodiscard]] double rate() const noexcept { return m_rate; }
+    /// Readings of the window left out of the last fit.
+    [[nodiscard]] std::uint64_t rejected() const noexcept { return m_rejected; }
+
+private:
+    struct reading {
+        core::micros at;
+        double position;
+    };
+    void fit() noexcept;
+    [[nodiscard]] bool at_line(core::micros t, double& position_us) const noexcept;
+    [[nodiscard]] const reading& newest() const noexcept { return m_window[(m_first + m_count - 1) % capacity]; }
+
+    static constexpr std::size_t capacity = 1024; // 2 s of readings at up to 500 per second
+    core::micros m_window_us, m_outlier_us, m_jump_us;
+    std::array<reading, capacity> m_window{};
+    std::size_t m_first = 0, m_count = 0;
+    bool m_fitted = false;
+    core::micros m_t0 = 0;
+    double m_a = 0, m_b = 1, m_rate = 1;
+    std::uint64_t m_rejected = 0;
+};
+
+} // namespace kr::player
