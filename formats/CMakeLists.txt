@@ -19,12 +19,14 @@ kr_public_headers(kr_formats kr/formats)
 target_link_libraries(kr_formats PUBLIC kr::core kr::hal nlohmann_json::nlohmann_json)
 kr_target_flags(kr_formats)
 
-# The show's audio, read with libsndfile (-DKEYRIG_AUDIO=ON, the default).
+# The show's audio, read with libsndfile, and SMPTE timecode read with libltc
+# (-DKEYRIG_AUDIO=ON, the default).
 if(KEYRIG_AUDIO)
     find_package(PkgConfig REQUIRED)
     pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-    add_library(kr_audio_file STATIC audio/audio_file.cpp audio/soundtrack_stream.cpp)
+    pkg_check_modules(LTC REQUIRED IMPORTED_TARGET ltc)
+    add_library(kr_audio_file STATIC audio/audio_file.cpp audio/soundtrack_stream.cpp audio/ltc_reader.cpp)
     add_library(kr::audio_file ALIAS kr_audio_file)
-    target_link_libraries(kr_audio_file PUBLIC kr::formats PRIVATE PkgConfig::SNDFILE)
+    target_link_libraries(kr_audio_file PUBLIC kr::formats PRIVATE PkgConfig::SNDFILE PkgConfig::LTC)
     kr_target_flags(kr_audio_file)
 endif()

@@ -29,8 +29,13 @@ public:
     /// tick, running at `rate` (its µs per monotonic µs). `hold_first`: until locked, a target
     /// at or before 0 holds the show at its first frame (the motion waits for the sound).
     void follow(std::int64_t j, bool have, double target, double rate, bool hold_first) noexcept;
-    /// Counts a jump the caller decided (a relocation): the next target is taken at once.
+    /// The next target is taken at once (a relocation, a lock again): as the first lock.
     void unlock() noexcept { m_locked = false; }
+    /// Tick j holds the show time where it is (and the look-ahead expects it to stay).
+    void hold(std::int64_t j) noexcept {
+        m_tick = j;
+        m_advance_us = 0;
+    }
 
     [[nodiscard]] core::micros elapsed(std::int64_t j) const noexcept override;
     [[nodiscard]] std::uint32_t generation() const noexcept override { return m_generation; }

@@ -1,4 +1,4 @@
-# cmake -DFILE=<executable> -P needs_no_backend.cmake: fails if FILE needs libmodbus, libgpiod, libsndfile or libasound
+# cmake -DFILE=<executable> -P needs_no_backend.cmake: fails if FILE needs libmodbus, libgpiod, libsndfile, libasound or libltc
 # (its dynamic section's NEEDED entries, read with readelf).
 execute_process(COMMAND readelf -d ${FILE} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -7,7 +7,7 @@ endif()
 string(REGEX MATCHALL "NEEDED[^\n]*" needed "${dynamic}")
 foreach(entry IN LISTS needed)
     message(STATUS "${entry}")
-    if(entry MATCHES "libmodbus|libgpiod|libsndfile|libasound")
+    if(entry MATCHES "libmodbus|libgpiod|libsndfile|libasound|libltc")
         message(FATAL_ERROR "${FILE} needs a backend library: ${entry}")
     endif()
 endforeach()

@@ -23,3 +23,13 @@ add_executable(audio_clock_test audio_clock_test.cpp)
 target_link_libraries(audio_clock_test PRIVATE kr::player kr::board_linux kr::hal_sim GTest::gtest_main)
 kr_target_flags(audio_clock_test)
 gtest_discover_tests(audio_clock_test TEST_PREFIX "player." DISCOVERY_TIMEOUT 30)
+
+# Chasing LTC that libltc encodes (a source 0.1 % fast, a dropout, a jump).
+if(KEYRIG_AUDIO)
+    find_package(PkgConfig REQUIRED)
+    pkg_check_modules(LTC REQUIRED IMPORTED_TARGET ltc)
+    add_executable(timecode_chase_test timecode_chase_test.cpp)
+    target_link_libraries(timecode_chase_test PRIVATE kr::player kr::audio_file PkgConfig::LTC GTest::gtest_main)
+    kr_target_flags(timecode_chase_test)
+    gtest_discover_tests(timecode_chase_test TEST_PREFIX "player." DISCOVERY_TIMEOUT 30)
+endif()

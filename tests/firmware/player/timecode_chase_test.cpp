@@ -1,0 +1,173 @@
+// Chasing SMPTE LTC (timecode_chase.hpp, formats/audio/ltc_reader.hpp) on timecode that libltc
+// itself encodes: 25 fps from 01:00:00:00, the timecode source 0.1 % fast against the capture
+// clock, a 1.5 s dropout (the cable pulled) and a jump of +10 s (a seek on the show controller).
+// The capture is simulated (48 kHz exactly, read in 10 ms blocks, 10 ms late); the truth is the
+// encoder's own frame starts. Error = the show time at each tick minus the timecode then.
+#include <gtest/gtest.h>
+#include <ltc.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "kr/firmware/player/timecode_chase.hpp"
+#include "kr/formats/audio/ltc_reader.hpp"
+
+namespace {
+
+using kr::core::micros;
+constexpr double capture_rate = 48000;
+
+struct encoded {
+    std::vector<float> samples;
+    std::vector<std::pair<double, double>> frames; ///< (first sample, timecode seconds)
+};
+
+encoded encode_ltc(double seconds, double ppm, double jump_at_s, double jump_by_s, double dropout_at_s,
+                   double dropout_s) {
+    encoded e;
+    // A source `ppm` fast: each of its frames spans fewer capture samples.
+    LTCEncoder* enc = ltc_encoder_create(capture_rate / (1 + ppm * 1e-6), 25, LTC_TV_625_50, LTC_BGF_DONT_TOUCH);
+    SMPTETimecode tc{};
+    tc.hours = 1;
+    ltc_encoder_set_timecode(enc, &tc);
+    double tc_s = 3600;
+    bool jumped = false;
+    while (static_cast<double>(e.samples.size()) < seconds * capture_rate) {
+        if (!jumped && static_cast<double>(e.samples.size()) >= jump_at_s * capture_rate) {
+            jumped = true;
+            tc_s += jump_by_s;
+            ltc_encoder_get_timecode(enc, &tc);
+            tc.secs = static_cast<unsigned char>(tc.secs + static_cast<int>(jump_by_s));
+            ltc_encoder_set_timecode(enc, &tc);
+        }
+        e.frames.emplace_back(static_cast<double>(e.samples.size()), tc_s);
+        ltc_encoder_encode_frame(enc);
+        ltcsnd_sample_t* buf = nullptr;
+        const int n = ltc_encoder_get_bufferptr(enc, &buf, 1);
+        for (int i = 0; i < n; ++i) {
+            e.samples.push_back((static_cast<float>(buf[i]) - 128.0f) / 127.0f);
+        }
+        ltc_encoder_inc_timecode(enc);
+        tc_s += 1.0 / 25;
+    }
+    ltc_encoder_free(enc);
+    const auto d0 = static_cast<std::size_t>(dropout_at_s * capture_rate);
+    const auto d1 = std::min(e.samples.size(), static_cast<std::size_t>((dropout_at_s + dropout_s) * capture_rate));
+    std::fill(e.samples.begin() + static_cast<std::ptrdiff_t>(d0), e.samples.begin() + static_cast<std::ptrdiff_t>(d1),
+              0.0f);
+    return e;
+}
+
+// The timecode at capture sample s, from the encoder's frame starts.
+double truth_at(const encoded& e, double s) {
+    const auto it =
+        std::upper_bound(e.frames.begin(), e.frames.end(), s, [](double v, const auto& f) { return v < f.first; });
+    if (it == e.frames.begin() || it == e.frames.end()) {
+        return -1;
+    }
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    if (b.second - a.second > 0.5) { // across the jump
+        return a.second + (s - a.first) / capture_rate;
+    }
+    return a.second + (b.second - a.second) * (s - a.first) / (b.first - a.first);
+}
+
+TEST(TimecodeChase, FollowsLtcThroughADropoutAndAJump) {
+    const double seconds = 30, jump_at = 20, dropout_at = 10, dropout = 1.5;
+    const encoded e = encode_ltc(seconds, 1000, jump_at, 10, dropout_at, dropout);
+    kr::formats::timecode_rate rate{25, false};
+    kr::formats::ltc_reader reader(capture_rate, rate);
+    kr::player::timecode_options o;
+    o.tick_rate_hz = 100;
+    o.frames_per_second = 25;
+    o.tc_start_s = 3600; // show time 0 at 01:00:00:00
+    o.freewheel_us = 2'000'000;
+    kr::player::timecode_chase chase(o);
+    std::vector<double> errors;
+    std::size_t fed = 0;
+    bool stopped = false;
+    const auto ticks = static_cast<std::int64_t>((seconds - 0.1) * 100);
+    for (std::int64_t j = 0; j < ticks; ++j) {
+        const micros now = j * 10'000;
+        // What the capture has delivered by now: 10 ms blocks, the newest 10 ms late.
+        const auto available =
+            static_cast<std::size_t>(std::max(0.0, (static_cast<double>(now) / 1e6 - 0.01) * capture_rate));
+        while (fed + 480 <= std::min(available, e.samples.size())) {
+            for (const auto& f : reader.read(std::span(e.samples).subspan(fed, 480), static_cast<std::int64_t>(fed))) {
+                chase.add_frame(
+                    static_cast<micros>(std::llround(static_cast<double>(f.first_sample) * 1e6 / capture_rate)),
+                    f.seconds);
+            }
+            fed += 480;
+        }
+        chase.on_tick(j, now);
+        stopped = stopped || chase.state() == kr::player::chase_state::stopped;
+        const double t = static_cast<double>(now) / 1e6;
+        const double truth = truth_at(e, t * capture_rate);
+        const bool settling = (t >= jump_at && t < jump_at + 0.5) || t < 1.0;
+        if (truth > 0 && !settling && chase.state() != kr::player::chase_state::locking) {
+            errors.push_back(std::abs(static_cast<double>(chase.elapsed(j)) / 1e6 - (truth - 3600)) * 1000);
+        }
+    }
+    std::sort(errors.begin(), errors.end());
+    const double p99 = errors[static_cast<std::size_t>(0.99 * static_cast<double>(errors.size() - 1))];
+    const auto s = chase.stats();
+    std::printf("ltc-chase (simulated capture): p99_ms=%.3f max_ms=%.3f dropouts=%u relocations=%u invalid=%llu "
+                "rate_ppm=%.0f ticks=%zu\n",
+                p99, errors.back(), s.dropouts, s.relocations, static_cast<unsigned long long>(s.invalid),
+                (s.rate_ratio - 1) * 1e6, errors.size());
+    EXPECT_LT(p99, 2.0);
+    EXPECT_LT(errors.back(), 5.0);
+    EXPECT_EQ(s.dropouts, 1u) << "the 1.5 s dropout, freewheeled";
+    EXPECT_FALSE(stopped) << "freewheel (2 s) outlasts the dropout";
+    EXPECT_EQ(s.relocations, 1u) << "the +10 s jump";
+    EXPECT_NEAR(s.rate_ratio, 1.001, 100e-6);
+    EXPECT_GT(errors.size(), 2500u);
+}
+
+TEST(TimecodeChase, StopsWhenTheTimecodeStopsBeyondTheFreewheel) {
+    const encoded e = encode_ltc(6, 0, 100, 0, 3, 10); // timecode for 3 s, then silence
+    kr::formats::ltc_reader reader(capture_rate, {25, false});
+    kr::player::timecode_options o;
+    o.tc_start_s = 3600;
+    kr::player::timecode_chase chase(o);
+    std::size_t fed = 0;
+    kr::player::chase_state at_2s{}, at_3_5s{}, at_5s{};
+    for (std::int64_t j = 0; j < 580; ++j) {
+        const micros now = j * 10'000;
+        const auto available =
+            static_cast<std::size_t>(std::max(0.0, (static_cast<double>(now) / 1e6 - 0.01) * capture_rate));
+        while (fed + 480 <= std::min(available, e.samples.size())) {
+            for (const auto& f : reader.read(std::span(e.samples).subspan(fed, 480), static_cast<std::int64_t>(fed))) {
+                chase.add_frame(static_cast<micros>(static_cast<double>(f.first_sample) * 1e6 / capture_rate),
+                                f.seconds);
+            }
+            fed += 480;
+        }
+        chase.on_tick(j, now);
+        at_2s = j == 200 ? chase.state() : at_2s;
+        at_3_5s = j == 350 ? chase.state() : at_3_5s;
+        at_5s = j == 500 ? chase.state() : at_5s;
+    }
+    EXPECT_EQ(at_2s, kr::player::chase_state::locked);
+    EXPECT_EQ(at_3_5s, kr::player::chase_state::freewheel);
+    EXPECT_EQ(at_5s, kr::player::chase_state::stopped);
+    // Stopped, the show holds where the timecode left it (about 3 s in).
+    EXPECT_NEAR(static_cast<double>(chase.elapsed(600)) / 1e6, 3.0 + 1.0, 0.1) << "freewheeled 1 s past the last frame";
+}
+
+TEST(Timecode, DropFrameSecondsAreSmpteNumbering) {
+    const kr::formats::timecode_rate df{30, true};
+    // 00:01:00;02 is frame 1800 (frames ;00 and ;01 of minute 1 do not exist): 1800 × 1001/30000 s.
+    EXPECT_NEAR(kr::formats::timecode_seconds(0, 1, 0, 2, df), 1800 * 1001.0 / 30000, 1e-12);
+    // 00:10:00;00 is frame 17982 (every tenth minute keeps its frames).
+    EXPECT_NEAR(kr::formats::timecode_seconds(0, 10, 0, 0, df), 17982 * 1001.0 / 30000, 1e-12);
+    EXPECT_NEAR(*kr::formats::parse_timecode("01:00:00:00", {25, false}), 3600, 1e-12);
+    EXPECT_FALSE(kr::formats::parse_timecode("01:00:00:25", {25, false}).has_value());
+    EXPECT_FALSE(kr::formats::parse_timecode_rate("23.976").has_value());
+}
+
+} // namespace
