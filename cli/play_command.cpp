@@ -14,8 +14,11 @@
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/player/player.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
+#include "kr/firmware/player/timecode_chase.hpp"
 #if defined(KR_HAVE_AUDIO)
+#include "kr/firmware/boards/linux/ltc_input.hpp"
 #include "kr/formats/audio/audio_file.hpp"
+#include "kr/formats/audio/ltc_reader.hpp"
 #include "kr/formats/audio/soundtrack_stream.hpp"
 #include "kr/hal/alsa/alsa_output.hpp"
 #endif
@@ -49,6 +52,11 @@ struct play_options {
     std::string audio_device = "default";
     double audio_latency_ms = 0;
     bool no_audio = false;
+    std::string clock = "auto"; // auto: the show's audio if it has one, else the ticks; ltc
+    std::string ltc_device = "default";
+    std::string fps = "25";
+    std::string tc_start = "00:00:00:00";
+    double freewheel_ms = 1000;
 };
 
 /// What the loop hands the printer once a second: plain data, fixed size.
@@ -67,10 +75,20 @@ struct status_snapshot {
     bool audio = false;
     player::audio_clock_stats audio_clock;
     hal::audio_counters audio_card;
+    bool timecode = false;
+    player::chase_state chase = player::chase_state::waiting;
+    player::timecode_stats chase_stats;
+    std::uint64_t capture_overruns = 0;
 };
 
+#if defined(KR_HAVE_AUDIO)
+using timecode_input = player::ltc_input;
+#else
+struct timecode_input {};
+#endif
+
 void take_snapshot(const player::player& p, const player::loop_stats& loop, status_snapshot& s,
-                   const hal::audio_output* card) noexcept {
+                   const hal::audio_output* card, const timecode_input* tc = nullptr) noexcept {
     s.state = p.state();
     s.reason = p.reason();
     s.show_time = p.show_time();
@@ -84,6 +102,16 @@ void take_snapshot(const player::player& p, const player::loop_stats& loop, stat
     for (std::size_t i = 0; i < s.device_count; ++i) {
         s.devices[i] = p.device(i);
     }
+#if defined(KR_HAVE_AUDIO)
+    s.timecode = tc != nullptr;
+    if (tc != nullptr) {
+        s.chase = tc->chase().state();
+        s.chase_stats = tc->chase().stats();
+        s.capture_overruns = tc->overruns();
+    }
+#else
+    (void)tc;
+#endif
     s.audio = card != nullptr && p.audio() != nullptr;
     if (s.audio) {
         s.audio_clock = p.audio()->stats();
@@ -140,6 +168,17 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p
                       {"readings", s.audio_clock.readings},
                       {"rejected", s.audio_clock.rejected},
                       {"underruns", s.audio_card.underruns}};
+    } else if (s.timecode) {
+        const auto& c = s.chase_stats;
+        j["clock"] = "ltc";
+        j["timecode"] = {{"state", player::to_string(s.chase)},
+                         {"frames", c.frames},
+                         {"invalid", c.invalid},
+                         {"dropouts", c.dropouts},
+                         {"relocations", c.relocations},
+                         {"error_us", c.last_error},
+                         {"rate_ppm", std::round((c.rate_ratio - 1) * 1e6 * 10) / 10},
+                         {"overruns", s.capture_overruns}};
     } else {
         j["clock"] = "ticks";
     }
@@ -187,8 +226,41 @@ int play(const play_options& o) {
         return bad_argument("--audio-latency-ms must be 0 … 2000");
     }
 
+    const bool with_ltc = o.clock == "ltc";
+#if defined(KR_HAVE_AUDIO)
+    player::ltc_input_options lo;
+    if (with_ltc) {
+        const auto rate_tc = formats::parse_timecode_rate(o.fps);
+        if (!rate_tc) {
+            return bad_argument("--fps must be 24, 25, 29.97df or 30, found \"" + o.fps + "\"");
+        }
+        const auto start_tc = formats::parse_timecode(o.tc_start, *rate_tc);
+        if (!start_tc) {
+            return bad_argument("--tc-start must be HH:MM:SS:FF at " + o.fps + " fps, found \"" + o.tc_start + "\"");
+        }
+        if (!(o.freewheel_ms >= 0 && o.freewheel_ms <= 60000)) {
+            return bad_argument("--freewheel-ms must be 0 … 60000");
+        }
+        if (o.speed != 1) {
+            return bad_argument("--speed with --clock ltc: the timecode sets the pace");
+        }
+        lo.device = o.ltc_device;
+        lo.rate = *rate_tc;
+        lo.tc_start_s = *start_tc;
+        lo.freewheel_us = static_cast<core::micros>(std::llround(o.freewheel_ms * 1000));
+        lo.tick_rate_hz = rate;
+    }
+#else
+    if (with_ltc) {
+        std::cerr << "keyrig play: this keyrig was built without audio (-DKEYRIG_AUDIO=OFF): no timecode input\n";
+        return exit_device_error;
+    }
+#endif
     // The soundtrack: decoded through once before anything moves (a bad file is the user's).
-    const bool with_audio = shown.show->audio.has_value() && !o.no_audio;
+    const bool with_audio = shown.show->audio.has_value() && !o.no_audio && !with_ltc;
+    if (shown.show->audio && with_ltc) {
+        std::cerr << "keyrig play: warning: --clock ltc: the show's audio is not played (the timecode leads)\n";
+    }
     if (shown.show->audio && o.no_audio) {
         std::cerr << "keyrig play: warning: --no-audio: the show's audio is not played; show time follows the tick "
                      "clock\n";
@@ -201,14 +273,9 @@ int play(const play_options& o) {
                                 " with the show's audio: the sound plays at its own speed (give --no-audio to play "
                                 "the motion alone at another speed)");
         }
-        const auto checked = formats::check_show_audio(*shown.show->audio, o.show_file);
-        if (const auto* d = std::get_if<formats::diagnostic>(&checked)) {
+        auto opened = formats::open_show_audio(*shown.show->audio, o.show_file);
+        if (const auto* d = std::get_if<formats::diagnostic>(&opened)) {
             report_problems({*d}, "nothing was played");
-            return exit_bad_input;
-        }
-        auto opened = formats::audio_file::open(shown.show->audio->path);
-        if (auto* why = std::get_if<std::string>(&opened)) {
-            std::cerr << "keyrig play: cannot open the audio \"" << shown.show->audio->path << "\": " << *why << "\n";
             return exit_bad_input;
         }
         soundtrack = std::make_unique<formats::soundtrack_stream>(std::move(std::get<formats::audio_file>(opened)),
@@ -252,8 +319,21 @@ int play(const play_options& o) {
         card = std::move(std::get<std::unique_ptr<hal::alsa::alsa_output>>(opened));
     }
     hal::audio_output* const card_used = card.get();
+    std::unique_ptr<player::ltc_input> timecode;
+    if (with_ltc) {
+        auto opened = player::ltc_input::open(lo);
+        if (auto* why = std::get_if<std::string>(&opened)) {
+            std::cerr << "keyrig play: " << *why << "\n"
+                      << "keyrig play: no timecode input; nothing was played (--ltc-device NAME picks another)\n";
+            devices.release_all();
+            return exit_device_error;
+        }
+        timecode = std::move(std::get<std::unique_ptr<player::ltc_input>>(opened));
+    }
+    const timecode_input* const timecode_used = timecode.get();
 #else
     hal::audio_output* const card_used = nullptr;
+    const timecode_input* const timecode_used = nullptr;
 #endif
     if (o.realtime) {
         const hal::posix::realtime_result rt = hal::posix::enable_realtime(o.priority);
@@ -274,6 +354,11 @@ int play(const play_options& o) {
         co.latency_us = static_cast<core::micros>(std::llround(o.audio_latency_ms * 1000));
         p.follow_audio(*card_used, co);
     }
+#if defined(KR_HAVE_AUDIO)
+    if (timecode) {
+        p.follow_clock(*timecode);
+    }
+#endif
 
     // 3. Status lines: the loop hands a snapshot over without waiting; this thread prints.
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
@@ -302,7 +387,7 @@ int play(const play_options& o) {
     const auto duration = core::micros_from_seconds(o.duration_s);
     loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
         if (json_status) {
-            take_snapshot(p, stats, mailbox->back(), card_used);
+            take_snapshot(p, stats, mailbox->back(), card_used, timecode_used);
             mailbox->publish();
             fresh.release();
         }
@@ -316,7 +401,7 @@ int play(const play_options& o) {
     // 4. Let go of the hardware, then say what happened.
     p.release_devices();
     auto final_snapshot = std::make_unique<status_snapshot>();
-    take_snapshot(p, loop.stats(), *final_snapshot, card_used);
+    take_snapshot(p, loop.stats(), *final_snapshot, card_used, timecode_used);
     const int code = exit_code_for(p);
     if (json_status) {
         nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
@@ -327,6 +412,13 @@ int play(const play_options& o) {
                   << ") after " << loop.stats().ticks << " ticks; show time " << p.show_time() << " s, "
                   << loop.stats().late << " late, " << loop.stats().missed << " missed, max lateness "
                   << loop.stats().max_lateness << " µs\n";
+        if (final_snapshot->timecode) {
+            const auto& c = final_snapshot->chase_stats;
+            std::cerr << "  timecode: " << player::to_string(final_snapshot->chase) << ", " << c.frames << " frames ("
+                      << c.invalid << " invalid), " << c.dropouts << " dropouts, " << c.relocations
+                      << " relocations, rate " << (c.rate_ratio - 1) * 1e6 << " ppm, last error " << c.last_error
+                      << " µs, " << final_snapshot->capture_overruns << " capture overruns\n";
+        }
         if (final_snapshot->audio) {
             const auto& a = final_snapshot->audio_clock;
             std::cerr << "  audio: locked to the sound card, " << a.jumps << " jump" << (a.jumps == 1 ? "" : "s")
@@ -375,6 +467,14 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--audio-latency-ms", o->audio_latency_ms,
                     "How long after the card plays a sample it is heard (DAC, amplifier): the motion waits as much");
     cmd->add_flag("--no-audio", o->no_audio, "Do not play the show's audio: show time follows the tick clock");
+    cmd->add_option("--clock", o->clock,
+                    "ltc: chase SMPTE timecode from --ltc-device (default: the show's audio, or ticks)")
+        ->check(CLI::IsMember({"auto", "ltc"}));
+    cmd->add_option("--ltc-device", o->ltc_device, "ALSA capture device with the LTC (48 kHz; default: default)");
+    cmd->add_option("--fps", o->fps, "The timecode's frame rate: 24, 25, 29.97df or 30 (default 25)");
+    cmd->add_option("--tc-start", o->tc_start, "The timecode of show time 0, HH:MM:SS:FF (default 00:00:00:00)");
+    cmd->add_option("--freewheel-ms", o->freewheel_ms,
+                    "How long the show runs on when the timecode drops out before it stops (default 1000)");
     cmd->add_flag("--realtime", o->realtime, "mlockall and SCHED_FIFO (warns if not permitted)");
     cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime (1…99)")->check(CLI::Range(1, 99));
     cmd->callback([&run, o, loop, loop_text] {

@@ -78,12 +78,11 @@ int run_sim_command(const sim_cli_options& o) {
                          "motion alone at another speed)\n";
             return exit_bad_input;
         }
-        const auto checked = formats::check_show_audio(*shown.show->audio, o.show_file);
-        if (const auto* d = std::get_if<formats::diagnostic>(&checked)) {
+        auto opened = formats::open_show_audio(*shown.show->audio, o.show_file);
+        if (const auto* d = std::get_if<formats::diagnostic>(&opened)) {
             report_problems({*d}, "nothing was simulated");
             return exit_bad_input;
         }
-        auto opened = formats::audio_file::open(shown.show->audio->path);
         if (auto* file = std::get_if<formats::audio_file>(&opened)) {
             envelope = sim::audio_envelope{shown.show->audio->offset, 0.01, formats::peak_envelope(*file, 0.01),
                                            shown.show->audio->file};

@@ -97,6 +97,12 @@ void player::tick(std::int64_t k, core::micros now) noexcept {
             if (m_audio && core.state() == player_state::playing) {
                 m_audio->on_tick(k - core.play_first_tick(), now); // this tick's show time, from the card
             }
+            if (m_clock != nullptr && core.state() == player_state::playing) {
+                m_clock->on_tick(k - core.play_first_tick(), now);
+                if (m_clock->ended()) {
+                    core.request_stop(); // the timecode stopped: so does the show (its stop ramp)
+                }
+            }
             core.tick(k, now);
             if (m_card != nullptr) {
                 const bool playing = core.state() == player_state::playing;
@@ -110,6 +116,11 @@ void player::tick(std::int64_t k, core::micros now) noexcept {
             }
         },
         m_engine);
+}
+
+void player::follow_clock(outside_clock& clock) {
+    m_clock = &clock;
+    std::visit([&](auto& e) { e->core.set_timebase(&clock.timebase()); }, m_engine);
 }
 
 void player::follow_audio(hal::audio_output& card, const audio_clock_options& options) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "kr/firmware/player/audio_clock.hpp"
+#include "kr/firmware/player/outside_clock.hpp"
 #include "kr/firmware/player/player_core.hpp"
 #include "kr/firmware/player/triggers.hpp"
 #include "kr/formats/rig/rig_model.hpp"
@@ -80,6 +81,9 @@ public:
     /// started when a play begins, stopped when it ends; the show clock follows its position
     /// (audio_clock.hpp). `card` must outlive the player. Call before the first tick.
     void follow_audio(hal::audio_output& card, const audio_clock_options& options);
+    /// Show time from `clock` (timecode): asked every playing tick, and the play stops when it
+    /// ends. `clock` must outlive the player. Call before the first tick.
+    void follow_clock(outside_clock& clock);
     /// The audio clock, when following audio (else null).
     [[nodiscard]] const audio_clock* audio() const noexcept { return m_audio.get(); }
 
@@ -115,6 +119,7 @@ private:
     std::vector<std::string> m_device_names;
     std::vector<std::pair<std::size_t, std::size_t>> m_axes_of;
     hal::audio_output* m_card = nullptr;
+    outside_clock* m_clock = nullptr;
     std::unique_ptr<audio_clock> m_audio;
     bool m_card_playing = false;
 };

@@ -128,4 +128,17 @@ std::variant<audio_info, diagnostic> check_show_audio(const show::audio_model& a
     return out;
 }
 
+std::variant<audio_file, diagnostic> open_show_audio(const show::audio_model& audio, const std::string& show_file) {
+    const auto checked = check_show_audio(audio, show_file);
+    if (const auto* d = std::get_if<diagnostic>(&checked)) {
+        return *d;
+    }
+    auto opened = audio_file::open(audio.path);
+    if (auto* why = std::get_if<std::string>(&opened)) { // it went away since the check
+        return diagnostic{show_file, audio.where, "/audio/file",
+                          "cannot open the audio \"" + audio.path + "\": " + *why};
+    }
+    return std::move(std::get<audio_file>(opened));
+}
+
 } // namespace kr::formats

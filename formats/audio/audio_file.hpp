@@ -57,4 +57,8 @@ std::vector<float> peak_envelope(audio_file& file, double step_s);
 /// show's /audio/file.
 std::variant<audio_info, diagnostic> check_show_audio(const show::audio_model& audio, const std::string& show_file);
 
+/// check_show_audio, then the file opened again from its start for playing it: what play and
+/// sim need before anything moves.
+std::variant<audio_file, diagnostic> open_show_audio(const show::audio_model& audio, const std::string& show_file);
+
 } // namespace kr::formats

@@ -48,6 +48,16 @@ kr_target_flags(audio_lock_run)
 add_test(NAME hal.alsa.audio_lock_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} lock $<TARGET_FILE:audio_lock_run> 120)
 set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
+# SMPTE LTC chased on that card: libltc timecode (0.1 % fast, a dropout, a jump) played into
+# the loopback and chased from its capture side.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LTC REQUIRED IMPORTED_TARGET ltc)
+add_executable(ltc_chase_run aloop/ltc_chase_run.cpp)
+target_link_libraries(ltc_chase_run PRIVATE kr::board_linux kr::hal_alsa kr::hal_posix PkgConfig::LTC)
+kr_target_flags(ltc_chase_run)
+add_test(NAME hal.alsa.ltc_chase_aloop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} ltc $<TARGET_FILE:ltc_chase_run> 40)
+set_tests_properties(hal.alsa.ltc_chase_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 600 RUN_SERIAL TRUE)
 # keyrig play itself with a show's audio on that card (0.1 % fast): it plays, locks, ends.
 add_test(NAME player.play_audio_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} play $<TARGET_FILE:keyrig>

@@ -3,6 +3,7 @@
 # one gpio_sim/prepare.sh fetched) under qemu with the snd-aloop loopback card, whose "PCM Rate
 # Shift 100000" control makes its clock run fast or slow.
 #   run.sh OUT lock PROGRAM SECONDS      PROGRAM SHIFT_PPM SECONDS once per shift (+1000, 0, −1000)
+#   run.sh OUT ltc PROGRAM SECONDS       PROGRAM SECONDS once (nominal card; the timecode is off)
 #   run.sh OUT play KEYRIG SHOW RIG      keyrig play SHOW --rig RIG on hw:Loopback,0,0 with the card
 #                                        0.1 % fast (the show's audio file: a tone made here)
 # Prints what the guest printed and fails if a run failed.   (OUT: prepared by gpio_sim/prepare.sh)
@@ -66,6 +67,8 @@ if [ $mode = play ]; then
     [ \$code -eq 0 ] || rc=1
     tail -n 1 play.out | grep -q '"clock":"audio","audio":{"locked":true' || rc=1
     tail -n 1 play.out | grep -q '"underruns":0' || rc=1
+elif [ $mode = ltc ]; then
+    timeout $((seconds + 60)) ./program $seconds || rc=1
 else
     for shift in +1000 0 -1000; do
         case \$shift in +1000) v=99900 ;; 0) v=100000 ;; -1000) v=100100 ;; esac
@@ -90,7 +93,7 @@ timeout $((3 * seconds + 300)) qemu-system-x86_64 -machine pc,accel=tcg -m 512 -
     >"$work/console.log" 2>&1
 code=$?
 set -e
-tr -d '\r' <"$work/console.log" | grep -E "^audio-lock|^audio_lock_run|^keyrig-play" || true
+tr -d '\r' <"$work/console.log" | grep -E "^audio-lock|^audio_lock_run|^keyrig-play|^ltc-chase|^ltc_chase_run" || true
 marker=$(tr -d '\r' <"$work/console.log" | awk '/KEYRIG-ALOOP-RESULT/{print $2}' | tail -n 1)
 if [ "$code" -eq 1 ] && [ "$marker" = "0" ]; then
     exit 0

@@ -1,0 +1,169 @@
+// Inside the aloop guest (run.sh ltc): SMPTE LTC chased on a real ALSA card. libltc encodes 25 fps
+// timecode from 01:00:00:00 whose source runs 0.1 % fast, with a 1.5 s dropout (silence) at 10 s
+// and a +10 s jump at 25 s; our ALSA backend plays it into hw:Loopback,0,0, and keyrig's timecode
+// input (ALSA capture, libltc, timecode_chase) chases it from hw:Loopback,1,0 at 100 Hz ticks.
+// The truth: the playback card's own position readings (which sample is being played at the
+// tick's deadline, on the line through all of the run's readings) and the encoder's frame starts.
+// Prints, exactly:   ltc-chase: p99_ms=P max_ms=M dropouts=D relocations=R
+// and exits 1 unless p99 < 2 ms, the dropout was freewheeled (no stop) and the jump relocated.
+//   ltc_chase_run SECONDS
+#include <ltc.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <variant>
+#include <vector>
+
+#include "kr/firmware/boards/linux/ltc_input.hpp"
+#include "kr/hal/alsa/alsa_output.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
+
+namespace {
+
+constexpr double rate = 48000;
+
+struct timecode_audio final : kr::hal::audio_stream {
+    std::vector<float> samples;
+    std::vector<std::pair<double, double>> frames; // (first sample, timecode seconds)
+    bool fill(std::int64_t first, float* out, std::uint32_t count) noexcept override {
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const auto n = static_cast<std::size_t>(first + i);
+            out[i] = n < samples.size() ? samples[n] : 0.0f;
+        }
+        return true;
+    }
+    std::uint32_t channels() const noexcept override { return 1; }
+    std::uint32_t sample_rate() const noexcept override { return 48000; }
+
+    double timecode_at(double s) const {
+        const auto it =
+            std::upper_bound(frames.begin(), frames.end(), s, [](double v, const auto& f) { return v < f.first; });
+        if (it == frames.begin() || it == frames.end()) {
+            return -1;
+        }
+        const auto& a = *(it - 1);
+        const auto& b = *it;
+        const double span = b.second - a.second > 0.5 ? 1.0 / 25 : b.second - a.second; // across the jump
+        return a.second + span * (s - a.first) / (b.first - a.first);
+    }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const double seconds = argc > 1 ? std::atof(argv[1]) : 40;
+    const double jump_at = seconds - 10, dropout_at = 10, dropout = 1.5;
+    timecode_audio tc;
+    LTCEncoder* enc = ltc_encoder_create(rate / 1.001, 25, LTC_TV_625_50, LTC_BGF_DONT_TOUCH);
+    SMPTETimecode t{};
+    t.hours = 1;
+    ltc_encoder_set_timecode(enc, &t);
+    double tc_s = 3600;
+    bool jumped = false;
+    while (static_cast<double>(tc.samples.size()) < (seconds + 2) * rate) {
+        if (!jumped && static_cast<double>(tc.samples.size()) >= jump_at * rate) {
+            jumped = true;
+            tc_s += 10;
+            ltc_encoder_get_timecode(enc, &t);
+            t.secs = static_cast<unsigned char>(t.secs + 10);
+            if (t.secs >= 60) {
+                t.secs = static_cast<unsigned char>(t.secs - 60);
+                ++t.mins;
+            }
+            ltc_encoder_set_timecode(enc, &t);
+        }
+        tc.frames.emplace_back(static_cast<double>(tc.samples.size()), tc_s);
+        ltc_encoder_encode_frame(enc);
+        ltcsnd_sample_t* buf = nullptr;
+        const int n = ltc_encoder_get_bufferptr(enc, &buf, 1);
+        for (int i = 0; i < n; ++i) {
+            tc.samples.push_back(0.5f * (static_cast<float>(buf[i]) - 128.0f) / 127.0f);
+        }
+        ltc_encoder_inc_timecode(enc);
+        tc_s += 1.0 / 25;
+    }
+    ltc_encoder_free(enc);
+    std::fill(tc.samples.begin() + static_cast<std::ptrdiff_t>(dropout_at * rate),
+              tc.samples.begin() + static_cast<std::ptrdiff_t>((dropout_at + dropout) * rate), 0.0f);
+
+    kr::hal::alsa::alsa_options po;
+    po.device = "hw:Loopback,0,0";
+    auto played = kr::hal::alsa::alsa_output::open(po, tc);
+    if (auto* why = std::get_if<std::string>(&played)) {
+        std::fprintf(stderr, "ltc_chase_run: %s\n", why->c_str());
+        return 1;
+    }
+    auto& card = *std::get<std::unique_ptr<kr::hal::alsa::alsa_output>>(played);
+    kr::player::ltc_input_options lo;
+    lo.device = "hw:Loopback,1,0";
+    lo.tc_start_s = 3600;
+    lo.freewheel_us = 2'000'000;
+    auto opened = kr::player::ltc_input::open(lo);
+    if (auto* why = std::get_if<std::string>(&opened)) {
+        std::fprintf(stderr, "ltc_chase_run: %s\n", why->c_str());
+        return 1;
+    }
+    auto& input = *std::get<std::unique_ptr<kr::player::ltc_input>>(opened);
+    kr::hal::posix::posix_clock clock;
+    (void)card.start();
+    struct tick {
+        kr::core::micros at;
+        double show_s;
+        kr::player::chase_state state;
+    };
+    std::vector<tick> ticks;
+    std::vector<kr::hal::audio_position> readings;
+    bool stopped = false;
+    const kr::core::micros start = clock.now() + 10'000;
+    for (std::int64_t j = 0; j < static_cast<std::int64_t>(seconds * 100); ++j) {
+        const kr::core::micros now = start + j * 10'000;
+        (void)clock.sleep_until(now);
+        const auto p = card.position();
+        if (p.sequence != 0 && (readings.empty() || readings.back().sequence != p.sequence)) {
+            readings.push_back(p);
+        }
+        input.on_tick(j, now);
+        stopped = stopped || input.chase().state() == kr::player::chase_state::stopped;
+        ticks.push_back({now, static_cast<double>(input.chase().elapsed(j)) / 1e6, input.chase().state()});
+    }
+    card.stop();
+    // The card's clock: the line through all its readings (sample played at monotonic time).
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double x0 = static_cast<double>(readings.front().at);
+    for (const auto& r : readings) {
+        const double x = static_cast<double>(r.at) - x0, y = static_cast<double>(r.frame);
+        n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+    std::vector<double> errors;
+    for (const tick& k : ticks) {
+        const double played_sample = a + b * (static_cast<double>(k.at) - x0);
+        const double truth = tc.timecode_at(played_sample);
+        const double s = played_sample / rate;
+        const bool settling = (s >= jump_at - 0.05 && s < jump_at + 0.5) || s < 1.0;
+        if (truth > 0 && !settling &&
+            (k.state == kr::player::chase_state::locked || k.state == kr::player::chase_state::freewheel)) {
+            errors.push_back(std::abs(k.show_s - (truth - 3600)) * 1000);
+        }
+    }
+    std::sort(errors.begin(), errors.end());
+    const double p99 =
+        errors.empty() ? 1e9 : errors[static_cast<std::size_t>(0.99 * static_cast<double>(errors.size() - 1))];
+    const double max = errors.empty() ? 1e9 : errors.back();
+    const auto st = input.chase().stats();
+    std::printf("ltc-chase: p99_ms=%.3f max_ms=%.3f dropouts=%u relocations=%u\n", p99, max, st.dropouts,
+                st.relocations);
+    std::printf("ltc-chase detail: ticks=%zu compared=%zu frames=%llu invalid=%llu rate_ppm=%.1f overruns=%llu "
+                "underruns=%llu stopped=%d\n",
+                ticks.size(), errors.size(), static_cast<unsigned long long>(st.frames),
+                static_cast<unsigned long long>(st.invalid), (st.rate_ratio - 1) * 1e6,
+                static_cast<unsigned long long>(input.overruns()),
+                static_cast<unsigned long long>(card.counters().underruns), stopped ? 1 : 0);
+    std::fflush(stdout);
+    const bool good =
+        p99 < 2.0 && st.dropouts >= 1 && !stopped && st.relocations == 1 && errors.size() > ticks.size() * 8 / 10;
+    return good ? 0 : 1;
+}
