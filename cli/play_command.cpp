@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <semaphore>
 #include <string>
 #include <thread>
@@ -50,7 +51,7 @@ struct play_options {
     bool realtime = false;
     int priority = 50;
     std::string audio_device = "default";
-    double audio_latency_ms = 0;
+    std::optional<double> audio_latency_ms; // none: the rig's audio_latency_ms
     bool no_audio = false;
     std::string clock = "auto"; // auto: the show's audio if it has one, else the ticks; ltc
     std::string ltc_device = "default";
@@ -73,6 +74,7 @@ struct status_snapshot {
     std::size_t device_count = 0;
     player::device_status devices[max_devices];
     bool audio = false;
+    double audio_latency_ms = 0;
     player::audio_clock_stats audio_clock;
     hal::audio_counters audio_card;
     bool timecode = false;
@@ -162,6 +164,7 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p
         // The show clock follows the sound card (docs/player.md: clock sources).
         j["clock"] = "audio";
         j["audio"] = {{"locked", s.audio_clock.locked},
+                      {"latency_ms", s.audio_latency_ms},
                       {"error_us", s.audio_clock.last_error},
                       {"rate_ppm", std::round((s.audio_clock.rate_ratio - 1) * 1e6 * 10) / 10},
                       {"jumps", s.audio_clock.jumps},
@@ -222,9 +225,10 @@ int play(const play_options& o) {
     if (rate < 1 || rate > 1000) {
         return bad_argument("--rate must be 1 … 1000 Hz");
     }
-    if (!(o.audio_latency_ms >= 0 && o.audio_latency_ms <= 2000)) {
+    if (o.audio_latency_ms && !(*o.audio_latency_ms >= 0 && *o.audio_latency_ms <= 2000)) {
         return bad_argument("--audio-latency-ms must be 0 … 2000");
     }
+    const double latency_ms = o.audio_latency_ms.value_or(rigged.rig->audio_latency_ms);
 
     const bool with_ltc = o.clock == "ltc";
 #if defined(KR_HAVE_AUDIO)
@@ -351,7 +355,7 @@ int play(const play_options& o) {
     if (card_used != nullptr) {
         player::audio_clock_options co;
         co.tick_rate_hz = rate;
-        co.latency_us = static_cast<core::micros>(std::llround(o.audio_latency_ms * 1000));
+        co.latency_us = static_cast<core::micros>(std::llround(latency_ms * 1000));
         p.follow_audio(*card_used, co);
     }
 #if defined(KR_HAVE_AUDIO)
@@ -388,6 +392,7 @@ int play(const play_options& o) {
     loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
         if (json_status) {
             take_snapshot(p, stats, mailbox->back(), card_used, timecode_used);
+            mailbox->back().audio_latency_ms = latency_ms;
             mailbox->publish();
             fresh.release();
         }
@@ -402,6 +407,7 @@ int play(const play_options& o) {
     p.release_devices();
     auto final_snapshot = std::make_unique<status_snapshot>();
     take_snapshot(p, loop.stats(), *final_snapshot, card_used, timecode_used);
+    final_snapshot->audio_latency_ms = latency_ms;
     const int code = exit_code_for(p);
     if (json_status) {
         nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
@@ -465,7 +471,8 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--audio-device", o->audio_device,
                     "ALSA device that plays the show's audio, whose clock the show follows (default: default)");
     cmd->add_option("--audio-latency-ms", o->audio_latency_ms,
-                    "How long after the card plays a sample it is heard (DAC, amplifier): the motion waits as much");
+                    "How long after the card plays a sample it is heard (DAC, amplifier): the motion waits as much "
+                    "(default: the rig's audio_latency_ms, else 0)");
     cmd->add_flag("--no-audio", o->no_audio, "Do not play the show's audio: show time follows the tick clock");
     cmd->add_option("--clock", o->clock,
                     "ltc: chase SMPTE timecode from --ltc-device (default: the show's audio, or ticks)")

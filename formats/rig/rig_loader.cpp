@@ -45,7 +45,8 @@ public:
             error("", "a rig must be a JSON object, found " + formats::type_name(root));
             return rig;
         }
-        check_fields(root, "", {"keyrig_rig", "name", "description", "rate_hz", "devices", "outputs", "inputs"});
+        check_fields(root, "",
+                     {"keyrig_rig", "name", "description", "rate_hz", "audio_latency_ms", "devices", "outputs", "inputs"});
         if (!root.contains("keyrig_rig")) {
             error("", "missing \"keyrig_rig\": the rig format version, 1");
         } else if (!root["keyrig_rig"].is_number_integer() || root["keyrig_rig"].get<long long>() != 1) {
@@ -57,6 +58,11 @@ public:
                     error("/rate_hz", "\"rate_hz\" must be a whole number of ticks per second");
                 }
                 rig.rate_hz = static_cast<int>(*r);
+            }
+        }
+        if (root.contains("audio_latency_ms")) {
+            if (auto l = number(root["audio_latency_ms"], "/audio_latency_ms", "\"audio_latency_ms\"", 0, 2000)) {
+                rig.audio_latency_ms = *l;
             }
         }
         std::map<std::string, std::size_t> device_index;

@@ -150,6 +150,9 @@ struct inputs_model {
 
 struct rig_model {
     int rate_hz = core::default_rate_hz;
+    /// "audio_latency_ms": how long after the sound card plays a sample it is heard on this
+    /// rig's speakers (DAC, amplifier); `keyrig play --audio-latency-ms` overrides it.
+    double audio_latency_ms = 0;
     std::vector<device_model> devices;
     std::vector<output_model> outputs;
     inputs_model inputs;

@@ -278,6 +278,13 @@ if [ "$audio" = ON ]; then
     check "the report's first plot is the audio" sh -c "grep -o 'data-output=\"[^\"]*\"' '$work/sim-audio/report.html' | head -n 1 | grep -q audio"
     run sim-audio-speed 2 "$keyrig" sim "$work/with-voice.json" --out "$work/sim-audio2" --speed 2
     check "sim --speed with audio is refused" stderr_has "with the show's audio"
+    printf '{"keyrig_rig": 1, "audio_latency_ms": 30, "devices": [{"name": "b", "type": "sim"}],\n "outputs": [{"channel": "jaw", "device": "b", "register": 1}]}\n' >"$work/jaw.rig.json"
+    run play-audio-latency 2 "$keyrig" play "$work/with-voice.json" --rig "$work/jaw.rig.json" --audio-latency-ms 3000
+    check "an output latency past 2 s is refused before anything moves" stderr_has "--audio-latency-ms must be 0 … 2000"
+    run play-audio-no-card 3 "$keyrig" play "$work/with-voice.json" --rig "$work/jaw.rig.json" --audio-device hw:97,0
+    check "no sound card is exit 3, saying what to do" stderr_has "no sound card to play the show's audio.*--no-audio"
+    run play-ltc-fps 2 "$keyrig" play "$work/with-voice.json" --rig "$work/jaw.rig.json" --clock ltc --fps 23
+    check "a timecode rate keyrig does not know is refused" stderr_has "--fps must be 24, 25, 29.97df or 30"
     run check-audio-noise 2 "$keyrig" check "$work/with-noise.json"
     check "a file that is not audio is an error at /audio/file" stderr_has "with-noise.json:2:20: /audio/file: cannot open the audio"
 else

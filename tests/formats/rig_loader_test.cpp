@@ -264,3 +264,17 @@ TEST(RigFiles, LimitsWhoseMapLeavesTheRegisterFormatAreRefused) {
 }
 
 } // namespace
+
+namespace {
+TEST(RigFiles, AudioLatencyIsMillisecondsWithinTwoSeconds) {
+    const std::string outputs = R"([{"channel": "jaw", "device": "bus", "register": 1}])";
+    const auto r = load_rig_text(rig_with(bus, outputs, R"("audio_latency_ms": 42.5, )"), "r.json");
+    ASSERT_TRUE(r.rig.has_value());
+    EXPECT_DOUBLE_EQ(r.rig->audio_latency_ms, 42.5);
+    EXPECT_DOUBLE_EQ(load_rig_text(rig_with(bus, outputs), "r.json").rig->audio_latency_ms, 0);
+    expect_rig_problem(rig_with(bus, outputs, R"("audio_latency_ms": 2500, )"), "/audio_latency_ms",
+                       "\"audio_latency_ms\" 2500 is out of range [0, 2000]");
+    expect_rig_problem(rig_with(bus, outputs, R"("audio_latency_ms": "40 ms", )"), "/audio_latency_ms",
+                       "must be a number");
+}
+} // namespace

@@ -65,7 +65,7 @@ if [ $mode = play ]; then
     sed 's/^/keyrig-play-stderr: /' play.err
     echo "keyrig-play-exit: \$code"
     [ \$code -eq 0 ] || rc=1
-    tail -n 1 play.out | grep -q '"clock":"audio","audio":{"locked":true' || rc=1
+    tail -n 1 play.out | grep -q '"clock":"audio","audio":{"locked":true,"latency_ms":20' || rc=1
     tail -n 1 play.out | grep -q '"underruns":0' || rc=1
 elif [ $mode = ltc ]; then
     timeout $((seconds + 60)) ./program $seconds || rc=1
