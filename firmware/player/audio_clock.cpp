@@ -26,9 +26,9 @@ void audio_clock::on_tick(std::int64_t j, core::micros now) noexcept {
         ++m_readings;
         (void)m_line.add(p.at, static_cast<double>(p.frame) * 1e6 / m_card.sample_rate());
     }
-    // The line once it has readings enough; before, the newest reading at the last fitted rate.
+    // The line once it has readings enough; before, the show holds (or, after a jump, runs on).
     double target = 0;
-    const bool have = m_line.at(now - m_options.latency_us, target);
+    const bool have = m_line.count() >= m_options.lock_readings && m_line.at(now - m_options.latency_us, target);
     m_follower.follow(j, have, target, m_line.rate(), true);
 }
 

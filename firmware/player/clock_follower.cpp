@@ -28,7 +28,9 @@ void clock_follower::follow(std::int64_t j, bool have, double target, double rat
     const double predicted = m_tick < 0 ? 0 : m_show_us + ticks * m_advance_us;
     m_tick = j;
     if (!have) {
-        m_show_us = predicted; // run on at the last rate (nominal before any)
+        // Before the first lock the show holds its first frame (when asked to); after it, it
+        // runs on at the last rate.
+        m_show_us = hold_first && !m_locked ? 0 : predicted;
         return;
     }
     m_advance_us = m_period_us * std::clamp(rate, 0.9, 1.1);

@@ -26,7 +26,7 @@ public:
     /// A new play: show time 0, not locked, a new generation.
     void restart() noexcept;
     /// Tick j (of the play). `have`: the outside clock puts the show at `target` µs for this
-    /// tick, running at `rate` (its µs per monotonic µs). `hold_first`: until locked, a target
+    /// tick, running at `rate` (its µs per monotonic µs). `hold_first`: until locked, no target or a target
     /// at or before 0 holds the show at its first frame (the motion waits for the sound).
     void follow(std::int64_t j, bool have, double target, double rate, bool hold_first) noexcept;
     /// The next target is taken at once (a relocation, a lock again): as the first lock.

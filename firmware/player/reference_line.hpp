@@ -1,9 +1,13 @@
 // Where an outside clock is, from its readings: (monotonic time, its position in µs) pairs —
-// a sound card's playback position, a timecode's frame starts. A least-squares line through the
-// readings of the last window, fitted twice (the second time without the readings more than
-// `outlier_us` off the first line), gives the position at any moment at the clock's true rate.
-// A reading further than `jump_us` off the line means the clock jumped (a seek, a stall): the
-// readings before it go.
+// a sound card's playback position, a timecode's frame starts. A line through the readings of
+// the last window gives the position at any moment at the clock's true rate. The line is robust
+// to readings that are off: least squares first, then twice the median and the median absolute
+// deviation of the residuals find the readings' core (at least `core_floor_us` and at most
+// `outlier_us` wide either side), and least squares again through the core alone. Readings
+// taken late — the reading thread preempted on a busy machine, so a position older than its
+// timestamp says — all fall on one side of the line; a plain fit is pulled toward them, the
+// median is not while fewer than half are late. A reading further than `jump_us` off the line
+// means the clock jumped (a seek, a stall): the readings before it go.
 #pragma once
 
 #include <array>
@@ -40,9 +44,11 @@ private:
     [[nodiscard]] bool at_line(core::micros t, double& position_us) const noexcept;
     [[nodiscard]] const reading& newest() const noexcept { return m_window[(m_first + m_count - 1) % capacity]; }
 
-    static constexpr std::size_t capacity = 1024; // 2 s of readings at up to 500 per second
+    static constexpr std::size_t capacity = 1024;      // 2 s of readings at up to 500 per second
+    static constexpr core::micros core_floor_us = 100; // a core narrower than this is not trimmed further
     core::micros m_window_us, m_outlier_us, m_jump_us;
     std::array<reading, capacity> m_window{};
+    std::array<double, capacity> m_scratch{}; // residuals, for their median
     std::size_t m_first = 0, m_count = 0;
     bool m_fitted = false;
     core::micros m_t0 = 0;

@@ -19,6 +19,11 @@ struct sim_audio_options {
     core::micros jitter_us = 300;      ///< each timestamp off by up to ± this (uniform)
     std::uint32_t outlier_every = 0;   ///< 0: none; else every N-th reading is off by outlier_us
     core::micros outlier_us = 4000;
+    /// This fraction of the readings is late by up to late_max_us (uniform): the reading thread
+    /// preempted between the position and its timestamp, as on a busy machine — measured on
+    /// the loopback card under qemu: 5 % of the readings 1–4 ms late, one in thousands 27 ms.
+    double late_fraction = 0;
+    core::micros late_max_us = 4000;
     core::micros start_latency_us = 3000; ///< from start() until the first frame plays
     std::uint64_t seed = 1;
 };
@@ -72,6 +77,9 @@ private:
                 core::micros off = static_cast<core::micros>(uniform() * 2.0 * jitter - jitter);
                 if (m_options.outlier_every != 0 && m_sequence % m_options.outlier_every == 0) {
                     off += m_options.outlier_us;
+                }
+                if (m_options.late_fraction > 0 && uniform() < m_options.late_fraction) {
+                    off += static_cast<core::micros>(uniform() * static_cast<double>(m_options.late_max_us));
                 }
                 m_last = {static_cast<std::int64_t>(frame), at + off, m_sequence};
             }

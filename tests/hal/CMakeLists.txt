@@ -41,17 +41,13 @@ endif()
 
 if(KEYRIG_AUDIO)
 # The show clock locked to a real ALSA card: snd-aloop in that kernel, its clock shifted by
-# +1000, 0 and −1000 ppm, 120 s each (about 7 minutes). A soak (label "soak", not in the
-# presets' default run): its p99 sits near the 1 ms goal on qemu's emulated timers (1.0–1.1 ms
-# in one run of five at 0 and −1000 ppm, 0.12–0.73 ms in the others) — issue 12 keeps it open.
-# Run it with: ctest --preset host-asan -L soak
+# +1000, 0 and −1000 ppm, 120 s each (about 7 minutes); it prints the audio-lock: lines.
 add_executable(audio_lock_run aloop/audio_lock_run.cpp)
 target_link_libraries(audio_lock_run PRIVATE kr::player kr::hal_alsa kr::hal_posix)
 kr_target_flags(audio_lock_run)
 add_test(NAME hal.alsa.audio_lock_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} lock $<TARGET_FILE:audio_lock_run> 120)
-set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE
-                     LABELS soak)
+set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
 # SMPTE LTC chased on that card: libltc timecode (0.1 % fast, a dropout, a jump) played into
 # the loopback and chased from its capture side.
 find_package(PkgConfig REQUIRED)
@@ -67,6 +63,13 @@ add_test(NAME player.play_audio_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} play $<TARGET_FILE:keyrig>
                  ${CMAKE_CURRENT_SOURCE_DIR}/aloop/jaw-to-a-tone.json ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
 set_tests_properties(player.play_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300 RUN_SERIAL TRUE)
+# keyrig play --clock ltc itself, chasing the timecode ltc_chase_run plays into that card: it
+# waits, locks, freewheels the dropout, relocates on the jump, and stops when the timecode does.
+add_test(NAME player.play_ltc_aloop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} ltc-play $<TARGET_FILE:keyrig>
+                 $<TARGET_FILE:ltc_chase_run> ${CMAKE_CURRENT_SOURCE_DIR}/aloop/timecode-show.json
+                 ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
+set_tests_properties(player.play_ltc_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
 
 if(KEYRIG_GPIOD)

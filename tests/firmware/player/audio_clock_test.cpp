@@ -116,6 +116,25 @@ TEST(AudioClock, LeavesWildReadingsOutOfTheFit) {
     EXPECT_GT(f.rejected, 0u);
 }
 
+TEST(AudioClock, StaysOnTheCardWhenFortyPercentOfTheReadingsAreLate) {
+    // A very busy machine: 40 % of the readings 0–8 ms late, all on the same side (the loopback
+    // card under qemu had 5 % 1–4 ms late). A least-squares line, even with the readings more
+    // than 1 ms off it left out, is pulled ~2.7 ms toward them; the line through the readings'
+    // core is not, and the lock waits for 16 readings rather than trust the first few.
+    sim_audio_options card;
+    card.late_fraction = 0.4;
+    card.late_max_us = 8000;
+    for (const int ppm : {1000, -1000}) {
+        const lock_figures f = run_locked(ppm, 60, card);
+        std::printf("audio-lock (simulated card, 40%% of readings late): shift_ppm=%+d p99_ms=%.3f max_ms=%.3f\n", ppm,
+                    f.p99_ms, f.max_ms);
+        EXPECT_LT(f.p99_ms, 0.5);
+        EXPECT_LT(f.max_ms, 1.0);
+        EXPECT_EQ(f.jumps, 1u);
+        EXPECT_GT(f.rejected, 0u);
+    }
+}
+
 TEST(AudioClock, SubtractsTheOutputLatency) {
     // The sound is heard 120 ms after the card plays it: the show follows what is heard.
     const lock_figures f = run_locked(-1000, 30, {}, 120'000);
@@ -173,4 +192,3 @@ TEST(PlayerAudio, TheMotionFollowsTheSoundAndEndsWithIt) {
 }
 
 } // namespace
-

@@ -7,6 +7,8 @@
 // Prints, exactly:   ltc-chase: p99_ms=P max_ms=M dropouts=D relocations=R
 // and exits 1 unless p99 < 2 ms, the dropout was freewheeled (no stop) and the jump relocated.
 //   ltc_chase_run SECONDS
+//   ltc_chase_run generate SECONDS    only plays that timecode (then stops): for keyrig play
+//                                     --clock ltc on the capture side (run.sh ltc-play)
 #include <ltc.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -51,11 +54,9 @@ struct timecode_audio final : kr::hal::audio_stream {
     }
 };
 
-} // namespace
-
-int main(int argc, char** argv) {
-    const double seconds = argc > 1 ? std::atof(argv[1]) : 40;
-    const double jump_at = seconds - 10, dropout_at = 10, dropout = 1.5;
+// 25 fps LTC from 01:00:00:00, its source 0.1 % fast, silent for `dropout` s at `dropout_at`
+// and jumping +10 s at `jump_at`, for `seconds` + 2 s.
+timecode_audio make_timecode(double seconds, double dropout_at, double dropout, double jump_at) {
     timecode_audio tc;
     LTCEncoder* enc = ltc_encoder_create(rate / 1.001, 25, LTC_TV_625_50, LTC_BGF_DONT_TOUCH);
     SMPTETimecode t{};
@@ -88,6 +89,39 @@ int main(int argc, char** argv) {
     ltc_encoder_free(enc);
     std::fill(tc.samples.begin() + static_cast<std::ptrdiff_t>(dropout_at * rate),
               tc.samples.begin() + static_cast<std::ptrdiff_t>((dropout_at + dropout) * rate), 0.0f);
+
+    return tc;
+}
+
+// Plays the timecode on hw:Loopback,0,0 to its end, then stops.
+int generate(double seconds) {
+    timecode_audio tc = make_timecode(seconds, 10, 1.5, seconds - 10);
+    kr::hal::alsa::alsa_options po;
+    po.device = "hw:Loopback,0,0";
+    auto played = kr::hal::alsa::alsa_output::open(po, tc);
+    if (auto* why = std::get_if<std::string>(&played)) {
+        std::fprintf(stderr, "ltc_chase_run: %s\n", why->c_str());
+        return 1;
+    }
+    auto& card = *std::get<std::unique_ptr<kr::hal::alsa::alsa_output>>(played);
+    (void)card.start();
+    kr::hal::posix::posix_clock clock;
+    (void)clock.sleep_until(clock.now() + static_cast<kr::core::micros>((seconds + 2) * 1e6));
+    card.stop();
+    std::printf("ltc-generate: %.0f s of timecode played, underruns=%llu\n", seconds + 2,
+                static_cast<unsigned long long>(card.counters().underruns));
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    if (argc > 2 && std::string(argv[1]) == "generate") {
+        return generate(std::atof(argv[2]));
+    }
+    const double seconds = argc > 1 ? std::atof(argv[1]) : 40;
+    const double jump_at = seconds - 10, dropout_at = 10, dropout = 1.5;
+    timecode_audio tc = make_timecode(seconds, dropout_at, dropout, jump_at);
 
     kr::hal::alsa::alsa_options po;
     po.device = "hw:Loopback,0,0";

@@ -9,17 +9,11 @@ set -euo pipefail
 out=$(realpath "$1")
 program=$(realpath "$2")
 shift 2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-extra="$work/extra"
-mkdir -p "$extra/test" "$extra/lib/x86_64-linux-gnu" "$extra/lib64"
-cp "$program" "$extra/test/program"
-# The programs' shared libraries (same Debian as the guest's userland needs: host libraries).
-for file in "$program" ${KR_GPIO_SIM_EXTRA:-}; do
-    [ "$file" = "$program" ] || cp "$file" "$extra/test/"
-    { ldd "$file" 2>/dev/null || true; } | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | while read -r lib; do
-        cp -L "$lib" "$extra$lib" 2>/dev/null || { mkdir -p "$extra$(dirname "$lib")"; cp -L "$lib" "$extra$lib"; }
-    done
+. "$(dirname "$0")/../guest/guest.sh"
+guest_begin
+guest_add_program "$program" program
+for file in ${KR_GPIO_SIM_EXTRA:-}; do
+    guest_add_program "$file"
 done
 args=""
 for a in "$@"; do
@@ -43,27 +37,9 @@ export KR_GPIO_SIM_LINES=/sys/devices/platform/\$(cat \$D/dev_name)/\$(cat \$D/b
 cd /test
 timeout 60 ./program $args
 rc=\$?
-echo "KEYRIG-GPIO-SIM-RESULT \$rc"
-if [ \$rc -eq 0 ]; then v='\\000'; else v='\\001'; fi
-printf "\$v" | dd of=/dev/port bs=1 seek=244 count=1 2>/dev/null
-sleep 5
+$(guest_init_end KEYRIG-GPIO-SIM-RESULT)
 INIT
-chmod +x "$extra/init"
-(cd "$extra" && find . | cpio -o -H newc --quiet | gzip -1 >"$work/extra.cpio.gz")
-cat "$out/initramfs-base.cpio.gz" "$work/extra.cpio.gz" >"$work/initramfs.cpio.gz"
-set +e
-timeout 180 qemu-system-x86_64 -machine pc,accel=tcg -m 512 -smp 1 -nic none -nographic -no-reboot \
-    -kernel "$out/vmlinux" -initrd "$work/initramfs.cpio.gz" -append 'console=ttyS0 panic=-1 quiet' \
-    -device isa-debug-exit,iobase=0xf4,iosize=0x04 -fw_cfg name=etc/sercon-port,string=0 </dev/null \
-    >"$work/console.log" 2>&1
-code=$?
-set -e
+result=0
+guest_boot "$out" 1 180 KEYRIG-GPIO-SIM-RESULT || result=$?
 tr -d '\r' <"$work/console.log" | grep -v '^\s*$' | sed -n '/Running main\|^== /,$p'
-marker=$(tr -d '\r' <"$work/console.log" | awk '/KEYRIG-GPIO-SIM-RESULT/{print $2}' | tail -n 1)
-# isa-debug-exit: qemu exits (v << 1) | 1 — 1 for pass, 3 for fail.
-if [ "$code" -eq 1 ] && [ "$marker" = "0" ]; then
-    exit 0
-fi
-echo "gpio-sim run failed: qemu exit $code, program result '${marker:-none}'"
-tr -d '\r' <"$work/console.log" | tail -n 30
-exit 1
+exit $result
