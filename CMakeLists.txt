@@ -25,6 +25,7 @@ option(KR_HOST_TOOLS "Build the host parts (hal, formats, firmware's Linux board
 # The optional backends: without them keyrig still builds check, sample, compile and sim.
 option(KEYRIG_MODBUS "Modbus TCP/RTU devices through libmodbus (libmodbus-dev)" ON)
 option(KEYRIG_GPIOD "GPIO lines through libgpiod 1.6 (libgpiod-dev)" ON)
+option(KEYRIG_MQTT "keyrig serve's broker connection through libmosquitto (libmosquitto-dev)" ON)
 option(KEYRIG_AUDIO "A show's soundtrack: libsndfile to read it, ALSA to play it (libsndfile1-dev, libasound2-dev)" ON)
 if(KR_BAREMETAL OR CMAKE_CROSSCOMPILING)
     set(KR_HOST_TOOLS OFF)

@@ -44,6 +44,16 @@ if(KEYRIG_GPIOD)
 endif()
 kr_target_flags(kr_board_linux)
 
+# The MQTT link of keyrig serve (libmosquitto): its own library, so that only what serves links it.
+if(KEYRIG_MQTT)
+    find_package(PkgConfig REQUIRED)
+    pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
+    add_library(kr_mqtt_link STATIC boards/linux/mqtt_link.cpp)
+    add_library(kr::mqtt_link ALIAS kr_mqtt_link)
+    target_link_libraries(kr_mqtt_link PUBLIC kr::board_linux PRIVATE PkgConfig::MOSQUITTO)
+    kr_target_flags(kr_mqtt_link)
+endif()
+
 # The tables a firmware image is built from (`keyrig compile`): the show's clip and the rig's
 # player tables as C++ constants, written from the same builder the PC's player uses.
 add_library(kr_firmware_tables STATIC

@@ -1,11 +1,11 @@
 # keyrig without its optional backends: the whole tree configured as a sub-build with
-# -DKEYRIG_MODBUS=OFF -DKEYRIG_GPIOD=OFF -DKEYRIG_AUDIO=OFF (no libmodbus, libgpiod, libsndfile or
-# libasound found or linked), built, and
+# -DKEYRIG_MODBUS=OFF -DKEYRIG_GPIOD=OFF -DKEYRIG_AUDIO=OFF -DKEYRIG_MQTT=OFF (no libmodbus,
+# libgpiod, libsndfile, libasound, libltc or libmosquitto found or linked), built, and
 # its own suite run — check, sample, compile, sim, the player, the formats and the core — plus a
 # check that the keyrig binary needs neither library. Part of the host suite; configure with
 # -DKR_WITHOUT_BACKENDS_TEST=OFF to skip it (the sub-build itself sets it OFF).
 option(KR_WITHOUT_BACKENDS_TEST "Build and test keyrig without libmodbus and libgpiod as a sub-build" ON)
-if(NOT KR_WITHOUT_BACKENDS_TEST OR NOT KEYRIG_MODBUS OR NOT KEYRIG_GPIOD OR NOT KEYRIG_AUDIO)
+if(NOT KR_WITHOUT_BACKENDS_TEST OR NOT KEYRIG_MODBUS OR NOT KEYRIG_GPIOD OR NOT KEYRIG_AUDIO OR NOT KEYRIG_MQTT)
     return()
 endif()
 
@@ -15,7 +15,7 @@ ExternalProject_Add(without_backends
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${binary_dir}
     CMAKE_GENERATOR Ninja
-    CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DKEYRIG_MODBUS=OFF -DKEYRIG_GPIOD=OFF -DKEYRIG_AUDIO=OFF -DKR_CROSS_TESTS=OFF
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DKEYRIG_MODBUS=OFF -DKEYRIG_GPIOD=OFF -DKEYRIG_AUDIO=OFF -DKEYRIG_MQTT=OFF -DKR_CROSS_TESTS=OFF
                -DKR_WITHOUT_BACKENDS_TEST=OFF
     BUILD_ALWAYS ON
     INSTALL_COMMAND ""

@@ -1,4 +1,4 @@
-# cmake -DFILE=<executable> -P needs_no_backend.cmake: fails if FILE needs libmodbus, libgpiod, libsndfile, libasound or libltc
+# cmake -DFILE=<executable> -P needs_no_backend.cmake: fails if FILE needs libmodbus, libgpiod, libsndfile, libasound, libltc or libmosquitto
 # (its dynamic section's NEEDED entries, read with readelf).
 execute_process(COMMAND readelf -d ${FILE} OUTPUT_VARIABLE dynamic RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -7,7 +7,7 @@ endif()
 string(REGEX MATCHALL "NEEDED[^\n]*" needed "${dynamic}")
 foreach(entry IN LISTS needed)
     message(STATUS "${entry}")
-    if(entry MATCHES "libmodbus|libgpiod|libsndfile|libasound|libltc")
+    if(entry MATCHES "libmodbus|libgpiod|libsndfile|libasound|libltc|libmosquitto")
         message(FATAL_ERROR "${FILE} needs a backend library: ${entry}")
     endif()
 endforeach()
@@ -15,4 +15,4 @@ list(LENGTH needed count)
 if(count EQUAL 0)
     message(FATAL_ERROR "${FILE}: no NEEDED entries read (not a dynamic executable?)")
 endif()
-message(STATUS "${FILE} needs none of libmodbus, libgpiod, libsndfile and libasound")
+message(STATUS "${FILE} needs none of libmodbus, libgpiod, libsndfile, libasound, libltc and libmosquitto")
