@@ -25,6 +25,7 @@ add_library(kr_board_linux STATIC
     boards/linux/rig_devices.cpp
     boards/linux/simulated_device.cpp
     boards/linux/direct_sink.cpp
+    boards/linux/serve_command.cpp
 )
 add_library(kr::board_linux ALIAS kr_board_linux)
 kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)

@@ -1,7 +1,12 @@
-# The Linux board's MQTT link against mosquitto on the loopback address (mosquitto and
-# mosquitto-clients: scripts/setup test).
+# The Linux board: keyrig serve's commands, and its MQTT link against mosquitto on the loopback
+# address (mosquitto and mosquitto-clients: scripts/setup test).
+find_package(GTest REQUIRED)
+add_executable(serve_command_test serve_command_test.cpp)
+target_link_libraries(serve_command_test PRIVATE kr::board_linux GTest::gtest_main)
+kr_target_flags(serve_command_test)
+gtest_discover_tests(serve_command_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
+
 if(KEYRIG_MQTT)
-    find_package(GTest REQUIRED)
     add_executable(mqtt_link_test mqtt_link_test.cpp)
     target_link_libraries(mqtt_link_test PRIVATE kr::mqtt_link GTest::gtest_main)
     kr_target_flags(mqtt_link_test)
