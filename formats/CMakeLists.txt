@@ -13,6 +13,7 @@ add_library(kr_formats STATIC
     show/value_range.cpp
     audio/jaw_from_voice.cpp
     rig/rig_loader.cpp
+    rig/show_library.cpp
 )
 add_library(kr::formats ALIAS kr_formats)
 kr_public_headers(kr_formats kr/formats)
