@@ -143,6 +143,26 @@ stop_reason player::reason() const noexcept {
 bool player::finished() const noexcept {
     return std::visit([](const auto& e) { return e->core.finished(); }, m_engine);
 }
+void player::start_where(const player& previous) noexcept {
+    std::visit(
+        [&](auto& mine) {
+            using T = std::decay_t<decltype(mine->core.axis(0).limiter.position())>;
+            std::visit(
+                [&](const auto& theirs) {
+                    const std::size_t n = std::min(mine->axes.size(), theirs->axes.size());
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const auto& a = theirs->core.axis(i);
+                        if (a.known) { // an axis the previous player never drove stays as it was
+                            mine->core.place_axis(i,
+                                                  core::scalar_traits<T>::from_double(as_double(a.limiter.position())));
+                        }
+                    }
+                },
+                previous.m_engine);
+        },
+        m_engine);
+}
+
 double player::show_time() const noexcept {
     return std::visit([](const auto& e) { return core::seconds_from_micros(e->core.show_us()); }, m_engine);
 }

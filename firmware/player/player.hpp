@@ -16,6 +16,7 @@
 #include "kr/firmware/player/audio_clock.hpp"
 #include "kr/firmware/player/outside_clock.hpp"
 #include "kr/firmware/player/player_core.hpp"
+#include "kr/firmware/player/tick_target.hpp"
 #include "kr/firmware/player/triggers.hpp"
 #include "kr/formats/rig/rig_model.hpp"
 #include "kr/formats/show/show_model.hpp"
@@ -52,7 +53,7 @@ struct device_status {
 template <typename T>
 struct player_engine;
 
-class player {
+class player final : public tick_target {
 public:
     /// `sinks`: one per rig device, in the rig's order (null for a device with no outputs).
     /// Lines of a device are numbered in the order of line_offsets(). The show and rig must
@@ -61,7 +62,7 @@ public:
     /// (build_rig_tables<q16_16>); values it cannot hold are saturated.
     player(const show::show_model& show, const rig::rig_model& rig, std::vector<output_sink*> sinks, triggers& inputs,
            const player_options& options, int rate_hz);
-    ~player();
+    ~player() override;
     player(const player&) = delete;
     player& operator=(const player&) = delete;
 
@@ -70,13 +71,13 @@ public:
 
     /// Tick number `k` (k = 0, 1, 2, … at start + k·period; skipped numbers are missed ticks),
     /// at time `now` on the player's clock.
-    void tick(std::int64_t k, core::micros now) noexcept;
+    void tick(std::int64_t k, core::micros now) noexcept override;
 
     /// Starts now as if the start input fired (idle only). Without a start input the player
     /// starts by itself on its first tick.
     void request_start() noexcept;
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
-    void request_stop() noexcept;
+    void request_stop() noexcept override;
     /// Locks show time to `card`, which plays the show's soundtrack stream (soundtrack_stream):
     /// started when a play begins, stopped when it ends; the show clock follows its position
     /// (audio_clock.hpp). `card` must outlive the player. Call before the first tick.
@@ -89,7 +90,10 @@ public:
 
     [[nodiscard]] player_state state() const noexcept;
     [[nodiscard]] stop_reason reason() const noexcept;
-    [[nodiscard]] bool finished() const noexcept;
+    [[nodiscard]] bool finished() const noexcept override;
+    /// Every axis starts where `previous` (a player of the same rig, done with) left it: the
+    /// next play homes from there. Before the first tick.
+    void start_where(const player& previous) noexcept;
     /// Show time of the last tick, seconds.
     [[nodiscard]] double show_time() const noexcept;
     [[nodiscard]] std::uint32_t plays_completed() const noexcept;

@@ -107,6 +107,11 @@ public:
     void request_start() noexcept { m_start_requested = true; }
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept { m_stop_requested = true; }
+    /// Axis i is at `position` (known): homing starts from there. Idle only (before a play).
+    void place_axis(std::size_t i, T position) noexcept {
+        m_memory.axes[i].limiter.reset(position);
+        m_memory.axes[i].known = true;
+    }
     /// Show time from `timebase` instead of the tick index (null: the tick index at --speed).
     /// It must outlive the player; set it before the play starts.
     void set_timebase(const play_timebase* timebase) noexcept { m_timebase = timebase; }

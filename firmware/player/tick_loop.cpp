@@ -2,7 +2,7 @@
 
 namespace kr::player {
 
-tick_loop::tick_loop(hal::monotonic_clock& clock, player& p, int rate_hz) noexcept
+tick_loop::tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) noexcept
     : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : core::default_rate_hz) {}
 
 void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {

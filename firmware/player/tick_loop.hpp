@@ -14,6 +14,7 @@
 #include <functional>
 
 #include "kr/firmware/player/player.hpp"
+#include "kr/firmware/player/tick_target.hpp"
 #include "kr/hal/monotonic_clock.hpp"
 
 namespace kr::player {
@@ -42,7 +43,7 @@ struct loop_stats {
 
 class tick_loop {
 public:
-    tick_loop(hal::monotonic_clock& clock, player& p, int rate_hz) noexcept;
+    tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) noexcept;
 
     /// Called once per second of ticks (and at the end) from the loop's thread; must not block.
     using status_callback = std::function<void(const loop_stats&)>;
@@ -62,7 +63,7 @@ private:
     [[nodiscard]] core::micros offset(std::int64_t k) const noexcept { return core::tick_time(k, m_rate_hz); }
 
     hal::monotonic_clock& m_clock;
-    player& m_player;
+    tick_target& m_player;
     std::int64_t m_rate_hz;
     loop_stats m_stats;
     std::function<void(std::int64_t, core::micros)> m_after_tick;

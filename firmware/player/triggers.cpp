@@ -9,6 +9,15 @@ void triggers::bind(trigger_role role, const trigger_binding& binding) noexcept 
     r.line = hal::debounced_line(!binding.active_high); // inactive until an edge or a read says otherwise
 }
 
+void triggers::command(trigger_role role) noexcept {
+    if (role == trigger_role::estop) {
+        m_estop_commanded.store(true);
+    } else if (role == trigger_role::reset) {
+        m_estop_commanded.store(false);
+    }
+    m_commanded[index(role)].store(true);
+}
+
 bool triggers::accept(role_state& r, const hal::edge_event& e) noexcept {
     return r.line.accept(e.rising, e.at, r.binding.debounce) && r.line.level() == r.binding.active_high;
 }
@@ -57,6 +66,16 @@ trigger_events triggers::poll() noexcept {
             out.estop_active = estop.line.level() == estop.binding.active_high;
         }
         out.estop = out.estop || out.estop_active;
+    }
+    for (std::size_t r = 0; r < trigger_role_count; ++r) {
+        if (m_commanded[r].load()) {
+            m_commanded[r].store(false);
+            *fired[r] = true;
+        }
+    }
+    if (m_estop_commanded.load()) {
+        out.estop_active = true;
+        out.estop = true;
     }
     return out;
 }

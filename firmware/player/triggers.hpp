@@ -3,9 +3,14 @@
 // `debounce` to the previous accepted edge of that line is contact bounce), and become events.
 // The e-stop also reads its level, so a line that is already active when the player starts —
 // or whose edge was lost — still trips it.
+//
+// Roles can also be commanded (keyrig serve's MQTT commands), from any thread: a command acts as
+// the role's line firing once (commands between two polls count once); a commanded e-stop is
+// latched — active, as a line held down, until a commanded reset.
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 
 #include "kr/hal/debounce.hpp"
@@ -34,7 +39,15 @@ struct trigger_events {
 class triggers {
 public:
     void bind(trigger_role role, const trigger_binding& binding) noexcept;
-    [[nodiscard]] bool bound(trigger_role role) const noexcept { return m_roles[index(role)].binding.bank != nullptr; }
+    /// A line, or commands, give this role (a bound start: the show waits for it, and goes idle
+    /// after a play rather than ending).
+    [[nodiscard]] bool bound(trigger_role role) const noexcept {
+        return m_roles[index(role)].binding.bank != nullptr || m_commands;
+    }
+    /// From now on every role is also commanded (before the player's first tick).
+    void accept_commands() noexcept { m_commands = true; }
+    /// The role fires at the next poll, as if its line had. Any thread; never blocks.
+    void command(trigger_role role) noexcept;
 
     /// Everything that happened since the last poll. Never blocks, never allocates.
     [[nodiscard]] trigger_events poll() noexcept;
@@ -51,6 +64,11 @@ private:
     std::array<role_state, trigger_role_count> m_roles{};
     std::array<hal::edge_event, 64> m_edges{};
     std::array<bool, 1024> m_levels{};
+    bool m_commands = false;
+    // Plain loads and stores (lock-free on a Cortex-M0 too): a command that lands between the
+    // poll's load and its store merges into the event that poll reports.
+    std::array<std::atomic<bool>, trigger_role_count> m_commanded{};
+    std::atomic<bool> m_estop_commanded{false}; ///< latched until a commanded reset
 };
 
 } // namespace kr::player

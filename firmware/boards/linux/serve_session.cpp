@@ -1,0 +1,125 @@
+#include "kr/firmware/boards/linux/serve_session.hpp"
+
+#include <cmath>
+
+namespace kr::player {
+
+serve_session::serve_session(const rig::rig_model& rig, rig::show_library library, std::vector<output_sink*> sinks,
+                             triggers& inputs, serve_stage& stage, serve_session_options options, serve_session_io io)
+    : m_rig(rig), m_library(std::move(library)), m_sinks(std::move(sinks)), m_inputs(inputs), m_stage(stage),
+      m_options(std::move(options)), m_io(std::move(io)) {
+    m_inputs.accept_commands(); // plays start on command and go idle after the show, not done
+}
+
+void serve_session::refuse(const std::string& topic, const std::string& payload, const std::string& pointer,
+                           const std::string& message) {
+    m_io.answer("keyrig/" + m_options.name + "/error", error_answer({pointer, message}, topic, payload));
+}
+
+bool serve_session::busy() const noexcept {
+    const player_state s = m_stage.state();
+    return !m_queue.empty() || m_stage.offer_waiting() || s == player_state::homing || s == player_state::playing ||
+           s == player_state::stopping;
+}
+
+void serve_session::handle(const std::string& topic, const std::string& payload) {
+    auto parsed = parse_serve_command(payload);
+    if (auto* e = std::get_if<command_error>(&parsed)) {
+        refuse(topic, payload, e->pointer, e->message);
+        return;
+    }
+    const serve_command& c = std::get<serve_command>(parsed);
+    switch (c.verb) {
+    case serve_verb::play: {
+        if (m_library.find(c.show) == nullptr) {
+            std::string names;
+            for (const std::string& n : m_library.names()) {
+                names += (names.empty() ? "" : ", ") + n;
+            }
+            refuse(topic, payload, "/show", "no show \"" + c.show + "\" in " + m_library.folder + " (" + names + ")");
+            return;
+        }
+        if (m_estopped || m_stage.state() == player_state::estop) {
+            refuse(topic, payload, "/cmd", "e-stopped: a reset first");
+            return;
+        }
+        if (busy()) {
+            switch (m_options.busy) {
+            case busy_policy::ignore:
+                refuse(topic, payload, "/cmd",
+                       "busy: " + (m_current_show.empty() ? std::string("a play") : m_current_show) +
+                           " is playing (--busy ignore)");
+                return;
+            case busy_policy::restart:
+                m_queue.clear();
+                m_inputs.command(trigger_role::stop); // its stop ramp, then the new play
+                break;
+            case busy_policy::queue: break;
+            }
+        }
+        m_queue.push_back(c);
+        break;
+    }
+    case serve_verb::stop:
+        m_queue.clear();
+        m_inputs.command(trigger_role::stop);
+        break;
+    case serve_verb::estop:
+        m_queue.clear();
+        m_estopped = true;
+        m_inputs.command(trigger_role::estop);
+        break;
+    case serve_verb::reset:
+        m_estopped = false;
+        m_inputs.command(trigger_role::reset);
+        break;
+    case serve_verb::reload: {
+        rig::show_library_result r = m_io.reload();
+        if (!r.library) {
+            refuse(topic, payload, "",
+                   "reload: " + std::to_string(r.problems.size()) + " problem(s), the shows stay as they were: " +
+                       (r.problems.empty() ? std::string() : r.problems.front().to_string()));
+            return;
+        }
+        m_library = std::move(*r.library);
+        break;
+    }
+    }
+    poll();
+}
+
+void serve_session::poll() {
+    (void)m_stage.take_retired(); // destroyed here, off the tick thread
+    for (const std::uint32_t taken = m_stage.plays_taken(); m_taken < taken && !m_offered.empty(); ++m_taken) {
+        m_current_show = m_offered.front();
+        m_offered.pop_front();
+    }
+    if (m_queue.empty() || m_stage.offer_waiting()) {
+        return;
+    }
+    serve_command c = m_queue.front();
+    m_queue.pop_front();
+    const show::show_model* show = m_library.find(c.show);
+    if (show == nullptr) {
+        return; // reloaded away since it was queued
+    }
+    core::micros start_at = 0;
+    if (c.at) {
+        const double ahead_s = *c.at - m_io.realtime_s();
+        if (ahead_s * 1e6 < -static_cast<double>(m_options.late_start_us)) {
+            c.from_s += -ahead_s; // late: where the show is by now
+        } else if (ahead_s > 0) {
+            start_at = m_io.loop_clock_us() + static_cast<core::micros>(std::llround(ahead_s * 1e6));
+        }
+    }
+    player_options po;
+    po.from_s = c.from_s;
+    po.loops = c.loops;
+    po.fixed_point = m_options.fixed_point;
+    auto next = std::make_unique<player>(*show, m_rig, m_sinks, m_inputs, po, m_options.rate_hz);
+    if (m_stage.offer(std::move(next), start_at)) {
+        m_offered.push_back(c.show);
+    }
+}
+
+} // namespace kr::player

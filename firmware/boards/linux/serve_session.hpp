@@ -1,0 +1,79 @@
+// keyrig serve's commands, acted on (off the tick thread): each MQTT message is parsed
+// (serve_command.hpp), checked against the library and the player's state, and becomes a play
+// offered to the stage (serve_stage.hpp) or a command of the triggers (stop, e-stop, reset).
+// Whatever is refused — a bad command, an unknown show, a play while e-stopped or busy — is
+// answered on keyrig/NAME/error and changes nothing.
+//
+// A play during a play follows the busy policy: ignore (refused), restart (the current play
+// stops with its ramp, then the new one starts), queue (it starts when the current one ends).
+// A play `at` an instant (CLOCK_REALTIME seconds) starts at the first tick at or after it; one
+// already late by more than `late_start_us` starts now at the show time it would have reached
+// (through homing) rather than late.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kr/firmware/boards/linux/serve_command.hpp"
+#include "kr/firmware/boards/linux/serve_stage.hpp"
+#include "kr/formats/rig/show_library.hpp"
+
+namespace kr::player {
+
+enum class busy_policy { ignore, restart, queue };
+
+struct serve_session_options {
+    std::string name; ///< the player's name: its topics are keyrig/NAME/…
+    busy_policy busy = busy_policy::ignore;
+    core::micros late_start_us = 50'000;
+    int rate_hz = 100;
+    bool fixed_point = false;
+};
+
+/// What the session needs from outside: where answers go, the clocks, and how to reload.
+struct serve_session_io {
+    std::function<void(const std::string& topic, const std::string& payload)> answer;
+    std::function<double()> realtime_s;          ///< CLOCK_REALTIME, seconds
+    std::function<core::micros()> loop_clock_us; ///< the tick loop's clock
+    std::function<rig::show_library_result()> reload;
+};
+
+class serve_session {
+public:
+    serve_session(const rig::rig_model& rig, rig::show_library library, std::vector<output_sink*> sinks,
+                  triggers& inputs, serve_stage& stage, serve_session_options options, serve_session_io io);
+
+    /// One message from `topic`.
+    void handle(const std::string& topic, const std::string& payload);
+    /// Offers the next queued play when the stage has room, and lets go of retired players.
+    /// Call often (after every message, and a few times a second).
+    void poll();
+
+    /// The show of the stage's current player ("" before the first play).
+    [[nodiscard]] const std::string& current_show() const noexcept { return m_current_show; }
+    [[nodiscard]] const rig::show_library& library() const noexcept { return m_library; }
+    [[nodiscard]] bool estopped() const noexcept { return m_estopped; }
+
+private:
+    void refuse(const std::string& topic, const std::string& payload, const std::string& pointer,
+                const std::string& message);
+    [[nodiscard]] bool busy() const noexcept;
+
+    const rig::rig_model& m_rig;
+    rig::show_library m_library;
+    std::vector<output_sink*> m_sinks;
+    triggers& m_inputs;
+    serve_stage& m_stage;
+    serve_session_options m_options;
+    serve_session_io m_io;
+    std::deque<serve_command> m_queue; ///< plays not yet offered
+    std::deque<std::string> m_offered; ///< shows offered, not yet taken by the stage
+    std::uint32_t m_taken = 0;         ///< the stage's plays_taken() last seen
+    std::string m_current_show;
+    bool m_estopped = false; ///< a commanded e-stop, until a commanded reset
+};
+
+} // namespace kr::player

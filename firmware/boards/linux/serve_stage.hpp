@@ -1,0 +1,56 @@
+// What keyrig serve's one tick loop runs for as long as it serves: a player per play, each made
+// off the tick thread (its show, its options) and handed over between two ticks once the one
+// before it is idle — so the devices are never left without a tick, and a play never starts on
+// top of another. The new player homes from where the last one left the axes. The players share
+// the serve's triggers, so its commands (stop, e-stop, reset) reach whichever is current.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "kr/firmware/player/player.hpp"
+#include "kr/firmware/player/tick_target.hpp"
+
+namespace kr::player {
+
+class serve_stage final : public tick_target {
+public:
+    /// Offers the next play: the stage takes it at the first tick at which the current player is
+    /// idle (or done, or there is none), and starts it at the first tick at or after `start_at`
+    /// (the loop's clock, µs; 0: at once). False when an offer is already waiting.
+    bool offer(std::unique_ptr<player> next, core::micros start_at) noexcept;
+    /// Whether the last offer is still waiting to be taken.
+    [[nodiscard]] bool offer_waiting() const noexcept { return m_offered.load() != nullptr; }
+    /// A player the stage has replaced, for the caller to destroy off the tick thread; null if none.
+    [[nodiscard]] std::unique_ptr<player> take_retired() noexcept;
+    /// The current player's state (idle before the first play); any thread.
+    [[nodiscard]] player_state state() const noexcept { return m_state.load(); }
+    /// Plays taken over so far (the current one's number); any thread.
+    [[nodiscard]] std::uint32_t plays_taken() const noexcept { return m_taken.load(); }
+    /// The current player: on the tick thread only (the loop's after-tick hook), else null-safe
+    /// reads race with the hand-over.
+    [[nodiscard]] const player* current() const noexcept { return m_current.get(); }
+
+    void tick(std::int64_t k, core::micros now) noexcept override;
+    [[nodiscard]] bool finished() const noexcept override;
+    void request_stop() noexcept override;
+    ~serve_stage() override;
+
+private:
+    struct play_offer {
+        std::unique_ptr<player> next;
+        core::micros start_at = 0;
+    };
+    std::unique_ptr<player> m_current;
+    std::int64_t m_first_tick = 0; ///< the loop's tick at which the current player took over
+    core::micros m_start_at = 0;
+    bool m_start_pending = false;
+    bool m_quit = false;
+    std::atomic<play_offer*> m_offered{nullptr}; // made and owned by offer() until taken
+    std::atomic<play_offer*> m_retired{nullptr}; // the replaced player, for take_retired()
+    std::atomic<player_state> m_state{player_state::idle};
+    std::atomic<std::uint32_t> m_taken{0};
+};
+
+} // namespace kr::player

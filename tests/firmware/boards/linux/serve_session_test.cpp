@@ -1,0 +1,216 @@
+// keyrig serve's session and stage (serve_session.hpp, serve_stage.hpp) on the simulated HAL in
+// virtual time: one tick loop for the whole serve, commands handed in between ticks (the loop's
+// after-tick hook) as the MQTT thread hands them in, and what the device received read back.
+// Rig: one axis on register 10, counts = 100 × units, limited to 40 units/s and 400 units/s²,
+// safe pose 0, holding where it is on an e-stop. Shows: "up" (0 → 20 → 0 over 2 s), "high"
+// (holds 30 for 1 s).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "kr/firmware/boards/linux/serve_session.hpp"
+#include "kr/firmware/boards/linux/simulated_device.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
+#include "kr/hal/sim/sim_clock.hpp"
+
+namespace {
+
+using kr::core::micros;
+using kr::player::player_state;
+
+const char* const rig_text = R"({"keyrig_rig": 1, "rate_hz": 100, "devices": [{"name": "bench", "type": "sim"}],
+    "outputs": [{"channel": "neck", "device": "bench", "register": 10, "map": {"in": [0, 100], "out": [0, 10000]},
+                 "limits": {"min": 0, "max": 100}, "safe": 0, "max_speed": 40, "max_acceleration": 400, "estop": "hold"}]})";
+const char* const up_text = R"({"keyrig": 1, "channels": [{"name": "neck", "type": "scalar", "interp": "linear",
+    "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 20}, {"t": 2, "v": 0}]}]})";
+const char* const high_text = R"({"keyrig": 1, "channels": [{"name": "neck", "type": "scalar", "interp": "step",
+    "keys": [{"t": 0, "v": 30}, {"t": 1, "v": 30}]}]})";
+
+class ServeSession : public testing::Test {
+protected:
+    void SetUp() override {
+        auto rig = kr::rig::load_rig_text(rig_text, "bench.rig.json");
+        ASSERT_TRUE(rig.rig) << rig.problems[0].to_string();
+        m_rig = std::move(*rig.rig);
+        m_device = kr::player::simulate_device(m_rig, "bench", m_clock);
+        kr::rig::show_library library;
+        library.folder = "shows";
+        for (const auto& [name, text] : {std::pair{"up", up_text}, std::pair{"high", high_text}}) {
+            auto s = kr::show::load_show_text(text, std::string(name) + ".json");
+            ASSERT_TRUE(s.show);
+            library.shows.emplace(name, std::move(*s.show));
+        }
+        kr::player::serve_session_io io;
+        io.answer = [this](const std::string& topic, const std::string& payload) {
+            answers.emplace_back(topic, nlohmann::json::parse(payload));
+        };
+        io.realtime_s = [this] { return 1'800'000'000.0 + static_cast<double>(m_clock.now()) / 1e6; };
+        io.loop_clock_us = [this] { return m_clock.now(); };
+        io.reload = [] { return kr::rig::show_library_result{}; };
+        kr::player::serve_session_options o;
+        o.name = "head";
+        o.busy = busy;
+        m_session = std::make_unique<kr::player::serve_session>(
+            m_rig, std::move(library), std::vector<kr::player::output_sink*>{m_device.sink.get()}, m_inputs, m_stage, o,
+            io);
+    }
+    /// Runs `seconds` of ticks; `at[k]` is a command sent after tick k (to keyrig/head/cmd).
+    void run(double seconds, const std::map<std::int64_t, std::string>& at) {
+        kr::player::tick_loop loop(m_clock, m_stage, 100);
+        std::atomic<bool> stop{false};
+        const auto ticks = static_cast<std::int64_t>(seconds * 100);
+        loop.set_after_tick([&](std::int64_t k, micros) {
+            if (const auto it = at.find(k); it != at.end()) {
+                m_session->handle("keyrig/head/cmd", it->second);
+            }
+            m_session->poll();
+            states.push_back(m_stage.state());
+            if (k >= ticks) {
+                stop = true;
+            }
+        });
+        loop.run(stop, 0, {});
+    }
+    /// The register's values in order, with the tick they came at.
+    [[nodiscard]] std::vector<int> values() const {
+        std::vector<int> v;
+        for (const auto& w : m_device.bus->writes()) {
+            v.push_back(w.values[0]);
+        }
+        return v;
+    }
+    kr::player::busy_policy busy = kr::player::busy_policy::ignore;
+    std::vector<std::pair<std::string, nlohmann::json>> answers;
+    std::vector<player_state> states;
+    kr::hal::sim::sim_clock m_clock{1'000'000};
+    kr::rig::rig_model m_rig;
+    kr::player::simulated_device m_device;
+    kr::player::triggers m_inputs;
+    kr::player::serve_stage m_stage;
+    std::unique_ptr<kr::player::serve_session> m_session;
+};
+
+int peak(const std::vector<int>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+
+TEST_F(ServeSession, NothingMovesUntilAPlayThenTheShowPlaysAndThePlayerWaitsIdle) {
+    run(4, {{50, R"({"cmd": "play", "show": "up"})"}});
+    EXPECT_TRUE(answers.empty()) << answers.front().second.dump();
+    const auto v = values();
+    ASSERT_FALSE(v.empty());
+    EXPECT_NEAR(peak(v), 2000, 20) << "the show's 20 units at 1 s";
+    EXPECT_EQ(v.back(), 0) << "back at its safe pose";
+    EXPECT_EQ(states[40], player_state::idle) << "before the play";
+    EXPECT_EQ(states[350], player_state::idle) << "after it: idle, waiting for the next, not done";
+    EXPECT_EQ(m_session->current_show(), "up");
+}
+
+TEST_F(ServeSession, TheNextShowHomesFromWhereTheLastOneLeftTheAxis) {
+    // "high" is e-stopped at 30 (the axis holds there), reset, and "up" played: its homing starts
+    // at 30, where the axis is — a player that assumed its safe pose would send 0 at once.
+    run(6, {{10, R"({"cmd": "play", "show": "high"})"},
+            {150, R"({"cmd": "estop"})"},
+            {200, R"({"cmd": "reset"})"},
+            {250, R"({"cmd": "play", "show": "up"})"}});
+    const auto v = values();
+    ASSERT_GT(v.size(), 300u);
+    int worst_step = 0;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+        worst_step = std::max(worst_step, std::abs(v[i] - v[i - 1]));
+    }
+    EXPECT_LE(worst_step, 40 + 1) << "40 units/s = 40 counts per tick: no jump between the plays";
+    EXPECT_NEAR(peak(v), 3000, 20);
+    EXPECT_EQ(m_session->current_show(), "up");
+    EXPECT_EQ(v.back(), 0) << "up played and ended at the safe pose";
+}
+
+TEST_F(ServeSession, APlayDuringAPlayIsRefusedWithIgnore) {
+    run(3, {{10, R"({"cmd": "play", "show": "up"})"}, {60, R"({"cmd": "play", "show": "high"})"}});
+    ASSERT_EQ(answers.size(), 1u);
+    EXPECT_EQ(answers[0].first, "keyrig/head/error");
+    EXPECT_NE(answers[0].second["error"].get<std::string>().find("busy: up is playing"), std::string::npos);
+    EXPECT_LT(peak(values()), 2100) << "high (30) never played";
+}
+
+TEST_F(ServeSession, RestartStopsTheCurrentPlayAndStartsTheNew) {
+    busy = kr::player::busy_policy::restart;
+    SetUp();
+    run(5, {{10, R"({"cmd": "play", "show": "up"})"}, {60, R"({"cmd": "play", "show": "high"})"}});
+    EXPECT_TRUE(answers.empty());
+    EXPECT_NEAR(peak(values()), 3000, 20) << "high played";
+    EXPECT_EQ(m_session->current_show(), "high");
+}
+
+TEST_F(ServeSession, QueueStartsTheNextWhenTheCurrentEnds) {
+    busy = kr::player::busy_policy::queue;
+    SetUp();
+    run(8, {{10, R"({"cmd": "play", "show": "up"})"}, {60, R"({"cmd": "play", "show": "high"})"}});
+    EXPECT_TRUE(answers.empty());
+    const auto v = values();
+    // up's peak (2000) first, then high's 3000.
+    const auto first_2000 = std::find_if(v.begin(), v.end(), [](int x) { return x >= 1990; });
+    const auto first_3000 = std::find_if(v.begin(), v.end(), [](int x) { return x >= 2990; });
+    ASSERT_NE(first_3000, v.end());
+    EXPECT_LT(first_2000, first_3000);
+}
+
+TEST_F(ServeSession, AnEstopHoldsUntilAResetAndRefusesPlaysMeanwhile) {
+    run(5, {{10, R"({"cmd": "play", "show": "up"})"},
+            {60, R"({"cmd": "estop"})"},
+            {100, R"({"cmd": "play", "show": "up"})"},
+            {150, R"({"cmd": "reset"})"},
+            {200, R"({"cmd": "play", "show": "high"})"}});
+    EXPECT_EQ(states[80], player_state::estop);
+    ASSERT_EQ(answers.size(), 1u);
+    EXPECT_NE(answers[0].second["error"].get<std::string>().find("e-stopped"), std::string::npos);
+    EXPECT_EQ(states[180], player_state::idle) << "a reset goes idle: it does not start the show again";
+    EXPECT_NEAR(peak(values()), 3000, 20) << "plays again after the reset";
+}
+
+TEST_F(ServeSession, BadCommandsAndUnknownShowsAreAnsweredAndChangeNothing) {
+    run(2, {{10, R"({"cmd": "play", "show": "nope"})"},
+            {20, "not json"},
+            {30, R"({"cmd": "play", "show": "up", "lop": 1})"}});
+    ASSERT_EQ(answers.size(), 3u);
+    EXPECT_EQ(answers[0].second["pointer"], "/show");
+    EXPECT_NE(answers[0].second["error"].get<std::string>().find("high, up"), std::string::npos) << "names the shows";
+    EXPECT_EQ(answers[1].second["error"], "not JSON");
+    EXPECT_EQ(answers[2].second["pointer"], "/lop");
+    EXPECT_TRUE(values().empty()) << "nothing was driven";
+}
+
+// The session's CLOCK_REALTIME is 1.8e9 s + the loop's clock; tick k of a run is at base + k/100
+// (the first tick one period after the run starts).
+double realtime_base(const kr::hal::sim::sim_clock& clock) {
+    return 1'800'000'000.0 + static_cast<double>(clock.now()) / 1e6 + 0.01;
+}
+
+TEST_F(ServeSession, APlayAtAnInstantStartsAtTheTickOfThatInstant) {
+    const double base = realtime_base(m_clock);
+    run(4, {{10, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(base + 1.0) + "}"}});
+    std::size_t first_homing = 0;
+    while (first_homing < states.size() && states[first_homing] == player_state::idle) {
+        ++first_homing;
+    }
+    EXPECT_NEAR(static_cast<double>(first_homing), 100, 1) << "the tick at 1 s";
+}
+
+TEST_F(ServeSession, APlayAlreadyLateStartsAtOnceWhereTheShowIsByNow) {
+    // 0.5 s late (more than --late-start-ms): at once, 0.5 s into the show.
+    const double base = realtime_base(m_clock);
+    run(3, {{100, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(base + 0.5) + "}"}});
+    const auto v = values();
+    ASSERT_FALSE(v.empty());
+    EXPECT_NEAR(peak(v), 2000, 20);
+    std::size_t playing = 0;
+    while (playing < states.size() && states[playing] != player_state::playing) {
+        ++playing;
+    }
+    std::size_t stopping = playing;
+    while (stopping < states.size() && states[stopping] == player_state::playing) {
+        ++stopping;
+    }
+    EXPECT_NEAR(static_cast<double>(stopping - playing), 150, 2) << "the last 1.5 s of the 2 s show";
+}
+
+} // namespace
