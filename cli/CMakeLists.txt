@@ -7,6 +7,7 @@ add_executable(keyrig
     sample_command.cpp
     compile_command.cpp
     play_command.cpp
+    play_status.cpp
     sim_command.cpp
 )
 kr_public_headers(keyrig kr/cli)
@@ -16,4 +17,9 @@ if(KEYRIG_AUDIO)
     target_sources(keyrig PRIVATE jaw_command.cpp)
     target_link_libraries(keyrig PRIVATE kr::audio_file kr::hal_alsa)
     target_compile_definitions(keyrig PRIVATE KR_HAVE_AUDIO=1)
+endif()
+if(KEYRIG_MQTT)
+    target_sources(keyrig PRIVATE serve_command.cpp)
+    target_link_libraries(keyrig PRIVATE kr::mqtt_link)
+    target_compile_definitions(keyrig PRIVATE KR_HAVE_MQTT=1)
 endif()

@@ -49,5 +49,8 @@ void add_sim_command(CLI::App& app, std::function<int()>& run);
 #if defined(KR_HAVE_AUDIO)
 void add_jaw_command(CLI::App& app, std::function<int()>& run);
 #endif
+#if defined(KR_HAVE_MQTT)
+void add_serve_command(CLI::App& app, std::function<int()>& run);
+#endif
 
 } // namespace kr::cli

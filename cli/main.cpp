@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
 #if defined(KR_HAVE_AUDIO)
     kr::cli::add_jaw_command(app, run);
 #endif
+#if defined(KR_HAVE_MQTT)
+    kr::cli::add_serve_command(app, run);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

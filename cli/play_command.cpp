@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kr/cli/commands.hpp"
+#include "kr/cli/play_status.hpp"
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/player/player.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
@@ -59,134 +60,6 @@ struct play_options {
     std::string tc_start = "00:00:00:00";
     double freewheel_ms = 1000;
 };
-
-/// What the loop hands the printer once a second: plain data, fixed size.
-struct status_snapshot {
-    static constexpr std::size_t max_axes = 128;
-    static constexpr std::size_t max_devices = 32;
-    player::player_state state = player::player_state::idle;
-    player::stop_reason reason = player::stop_reason::none;
-    double show_time = 0;
-    std::uint32_t plays = 0;
-    player::loop_stats loop;
-    std::size_t axis_count = 0;
-    player::axis_status axes[max_axes];
-    std::size_t device_count = 0;
-    player::device_status devices[max_devices];
-    bool audio = false;
-    double audio_latency_ms = 0;
-    player::audio_clock_stats audio_clock;
-    hal::audio_counters audio_card;
-    bool timecode = false;
-    player::chase_state chase = player::chase_state::waiting;
-    player::timecode_stats chase_stats;
-    std::uint64_t capture_overruns = 0;
-};
-
-#if defined(KR_HAVE_AUDIO)
-using timecode_input = player::ltc_input;
-#else
-struct timecode_input {};
-#endif
-
-void take_snapshot(const player::player& p, const player::loop_stats& loop, status_snapshot& s,
-                   const hal::audio_output* card, const timecode_input* tc = nullptr) noexcept {
-    s.state = p.state();
-    s.reason = p.reason();
-    s.show_time = p.show_time();
-    s.plays = p.plays_completed();
-    s.loop = loop;
-    s.axis_count = std::min(p.axis_names().size(), status_snapshot::max_axes);
-    for (std::size_t i = 0; i < s.axis_count; ++i) {
-        s.axes[i] = p.axis(i);
-    }
-    s.device_count = std::min(p.device_names().size(), status_snapshot::max_devices);
-    for (std::size_t i = 0; i < s.device_count; ++i) {
-        s.devices[i] = p.device(i);
-    }
-#if defined(KR_HAVE_AUDIO)
-    s.timecode = tc != nullptr;
-    if (tc != nullptr) {
-        s.chase = tc->chase().state();
-        s.chase_stats = tc->chase().stats();
-        s.capture_overruns = tc->overruns();
-    }
-#else
-    (void)tc;
-#endif
-    s.audio = card != nullptr && p.audio() != nullptr;
-    if (s.audio) {
-        s.audio_clock = p.audio()->stats();
-        s.audio_card = card->counters();
-    }
-}
-
-nlohmann::ordered_json to_json(const status_snapshot& s, const player::player& p, const char* type) {
-    nlohmann::ordered_json j;
-    j["type"] = type;
-    j["state"] = player::to_string(s.state);
-    if (s.reason != player::stop_reason::none) {
-        j["reason"] = player::to_string(s.reason);
-    }
-    j["show_time"] = std::round(s.show_time * 1000) / 1000;
-    j["plays"] = s.plays;
-    j["ticks"] = s.loop.ticks;
-    j["late_ticks"] = s.loop.late;
-    j["missed_ticks"] = s.loop.missed;
-    j["max_lateness_us"] = s.loop.max_lateness;
-    auto& h = j["lateness_us"];
-    for (std::size_t b = 0; b < s.loop.histogram.counts.size(); ++b) {
-        const std::string name = b < player::lateness_histogram::bounds.size()
-                                     ? "<" + std::to_string(player::lateness_histogram::bounds[b])
-                                     : ">=" + std::to_string(player::lateness_histogram::bounds.back());
-        h[name] = s.loop.histogram.counts[b];
-    }
-    auto& limits = j["limit_hits"];
-    limits = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < s.axis_count; ++i) {
-        const core::limit_counters& c = s.axes[i].limits;
-        limits[p.axis_names()[i]] = {{"clamped", c.clamped},
-                                     {"speed", c.speed},
-                                     {"acceleration", c.acceleration},
-                                     {"forced_stop", c.forced_stop}};
-    }
-    auto& devices = j["devices"];
-    devices = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < s.device_count; ++i) {
-        const player::device_status& d = s.devices[i];
-        devices[p.device_names()[i]] = {{"written", d.frames.written},
-                                        {"dropped", d.frames.dropped},
-                                        {"errors", d.frames.errors},
-                                        {"lost", d.lost},
-                                        {"losses", d.losses}};
-    }
-    if (s.audio) {
-        // The show clock follows the sound card (docs/player.md: clock sources).
-        j["clock"] = "audio";
-        j["audio"] = {{"locked", s.audio_clock.locked},
-                      {"latency_ms", s.audio_latency_ms},
-                      {"error_us", s.audio_clock.last_error},
-                      {"rate_ppm", std::round((s.audio_clock.rate_ratio - 1) * 1e6 * 10) / 10},
-                      {"jumps", s.audio_clock.jumps},
-                      {"readings", s.audio_clock.readings},
-                      {"rejected", s.audio_clock.rejected},
-                      {"underruns", s.audio_card.underruns}};
-    } else if (s.timecode) {
-        const auto& c = s.chase_stats;
-        j["clock"] = "ltc";
-        j["timecode"] = {{"state", player::to_string(s.chase)},
-                         {"frames", c.frames},
-                         {"invalid", c.invalid},
-                         {"dropouts", c.dropouts},
-                         {"relocations", c.relocations},
-                         {"error_us", c.last_error},
-                         {"rate_ppm", std::round((c.rate_ratio - 1) * 1e6 * 10) / 10},
-                         {"overruns", s.capture_overruns}};
-    } else {
-        j["clock"] = "ticks";
-    }
-    return j;
-}
 
 int exit_code_for(const player::player& p) {
     if (p.state() == player::player_state::fault) {

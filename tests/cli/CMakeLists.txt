@@ -35,3 +35,10 @@ if(KEYRIG_GPIOD)
                      ${CMAKE_CURRENT_SOURCE_DIR}/gpio_play_check.sh)
     set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
 endif()
+
+# keyrig serve as deployed: mosquitto on the loopback address and its own clients.
+if(KEYRIG_MQTT)
+    add_test(NAME cli.serve_mqtt
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_mqtt_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
+    set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180)
+endif()

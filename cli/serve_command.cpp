@@ -1,0 +1,263 @@
+// keyrig serve: a long-running player on MQTT (docs/mqtt.md). The rig's devices stay open; the
+// shows of a folder are played on command. Three threads: the tick loop (serve_stage: a player
+// per play), the MQTT link's own, and this one, which acts on the commands (serve_session) and
+// publishes the status. Neither of the last two can hold up a tick.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kr/cli/commands.hpp"
+#include "kr/cli/play_status.hpp"
+#include "kr/firmware/boards/linux/mqtt_link.hpp"
+#include "kr/firmware/boards/linux/rig_devices.hpp"
+#include "kr/firmware/boards/linux/serve_session.hpp"
+#include "kr/firmware/boards/linux/serve_stage.hpp"
+#include "kr/firmware/player/tick_loop.hpp"
+#include "kr/formats/rig/show_library.hpp"
+#include "kr/hal/newest_frame_mailbox.hpp"
+#include "kr/hal/posix/posix_clock.hpp"
+#include "kr/hal/posix/realtime.hpp"
+
+namespace kr::cli {
+namespace {
+
+std::atomic<bool> g_serve_stop{false};
+
+extern "C" void on_serve_signal(int) { g_serve_stop.store(true, std::memory_order_relaxed); }
+
+struct serve_options {
+    std::string rig_file;
+    std::string shows_dir;
+    std::string mqtt = "localhost";
+    std::string name;
+    std::vector<std::string> groups;
+    std::string busy = "ignore";
+    double late_start_ms = 50;
+    bool realtime = false;
+    int priority = 50;
+};
+
+/// A name fit for a topic level: letters, digits, '-' and '_' (no '/', '+', '#').
+bool topic_safe(const std::string& s) {
+    return !s.empty() && std::all_of(s.begin(), s.end(),
+                                     [](unsigned char c) { return std::isalnum(c) != 0 || c == '-' || c == '_'; });
+}
+
+std::string host_name() {
+    char buf[256] = {};
+    if (gethostname(buf, sizeof buf - 1) != 0) {
+        return "keyrig";
+    }
+    std::string s(buf);
+    std::replace_if(
+        s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c) == 0 && c != '-'; }, '_');
+    return s.empty() ? "keyrig" : s;
+}
+
+int serve(serve_options o) {
+    auto bad_argument = [](const std::string& message) {
+        std::cerr << "keyrig serve: " << message << "\n";
+        return exit_bad_input;
+    };
+    // 1. What the user gave: the rig, every show of the folder, the options. Nothing is opened yet.
+    const rig::rig_load_result rigged = rig::load_rig_file(o.rig_file);
+    if (report_problems(rigged.problems, "nothing was served")) {
+        return exit_bad_input;
+    }
+    rig::show_library_result library = rig::load_show_library(o.shows_dir, rigged, o.rig_file);
+    if (report_problems(library.problems, "nothing was served")) {
+        return exit_bad_input;
+    }
+    if (o.name.empty()) {
+        o.name = host_name();
+    }
+    if (!topic_safe(o.name)) {
+        return bad_argument("--name " + o.name + ": letters, digits, '-' and '_' only (it is a topic level)");
+    }
+    for (const std::string& g : o.groups) {
+        if (!topic_safe(g)) {
+            return bad_argument("--group " + g + ": letters, digits, '-' and '_' only (it is a topic level)");
+        }
+    }
+    player::mqtt_options mo;
+    mo.host = o.mqtt;
+    if (const auto colon = o.mqtt.rfind(':'); colon != std::string::npos) {
+        mo.host = o.mqtt.substr(0, colon);
+        const std::string port = o.mqtt.substr(colon + 1);
+        char* end = nullptr;
+        const long p = std::strtol(port.c_str(), &end, 10);
+        if (port.empty() || *end != '\0' || p < 1 || p > 65535) {
+            return bad_argument("--mqtt " + o.mqtt + ": HOST[:PORT], the port 1 … 65535");
+        }
+        mo.port = static_cast<int>(p);
+    }
+    if (mo.host.empty()) {
+        return bad_argument("--mqtt " + o.mqtt + ": HOST[:PORT]");
+    }
+    if (!(o.late_start_ms >= 0 && o.late_start_ms <= 60000)) {
+        return bad_argument("--late-start-ms must be 0 … 60000");
+    }
+    player::serve_session_options so;
+    so.name = o.name;
+    so.busy = o.busy == "restart" ? player::busy_policy::restart
+                                  : (o.busy == "queue" ? player::busy_policy::queue : player::busy_policy::ignore);
+    so.late_start_us = static_cast<core::micros>(o.late_start_ms * 1000);
+    so.rate_hz = rigged.rig->rate_hz;
+    const std::string base = "keyrig/" + o.name;
+
+    // 2. The devices: one that cannot be opened stops us before anything moves.
+    hal::posix::posix_clock clock;
+    player::triggers trig;
+    player::opened_devices devices = player::open_rig_devices(*rigged.rig, o.rig_file, clock, trig);
+    if (!devices.problems.empty()) {
+        for (const auto& p : devices.problems) {
+            std::cerr << p << "\n";
+        }
+        std::cerr << "keyrig serve: a device could not be opened; nothing was served\n";
+        devices.release_all();
+        return exit_device_error;
+    }
+    // The names of the rig's axes and devices, for the status (every player of the rig has them).
+    std::vector<std::string> axis_names, device_names;
+    {
+        player::triggers none;
+        const player::player probe(library.library->shows.begin()->second, *rigged.rig, {}, none, {},
+                                   rigged.rig->rate_hz);
+        axis_names = probe.axis_names();
+        device_names = probe.device_names();
+    }
+
+    // 3. The broker: retried in the background, so a broker that is down is no reason to stop.
+    std::mutex status_mutex;
+    std::string last_status; // republished at every connect (a broker that restarted forgot it)
+    std::unique_ptr<player::mqtt_link> link;
+    mo.client_id = "keyrig-" + o.name;
+    mo.availability_topic = base + "/availability";
+    mo.topics = {base + "/cmd"};
+    for (const std::string& g : o.groups) {
+        mo.topics.push_back("keyrig/group/" + g + "/cmd");
+    }
+    mo.on_connect = [&] {
+        std::lock_guard lock(status_mutex);
+        if (!last_status.empty() && link) {
+            (void)link->publish(base + "/status", last_status, 1, true);
+        }
+    };
+    auto opened = player::mqtt_link::open(mo);
+    if (auto* why = std::get_if<std::string>(&opened)) {
+        devices.release_all();
+        return bad_argument(*why);
+    }
+    link = std::move(std::get<std::unique_ptr<player::mqtt_link>>(opened));
+
+    player::serve_stage stage;
+    player::serve_session_io io;
+    io.answer = [&](const std::string& topic, const std::string& payload) {
+        (void)link->publish(topic, payload, 1, false);
+        std::cerr << "keyrig serve: refused: " << payload << "\n";
+    };
+    io.realtime_s = [] {
+        return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    };
+    io.loop_clock_us = [&] { return clock.now(); };
+    io.reload = [&] { return rig::load_show_library(o.shows_dir, rigged, o.rig_file); };
+    player::serve_session session(*rigged.rig, std::move(*library.library), devices.sink_pointers(), trig, stage, so,
+                                  io);
+
+    // 4. The tick loop, on its own thread for the whole serve. After every tick it hands a status
+    //    snapshot over when the state changed, and once a second while a play runs.
+    struct sigaction action {};
+    action.sa_handler = on_serve_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    std::signal(SIGPIPE, SIG_IGN); // a broker gone mid-write is an error code, not a signal
+    auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
+    std::thread ticker([&] {
+        if (o.realtime) {
+            const hal::posix::realtime_result rt = hal::posix::enable_realtime(o.priority);
+            if (!rt.warning.empty()) {
+                std::cerr << "keyrig serve: warning: " << rt.warning << "; ticking with normal scheduling\n";
+            }
+        }
+        player::tick_loop loop(clock, stage, so.rate_hz);
+        player::player_state last = player::player_state::done; // not a state before the first play
+        std::int64_t next_report = 0;
+        loop.set_after_tick([&](std::int64_t k, core::micros) {
+            const player::player* p = stage.current();
+            if (p == nullptr || (p->state() == last && k < next_report)) {
+                return;
+            }
+            last = p->state();
+            next_report = k + so.rate_hz;
+            take_snapshot(*p, loop.stats(), mailbox->back(), nullptr);
+            mailbox->publish();
+        });
+        loop.run(g_serve_stop, 0, {});
+    });
+    std::cerr << "keyrig serve: " << o.name << " serving " << session.library().shows.size() << " show(s) from "
+              << o.shows_dir << " on " << mo.host << ":" << mo.port << "\n";
+
+    // 5. Commands and status until a signal (then the current play ramps to its safe pose).
+    auto publish_status = [&] {
+        nlohmann::ordered_json j = to_json(mailbox->front(), axis_names, device_names, "status");
+        j["show"] = session.current_show();
+        j["shows"] = session.library().names();
+        j["estopped"] = session.estopped();
+        const player::mqtt_counters c = link->counters();
+        j["broker"] = {{"connected", link->connected()}, {"connects", c.connects}, {"disconnects", c.disconnects}};
+        std::lock_guard lock(status_mutex);
+        last_status = j.dump();
+        (void)link->publish(base + "/status", last_status, 1, true);
+    };
+    bool ticking = true;
+    while (ticking) {
+        if (auto m = link->next(std::chrono::milliseconds(50))) {
+            session.handle(m->topic, m->payload);
+        }
+        session.poll();
+        if (mailbox->take()) {
+            publish_status();
+        }
+        ticking = !g_serve_stop.load() || stage.state() == player::player_state::homing ||
+                  stage.state() == player::player_state::playing || stage.state() == player::player_state::stopping;
+    }
+    ticker.join();
+    if (mailbox->take()) {
+        publish_status();
+    }
+    devices.release_all();
+    link->close(); // "offline", then goodbye
+    std::cerr << "keyrig serve: stopped\n";
+    return exit_ok;
+}
+
+} // namespace
+
+void add_serve_command(CLI::App& app, std::function<int()>& run) {
+    auto o = std::make_shared<serve_options>();
+    CLI::App* cmd = app.add_subcommand("serve", "Serve a folder of shows on MQTT (docs/mqtt.md)");
+    cmd->add_option("--rig", o->rig_file, "Rig file (JSON): the devices, kept open while serving")->required();
+    cmd->add_option("--shows", o->shows_dir, "Folder of shows: every DIR/*.json, named by its file name")->required();
+    cmd->add_option("--mqtt", o->mqtt, "The broker, HOST[:PORT] (default localhost:1883)");
+    cmd->add_option("--name", o->name, "This player's name: its topics are keyrig/NAME/… (default: the host name)");
+    cmd->add_option("--group", o->groups, "A group whose commands (keyrig/group/G/cmd) it takes; repeatable");
+    cmd->add_option("--busy", o->busy, "A play during a play: ignore (refused), restart, queue (default ignore)")
+        ->check(CLI::IsMember({"ignore", "restart", "queue"}));
+    cmd->add_option("--late-start-ms", o->late_start_ms,
+                    "A play whose \"at\" passed longer ago than this starts where the show is by now (default 50)");
+    cmd->add_flag("--realtime", o->realtime, "SCHED_FIFO for the tick thread and locked memory (needs privileges)");
+    cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime, 1…99 (default 50)");
+    cmd->callback([o, &run] { run = [o] { return serve(*o); }; });
+}
+
+} // namespace kr::cli

@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# keyrig serve as deployed: mosquitto on the loopback address (a free port), keyrig serve on the
+# bench rig (simulated devices) with two shows, and mosquitto's own clients as Home Assistant or a
+# show controller would be. Checks availability and its last will, play / stop / e-stop / reset
+# on commands, the status topic, answers to bad commands, and a broker restart in the middle of a
+# show (the show runs on, no tick missed, the player back on the broker after its backoff).
+#   serve_mqtt_test.sh KEYRIG EXAMPLES_DIR
+set -euo pipefail
+keyrig=$1
+examples=$2
+work=$(mktemp -d)
+broker_pid=""
+serve_pid=""
+cleanup() {
+    [ -z "$serve_pid" ] || kill -9 "$serve_pid" 2>/dev/null || true
+    [ -z "$broker_pid" ] || kill "$broker_pid" 2>/dev/null || true
+    rm -rf "$work"
+}
+trap cleanup EXIT
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+printf 'listener %s 127.0.0.1\nallow_anonymous true\npersistence false\nlog_dest none\n' "$port" >"$work/broker.conf"
+start_broker() {
+    mosquitto -c "$work/broker.conf" &
+    broker_pid=$!
+    for _ in $(seq 50); do
+        mosquitto_pub -h 127.0.0.1 -p "$port" -t probe -n 2>/dev/null && return 0
+        sleep 0.1
+    done
+    echo "mosquitto did not start"
+    exit 1
+}
+fail() {
+    {
+        echo "FAIL: $*"
+        echo "--- keyrig serve's stderr:"
+        cat "$work/serve.err" || true
+    } >&2
+    exit 1
+}
+# The first message on TOPIC that matches PATTERN (grep -E) within SECONDS, printed.
+wait_for() {
+    local topic=$1 pattern=$2 seconds=${3:-10} out line
+    out=$(mktemp -p "$work")
+    stdbuf -oL mosquitto_sub -h 127.0.0.1 -p "$port" -t "$topic" >"$out" 2>/dev/null &
+    local sub=$!
+    local deadline=$((SECONDS + seconds))
+    while [ "$SECONDS" -lt "$deadline" ]; do
+        if line=$(grep -m 1 -E "$pattern" "$out"); then
+            kill "$sub" 2>/dev/null || true
+            echo "$line"
+            return 0
+        fi
+        sleep 0.1
+    done
+    kill "$sub" 2>/dev/null || true
+    fail "nothing like '$pattern' on $topic within $seconds s (last: $(tail -c 300 "$out"))"
+}
+cmd() { mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/head/cmd -m "$1"; }
+field() { # the number after "NAME": in a JSON line
+    sed -E "s/.*\"$1\":([0-9.]+).*/\\1/" <<<"$2"
+}
+
+mkdir -p "$work/shows"
+cp "$examples/animatronic-head.json" "$work/shows/greeting.json"
+cp "$examples/animatronic-head.json" "$work/shows/farewell.json"
+rig=$examples/animatronic-head.bench.rig.json
+
+# Bad input: exit 2 before anything is opened.
+set +e
+"$keyrig" serve --rig "$rig" --shows "$work/nowhere" --mqtt "127.0.0.1:$port" 2>"$work/err"
+code=$?
+set -e
+[ "$code" -eq 2 ] && grep -q "not a folder of shows" "$work/err" || fail "a missing show folder: exit $code"
+set +e
+"$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name 'a/b' 2>"$work/err"
+code=$?
+set -e
+[ "$code" -eq 2 ] && grep -q "topic level" "$work/err" || fail "--name a/b: exit $code"
+echo "ok: bad input is exit 2"
+
+start_broker
+"$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name head --group hall \
+    >"$work/serve.out" 2>"$work/serve.err" &
+serve_pid=$!
+wait_for keyrig/head/availability '^online$' >/dev/null
+echo "ok: availability online (retained)"
+
+# A play: the status says so; then a bad command, an unknown show and a play while busy.
+cmd '{"cmd": "play", "show": "greeting", "loop": 0}'
+s=$(wait_for keyrig/head/status '"state":"playing".*"show":"greeting"')
+echo "ok: playing greeting"
+cmd '{"cmd": "play", "show": "greeting", "lop": 2}'
+e=$(wait_for keyrig/head/error '"pointer":"/lop"')
+grep -q 'unknown member' <<<"$e" || fail "the error names the rule: $e"
+cmd '{"cmd": "play", "show": "nope"}'
+wait_for keyrig/head/error 'no show \\"nope\\".*farewell, greeting' >/dev/null
+cmd '{"cmd": "play", "show": "farewell"}'
+wait_for keyrig/head/error 'busy: greeting is playing' >/dev/null
+echo "ok: bad commands answered on keyrig/head/error"
+
+# The broker restarts in the middle of the show: the show runs on, no tick is missed, and the
+# player is back (online, its status republished) after its backoff.
+before=$(wait_for keyrig/head/status '"state":"playing"')
+t0=$(date +%s.%N)
+kill "$broker_pid"
+wait "$broker_pid" 2>/dev/null || true
+sleep 2
+start_broker
+after=$(wait_for keyrig/head/status '"state":"playing".*"connects":2' 40)
+t1=$(date +%s.%N)
+wait_for keyrig/head/availability '^online$' >/dev/null
+k0=$(field ticks "$before")
+k1=$(field ticks "$after")
+missed=$(field missed_ticks "$after")
+echo "broker restart: ticks ${k0} -> ${k1} over $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s across it, missed_ticks=${missed}, max_lateness_us=$(field max_lateness_us "$after")"
+[ "$missed" = "0" ] || fail "ticks were missed: $after"
+# Each status is at most a second old: the loop ran every tick of the outage but those 2 s.
+awk -v k0="$k0" -v k1="$k1" -v a="$t0" -v b="$t1" 'BEGIN { exit !(k1 - k0 >= 100 * (b - a - 2)) }' ||
+    fail "the tick loop did not run on through the outage"
+echo "ok: broker restart survived"
+
+# E-stop: held until a reset; a play meanwhile is refused; after the reset, idle.
+cmd '{"cmd": "estop"}'
+wait_for keyrig/head/status '"state":"estop".*"estopped":true' >/dev/null
+cmd '{"cmd": "play", "show": "farewell"}'
+wait_for keyrig/head/error 'e-stopped' >/dev/null
+cmd '{"cmd": "reset"}'
+wait_for keyrig/head/status '"state":"idle".*"estopped":false' >/dev/null
+echo "ok: e-stop, refused play, reset"
+
+# A group command, then a stop: the play ramps to its safe pose and the player waits idle.
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/group/hall/cmd -m '{"cmd": "play", "show": "farewell", "loop": 0}'
+wait_for keyrig/head/status '"state":"playing".*"show":"farewell"' >/dev/null
+cmd '{"cmd": "stop"}'
+wait_for keyrig/head/status '"state":"idle".*"show":"farewell"' >/dev/null
+echo "ok: a group's play, a stop"
+
+# kill -9: no goodbye, the broker publishes the last will.
+kill -9 "$serve_pid"
+wait "$serve_pid" 2>/dev/null || true
+serve_pid=""
+wait_for keyrig/head/availability '^offline$' >/dev/null
+echo "ok: last will offline after kill -9"
