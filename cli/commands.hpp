@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/formats/json/diagnostic.hpp"
 
@@ -32,6 +33,24 @@ inline bool report_problems(const std::vector<formats::diagnostic>& problems, co
     std::cerr << problems.size() << " problem" << (problems.size() == 1 ? "" : "s")
               << (consequence ? std::string("; ") + consequence : std::string()) << "\n";
     return true;
+}
+
+/// Opens every device of the rig (play, serve). When one cannot be opened, prints why and
+/// `command: a device could not be opened; consequence`, lets go of the others and returns
+/// false: the caller exits with exit_device_error before anything moved.
+inline bool open_devices(const rig::rig_model& rig, const std::string& rig_file, const hal::monotonic_clock& clock,
+                         player::triggers& trig, player::opened_devices& out, const char* command,
+                         const char* consequence) {
+    out = player::open_rig_devices(rig, rig_file, clock, trig);
+    if (out.problems.empty()) {
+        return true;
+    }
+    for (const auto& p : out.problems) {
+        std::cerr << p << "\n";
+    }
+    std::cerr << command << ": a device could not be opened; " << consequence << "\n";
+    out.release_all();
+    return false;
 }
 
 /// The rig values a fixed-point player cannot hold (rig_tables_builder) as diagnostics in the

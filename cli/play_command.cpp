@@ -170,13 +170,8 @@ int play(const play_options& o) {
     // 2. Devices. A device that cannot be opened stops us before the first tick.
     hal::posix::posix_clock clock;
     player::triggers trig;
-    player::opened_devices devices = player::open_rig_devices(*rigged.rig, o.rig_file, clock, trig);
-    if (!devices.problems.empty()) {
-        for (const auto& p : devices.problems) {
-            std::cerr << p << "\n";
-        }
-        std::cerr << "keyrig play: a device could not be opened; nothing was played\n";
-        devices.release_all();
+    player::opened_devices devices;
+    if (!open_devices(*rigged.rig, o.rig_file, clock, trig, devices, "keyrig play", "nothing was played")) {
         return exit_device_error;
     }
 #if defined(KR_HAVE_AUDIO)

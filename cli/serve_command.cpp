@@ -117,13 +117,8 @@ int serve(serve_options o) {
     // 2. The devices: one that cannot be opened stops us before anything moves.
     hal::posix::posix_clock clock;
     player::triggers trig;
-    player::opened_devices devices = player::open_rig_devices(*rigged.rig, o.rig_file, clock, trig);
-    if (!devices.problems.empty()) {
-        for (const auto& p : devices.problems) {
-            std::cerr << p << "\n";
-        }
-        std::cerr << "keyrig serve: a device could not be opened; nothing was served\n";
-        devices.release_all();
+    player::opened_devices devices;
+    if (!open_devices(*rigged.rig, o.rig_file, clock, trig, devices, "keyrig serve", "nothing was served")) {
         return exit_device_error;
     }
     // The names of the rig's axes and devices, for the status (every player of the rig has them).

@@ -93,17 +93,26 @@ timecode_audio make_timecode(double seconds, double dropout_at, double dropout, 
     return tc;
 }
 
-// Plays the timecode on hw:Loopback,0,0 to its end, then stops.
-int generate(double seconds) {
-    timecode_audio tc = make_timecode(seconds, 10, 1.5, seconds - 10);
+// The loopback's playback side, playing `tc` once started (null, and why on stderr, if not).
+std::unique_ptr<kr::hal::alsa::alsa_output> open_playback(timecode_audio& tc) {
     kr::hal::alsa::alsa_options po;
     po.device = "hw:Loopback,0,0";
     auto played = kr::hal::alsa::alsa_output::open(po, tc);
     if (auto* why = std::get_if<std::string>(&played)) {
         std::fprintf(stderr, "ltc_chase_run: %s\n", why->c_str());
+        return nullptr;
+    }
+    return std::move(std::get<std::unique_ptr<kr::hal::alsa::alsa_output>>(played));
+}
+
+// Plays the timecode on hw:Loopback,0,0 to its end, then stops.
+int generate(double seconds) {
+    timecode_audio tc = make_timecode(seconds, 10, 1.5, seconds - 10);
+    const auto played = open_playback(tc);
+    if (!played) {
         return 1;
     }
-    auto& card = *std::get<std::unique_ptr<kr::hal::alsa::alsa_output>>(played);
+    auto& card = *played;
     (void)card.start();
     kr::hal::posix::posix_clock clock;
     (void)clock.sleep_until(clock.now() + static_cast<kr::core::micros>((seconds + 2) * 1e6));
@@ -122,15 +131,11 @@ int main(int argc, char** argv) {
     const double seconds = argc > 1 ? std::atof(argv[1]) : 40;
     const double jump_at = seconds - 10, dropout_at = 10, dropout = 1.5;
     timecode_audio tc = make_timecode(seconds, dropout_at, dropout, jump_at);
-
-    kr::hal::alsa::alsa_options po;
-    po.device = "hw:Loopback,0,0";
-    auto played = kr::hal::alsa::alsa_output::open(po, tc);
-    if (auto* why = std::get_if<std::string>(&played)) {
-        std::fprintf(stderr, "ltc_chase_run: %s\n", why->c_str());
+    const auto played = open_playback(tc);
+    if (!played) {
         return 1;
     }
-    auto& card = *std::get<std::unique_ptr<kr::hal::alsa::alsa_output>>(played);
+    auto& card = *played;
     kr::player::ltc_input_options lo;
     lo.device = "hw:Loopback,1,0";
     lo.tc_start_s = 3600;
