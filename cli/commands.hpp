@@ -14,6 +14,8 @@
 
 namespace kr::cli {
 
+inline constexpr const char* keyrig_version = "0.1.0";
+
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_device_error = 3;    ///< a device could not be opened at start

@@ -8,7 +8,7 @@
 int main(int argc, char** argv) {
     CLI::App app{"keyrig: real-time keyframe animation for servos, LEDs and valves"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "keyrig 0.1.0");
+    app.set_version_flag("--version", std::string("keyrig ") + kr::cli::keyrig_version);
     std::function<int()> run;
     kr::cli::add_check_command(app, run);
     kr::cli::add_sample_command(app, run);

@@ -17,6 +17,7 @@
 
 #include "kr/cli/commands.hpp"
 #include "kr/cli/play_status.hpp"
+#include "kr/firmware/boards/linux/ha_discovery.hpp"
 #include "kr/firmware/boards/linux/mqtt_link.hpp"
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/boards/linux/serve_session.hpp"
@@ -44,6 +45,8 @@ struct serve_options {
     double late_start_ms = 50;
     bool realtime = false;
     int priority = 50;
+    std::string ha_prefix = "homeassistant"; // "none": no discovery
+    bool ha_remove = false;
 };
 
 /// A name fit for a topic level: letters, digits, '-' and '_' (no '/', '+', '#').
@@ -61,6 +64,36 @@ std::string host_name() {
     std::replace_if(
         s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c) == 0 && c != '-'; }, '_');
     return s.empty() ? "keyrig" : s;
+}
+
+// --ha-remove: the player's Home Assistant configs published empty (retained), which makes
+// Home Assistant delete its entities; nothing is opened or played.
+int remove_from_home_assistant(player::mqtt_options mo, const player::ha_player& ha) {
+    mo.client_id += "-remove";
+    auto opened = player::mqtt_link::open(mo);
+    if (auto* why = std::get_if<std::string>(&opened)) {
+        std::cerr << "keyrig serve: " << *why << "\n";
+        return exit_bad_input;
+    }
+    auto& link = *std::get<std::unique_ptr<player::mqtt_link>>(opened);
+    for (int i = 0; i < 100 && !link.connected(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (!link.connected()) {
+        std::cerr << "keyrig serve: no broker at " << mo.host << ":" << mo.port << " within 10 s ("
+                  << link.counters().last_failure << "); nothing was removed\n";
+        return exit_device_error;
+    }
+    for (const auto& [topic, payload] : player::ha_configs(ha, {})) {
+        (void)link.publish(topic, "", 1, true);
+    }
+    if (!link.flush(std::chrono::seconds(10))) {
+        std::cerr << "keyrig serve: the broker did not acknowledge the removal within 10 s\n";
+        return exit_device_error;
+    }
+    link.close();
+    std::cerr << "keyrig serve: " << ha.name << " removed from Home Assistant (" << ha.prefix << ")\n";
+    return exit_ok;
 }
 
 int serve(serve_options o) {
@@ -112,7 +145,16 @@ int serve(serve_options o) {
                                   : (o.busy == "queue" ? player::busy_policy::queue : player::busy_policy::ignore);
     so.late_start_us = static_cast<core::micros>(o.late_start_ms * 1000);
     so.rate_hz = rigged.rig->rate_hz;
+    so.ha_prefix = o.ha_prefix == "none" ? "" : o.ha_prefix;
+    so.version = keyrig_version;
+    if (o.ha_prefix != "none" && !topic_safe(o.ha_prefix)) {
+        return bad_argument("--ha-prefix " + o.ha_prefix + ": letters, digits, '-' and '_' only, or none");
+    }
     const std::string base = "keyrig/" + o.name;
+    mo.client_id = "keyrig-" + o.name;
+    if (o.ha_remove) {
+        return remove_from_home_assistant(mo, {o.ha_prefix == "none" ? "homeassistant" : o.ha_prefix, o.name, ""});
+    }
 
     // 2. The devices: one that cannot be opened stops us before anything moves.
     hal::posix::posix_clock clock;
@@ -135,13 +177,19 @@ int serve(serve_options o) {
     std::mutex status_mutex;
     std::string last_status; // republished at every connect (a broker that restarted forgot it)
     std::unique_ptr<player::mqtt_link> link;
-    mo.client_id = "keyrig-" + o.name;
     mo.availability_topic = base + "/availability";
     mo.topics = {base + "/cmd"};
     for (const std::string& g : o.groups) {
         mo.topics.push_back("keyrig/group/" + g + "/cmd");
     }
+    if (!so.ha_prefix.empty()) {
+        const player::ha_player ha{so.ha_prefix, o.name, ""};
+        mo.topics.push_back(player::ha_select_topic(ha));
+        mo.topics.push_back(player::ha_status_topic(ha));
+    }
+    std::atomic<bool> announce_due{false};
     mo.on_connect = [&] {
+        announce_due = true; // Home Assistant's configs, from the command thread
         std::lock_guard lock(status_mutex);
         if (!last_status.empty() && link) {
             (void)link->publish(base + "/status", last_status, 1, true);
@@ -156,9 +204,11 @@ int serve(serve_options o) {
 
     player::serve_stage stage;
     player::serve_session_io io;
-    io.answer = [&](const std::string& topic, const std::string& payload) {
-        (void)link->publish(topic, payload, 1, false);
-        std::cerr << "keyrig serve: refused: " << payload << "\n";
+    io.publish = [&](const std::string& topic, const std::string& payload, bool retain) {
+        (void)link->publish(topic, payload, 1, retain);
+        if (topic == base + "/error") {
+            std::cerr << "keyrig serve: refused: " << payload << "\n";
+        }
     };
     io.realtime_s = [] {
         return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -216,6 +266,9 @@ int serve(serve_options o) {
     };
     bool ticking = true;
     while (ticking) {
+        if (announce_due.exchange(false)) {
+            session.announce();
+        }
         if (auto m = link->next(std::chrono::milliseconds(50))) {
             session.handle(m->topic, m->payload);
         }
@@ -252,6 +305,10 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
                     "A play whose \"at\" passed longer ago than this starts where the show is by now (default 50)");
     cmd->add_flag("--realtime", o->realtime, "SCHED_FIFO for the tick thread and locked memory (needs privileges)");
     cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime, 1…99 (default 50)");
+    cmd->add_option("--ha-prefix", o->ha_prefix,
+                    "Home Assistant's MQTT discovery prefix (default homeassistant), or none for no discovery");
+    cmd->add_flag("--ha-remove", o->ha_remove,
+                  "Remove this player from Home Assistant (its discovery configs published empty), then exit");
     cmd->callback([o, &run] { run = [o] { return serve(*o); }; });
 }
 

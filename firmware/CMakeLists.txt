@@ -28,6 +28,7 @@ add_library(kr_board_linux STATIC
     boards/linux/serve_command.cpp
     boards/linux/serve_stage.cpp
     boards/linux/serve_session.cpp
+    boards/linux/ha_discovery.cpp
 )
 add_library(kr::board_linux ALIAS kr_board_linux)
 kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)

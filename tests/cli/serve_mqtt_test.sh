@@ -128,6 +128,25 @@ cmd '{"cmd": "reset"}'
 wait_for keyrig/head/status '"state":"idle".*"estopped":false' >/dev/null
 echo "ok: e-stop, refused play, reset"
 
+# Home Assistant: the discovery configs (retained, unique ids, one device), the select and the
+# play button (its payload_press as the config gives it), and the configs again when Home
+# Assistant says it is online.
+config=$(wait_for homeassistant/select/keyrig_head/show/config '"unique_id":"keyrig_head_show"')
+grep -q '"options":\["farewell","greeting"\]' <<<"$config" || fail "the select lists the shows: $config"
+grep -q '"identifiers":\["keyrig_head"\]' <<<"$config" || fail "one device per player: $config"
+button=$(wait_for homeassistant/button/keyrig_head/play/config '"payload_press"')
+press=$(python3 -c 'import json, sys; print(json.loads(sys.argv[1])["payload_press"])' "$button")
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/head/ha/show/set -m farewell
+wait_for keyrig/head/ha/show '^farewell$' >/dev/null
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/head/cmd -m "$press"
+wait_for keyrig/head/status '"state":"playing".*"show":"farewell"' >/dev/null
+cmd '{"cmd": "stop"}'
+wait_for keyrig/head/status '"state":"idle".*"show":"farewell"' >/dev/null
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -r -t homeassistant/sensor/keyrig_head/state/config -n # gone
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t homeassistant/status -m online
+wait_for homeassistant/sensor/keyrig_head/state/config '"unique_id":"keyrig_head_state"' >/dev/null
+echo "ok: Home Assistant discovery, select and play button, republished on homeassistant/status"
+
 # A group command, then a stop: the play ramps to its safe pose and the player waits idle.
 mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/group/hall/cmd -m '{"cmd": "play", "show": "farewell", "loop": 0}'
 wait_for keyrig/head/status '"state":"playing".*"show":"farewell"' >/dev/null
@@ -141,3 +160,10 @@ wait "$serve_pid" 2>/dev/null || true
 serve_pid=""
 wait_for keyrig/head/availability '^offline$' >/dev/null
 echo "ok: last will offline after kill -9"
+
+# Removed from Home Assistant: every config published empty (retained ones gone).
+"$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name head --ha-remove 2>"$work/err" ||
+    fail "--ha-remove: $(cat "$work/err")"
+left=$(timeout 3 mosquitto_sub -h 127.0.0.1 -p "$port" -t 'homeassistant/+/keyrig_head/+/config' -W 2 2>/dev/null | wc -l || true)
+[ "$left" = "0" ] || fail "$left configs left after --ha-remove"
+echo "ok: --ha-remove"

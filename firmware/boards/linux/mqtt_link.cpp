@@ -119,13 +119,33 @@ void mqtt_link::say_goodbye() {
     m_connected = false;
 }
 
+bool mqtt_link::flush(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+        {
+            std::lock_guard lock(m_mutex);
+            if (m_awaiting.empty()) {
+                return true;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::lock_guard lock(m_mutex);
+    return m_awaiting.empty();
+}
+
 bool mqtt_link::publish(const std::string& topic, const std::string& payload, int qos, bool retain) {
-    const int rc = mosquitto_publish(m_mosq, nullptr, topic.c_str(), static_cast<int>(payload.size()), payload.data(),
-                                     qos, retain);
+    int mid = 0;
+    const int rc =
+        mosquitto_publish(m_mosq, &mid, topic.c_str(), static_cast<int>(payload.size()), payload.data(), qos, retain);
     std::lock_guard lock(m_mutex);
     // Without a connection QoS 1 and 2 messages wait in the library (MOSQ_ERR_NO_CONN for QoS 0).
     const bool queued = rc == MOSQ_ERR_SUCCESS || (rc == MOSQ_ERR_NO_CONN && qos > 0);
     ++(queued ? m_counters.published : m_counters.publish_failed);
+    // Its acknowledgement may have come (on the link's thread) before this call returned.
+    if (queued && qos > 0 && m_acked_early.erase(mid) == 0) {
+        m_awaiting.insert(mid);
+    }
     return queued;
 }
 
@@ -195,6 +215,16 @@ void mqtt_link::message_cb(mosquitto*, void* self, const mosquitto_message* m) {
     l->m_arrived.notify_one();
 }
 
-void mqtt_link::published_cb(mosquitto*, void* self, int mid) { static_cast<mqtt_link*>(self)->m_acked_mid = mid; }
+void mqtt_link::published_cb(mosquitto*, void* self, int mid) {
+    auto* l = static_cast<mqtt_link*>(self);
+    l->m_acked_mid = mid;
+    std::lock_guard lock(l->m_mutex);
+    if (l->m_awaiting.erase(mid) == 0) {
+        if (l->m_acked_early.size() > 64) {
+            l->m_acked_early.clear(); // the link's own "online"s: never awaited
+        }
+        l->m_acked_early.insert(mid);
+    }
+}
 
 } // namespace kr::player

@@ -19,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <variant>
@@ -73,6 +74,9 @@ public:
     /// The next message, waiting up to `timeout` for one.
     [[nodiscard]] std::optional<mqtt_message> next(std::chrono::milliseconds timeout);
     [[nodiscard]] bool connected() const noexcept { return m_connected.load(); }
+    /// Waits up to `timeout` until the broker has acknowledged every QoS 1 message published so
+    /// far (before a close that must not lose them); false if it has not.
+    bool flush(std::chrono::milliseconds timeout);
     [[nodiscard]] mqtt_counters counters() const;
     /// Says "offline" (retained), disconnects and stops the thread. Also done by the destructor.
     void close();
@@ -95,6 +99,8 @@ private:
     mutable std::mutex m_mutex;      // the inbox and the counters
     std::condition_variable m_arrived;
     std::deque<mqtt_message> m_inbox;
+    std::set<int> m_awaiting;    ///< message ids of publish()'s QoS 1 messages not yet acknowledged
+    std::set<int> m_acked_early; ///< acknowledged before publish() had noted them (or the link's own)
     mqtt_counters m_counters;
 };
 

@@ -81,10 +81,7 @@ std::variant<serve_command, command_error> parse_serve_command(std::string_view 
             return command_error{pointer, "unknown member \"" + key + "\" (play takes show, at, from and loop)"};
         }
     }
-    if (c.verb == serve_verb::play && c.show.empty()) {
-        return command_error{"/show", "play needs \"show\": the show's name"};
-    }
-    return c;
+    return c; // a play without "show" plays the show selected (Home Assistant's select)
 }
 
 std::string error_answer(const command_error& e, std::string_view topic, std::string_view payload) {

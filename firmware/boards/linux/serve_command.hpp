@@ -2,9 +2,9 @@
 // JSON objects (docs/mqtt.md):
 //   {"cmd": "play", "show": "greeting", "at": 1765900000.250, "from": 0, "loop": 1}
 //   {"cmd": "stop"}  {"cmd": "estop"}  {"cmd": "reset"}  {"cmd": "reload"}
-// `at` (optional) is a CLOCK_REALTIME instant in seconds, `from` the show time to start at,
-// `loop` the number of plays (0: forever). Parsing is strict — an unknown member is an error,
-// not ignored — so that a typo ("lop": 3) is answered rather than played the wrong way. A bad
+// `show` may be left out: the show selected in Home Assistant plays. `at` (optional) is a CLOCK_REALTIME instant in
+// seconds, `from` the show time to start at, `loop` the number of plays (0: forever). Parsing is strict — an unknown
+// member is an error, not ignored — so that a typo ("lop": 3) is answered rather than played the wrong way. A bad
 // command changes nothing: its error (a JSON pointer into the command and the rule broken) is
 // answered on keyrig/NAME/error.
 #pragma once
@@ -21,7 +21,7 @@ enum class serve_verb { play, stop, estop, reset, reload };
 
 struct serve_command {
     serve_verb verb = serve_verb::stop;
-    std::string show;         ///< play: the show's name (its file name without .json)
+    std::string show;         ///< play: the show's name (its file name without .json); "": the selected one
     std::optional<double> at; ///< play: start at this CLOCK_REALTIME instant (s); none: now
     double from_s = 0;        ///< play: the show time to start at
     int loops = 1;            ///< play: plays of the show, 0 = forever

@@ -9,11 +9,31 @@ serve_session::serve_session(const rig::rig_model& rig, rig::show_library librar
     : m_rig(rig), m_library(std::move(library)), m_sinks(std::move(sinks)), m_inputs(inputs), m_stage(stage),
       m_options(std::move(options)), m_io(std::move(io)) {
     m_inputs.accept_commands(); // plays start on command and go idle after the show, not done
+    m_ha = {m_options.ha_prefix, m_options.name, m_options.version};
+}
+
+std::vector<std::string> serve_session::ha_topics() const {
+    if (m_options.ha_prefix.empty()) {
+        return {};
+    }
+    return {ha_select_topic(m_ha), ha_status_topic(m_ha)};
+}
+
+void serve_session::announce() {
+    if (m_options.ha_prefix.empty()) {
+        return;
+    }
+    for (const auto& [topic, payload] : ha_configs(m_ha, m_library.names())) {
+        m_io.publish(topic, payload, true);
+    }
+    if (!m_selected.empty()) {
+        m_io.publish(ha_selected_topic(m_ha), m_selected, true);
+    }
 }
 
 void serve_session::refuse(const std::string& topic, const std::string& payload, const std::string& pointer,
                            const std::string& message) {
-    m_io.answer("keyrig/" + m_options.name + "/error", error_answer({pointer, message}, topic, payload));
+    m_io.publish("keyrig/" + m_options.name + "/error", error_answer({pointer, message}, topic, payload), false);
 }
 
 bool serve_session::busy() const noexcept {
@@ -23,14 +43,37 @@ bool serve_session::busy() const noexcept {
 }
 
 void serve_session::handle(const std::string& topic, const std::string& payload) {
+    if (!m_options.ha_prefix.empty() && topic == ha_status_topic(m_ha)) {
+        if (payload == "online") {
+            announce(); // Home Assistant (re)started: it needs the configs again
+        }
+        return;
+    }
+    if (!m_options.ha_prefix.empty() && topic == ha_select_topic(m_ha)) {
+        if (m_library.find(payload) == nullptr) {
+            refuse(topic, payload, "", "no show \"" + payload + "\" to select");
+            return;
+        }
+        m_selected = payload;
+        m_io.publish(ha_selected_topic(m_ha), m_selected, true);
+        return;
+    }
     auto parsed = parse_serve_command(payload);
     if (auto* e = std::get_if<command_error>(&parsed)) {
         refuse(topic, payload, e->pointer, e->message);
         return;
     }
-    const serve_command& c = std::get<serve_command>(parsed);
+    serve_command c = std::get<serve_command>(parsed);
     switch (c.verb) {
     case serve_verb::play: {
+        if (c.show.empty()) {
+            if (m_selected.empty()) {
+                refuse(topic, payload, "/show",
+                       "play needs \"show\" (or a show selected on " + ha_select_topic(m_ha) + ")");
+                return;
+            }
+            c.show = m_selected;
+        }
         if (m_library.find(c.show) == nullptr) {
             std::string names;
             for (const std::string& n : m_library.names()) {
@@ -82,6 +125,10 @@ void serve_session::handle(const std::string& topic, const std::string& payload)
             return;
         }
         m_library = std::move(*r.library);
+        if (m_library.find(m_selected) == nullptr) {
+            m_selected.clear();
+        }
+        announce(); // the select's options
         break;
     }
     }

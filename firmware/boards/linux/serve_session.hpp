@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "kr/firmware/boards/linux/ha_discovery.hpp"
 #include "kr/firmware/boards/linux/serve_command.hpp"
 #include "kr/firmware/boards/linux/serve_stage.hpp"
 #include "kr/formats/rig/show_library.hpp"
@@ -31,11 +32,13 @@ struct serve_session_options {
     core::micros late_start_us = 50'000;
     int rate_hz = 100;
     bool fixed_point = false;
+    std::string ha_prefix = "homeassistant"; ///< Home Assistant's discovery prefix; "": no discovery
+    std::string version;                     ///< keyrig's, for Home Assistant's device block
 };
 
 /// What the session needs from outside: where answers go, the clocks, and how to reload.
 struct serve_session_io {
-    std::function<void(const std::string& topic, const std::string& payload)> answer;
+    std::function<void(const std::string& topic, const std::string& payload, bool retain)> publish;
     std::function<double()> realtime_s;          ///< CLOCK_REALTIME, seconds
     std::function<core::micros()> loop_clock_us; ///< the tick loop's clock
     std::function<rig::show_library_result()> reload;
@@ -46,8 +49,13 @@ public:
     serve_session(const rig::rig_model& rig, rig::show_library library, std::vector<output_sink*> sinks,
                   triggers& inputs, serve_stage& stage, serve_session_options options, serve_session_io io);
 
-    /// One message from `topic`.
+    /// One message from `topic`: a command, Home Assistant's select, or Home Assistant's status.
     void handle(const std::string& topic, const std::string& payload);
+    /// Home Assistant's discovery configs and the selected show, retained (after every connect,
+    /// and when Home Assistant says it is online). Nothing without discovery.
+    void announce();
+    /// The topics to subscribe to, besides the commands: Home Assistant's (none without discovery).
+    [[nodiscard]] std::vector<std::string> ha_topics() const;
     /// Offers the next queued play when the stage has room, and lets go of retired players.
     /// Call often (after every message, and a few times a second).
     void poll();
@@ -73,6 +81,8 @@ private:
     std::deque<std::string> m_offered; ///< shows offered, not yet taken by the stage
     std::uint32_t m_taken = 0;         ///< the stage's plays_taken() last seen
     std::string m_current_show;
+    std::string m_selected; ///< Home Assistant's select: what a play without "show" plays
+    ha_player m_ha;
     bool m_estopped = false; ///< a commanded e-stop, until a commanded reset
 };
 

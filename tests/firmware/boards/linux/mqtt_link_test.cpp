@@ -150,6 +150,11 @@ TEST(MqttLink, SaysOnlineRetainedWhenConnectedAndOfflineWhenClosed) {
     ASSERT_TRUE(link);
     ASSERT_TRUE(eventually([&] { return link->connected(); }, 10s)) << link->counters().last_failure;
     EXPECT_EQ(b.first_on("keyrig/head/availability"), "online") << "retained: a client that comes later sees it";
+    for (int i = 0; i < 20; ++i) {
+        ASSERT_TRUE(link->publish("keyrig/head/n", std::to_string(i), 1, true));
+    }
+    EXPECT_TRUE(link->flush(5s)) << "every QoS 1 message acknowledged";
+    EXPECT_EQ(b.first_on("keyrig/head/n"), "19");
     link->close();
     EXPECT_EQ(b.first_on("keyrig/head/availability"), "offline");
     EXPECT_EQ(link->counters().connects, 1u);

@@ -47,6 +47,7 @@ TEST(ServeCommand, PlayDefaultsToNowFromTheStartOnce) {
     EXPECT_EQ(c.from_s, 0);
     EXPECT_EQ(c.loops, 1);
     EXPECT_EQ(ok(R"({"cmd": "play", "show": "x", "loop": 0})").loops, 0) << "0: forever";
+    EXPECT_EQ(ok(R"({"cmd": "play"})").show, "") << "the selected show (Home Assistant's select)";
 }
 
 TEST(ServeCommand, TheOtherVerbs) {
@@ -68,7 +69,6 @@ TEST(ServeCommand, BadCommandsNameThePlaceAndTheRule) {
              case_{R"({"show": "greeting"})", "/cmd", "\"cmd\" is needed"},
              case_{R"({"cmd": 3})", "/cmd", "\"cmd\" is needed"},
              case_{R"({"cmd": "jump"})", "/cmd", "unknown command \"jump\""},
-             case_{R"({"cmd": "play"})", "/show", "needs \"show\""},
              case_{R"({"cmd": "play", "show": ""})", "/show", "non-empty"},
              case_{R"({"cmd": "play", "show": 7})", "/show", "non-empty string"},
              case_{R"({"cmd": "play", "show": "a", "at": "soon"})", "/at", "CLOCK_REALTIME"},

@@ -8,7 +8,9 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
+#include "kr/firmware/boards/linux/ha_discovery.hpp"
 #include "kr/firmware/boards/linux/serve_session.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
@@ -42,8 +44,13 @@ protected:
             library.shows.emplace(name, std::move(*s.show));
         }
         kr::player::serve_session_io io;
-        io.answer = [this](const std::string& topic, const std::string& payload) {
-            answers.emplace_back(topic, nlohmann::json::parse(payload));
+        io.publish = [this](const std::string& topic, const std::string& payload, bool retain) {
+            if (topic.rfind("keyrig/head/error", 0) == 0) {
+                EXPECT_FALSE(retain);
+                answers.emplace_back(topic, nlohmann::json::parse(payload));
+            } else {
+                published.emplace_back(topic, payload);
+            }
         };
         io.realtime_s = [this] { return 1'800'000'000.0 + static_cast<double>(m_clock.now()) / 1e6; };
         io.loop_clock_us = [this] { return m_clock.now(); };
@@ -62,7 +69,9 @@ protected:
         const auto ticks = static_cast<std::int64_t>(seconds * 100);
         loop.set_after_tick([&](std::int64_t k, micros) {
             if (const auto it = at.find(k); it != at.end()) {
-                m_session->handle("keyrig/head/cmd", it->second);
+                // A bare show name is Home Assistant's select; anything else a command.
+                const bool select = !it->second.empty() && it->second.front() != '{' && it->second != "not json";
+                m_session->handle(select ? "keyrig/head/ha/show/set" : "keyrig/head/cmd", it->second);
             }
             m_session->poll();
             states.push_back(m_stage.state());
@@ -82,6 +91,7 @@ protected:
     }
     kr::player::busy_policy busy = kr::player::busy_policy::ignore;
     std::vector<std::pair<std::string, nlohmann::json>> answers;
+    std::vector<std::pair<std::string, std::string>> published; ///< retained: discovery, the selected show
     std::vector<player_state> states;
     kr::hal::sim::sim_clock m_clock{1'000'000};
     kr::rig::rig_model m_rig;
@@ -211,6 +221,52 @@ TEST_F(ServeSession, APlayAlreadyLateStartsAtOnceWhereTheShowIsByNow) {
         ++stopping;
     }
     EXPECT_NEAR(static_cast<double>(stopping - playing), 150, 2) << "the last 1.5 s of the 2 s show";
+}
+
+// Home Assistant's discovery: one retained config per entity, one device for the player, the
+// select listing the library, and buttons whose payloads are commands the player takes.
+TEST_F(ServeSession, AnnouncesItselfToHomeAssistantWithOneDeviceAndUniqueIds) {
+    m_session->announce();
+    std::set<std::string> ids, components;
+    for (const auto& [topic, payload] : published) {
+        ASSERT_EQ(topic.rfind("homeassistant/", 0), 0u) << topic;
+        ASSERT_NE(topic.find("/keyrig_head/"), std::string::npos) << topic;
+        ASSERT_EQ(topic.substr(topic.size() - 7), "/config") << topic;
+        const auto j = nlohmann::json::parse(payload);
+        EXPECT_TRUE(ids.insert(j["unique_id"].get<std::string>()).second) << "unique: " << j["unique_id"];
+        EXPECT_EQ(j["device"]["identifiers"], nlohmann::json::array({"keyrig_head"}));
+        EXPECT_EQ(j["availability_topic"], "keyrig/head/availability");
+        components.insert(topic.substr(14, topic.find('/', 14) - 14));
+        if (j.contains("payload_press")) {
+            EXPECT_EQ(j["command_topic"], "keyrig/head/cmd");
+            EXPECT_TRUE(std::holds_alternative<kr::player::serve_command>(
+                kr::player::parse_serve_command(j["payload_press"].get<std::string>())))
+                << "a button's payload is a command: " << j["payload_press"];
+        }
+        if (topic.find("/select/") != std::string::npos) {
+            EXPECT_EQ(j["options"], nlohmann::json::array({"high", "up"}));
+            EXPECT_EQ(j["command_topic"], "keyrig/head/ha/show/set");
+        }
+    }
+    EXPECT_EQ(published.size(), 8u) << "select, 3 buttons, 2 binary sensors, 2 sensors";
+    EXPECT_EQ(components, (std::set<std::string>{"select", "button", "binary_sensor", "sensor"}));
+    // Home Assistant restarted: it says so, and gets the configs again.
+    published.clear();
+    m_session->handle("homeassistant/status", "offline");
+    EXPECT_TRUE(published.empty());
+    m_session->handle("homeassistant/status", "online");
+    EXPECT_EQ(published.size(), 8u);
+}
+
+TEST_F(ServeSession, HomeAssistantsSelectAndPlayButtonPlayTheSelectedShow) {
+    run(4, {{5, R"({"cmd": "play"})"}, {10, "nope"}, {20, "high"}, {30, R"({"cmd": "play"})"}});
+    // Tick 5: nothing selected yet; tick 10: "nope" is no show (both refused).
+    ASSERT_EQ(answers.size(), 2u);
+    EXPECT_EQ(answers[0].second["pointer"], "/show");
+    EXPECT_NE(answers[1].second["error"].get<std::string>().find("no show \"nope\" to select"), std::string::npos);
+    EXPECT_NEAR(peak(values()), 3000, 20) << "high played";
+    ASSERT_FALSE(published.empty());
+    EXPECT_EQ(published.back(), (std::pair<std::string, std::string>{"keyrig/head/ha/show", "high"}));
 }
 
 } // namespace
