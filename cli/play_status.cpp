@@ -57,9 +57,11 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const std::vector<std::
     j["max_lateness_us"] = s.loop.max_lateness;
     auto& h = j["lateness_us"];
     for (std::size_t b = 0; b < s.loop.histogram.counts.size(); ++b) {
-        const std::string name = b < player::lateness_histogram::bounds.size()
-                                     ? "<" + std::to_string(player::lateness_histogram::bounds[b])
-                                     : ">=" + std::to_string(player::lateness_histogram::bounds.back());
+        // Appended, not "<" + to_string(…): GCC 12 at -O3 warns falsely on that (-Wrestrict).
+        const bool below = b < player::lateness_histogram::bounds.size();
+        std::string name = below ? "<" : ">=";
+        name +=
+            std::to_string(below ? player::lateness_histogram::bounds[b] : player::lateness_histogram::bounds.back());
         h[name] = s.loop.histogram.counts[b];
     }
     auto& limits = j["limit_hits"];
