@@ -1,5 +1,7 @@
 #include "kr/firmware/player/tick_loop.hpp"
 
+#include <cmath>
+
 namespace kr::player {
 
 tick_loop::tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) noexcept
@@ -7,7 +9,7 @@ tick_loop::tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) n
 
 void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {
     // The first tick one period from now: time to settle (page faults, caches) before deadlines count.
-    const core::micros start = m_clock.now() + period();
+    core::micros start = m_clock.now() + period();
     const core::micros late_after = period() / 4;
     bool stop_asked = false;
     std::int64_t next_report = m_rate_hz;
@@ -39,6 +41,15 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
         ++m_stats.ticks;
         if (m_after_tick) {
             m_after_tick(k, start + offset(k));
+        }
+        if (const core::micros at = m_player.align_to(); at > 0) {
+            // The grid moves by less than a period so that one of its deadlines is `at` exactly;
+            // the next tick stays at least half a period after this one. Later deadlines stay
+            // absolute (on the new grid): nothing accumulates.
+            const core::micros here = start + offset(k);
+            const auto p = static_cast<double>(period());
+            const auto m = static_cast<std::int64_t>(std::ceil(static_cast<double>(here - at) / p + 0.5));
+            start = at - offset(k + 1 - m);
         }
         if (k >= next_report) {
             next_report = k + m_rate_hz;

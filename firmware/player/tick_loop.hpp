@@ -4,7 +4,8 @@
 // than running them in a burst: show time follows the tick index, so the show stays on time.
 //
 // "Late" means woken at least a quarter of a period after the deadline; every wake-up's
-// lateness also goes into a histogram. Once per second of ticks the loop hands a status
+// lateness also goes into a histogram. A target may ask for an instant that one of the coming
+// ticks must fall on exactly (tick_target::align_to): the grid then moves by less than a period. Once per second of ticks the loop hands a status
 // snapshot to a callback that must not block (keyrig play passes it to a printer thread).
 #pragma once
 

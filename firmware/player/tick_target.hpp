@@ -18,6 +18,9 @@ public:
     [[nodiscard]] virtual bool finished() const noexcept = 0;
     /// Asked once, from the loop, when it must end (a signal, --duration): finish soon.
     virtual void request_stop() noexcept = 0;
+    /// An instant (the loop's clock, µs) that one of the coming ticks must fall on exactly — a
+    /// play that starts at a given moment —, or 0. Asked after every tick.
+    [[nodiscard]] virtual core::micros align_to() noexcept { return 0; }
 };
 
 } // namespace kr::player

@@ -6,7 +6,8 @@
 //
 // A play during a play follows the busy policy: ignore (refused), restart (the current play
 // stops with its ramp, then the new one starts), queue (it starts when the current one ends).
-// A play `at` an instant (CLOCK_REALTIME seconds) starts at the first tick at or after it; one
+// A play `at` an instant (CLOCK_REALTIME seconds) starts on a tick at that instant (the stage
+// moves the loop's grid onto it: serve_stage::align_to); one
 // already late by more than `late_start_us` starts now at the show time it would have reached
 // (through homing) rather than late.
 #pragma once

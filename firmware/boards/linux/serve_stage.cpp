@@ -33,6 +33,7 @@ void serve_stage::tick(std::int64_t k, core::micros now) noexcept {
         }
         // The offer's box carries the old player back (no allocation on the tick thread).
         m_start_at = o->start_at;
+        m_align = o->start_at;
         std::unique_ptr<player> next = std::move(o->next);
         o->next = std::move(m_current);
         m_retired.store(o); // from here the box is the command thread's
@@ -49,6 +50,12 @@ void serve_stage::tick(std::int64_t k, core::micros now) noexcept {
         m_current->tick(k - m_first_tick, now);
     }
     m_state.store(m_current ? m_current->state() : player_state::idle);
+}
+
+core::micros serve_stage::align_to() noexcept {
+    const core::micros at = m_align;
+    m_align = 0;
+    return at;
 }
 
 bool serve_stage::finished() const noexcept { return m_quit && (!m_current || m_current->finished()); }

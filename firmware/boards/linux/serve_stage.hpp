@@ -35,6 +35,9 @@ public:
     void tick(std::int64_t k, core::micros now) noexcept override;
     [[nodiscard]] bool finished() const noexcept override;
     void request_stop() noexcept override;
+    /// A play taken over with a start instant: the loop's grid falls on it (its first tick is
+    /// that instant exactly, not up to a period later).
+    [[nodiscard]] core::micros align_to() noexcept override;
     ~serve_stage() override;
 
 private:
@@ -46,6 +49,7 @@ private:
     std::int64_t m_first_tick = 0; ///< the loop's tick at which the current player took over
     core::micros m_start_at = 0;
     bool m_start_pending = false;
+    core::micros m_align = 0; ///< for align_to(), once
     bool m_quit = false;
     std::atomic<play_offer*> m_offered{nullptr}; // made and owned by offer() until taken
     std::atomic<play_offer*> m_retired{nullptr}; // the replaced player, for take_retired()

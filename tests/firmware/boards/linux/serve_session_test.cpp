@@ -67,7 +67,7 @@ protected:
         kr::player::tick_loop loop(m_clock, m_stage, 100);
         std::atomic<bool> stop{false};
         const auto ticks = static_cast<std::int64_t>(seconds * 100);
-        loop.set_after_tick([&](std::int64_t k, micros) {
+        loop.set_after_tick([&](std::int64_t k, micros tick_time) {
             if (const auto it = at.find(k); it != at.end()) {
                 // A bare show name is Home Assistant's select; anything else a command.
                 const bool select = !it->second.empty() && it->second.front() != '{' && it->second != "not json";
@@ -75,6 +75,7 @@ protected:
             }
             m_session->poll();
             states.push_back(m_stage.state());
+            times.push_back(tick_time);
             if (k >= ticks) {
                 stop = true;
             }
@@ -93,6 +94,7 @@ protected:
     std::vector<std::pair<std::string, nlohmann::json>> answers;
     std::vector<std::pair<std::string, std::string>> published; ///< retained: discovery, the selected show
     std::vector<player_state> states;
+    std::vector<micros> times; ///< each tick's nominal time, with states
     kr::hal::sim::sim_clock m_clock{1'000'000};
     kr::rig::rig_model m_rig;
     kr::player::simulated_device m_device;
@@ -195,14 +197,22 @@ double realtime_base(const kr::hal::sim::sim_clock& clock) {
     return 1'800'000'000.0 + static_cast<double>(clock.now()) / 1e6 + 0.01;
 }
 
-TEST_F(ServeSession, APlayAtAnInstantStartsAtTheTickOfThatInstant) {
-    const double base = realtime_base(m_clock);
-    run(4, {{10, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(base + 1.0) + "}"}});
-    std::size_t first_homing = 0;
-    while (first_homing < states.size() && states[first_homing] == player_state::idle) {
-        ++first_homing;
+TEST_F(ServeSession, APlayAtAnInstantStartsOnATickAtThatInstantExactly) {
+    // 1.0037 s after the run's first tick: between two ticks of the 10 ms grid, which moves so
+    // that the play's first tick (its homing) falls on it.
+    const double at = realtime_base(m_clock) + 1.0037;
+    run(4, {{10, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(at) + "}"}});
+    std::size_t first = 0;
+    while (first < states.size() && states[first] == player_state::idle) {
+        ++first;
     }
-    EXPECT_NEAR(static_cast<double>(first_homing), 100, 1) << "the tick at 1 s";
+    ASSERT_LT(first, states.size());
+    const double expected_us = (at - 1'800'000'000.0) * 1e6; // the loop's clock at that instant
+    EXPECT_NEAR(static_cast<double>(times[first]), expected_us, 1.0) << "the tick lands on the instant";
+    EXPECT_NEAR(static_cast<double>(first), 100, 1);
+    for (std::size_t i = first + 1; i < times.size(); ++i) {
+        ASSERT_EQ(times[i] - times[i - 1], 10'000) << "the grid moved once, before the play";
+    }
 }
 
 TEST_F(ServeSession, APlayAlreadyLateStartsAtOnceWhereTheShowIsByNow) {
