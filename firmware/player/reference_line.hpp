@@ -44,7 +44,9 @@ private:
     [[nodiscard]] bool at_line(core::micros t, double& position_us) const noexcept;
     [[nodiscard]] const reading& newest() const noexcept { return m_window[(m_first + m_count - 1) % capacity]; }
 
-    static constexpr std::size_t capacity = 1024;      // 2 s of readings at up to 500 per second
+    // 1024 readings: a 4 s window at up to 250 a second (a card with 4 ms periods). A fit is
+    // O(capacity), on the tick that takes a reading (tens of µs), without allocating.
+    static constexpr std::size_t capacity = 1024;
     static constexpr core::micros core_floor_us = 100; // a core narrower than this is not trimmed further
     core::micros m_window_us, m_outlier_us, m_jump_us;
     std::array<reading, capacity> m_window{};
