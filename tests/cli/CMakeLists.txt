@@ -40,5 +40,5 @@ endif()
 if(KEYRIG_MQTT)
     add_test(NAME cli.serve_mqtt
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_mqtt_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
-    set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180)
+    set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 endif()

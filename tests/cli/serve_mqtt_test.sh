@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # keyrig serve as deployed: mosquitto on the loopback address (a free port), keyrig serve on the
 # bench rig (simulated devices) with two shows, and mosquitto's own clients as Home Assistant or a
-# show controller would be. Checks availability and its last will, play / stop / e-stop / reset
+# show controller would be. keyrig serve runs with --realtime (SCHED_FIFO for its tick thread, as
+# a deployed player does; CI runs as root), so that "no tick missed across a broker restart" is
+# about the broker, not about a busy machine's scheduler. Checks availability and its last will, play / stop / e-stop / reset
 # on commands, the status topic, answers to bad commands, and a broker restart in the middle of a
 # show (the show runs on, no tick missed, the player back on the broker after its backoff).
 #   serve_mqtt_test.sh KEYRIG EXAMPLES_DIR
@@ -79,7 +81,7 @@ set -e
 echo "ok: bad input is exit 2"
 
 start_broker
-"$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name head --group hall \
+"$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name head --group hall --realtime \
     >"$work/serve.out" 2>"$work/serve.err" &
 serve_pid=$!
 wait_for keyrig/head/availability '^online$' >/dev/null
