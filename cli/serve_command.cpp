@@ -227,6 +227,7 @@ int serve(serve_options o) {
     sigaction(SIGTERM, &action, nullptr);
     std::signal(SIGPIPE, SIG_IGN); // a broker gone mid-write is an error code, not a signal
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
+    std::atomic<bool> ticker_done{false};
     std::thread ticker([&] {
         if (o.realtime) {
             const hal::posix::realtime_result rt = hal::posix::enable_realtime(o.priority);
@@ -248,11 +249,13 @@ int serve(serve_options o) {
             mailbox->publish();
         });
         loop.run(g_serve_stop, 0, {});
+        ticker_done = true;
     });
     std::cerr << "keyrig serve: " << o.name << " serving " << session.library().shows.size() << " show(s) from "
               << o.shows_dir << " on " << mo.host << ":" << mo.port << "\n";
 
-    // 5. Commands and status until a signal (then the current play ramps to its safe pose).
+    // 5. Commands and status until the loop has ended: after a signal the current play ramps to
+    //    its safe pose first, and an e-stop still reaches it meanwhile.
     auto publish_status = [&] {
         nlohmann::ordered_json j = to_json(mailbox->front(), axis_names, device_names, "status");
         j["show"] = session.current_show();
@@ -264,8 +267,7 @@ int serve(serve_options o) {
         last_status = j.dump();
         (void)link->publish(base + "/status", last_status, 1, true);
     };
-    bool ticking = true;
-    while (ticking) {
+    while (!ticker_done.load()) {
         if (announce_due.exchange(false)) {
             session.announce();
         }
@@ -276,8 +278,6 @@ int serve(serve_options o) {
         if (mailbox->take()) {
             publish_status();
         }
-        ticking = !g_serve_stop.load() || stage.state() == player::player_state::homing ||
-                  stage.state() == player::player_state::playing || stage.state() == player::player_state::stopping;
     }
     ticker.join();
     if (mailbox->take()) {
