@@ -17,7 +17,9 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
         const core::micros deadline = start + offset(k);
         (void)m_clock.sleep_until(deadline);
         const core::micros woke = m_clock.now();
-        core::micros lateness = woke - deadline;
+        // Against the deadline actually missed (this one), also when later ones passed too: the
+        // worst case is never hidden behind the tick that runs instead.
+        const core::micros lateness = woke - deadline;
         // Woken after later deadlines passed: those ticks are gone; run the newest one.
         std::int64_t skip = 0;
         while (woke >= start + offset(k + skip + 1)) {
@@ -26,7 +28,6 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
         if (skip > 0) {
             k += skip;
             m_stats.missed += static_cast<std::uint64_t>(skip);
-            lateness = woke - (start + offset(k));
         }
         m_stats.histogram.add(lateness);
         m_stats.max_lateness = lateness > m_stats.max_lateness ? lateness : m_stats.max_lateness;

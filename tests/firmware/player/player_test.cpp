@@ -311,8 +311,8 @@ TEST(Player, ALateWakeUpSkipsTheMissedTicksAndKeepsTheShowOnTime) {
     loop.run(stop, 0, {});
     EXPECT_EQ(loop.stats().missed, 3u) << "35 ms late at 10 ms per tick";
     EXPECT_EQ(loop.stats().late, 1u);
-    EXPECT_EQ(loop.stats().max_lateness, 5'000);
-    EXPECT_EQ(loop.stats().histogram.counts[7], 1u) << "5 ms lands in the [5, 10) ms bucket";
+    EXPECT_EQ(loop.stats().max_lateness, 35'000) << "against the deadline missed, not the tick run instead";
+    EXPECT_EQ(loop.stats().histogram.counts[8], 1u) << "35 ms lands in the ≥ 10 ms bucket";
     // Three ticks fewer, and still 2 s of show plus the stop: the show kept its time.
     EXPECT_EQ(r.the_player->state(), player_state::done);
 }
