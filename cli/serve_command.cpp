@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -47,6 +49,16 @@ struct serve_options {
     int priority = 50;
     std::string ha_prefix = "homeassistant"; // "none": no discovery
     bool ha_remove = false;
+    bool sync_master = false;
+    std::string follow;
+    double drift_ppm = 0;
+};
+
+/// The first frame of a play, from the tick thread: when the loop actually woke for it.
+struct first_frame_note {
+    std::uint32_t play = 0;
+    core::micros due = 0;  ///< the tick's deadline (the loop's clock)
+    core::micros woke = 0; ///< when the loop woke for it
 };
 
 /// A name fit for a topic level: letters, digits, '-' and '_' (no '/', '+', '#').
@@ -121,6 +133,20 @@ int serve(serve_options o) {
             return bad_argument("--group " + g + ": letters, digits, '-' and '_' only (it is a topic level)");
         }
     }
+    if (o.sync_master && o.groups.empty()) {
+        return bad_argument("--sync-master: publishes for its groups, and it has none (--group G)");
+    }
+    if (!o.follow.empty()) {
+        if (!topic_safe(o.follow)) {
+            return bad_argument("--follow " + o.follow + ": letters, digits, '-' and '_' only (it is a topic level)");
+        }
+        if (o.sync_master && std::find(o.groups.begin(), o.groups.end(), o.follow) != o.groups.end()) {
+            return bad_argument("--follow " + o.follow + " with --sync-master of that group: it would follow itself");
+        }
+    }
+    if (!(std::abs(o.drift_ppm) <= 50000)) {
+        return bad_argument("--drift-ppm must be -50000 … 50000");
+    }
     player::mqtt_options mo;
     mo.host = o.mqtt;
     if (const auto colon = o.mqtt.rfind(':'); colon != std::string::npos) {
@@ -147,6 +173,10 @@ int serve(serve_options o) {
     so.rate_hz = rigged.rig->rate_hz;
     so.ha_prefix = o.ha_prefix == "none" ? "" : o.ha_prefix;
     so.version = keyrig_version;
+    so.groups = o.groups;
+    so.sync_master = o.sync_master;
+    so.follow = o.follow;
+    so.drift_ppm = o.drift_ppm;
     if (o.ha_prefix != "none" && !topic_safe(o.ha_prefix)) {
         return bad_argument("--ha-prefix " + o.ha_prefix + ": letters, digits, '-' and '_' only, or none");
     }
@@ -187,6 +217,9 @@ int serve(serve_options o) {
         mo.topics.push_back(player::ha_select_topic(ha));
         mo.topics.push_back(player::ha_status_topic(ha));
     }
+    if (!o.follow.empty()) {
+        mo.topics.push_back("keyrig/group/" + o.follow + "/position");
+    }
     std::atomic<bool> announce_due{false};
     mo.on_connect = [&] {
         announce_due = true; // Home Assistant's configs, from the command thread
@@ -202,7 +235,7 @@ int serve(serve_options o) {
     }
     link = std::move(std::get<std::unique_ptr<player::mqtt_link>>(opened));
 
-    player::serve_stage stage;
+    player::serve_stage stage(so.rate_hz);
     player::serve_session_io io;
     io.publish = [&](const std::string& topic, const std::string& payload, bool retain) {
         (void)link->publish(topic, payload, 1, retain);
@@ -227,6 +260,8 @@ int serve(serve_options o) {
     sigaction(SIGTERM, &action, nullptr);
     std::signal(SIGPIPE, SIG_IGN); // a broker gone mid-write is an error code, not a signal
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
+    auto positions = std::make_unique<hal::newest_frame_mailbox<player::play_position>>();
+    auto first_frames = std::make_unique<hal::newest_frame_mailbox<first_frame_note>>();
     std::atomic<bool> ticker_done{false};
     std::thread ticker([&] {
         if (o.realtime) {
@@ -238,9 +273,33 @@ int serve(serve_options o) {
         player::tick_loop loop(clock, stage, so.rate_hz);
         player::player_state last = player::player_state::done; // not a state before the first play
         std::int64_t next_report = 0;
-        loop.set_after_tick([&](std::int64_t k, core::micros) {
+        const std::int64_t position_every = std::max(1, so.rate_hz / 10); // positions at 10 Hz
+        std::uint32_t first_frame_of = 0;                                 // the play whose first frame was noted last
+        // A state is the one a tick leaves: a tick ran as playing when the one before left it
+        // playing (the tick that leaves homing still shows homing's pose).
+        std::uint32_t before_play = 0;
+        player::player_state before = player::player_state::idle;
+        loop.set_after_tick([&](std::int64_t k, core::micros tick_at) {
             const player::player* p = stage.current();
-            if (p == nullptr || (p->state() == last && k < next_report)) {
+            if (p == nullptr) {
+                return;
+            }
+            const std::uint32_t play = stage.plays_taken();
+            const bool ran_playing = before_play == play && before == player::player_state::playing;
+            before_play = play;
+            before = p->state();
+            if (ran_playing) {
+                if (first_frame_of != play) {
+                    first_frame_of = play;
+                    first_frames->back() = {play, tick_at, loop.last_wake()};
+                    first_frames->publish();
+                }
+                if (k % position_every == 0) {
+                    positions->back() = {play, tick_at, p->play_time_us(), p->show_time()};
+                    positions->publish();
+                }
+            }
+            if (p->state() == last && k < next_report) {
                 return;
             }
             last = p->state();
@@ -256,11 +315,15 @@ int serve(serve_options o) {
 
     // 5. Commands and status until the loop has ended: after a signal the current play ramps to
     //    its safe pose first, and an e-stop still reaches it meanwhile.
+    double first_frame_at = 0; // CLOCK_REALTIME of the current play's first frame
     auto publish_status = [&] {
         nlohmann::ordered_json j = to_json(mailbox->front(), axis_names, device_names, "status");
         j["show"] = session.current_show();
         j["shows"] = session.library().names();
         j["estopped"] = session.estopped();
+        if (first_frame_at > 0) {
+            j["first_frame_at"] = first_frame_at;
+        }
         const player::mqtt_counters c = link->counters();
         j["broker"] = {{"connected", link->connected()}, {"connects", c.connects}, {"disconnects", c.disconnects}};
         std::lock_guard lock(status_mutex);
@@ -275,6 +338,24 @@ int serve(serve_options o) {
             session.handle(m->topic, m->payload);
         }
         session.poll();
+        if (positions->take()) {
+            session.publish_position(positions->front());
+        }
+        if (first_frames->take()) {
+            // When the loop woke for it, on CLOCK_REALTIME (the two clocks read back to back):
+            // what players that start together compare — not the deadline, which is exact by
+            // construction.
+            const first_frame_note& f = first_frames->front();
+            const double now_rt = io.realtime_s();
+            const core::micros now_mono = clock.now();
+            const double woke = now_rt - static_cast<double>(now_mono - f.woke) / 1e6;
+            const double due = now_rt - static_cast<double>(now_mono - f.due) / 1e6;
+            char line[160];
+            std::snprintf(line, sizeof line, "first frame at %.6f (due %.6f, woke %+lld us)", woke, due,
+                          static_cast<long long>(f.woke - f.due));
+            std::cerr << "keyrig serve: play " << f.play << " \"" << session.current_show() << "\" " << line << "\n";
+            first_frame_at = woke;
+        }
         if (mailbox->take()) {
             publish_status();
         }
@@ -307,6 +388,11 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--priority", o->priority, "SCHED_FIFO priority with --realtime, 1…99 (default 50)");
     cmd->add_option("--ha-prefix", o->ha_prefix,
                     "Home Assistant's MQTT discovery prefix (default homeassistant), or none for no discovery");
+    cmd->add_flag("--sync-master", o->sync_master,
+                  "Publish its plays' positions on keyrig/group/G/position for each --group G (10 Hz)");
+    cmd->add_option("--follow", o->follow, "Slave its plays' show time to the positions of group G's sync master");
+    cmd->add_option("--drift-ppm", o->drift_ppm,
+                    "Run its show clock this many ppm fast (negative: slow), to rehearse followers (default 0)");
     cmd->add_flag("--ha-remove", o->ha_remove,
                   "Remove this player from Home Assistant (its discovery configs published empty), then exit");
     cmd->callback([o, &run] { run = [o] { return serve(*o); }; });

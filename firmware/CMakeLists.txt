@@ -14,6 +14,7 @@ add_library(kr_player STATIC
     player/reference_line.cpp
     player/clock_follower.cpp
     player/timecode_chase.cpp
+    player/group_follower.cpp
 )
 add_library(kr::player ALIAS kr_player)
 kr_public_headers(kr_player kr/firmware/player ${CMAKE_CURRENT_SOURCE_DIR}/player)

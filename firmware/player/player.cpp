@@ -123,6 +123,11 @@ void player::follow_clock(outside_clock& clock) {
     std::visit([&](auto& e) { e->core.set_timebase(&clock.timebase()); }, m_engine);
 }
 
+void player::follow_clock(std::unique_ptr<outside_clock> clock) {
+    m_owned_clock = std::move(clock);
+    follow_clock(*m_owned_clock);
+}
+
 void player::follow_audio(hal::audio_output& card, const audio_clock_options& options) {
     m_card = &card;
     m_audio = std::make_unique<audio_clock>(card, options);
@@ -130,6 +135,9 @@ void player::follow_audio(hal::audio_output& card, const audio_clock_options& op
 }
 void player::request_start() noexcept {
     std::visit([](auto& e) { e->core.request_start(); }, m_engine);
+}
+void player::cue_at(std::int64_t k) noexcept {
+    std::visit([k](auto& e) { e->core.cue_at(k); }, m_engine);
 }
 void player::request_stop() noexcept {
     std::visit([](auto& e) { e->core.request_stop(); }, m_engine);
@@ -165,6 +173,12 @@ void player::start_where(const player& previous) noexcept {
 
 double player::show_time() const noexcept {
     return std::visit([](const auto& e) { return core::seconds_from_micros(e->core.show_us()); }, m_engine);
+}
+core::micros player::play_time_us() const noexcept {
+    return std::visit([](const auto& e) { return e->core.play_time_us(); }, m_engine);
+}
+std::int64_t player::play_first_tick() const noexcept {
+    return std::visit([](const auto& e) { return e->core.play_first_tick(); }, m_engine);
 }
 std::uint32_t player::plays_completed() const noexcept {
     return std::visit([](const auto& e) { return e->core.plays_completed(); }, m_engine);

@@ -76,6 +76,9 @@ public:
     /// Starts now as if the start input fired (idle only). Without a start input the player
     /// starts by itself on its first tick.
     void request_start() noexcept;
+    /// The next play's first frame is at tick `k` (player_core::cue_at: homing first, then the
+    /// first frame held until the cue; a cue missed or past keeps its time). Idle only.
+    void cue_at(std::int64_t k) noexcept;
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept override;
     /// Locks show time to `card`, which plays the show's soundtrack stream (soundtrack_stream):
@@ -85,6 +88,8 @@ public:
     /// Show time from `clock` (timecode): asked every playing tick, and the play stops when it
     /// ends. `clock` must outlive the player. Call before the first tick.
     void follow_clock(outside_clock& clock);
+    /// As above, the player owning the clock (keyrig serve's follower of a group: a clock per play).
+    void follow_clock(std::unique_ptr<outside_clock> clock);
     /// The audio clock, when following audio (else null).
     [[nodiscard]] const audio_clock* audio() const noexcept { return m_audio.get(); }
 
@@ -96,6 +101,11 @@ public:
     void start_where(const player& previous) noexcept;
     /// Show time of the last tick, seconds.
     [[nodiscard]] double show_time() const noexcept;
+    /// Where the last tick was in the play as started (--from plus the time since its first
+    /// frame, before loops wrap), µs: what a follower compares with its master.
+    [[nodiscard]] core::micros play_time_us() const noexcept;
+    /// The tick (the player's numbering) at which the current play showed its first frame.
+    [[nodiscard]] std::int64_t play_first_tick() const noexcept;
     [[nodiscard]] std::uint32_t plays_completed() const noexcept;
     [[nodiscard]] bool estop_tripped() const noexcept;
     /// The words written last to axis `axis` (what its device was sent).
@@ -124,6 +134,7 @@ private:
     std::vector<std::pair<std::size_t, std::size_t>> m_axes_of;
     hal::audio_output* m_card = nullptr;
     outside_clock* m_clock = nullptr;
+    std::unique_ptr<outside_clock> m_owned_clock;
     std::unique_ptr<audio_clock> m_audio;
     bool m_card_playing = false;
 };

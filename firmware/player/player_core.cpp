@@ -80,13 +80,13 @@ typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j
     }
     const core::micros length = m_end_us - m_from_us;
     if (length <= 0) {
-        return {m_from_us, true, 1};
+        return {m_from_us, e, true, 1};
     }
     const core::micros play = e / length;
     if (m_options.loops != 0 && play >= m_options.loops) {
-        return {m_end_us, true, static_cast<std::uint32_t>(m_options.loops)}; // the last frame, exactly
+        return {m_end_us, e, true, static_cast<std::uint32_t>(m_options.loops)}; // the last frame, exactly
     }
-    return {m_from_us + e % length, false, static_cast<std::uint32_t>(play)};
+    return {m_from_us + e % length, e, false, static_cast<std::uint32_t>(play)};
 }
 
 template <typename T>
@@ -150,9 +150,13 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         move_axes();
         write_outputs(now, true);
         publish_all();
-        if (axes_settled()) {
+        // Uncued, the next tick shows the first frame, where homing ended. Cued, the first
+        // frame is the cue's tick: homing holds the first frame until the tick before it, and
+        // a cue it has not made by then starts the show on time all the same.
+        if (m_cued ? k + 1 >= m_cue_k : axes_settled()) {
             m_state = player_state::playing;
-            m_play_k0 = k + 1; // the next tick shows the first frame, where homing ended
+            m_play_k0 = m_cued ? m_cue_k : k + 1;
+            m_cued = false;
             m_primed = false;
         }
         return;
@@ -166,6 +170,7 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         }
         const show_timing now_t = playing_time(k);
         m_show_us = now_t.show_us;
+        m_elapsed_us = now_t.elapsed;
         m_plays = now_t.plays;
         const std::size_t axes = m_memory.axes.size();
         const bool looking = m_memory.lookahead.size() >= axes + m_rig.outputs.size() && !m_memory.lookahead.empty() &&
@@ -307,6 +312,7 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
     m_stop_targets_pending = false;
     m_reason = stop_reason::none;
     m_show_us = m_from_us;
+    m_elapsed_us = 0;
     m_plays = 0;
     sample_at(m_from_us);
     targets_from_samples();
@@ -330,6 +336,7 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
 template <typename T>
 void player_core<T>::enter_stopping(stop_reason why) noexcept {
     m_reason = why;
+    m_cued = false; // a cued play stopped before its cue never starts
     m_stop_targets_pending = false;
     targets_safe(why == stop_reason::show_end);
     hold_targets();
@@ -339,6 +346,7 @@ void player_core<T>::enter_stopping(stop_reason why) noexcept {
 template <typename T>
 void player_core<T>::enter_estop() noexcept {
     ++m_estop_trips;
+    m_cued = false;
     m_stop_targets_pending = false;
     m_reason = stop_reason::estop;
     m_state = player_state::estop;

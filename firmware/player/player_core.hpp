@@ -105,6 +105,14 @@ public:
     /// Starts now as if the start input fired (idle only). Without a start input the player
     /// starts by itself on its first tick.
     void request_start() noexcept { m_start_requested = true; }
+    /// The play that starts next shows its first frame at tick `k` (a cue at an instant): it
+    /// homes first and holds the first frame until then. A cue that homing has not reached by
+    /// its tick, or one already past, keeps its time all the same — the show runs from where it
+    /// is at that tick, and the envelope brings the axes to it (as to a relocation). Idle only.
+    void cue_at(std::int64_t k) noexcept {
+        m_cue_k = k;
+        m_cued = true;
+    }
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept { m_stop_requested = true; }
     /// Axis i is at `position` (known): homing starts from there. Idle only (before a play).
@@ -125,6 +133,9 @@ public:
     }
     /// Show time of the last tick.
     [[nodiscard]] core::micros show_us() const noexcept { return m_show_us; }
+    /// Where the last tick was in the play as it was started: --from plus the show time elapsed
+    /// since its first frame, before loops wrap it (what players that follow one another compare).
+    [[nodiscard]] core::micros play_time_us() const noexcept { return m_from_us + m_elapsed_us; }
     /// Show time of the samples taken last (while playing, the look-ahead's newest tick).
     [[nodiscard]] core::micros sampled_us() const noexcept { return m_sampled_us; }
     [[nodiscard]] std::span<const core::channel_sample<T>> samples() const noexcept { return m_memory.samples; }
@@ -143,6 +154,7 @@ public:
 private:
     struct show_timing {
         core::micros show_us = 0;
+        core::micros elapsed = 0; ///< since the play's first frame, before loops
         bool ended = false;
         std::uint32_t plays = 0;
     };
@@ -195,10 +207,13 @@ private:
     bool m_primed = false;               ///< the look-ahead holds this play's coming targets
     bool m_stop_targets_pending = false; ///< the show ended last tick: the stop ramp's targets next
     std::int64_t m_play_k0 = 0;
+    std::int64_t m_cue_k = 0; ///< with m_cued: the tick of the next play's first frame
+    bool m_cued = false;
     const play_timebase* m_timebase = nullptr;
     std::uint32_t m_timebase_generation = 0; ///< the timebase's generation the look-ahead was sampled in
     core::micros m_sampled_us = 0;
     core::micros m_show_us = 0;
+    core::micros m_elapsed_us = 0;
     std::uint32_t m_plays = 0;
     std::uint32_t m_estop_trips = 0;
 };

@@ -7,6 +7,12 @@ namespace kr::player {
 tick_loop::tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) noexcept
     : m_clock(clock), m_player(p), m_rate_hz(rate_hz > 0 ? rate_hz : core::default_rate_hz) {}
 
+std::int64_t aligned_tick(std::int64_t k, core::micros here, core::micros at, core::micros period) noexcept {
+    const auto p = static_cast<double>(period);
+    const auto m = static_cast<std::int64_t>(std::ceil(static_cast<double>(here - at) / p + 0.5));
+    return k + 1 - m;
+}
+
 void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const status_callback& on_second) {
     // The first tick one period from now: time to settle (page faults, caches) before deadlines count.
     core::micros start = m_clock.now() + period();
@@ -17,6 +23,7 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
         const core::micros deadline = start + offset(k);
         (void)m_clock.sleep_until(deadline);
         const core::micros woke = m_clock.now();
+        m_last_wake = woke;
         // Against the deadline actually missed (this one), also when later ones passed too: the
         // worst case is never hidden behind the tick that runs instead.
         const core::micros lateness = woke - deadline;
@@ -47,10 +54,7 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
             // The grid moves by less than a period so that one of its deadlines is `at` exactly;
             // the next tick stays at least half a period after this one. Later deadlines stay
             // absolute (on the new grid): nothing accumulates.
-            const core::micros here = start + offset(k);
-            const auto p = static_cast<double>(period());
-            const auto m = static_cast<std::int64_t>(std::ceil(static_cast<double>(here - at) / p + 0.5));
-            start = at - offset(k + 1 - m);
+            start = at - offset(aligned_tick(k, start + offset(k), at, period()));
         }
         if (k >= next_report) {
             next_report = k + m_rate_hz;

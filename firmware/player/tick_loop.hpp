@@ -5,8 +5,8 @@
 //
 // "Late" means woken at least a quarter of a period after the deadline; every wake-up's
 // lateness also goes into a histogram. A target may ask for an instant that one of the coming
-// ticks must fall on exactly (tick_target::align_to): the grid then moves by less than a period. Once per second of ticks the loop hands a status
-// snapshot to a callback that must not block (keyrig play passes it to a printer thread).
+// ticks must fall on exactly (tick_target::align_to): the grid then moves by less than a period. Once per second of
+// ticks the loop hands a status snapshot to a callback that must not block (keyrig play passes it to a printer thread).
 #pragma once
 
 #include <array>
@@ -42,6 +42,12 @@ struct loop_stats {
     lateness_histogram histogram;
 };
 
+/// The tick the loop puts on instant `at` when asked after tick `k` (due at `here`) to align
+/// to it: the nearest grid point that keeps the next tick at least half a period after this
+/// one (at or before k for an instant already past: the grid then runs through it).
+[[nodiscard]] std::int64_t aligned_tick(std::int64_t k, core::micros here, core::micros at,
+                                        core::micros period) noexcept;
+
 class tick_loop {
 public:
     tick_loop(hal::monotonic_clock& clock, tick_target& p, int rate_hz) noexcept;
@@ -58,6 +64,8 @@ public:
     void set_after_tick(std::function<void(std::int64_t, core::micros)> f) { m_after_tick = std::move(f); }
 
     [[nodiscard]] const loop_stats& stats() const noexcept { return m_stats; }
+    /// When the loop last woke (its clock, µs): the actual start of the tick running or just run.
+    [[nodiscard]] core::micros last_wake() const noexcept { return m_last_wake; }
     [[nodiscard]] core::micros period() const noexcept { return core::tick_time(1, m_rate_hz); }
 
 private:
@@ -67,6 +75,7 @@ private:
     tick_target& m_player;
     std::int64_t m_rate_hz;
     loop_stats m_stats;
+    core::micros m_last_wake = 0;
     std::function<void(std::int64_t, core::micros)> m_after_tick;
 };
 

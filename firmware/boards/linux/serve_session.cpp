@@ -1,6 +1,7 @@
 #include "kr/firmware/boards/linux/serve_session.hpp"
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 namespace kr::player {
 
@@ -10,13 +11,67 @@ serve_session::serve_session(const rig::rig_model& rig, rig::show_library librar
       m_options(std::move(options)), m_io(std::move(io)) {
     m_inputs.accept_commands(); // plays start on command and go idle after the show, not done
     m_ha = {m_options.ha_prefix, m_options.name, m_options.version};
+    if (!m_options.follow.empty()) {
+        m_follow_topic = "keyrig/group/" + m_options.follow + "/position";
+    }
 }
 
 std::vector<std::string> serve_session::ha_topics() const {
-    if (m_options.ha_prefix.empty()) {
-        return {};
+    std::vector<std::string> topics;
+    if (!m_options.ha_prefix.empty()) {
+        topics = {ha_select_topic(m_ha), ha_status_topic(m_ha)};
     }
-    return {ha_select_topic(m_ha), ha_status_topic(m_ha)};
+    if (!m_follow_topic.empty()) {
+        topics.push_back(m_follow_topic);
+    }
+    return topics;
+}
+
+void serve_session::publish_position(const play_position& p) {
+    if (p.play != m_taken || m_current_show.empty()) {
+        return;
+    }
+    // The tick's deadline on CLOCK_REALTIME: the two clocks read back to back, here.
+    const double at = m_io.realtime_s() - static_cast<double>(m_io.loop_clock_us() - p.tick_at) / 1e6;
+    nlohmann::ordered_json j;
+    j["player"] = m_options.name;
+    j["show"] = m_current_show;
+    j["play_time"] = static_cast<double>(p.play_time_us) / 1e6;
+    j["show_time"] = p.show_time_s;
+    j["at"] = at;
+    const std::string payload = j.dump();
+    m_io.publish("keyrig/" + m_options.name + "/position", payload, false);
+    if (m_options.sync_master) {
+        for (const std::string& g : m_options.groups) {
+            m_io.publish("keyrig/group/" + g + "/position", payload, false);
+        }
+    }
+}
+
+// A position of the followed group's master, for the current play's follower (the newest
+// wins). What is not a position is dropped quietly: the topic is the master's, not a command.
+void serve_session::take_position(const std::string& payload) {
+    const nlohmann::json j = nlohmann::json::parse(payload, nullptr, false);
+    if (!j.is_object() || !j.contains("show") || !j["show"].is_string() || !j.contains("play_time") ||
+        !j["play_time"].is_number() || !j.contains("at") || !j["at"].is_number()) {
+        return;
+    }
+    if (j.contains("player") && j["player"] == m_options.name) {
+        return; // its own (a player cannot follow itself)
+    }
+    const double at_s = j["at"].get<double>();
+    const double play_time_s = j["play_time"].get<double>();
+    if (!std::isfinite(at_s) || !std::isfinite(play_time_s)) {
+        return;
+    }
+    // Onto the loop's clock: the two clocks read back to back now.
+    const double ago_us = (m_io.realtime_s() - at_s) * 1e6;
+    group_position& box = m_positions->back();
+    box.show_key = show_key(j["show"].get<std::string>());
+    box.at = m_io.loop_clock_us() - static_cast<core::micros>(std::llround(ago_us));
+    box.play_time_us = static_cast<core::micros>(std::llround(play_time_s * 1e6));
+    m_positions->publish();
+    ++m_positions_in;
 }
 
 void serve_session::announce() {
@@ -43,6 +98,10 @@ bool serve_session::busy() const noexcept {
 }
 
 void serve_session::handle(const std::string& topic, const std::string& payload) {
+    if (!m_follow_topic.empty() && topic == m_follow_topic) {
+        take_position(payload);
+        return;
+    }
     if (!m_options.ha_prefix.empty() && topic == ha_status_topic(m_ha)) {
         if (payload == "online") {
             announce(); // Home Assistant (re)started: it needs the configs again
@@ -150,21 +209,29 @@ void serve_session::poll() {
     if (show == nullptr) {
         return; // reloaded away since it was queued
     }
-    core::micros start_at = 0;
+    // A cue on the loop's clock: ahead, or late by more than late_start_us (then the show is
+    // where it would be by now). Late by less, it starts now from its start, uncued.
+    std::optional<core::micros> cue;
     if (c.at) {
-        const double ahead_s = *c.at - m_io.realtime_s();
-        if (ahead_s * 1e6 < -static_cast<double>(m_options.late_start_us)) {
-            c.from_s += -ahead_s; // late: where the show is by now
-        } else if (ahead_s > 0) {
-            start_at = m_io.loop_clock_us() + static_cast<core::micros>(std::llround(ahead_s * 1e6));
+        const double ahead_us = (*c.at - m_io.realtime_s()) * 1e6;
+        if (ahead_us >= 0 || ahead_us < -static_cast<double>(m_options.late_start_us)) {
+            cue = m_io.loop_clock_us() + static_cast<core::micros>(std::llround(ahead_us));
         }
     }
     player_options po;
     po.from_s = c.from_s;
     po.loops = c.loops;
     po.fixed_point = m_options.fixed_point;
+    po.speed = 1 + m_options.drift_ppm * 1e-6;
     auto next = std::make_unique<player>(*show, m_rig, m_sinks, m_inputs, po, m_options.rate_hz);
-    if (m_stage.offer(std::move(next), start_at)) {
+    if (!m_follow_topic.empty()) {
+        group_follow_options fo;
+        fo.tick_rate_hz = m_options.rate_hz;
+        fo.show_key = show_key(c.show);
+        fo.from_us = core::micros_from_seconds(c.from_s);
+        next->follow_clock(std::make_unique<group_follower>(fo, m_positions));
+    }
+    if (m_stage.offer(std::move(next), cue)) {
         m_offered.push_back(c.show);
     }
 }

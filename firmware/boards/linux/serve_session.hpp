@@ -10,6 +10,11 @@
 // moves the loop's grid onto it: serve_stage::align_to); one
 // already late by more than `late_start_us` starts now at the show time it would have reached
 // (through homing) rather than late.
+//
+// Players of a group stay together through positions (docs/mqtt.md, "Followers"): every player
+// publishes where its play is on keyrig/NAME/position ten times a second, a sync master also on
+// keyrig/group/G/position for each of its groups, and a player that follows group G slaves each
+// of its plays' show time to the master's positions (group_follower.hpp).
 #pragma once
 
 #include <deque>
@@ -21,6 +26,7 @@
 #include "kr/firmware/boards/linux/ha_discovery.hpp"
 #include "kr/firmware/boards/linux/serve_command.hpp"
 #include "kr/firmware/boards/linux/serve_stage.hpp"
+#include "kr/firmware/player/group_follower.hpp"
 #include "kr/formats/rig/show_library.hpp"
 
 namespace kr::player {
@@ -35,6 +41,20 @@ struct serve_session_options {
     bool fixed_point = false;
     std::string ha_prefix = "homeassistant"; ///< Home Assistant's discovery prefix; "": no discovery
     std::string version;                     ///< keyrig's, for Home Assistant's device block
+    std::vector<std::string> groups;         ///< the groups whose commands it takes
+    bool sync_master = false;                ///< publishes its positions for its groups' followers
+    std::string follow;                      ///< a group whose master's positions its plays follow
+    /// Its show clock this many ppm fast (negative: slow), to rehearse followers against a
+    /// master on a clock of its own (a sound card's). 0 in a real show.
+    double drift_ppm = 0;
+};
+
+/// Where the current play was at one tick, from the tick thread (the loop's after-tick hook).
+struct play_position {
+    std::uint32_t play = 0;        ///< the stage's plays_taken() at that tick
+    core::micros tick_at = 0;      ///< the tick's deadline, the loop's clock
+    core::micros play_time_us = 0; ///< player::play_time_us()
+    double show_time_s = 0;
 };
 
 /// What the session needs from outside: where answers go, the clocks, and how to reload.
@@ -55,8 +75,15 @@ public:
     /// Home Assistant's discovery configs and the selected show, retained (after every connect,
     /// and when Home Assistant says it is online). Nothing without discovery.
     void announce();
-    /// The topics to subscribe to, besides the commands: Home Assistant's (none without discovery).
+    /// The topics to subscribe to, besides the commands: Home Assistant's (none without
+    /// discovery) and the followed group's positions.
     [[nodiscard]] std::vector<std::string> ha_topics() const;
+    /// Publishes `p` (keyrig/NAME/position; a sync master also keyrig/group/G/position), its
+    /// tick moved onto CLOCK_REALTIME. Nothing when `p` is of a play the session has not seen
+    /// taken yet (a hand-over in between: its show's name is not known here yet).
+    void publish_position(const play_position& p);
+    /// Positions taken in from the followed group, and those refused (malformed).
+    [[nodiscard]] std::uint64_t positions_in() const noexcept { return m_positions_in; }
     /// Offers the next queued play when the stage has room, and lets go of retired players.
     /// Call often (after every message, and a few times a second).
     void poll();
@@ -70,6 +97,7 @@ private:
     void refuse(const std::string& topic, const std::string& payload, const std::string& pointer,
                 const std::string& message);
     [[nodiscard]] bool busy() const noexcept;
+    void take_position(const std::string& payload);
 
     const rig::rig_model& m_rig;
     rig::show_library m_library;
@@ -84,7 +112,10 @@ private:
     std::string m_current_show;
     std::string m_selected; ///< Home Assistant's select: what a play without "show" plays
     ha_player m_ha;
-    bool m_estopped = false; ///< a commanded e-stop, until a commanded reset
+    bool m_estopped = false;    ///< a commanded e-stop, until a commanded reset
+    std::string m_follow_topic; ///< keyrig/group/G/position of --follow G ("" without)
+    std::shared_ptr<group_positions> m_positions = std::make_shared<group_positions>();
+    std::uint64_t m_positions_in = 0;
 };
 
 } // namespace kr::player

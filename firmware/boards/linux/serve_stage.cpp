@@ -1,5 +1,7 @@
 #include "kr/firmware/boards/linux/serve_stage.hpp"
 
+#include "kr/firmware/player/tick_loop.hpp"
+
 namespace kr::player {
 
 serve_stage::~serve_stage() {
@@ -7,8 +9,8 @@ serve_stage::~serve_stage() {
     delete m_retired.exchange(nullptr);
 }
 
-bool serve_stage::offer(std::unique_ptr<player> next, core::micros start_at) noexcept {
-    auto o = std::make_unique<play_offer>(play_offer{std::move(next), start_at});
+bool serve_stage::offer(std::unique_ptr<player> next, std::optional<core::micros> cue) noexcept {
+    auto o = std::make_unique<play_offer>(play_offer{std::move(next), cue});
     play_offer* expected = nullptr;
     if (!m_offered.compare_exchange_strong(expected, o.get())) {
         return false;
@@ -32,19 +34,20 @@ void serve_stage::tick(std::int64_t k, core::micros now) noexcept {
             o->next->start_where(*m_current);
         }
         // The offer's box carries the old player back (no allocation on the tick thread).
-        m_start_at = o->start_at;
-        m_align = o->start_at;
         std::unique_ptr<player> next = std::move(o->next);
+        if (o->cue) {
+            // The tick the loop will put on the cue (it aligns after this tick), in the new
+            // player's numbering, which starts at this tick.
+            next->cue_at(aligned_tick(k, now, *o->cue, m_period) - k);
+            m_align = *o->cue > 0 ? *o->cue : 0;
+        }
+        next->request_start(); // homing from this tick on
         o->next = std::move(m_current);
+        o->cue.reset();
         m_retired.store(o); // from here the box is the command thread's
         m_current = std::move(next);
         m_first_tick = k;
-        m_start_pending = true;
         m_taken.fetch_add(1);
-    }
-    if (m_start_pending && now >= m_start_at) {
-        m_current->request_start();
-        m_start_pending = false;
     }
     if (m_current) {
         m_current->tick(k - m_first_tick, now);

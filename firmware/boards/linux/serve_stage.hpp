@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "kr/firmware/player/player.hpp"
 #include "kr/firmware/player/tick_target.hpp"
@@ -16,10 +17,14 @@ namespace kr::player {
 
 class serve_stage final : public tick_target {
 public:
+    explicit serve_stage(int rate_hz) noexcept : m_period(core::tick_time(1, rate_hz > 0 ? rate_hz : 100)) {}
+
     /// Offers the next play: the stage takes it at the first tick at which the current player is
-    /// idle (or done, or there is none), and starts it at the first tick at or after `start_at`
-    /// (the loop's clock, µs; 0: at once). False when an offer is already waiting.
-    bool offer(std::unique_ptr<player> next, core::micros start_at) noexcept;
+    /// idle (or done, or there is none) and starts it there. Uncued it homes, then plays; cued
+    /// (`cue`: an instant on the loop's clock, µs) it homes at once and shows its first frame on
+    /// a tick at the cue exactly — also a cue already past: the show is then where it would be
+    /// by now (player::cue_at). False when an offer is already waiting.
+    bool offer(std::unique_ptr<player> next, std::optional<core::micros> cue) noexcept;
     /// Whether the last offer is still waiting to be taken.
     [[nodiscard]] bool offer_waiting() const noexcept { return m_offered.load() != nullptr; }
     /// A player the stage has replaced, for the caller to destroy off the tick thread; null if none.
@@ -35,21 +40,20 @@ public:
     void tick(std::int64_t k, core::micros now) noexcept override;
     [[nodiscard]] bool finished() const noexcept override;
     void request_stop() noexcept override;
-    /// A play taken over with a start instant: the loop's grid falls on it (its first tick is
-    /// that instant exactly, not up to a period later).
+    /// A play taken over with a cue: the loop's grid falls on it (its first frame is that
+    /// instant exactly, not up to a period later).
     [[nodiscard]] core::micros align_to() noexcept override;
     ~serve_stage() override;
 
 private:
     struct play_offer {
         std::unique_ptr<player> next;
-        core::micros start_at = 0;
+        std::optional<core::micros> cue;
     };
+    core::micros m_period;
     std::unique_ptr<player> m_current;
     std::int64_t m_first_tick = 0; ///< the loop's tick at which the current player took over
-    core::micros m_start_at = 0;
-    bool m_start_pending = false;
-    core::micros m_align = 0; ///< for align_to(), once
+    core::micros m_align = 0;      ///< for align_to(), once
     bool m_quit = false;
     std::atomic<play_offer*> m_offered{nullptr}; // made and owned by offer() until taken
     std::atomic<play_offer*> m_retired{nullptr}; // the replaced player, for take_retired()

@@ -34,3 +34,9 @@ if(KEYRIG_AUDIO)
     kr_target_flags(timecode_chase_test)
     gtest_discover_tests(timecode_chase_test TEST_PREFIX "player." DISCOVERY_TIMEOUT 30)
 endif()
+
+# A play following its group's master (keyrig serve --follow): positions late and out of step.
+add_executable(group_follower_test group_follower_test.cpp)
+target_link_libraries(group_follower_test PRIVATE kr::player GTest::gtest_main)
+kr_target_flags(group_follower_test)
+gtest_discover_tests(group_follower_test TEST_PREFIX "player." DISCOVERY_TIMEOUT 30)

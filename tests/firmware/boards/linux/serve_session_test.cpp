@@ -76,6 +76,7 @@ protected:
             m_session->poll();
             states.push_back(m_stage.state());
             times.push_back(tick_time);
+            show_times.push_back(m_stage.current() != nullptr ? m_stage.current()->show_time() : -1.0);
             if (k >= ticks) {
                 stop = true;
             }
@@ -94,12 +95,13 @@ protected:
     std::vector<std::pair<std::string, nlohmann::json>> answers;
     std::vector<std::pair<std::string, std::string>> published; ///< retained: discovery, the selected show
     std::vector<player_state> states;
-    std::vector<micros> times; ///< each tick's nominal time, with states
+    std::vector<micros> times;      ///< each tick's nominal time, with states
+    std::vector<double> show_times; ///< the current player's show time after each tick (s; -1: none)
     kr::hal::sim::sim_clock m_clock{1'000'000};
     kr::rig::rig_model m_rig;
     kr::player::simulated_device m_device;
     kr::player::triggers m_inputs;
-    kr::player::serve_stage m_stage;
+    kr::player::serve_stage m_stage{100};
     std::unique_ptr<kr::player::serve_session> m_session;
 };
 
@@ -197,40 +199,85 @@ double realtime_base(const kr::hal::sim::sim_clock& clock) {
     return 1'800'000'000.0 + static_cast<double>(clock.now()) / 1e6 + 0.01;
 }
 
-TEST_F(ServeSession, APlayAtAnInstantStartsOnATickAtThatInstantExactly) {
+TEST_F(ServeSession, APlayAtAnInstantShowsItsFirstFrameOnATickAtThatInstantExactly) {
     // 1.0037 s after the run's first tick: between two ticks of the 10 ms grid, which moves so
-    // that the play's first tick (its homing) falls on it.
+    // that the play's first frame falls on it. The play homes from when it is taken (tick 10)
+    // and holds its first frame until then.
     const double at = realtime_base(m_clock) + 1.0037;
     run(4, {{10, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(at) + "}"}});
-    std::size_t first = 0;
-    while (first < states.size() && states[first] == player_state::idle) {
+    std::size_t homing = 0;
+    while (homing < states.size() && states[homing] == player_state::idle) {
+        ++homing;
+    }
+    // A state is recorded after its tick: the tick after the first "playing" is the first frame.
+    std::size_t first = homing;
+    while (first < states.size() && states[first] == player_state::homing) {
         ++first;
     }
+    ++first;
     ASSERT_LT(first, states.size());
+    EXPECT_LE(homing, 11U) << "homing starts when the play is taken, not at the cue";
+    EXPECT_EQ(states[first], player_state::playing);
     const double expected_us = (at - 1'800'000'000.0) * 1e6; // the loop's clock at that instant
-    EXPECT_NEAR(static_cast<double>(times[first]), expected_us, 1.0) << "the tick lands on the instant";
-    EXPECT_NEAR(static_cast<double>(first), 100, 1);
-    for (std::size_t i = first + 1; i < times.size(); ++i) {
-        ASSERT_EQ(times[i] - times[i - 1], 10'000) << "the grid moved once, before the play";
+    EXPECT_NEAR(static_cast<double>(times[first]), expected_us, 1.0) << "the first frame lands on the instant";
+    EXPECT_DOUBLE_EQ(show_times[first], 0.0);
+    int moved = 0;
+    for (std::size_t i = 1; i < times.size(); ++i) {
+        if (times[i] - times[i - 1] != 10'000) {
+            ++moved;
+            EXPECT_LE(i, first) << "the grid moved before the first frame";
+            EXPECT_GE(times[i] - times[i - 1], 5'000) << "at least half a period between two ticks";
+        }
+    }
+    EXPECT_EQ(moved, 1) << "the grid moved once";
+    for (std::size_t i = first; i < times.size() && states[i] == player_state::playing; ++i) {
+        EXPECT_NEAR(show_times[i], static_cast<double>(times[i]) / 1e6 - (at - 1'800'000'000.0), 1e-6)
+            << "show time is the time since the cue, at tick " << i;
     }
 }
 
 TEST_F(ServeSession, APlayAlreadyLateStartsAtOnceWhereTheShowIsByNow) {
-    // 0.5 s late (more than --late-start-ms): at once, 0.5 s into the show.
+    // 0.5 s late (more than --late-start-ms): at once, the show where it would be by now, and the
+    // envelope bringing the axis to it (40 units/s, 400 units/s²: it catches the moving show at
+    // 1.1 s, after the peak at 1 s, which it therefore cuts at 19.6 units).
     const double base = realtime_base(m_clock);
     run(3, {{100, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(base + 0.5) + "}"}});
-    const auto v = values();
-    ASSERT_FALSE(v.empty());
-    EXPECT_NEAR(peak(v), 2000, 20);
     std::size_t playing = 0;
     while (playing < states.size() && states[playing] != player_state::playing) {
         ++playing;
     }
+    ++playing; // the first frame: the tick after the one that left homing
+    ASSERT_LT(playing, states.size());
+    EXPECT_LE(playing, 102U) << "at once";
+    EXPECT_NEAR(show_times[playing], static_cast<double>(times[playing]) / 1e6 - (base - 1'800'000'000.0 + 0.5), 1e-6)
+        << "the show is where it would be by now";
+    EXPECT_GT(show_times[playing], 0.5);
     std::size_t stopping = playing;
     while (stopping < states.size() && states[stopping] == player_state::playing) {
         ++stopping;
     }
     EXPECT_NEAR(static_cast<double>(stopping - playing), 150, 2) << "the last 1.5 s of the 2 s show";
+    const auto v = values();
+    ASSERT_FALSE(v.empty());
+    EXPECT_LE(peak(v), 2000);
+    EXPECT_GT(peak(v), 1900);
+    for (std::size_t i = 1; i < v.size(); ++i) {
+        EXPECT_LE(std::abs(v[i] - v[i - 1]), 40) << "within 40 units/s (40 counts a tick), write " << i;
+    }
+}
+
+TEST_F(ServeSession, APlayLateByLessThanTheLateStartPlaysFromItsStart) {
+    // 30 ms late (within --late-start-ms 50): it starts now, from its first frame, after homing.
+    const double base = realtime_base(m_clock);
+    run(3, {{100, R"({"cmd": "play", "show": "up", "at": )" + std::to_string(base + 1.0 - 0.03) + "}"}});
+    std::size_t playing = 0;
+    while (playing < states.size() && states[playing] != player_state::playing) {
+        ++playing;
+    }
+    ++playing; // the first frame: the tick after the one that left homing
+    ASSERT_LT(playing, states.size());
+    EXPECT_DOUBLE_EQ(show_times[playing], 0.0);
+    EXPECT_NEAR(peak(values()), 2000, 1);
 }
 
 // Home Assistant's discovery: one retained config per entity, one device for the player, the
