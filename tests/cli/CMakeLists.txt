@@ -41,4 +41,8 @@ if(KEYRIG_MQTT)
     add_test(NAME cli.serve_mqtt
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_mqtt_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
     set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+    # Two players in two network namespaces (root): synchronised starts, a follower, ptp4l.
+    add_test(NAME cli.serve_sync_netns
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_sync_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
+    set_tests_properties(cli.serve_sync_netns PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()
