@@ -27,7 +27,10 @@ option(KEYRIG_MODBUS "Modbus TCP/RTU devices through libmodbus (libmodbus-dev)" 
 option(KEYRIG_GPIOD "GPIO lines through libgpiod 1.6 (libgpiod-dev)" ON)
 option(KEYRIG_MQTT "keyrig serve's broker connection through libmosquitto (libmosquitto-dev)" ON)
 option(KEYRIG_AUDIO "A show's soundtrack: libsndfile to read it, ALSA to play it (libsndfile1-dev, libasound2-dev)" ON)
-if(KR_BAREMETAL OR CMAKE_CROSSCOMPILING)
+# A cross build carries the core and its tests, unless it is the keyrig command's own (the
+# package presets: KR_CROSS_CLI, with the target's libraries from Debian's multiarch packages).
+option(KR_CROSS_CLI "Cross-compile the keyrig command too (needs libmodbus-dev:ARCH and so on)" OFF)
+if(KR_BAREMETAL OR (CMAKE_CROSSCOMPILING AND NOT KR_CROSS_CLI))
     set(KR_HOST_TOOLS OFF)
 endif()
 
@@ -45,6 +48,7 @@ if(KR_HOST_TOOLS)
     add_subdirectory(firmware)
     add_subdirectory(sim)
     add_subdirectory(cli)
+    include(cmake/kr_package.cmake)
     if(KR_BUILD_BENCH)
         add_subdirectory(bench)
     endif()

@@ -46,3 +46,8 @@ if(KEYRIG_MQTT)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_sync_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
     set_tests_properties(cli.serve_sync_netns PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()
+
+# keyrig's Debian packages (scripts/package: release builds for amd64, armhf and arm64, a few
+# minutes the first time), unpacked into scratch roots and run there (armhf, arm64: qemu-user).
+add_test(NAME cli.package_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_deb_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.package_deb PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
