@@ -250,6 +250,11 @@ int serve(serve_options o) {
     io.reload = [&] { return rig::load_show_library(o.shows_dir, rigged, o.rig_file); };
     player::serve_session session(*rigged.rig, std::move(*library.library), devices.sink_pointers(), trig, stage, so,
                                   io);
+    // At start the rig is parked: the safe pose sent once on the first tick (the first play
+    // homes from there), rather than left as the devices were found.
+    stage.park(std::make_unique<player::player>(session.library().shows.begin()->second, *rigged.rig,
+                                                devices.sink_pointers(), trig, player::player_options{},
+                                                rigged.rig->rate_hz));
 
     // 4. The tick loop, on its own thread for the whole serve. After every tick it hands a status
     //    snapshot over when the state changed, and once a second while a play runs.

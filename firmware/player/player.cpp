@@ -136,6 +136,9 @@ void player::follow_audio(hal::audio_output& card, const audio_clock_options& op
 void player::request_start() noexcept {
     std::visit([](auto& e) { e->core.request_start(); }, m_engine);
 }
+void player::park() noexcept {
+    std::visit([](auto& e) { e->core.park(); }, m_engine);
+}
 void player::cue_at(std::int64_t k) noexcept {
     std::visit([k](auto& e) { e->core.cue_at(k); }, m_engine);
 }

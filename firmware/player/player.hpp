@@ -76,6 +76,8 @@ public:
     /// Starts now as if the start input fired (idle only). Without a start input the player
     /// starts by itself on its first tick.
     void request_start() noexcept;
+    /// player_core::park(): the safe pose written once on the next tick; this player never starts.
+    void park() noexcept;
     /// The next play's first frame is at tick `k` (player_core::cue_at: homing first, then the
     /// first frame held until the cue; a cue missed or past keeps its time). Idle only.
     void cue_at(std::int64_t k) noexcept;

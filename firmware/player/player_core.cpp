@@ -140,6 +140,12 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
     watch_devices(now);
     switch (m_state) {
     case player_state::idle:
+        if (m_park_pending) {
+            m_park_pending = false;
+            write_park_outputs();
+            publish_all();
+        }
+        return;
     case player_state::done:
     case player_state::fault: return; // nothing is driven
     case player_state::estop:
@@ -265,7 +271,7 @@ void player_core<T>::handle_inputs(core::micros now) noexcept {
         enter_stopping(stop_reason::stop_input);
         return;
     }
-    if (m_state == player_state::idle) {
+    if (m_state == player_state::idle && !m_parked) {
         const bool automatic = !m_inputs.bound(trigger_role::start) && !m_started_once;
         if (ev.start || m_start_requested || automatic) {
             enter_homing(now);
@@ -489,6 +495,28 @@ void player_core<T>::write_outputs(core::micros now, bool digital_safe) noexcept
         }
         for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
             put_words(*sink, m_rig.axes[a], m_memory.axes[a].written.words);
+        }
+    }
+}
+
+template <typename T>
+void player_core<T>::write_park_outputs() noexcept {
+    begin_frames();
+    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
+        const output_entry<T>& o = m_rig.outputs[i];
+        output_sink* sink = m_sinks[o.device];
+        if (sink == nullptr) {
+            continue;
+        }
+        if (is_digital(o.type)) {
+            put_level(*sink, o, o.safe_level);
+            continue;
+        }
+        for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
+            if (m_rig.axes[a].has_safe) { // where one without a safe pose is, nobody knows: left alone
+                m_memory.axes[a].written = map_axis(a);
+                put_words(*sink, m_rig.axes[a], m_memory.axes[a].written.words);
+            }
         }
     }
 }

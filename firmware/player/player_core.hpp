@@ -115,6 +115,14 @@ public:
     }
     /// A stop from outside (a signal, the end of --duration): ramps to the safe pose, then done.
     void request_stop() noexcept { m_stop_requested = true; }
+    /// Parks the rig (idle, before any play: keyrig serve at its start): on the next tick every
+    /// line and coil gets its safe level and every axis with a safe pose its safe pose, once —
+    /// so the devices start from a pose the player knows rather than whatever they held. A
+    /// parked player never starts a play (an e-stop still trips it).
+    void park() noexcept {
+        m_park_pending = true;
+        m_parked = true;
+    }
     /// Axis i is at `position` (known): homing starts from there. Idle only (before a play).
     void place_axis(std::size_t i, T position) noexcept {
         m_memory.axes[i].limiter.reset(position);
@@ -185,6 +193,7 @@ private:
     void put_words(output_sink& sink, const axis_entry<T>& a, const hal::modbus::encoded_words& w) noexcept;
     void write_outputs(core::micros now, bool digital_safe) noexcept;
     void write_estop_outputs() noexcept;
+    void write_park_outputs() noexcept;
     void publish_all() noexcept;
     [[nodiscard]] mapped_register<T> map_axis(std::size_t axis) const noexcept;
 
@@ -209,6 +218,8 @@ private:
     std::int64_t m_play_k0 = 0;
     std::int64_t m_cue_k = 0; ///< with m_cued: the tick of the next play's first frame
     bool m_cued = false;
+    bool m_parked = false;       ///< park(): never starts
+    bool m_park_pending = false; ///< park(): the safe pose not written yet
     const play_timebase* m_timebase = nullptr;
     std::uint32_t m_timebase_generation = 0; ///< the timebase's generation the look-ahead was sampled in
     core::micros m_sampled_us = 0;

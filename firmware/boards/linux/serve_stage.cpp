@@ -19,6 +19,12 @@ bool serve_stage::offer(std::unique_ptr<player> next, std::optional<core::micros
     return true;
 }
 
+void serve_stage::park(std::unique_ptr<player> parked) noexcept {
+    m_current = std::move(parked);
+    m_current->park();
+    m_first_tick = 0;
+}
+
 std::unique_ptr<player> serve_stage::take_retired() noexcept {
     std::unique_ptr<play_offer> o(m_retired.exchange(nullptr));
     return o ? std::move(o->next) : nullptr;

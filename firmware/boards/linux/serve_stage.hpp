@@ -25,6 +25,10 @@ public:
     /// a tick at the cue exactly — also a cue already past: the show is then where it would be
     /// by now (player::cue_at). False when an offer is already waiting.
     bool offer(std::unique_ptr<player> next, std::optional<core::micros> cue) noexcept;
+    /// Before the loop starts: `parked` (a player of the rig, never started) parks the rig on the
+    /// first tick — the safe pose, once (player::park) — and is the current player, the one the
+    /// first play homes from, until then.
+    void park(std::unique_ptr<player> parked) noexcept;
     /// Whether the last offer is still waiting to be taken.
     [[nodiscard]] bool offer_waiting() const noexcept { return m_offered.load() != nullptr; }
     /// A player the stage has replaced, for the caller to destroy off the tick thread; null if none.

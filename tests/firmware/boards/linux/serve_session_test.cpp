@@ -112,11 +112,58 @@ TEST_F(ServeSession, NothingMovesUntilAPlayThenTheShowPlaysAndThePlayerWaitsIdle
     EXPECT_TRUE(answers.empty()) << answers.front().second.dump();
     const auto v = values();
     ASSERT_FALSE(v.empty());
+    EXPECT_EQ(m_device.bus->writes().size(), v.size());
     EXPECT_NEAR(peak(v), 2000, 20) << "the show's 20 units at 1 s";
     EXPECT_EQ(v.back(), 0) << "back at its safe pose";
     EXPECT_EQ(states[40], player_state::idle) << "before the play";
     EXPECT_EQ(states[350], player_state::idle) << "after it: idle, waiting for the next, not done";
     EXPECT_EQ(m_session->current_show(), "up");
+}
+
+TEST_F(ServeSession, AParkedRigIsSentItsSafePoseOnceAtStartAndNeverStartsByItself) {
+    // keyrig serve parks the rig at start (serve_stage::park): a rig whose neck has its safe pose
+    // at 25 units — the first write is 2500 counts, on the first tick, and nothing more until a
+    // play, which homes from there.
+    kr::rig::rig_model rig = m_rig;
+    rig.outputs[0].target.safe = 25;
+    auto device = kr::player::simulate_device(rig, "bench", m_clock);
+    kr::player::triggers inputs;
+    inputs.accept_commands();
+    kr::player::serve_stage stage{100};
+    const kr::show::show_model& up = m_session->library().shows.at("up");
+    stage.park(std::make_unique<kr::player::player>(up, rig, std::vector<kr::player::output_sink*>{device.sink.get()},
+                                                    inputs, kr::player::player_options{}, 100));
+    kr::player::tick_loop loop(m_clock, stage, 100);
+    std::atomic<bool> stop{false};
+    std::vector<player_state> seen;
+    std::size_t writes_before_play = 0;
+    loop.set_after_tick([&](std::int64_t k, micros) {
+        seen.push_back(stage.state());
+        if (k == 199) {
+            writes_before_play = device.bus->writes().size();
+        }
+        if (k == 100) {
+            inputs.command(kr::player::trigger_role::start); // a start line: not for a parked rig
+        }
+        if (k == 200) {
+            kr::player::player_options po;
+            (void)stage.offer(std::make_unique<kr::player::player>(
+                                  up, rig, std::vector<kr::player::output_sink*>{device.sink.get()}, inputs, po, 100),
+                              std::nullopt);
+        }
+        stop = k >= 260;
+    });
+    loop.run(stop, 0, {});
+    const auto& w = device.bus->writes();
+    ASSERT_FALSE(w.empty());
+    EXPECT_EQ(w[0].values[0], 2500) << "the safe pose";
+    EXPECT_EQ(writes_before_play, 1U) << "the park's one write, then nothing until the play";
+    for (std::size_t k = 0; k < 200; ++k) {
+        ASSERT_EQ(seen[k], player_state::idle) << "tick " << k << ": a parked rig never starts a play";
+    }
+    EXPECT_EQ(seen[230], player_state::homing) << "the play homes from 25 toward the show's 0";
+    ASSERT_GT(w.size(), 2U);
+    EXPECT_EQ(w[1].values[0], 2496) << "from the safe pose, at 400 units/s² (0.04 units the first tick)";
 }
 
 TEST_F(ServeSession, TheNextShowHomesFromWhereTheLastOneLeftTheAxis) {
