@@ -220,6 +220,7 @@ int serve(serve_options o) {
     if (!o.follow.empty()) {
         mo.topics.push_back("keyrig/group/" + o.follow + "/position");
     }
+    mo.topics.push_back(base + "/look_at");
     std::atomic<bool> announce_due{false};
     mo.on_connect = [&] {
         announce_due = true; // Home Assistant's configs, from the command thread
@@ -329,6 +330,7 @@ int serve(serve_options o) {
         if (first_frame_at > 0) {
             j["first_frame_at"] = first_frame_at;
         }
+        j["look_at_points"] = session.look_at_points();
         const player::mqtt_counters c = link->counters();
         j["broker"] = {{"connected", link->connected()}, {"connects", c.connects}, {"disconnects", c.disconnects}};
         std::lock_guard lock(status_mutex);

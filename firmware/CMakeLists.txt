@@ -30,10 +30,12 @@ add_library(kr_board_linux STATIC
     boards/linux/serve_stage.cpp
     boards/linux/serve_session.cpp
     boards/linux/ha_discovery.cpp
+    boards/linux/look_at.cpp
 )
 add_library(kr::board_linux ALIAS kr_board_linux)
 kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)
-target_link_libraries(kr_board_linux PUBLIC kr::player kr::hal_modbus kr::hal_sim kr::hal_posix)
+find_package(glm REQUIRED) # look_at's geometry (GLM, as the design names it)
+target_link_libraries(kr_board_linux PUBLIC kr::player kr::hal_modbus kr::hal_sim kr::hal_posix PRIVATE glm::glm)
 if(KEYRIG_MODBUS)
     target_link_libraries(kr_board_linux PUBLIC kr::hal_libmodbus)
     target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_MODBUS=1)

@@ -103,6 +103,17 @@ void player::tick(std::int64_t k, core::micros now) noexcept {
                     core.request_stop(); // the timecode stopped: so does the show (its stop ramp)
                 }
             }
+            if (m_aims && m_aims->take()) {
+                using U = core::unit_t<std::decay_t<decltype(core.axis(0).target)>>;
+                for (const live_aims::aim& a : m_aims->front().aims) {
+                    if (a.aimed) {
+                        core.aim(a.output,
+                                 core::quat<U>{core::from_double<U>(a.w), core::from_double<U>(a.x),
+                                               core::from_double<U>(a.y), core::from_double<U>(a.z)},
+                                 a.until);
+                    }
+                }
+            }
             core.tick(k, now);
             if (m_card != nullptr) {
                 const bool playing = core.state() == player_state::playing;

@@ -6,6 +6,7 @@
 // docs/player.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@
 #include "kr/firmware/player/triggers.hpp"
 #include "kr/formats/rig/rig_model.hpp"
 #include "kr/formats/show/show_model.hpp"
+#include "kr/hal/newest_frame_mailbox.hpp"
 
 namespace kr::player {
 
@@ -49,6 +51,21 @@ struct device_status {
     bool lost = false;        ///< no frame written for longer than its tolerance
     std::uint32_t losses = 0; ///< times it was lost
 };
+
+/// Aims for a rig's live pan-tilt outputs (keyrig serve's look_at), handed to the tick through
+/// a mailbox (the newest wins): for each output that `aimed`, the head's orientation in the
+/// rig's axes, until `until` on the player's clock.
+struct live_aims {
+    static constexpr std::size_t capacity = 8;
+    struct aim {
+        bool aimed = false;
+        std::size_t output = 0; ///< index of the rig output
+        double w = 1, x = 0, y = 0, z = 0;
+        core::micros until = 0;
+    };
+    std::array<aim, capacity> aims{};
+};
+using live_aim_box = hal::newest_frame_mailbox<live_aims>;
 
 template <typename T>
 struct player_engine;
@@ -92,6 +109,8 @@ public:
     void follow_clock(outside_clock& clock);
     /// As above, the player owning the clock (keyrig serve's follower of a group: a clock per play).
     void follow_clock(std::unique_ptr<outside_clock> clock);
+    /// Takes the aims of its live pan-tilts from `box` every playing tick (player_core::aim).
+    void take_aims_from(std::shared_ptr<live_aim_box> box) noexcept { m_aims = std::move(box); }
     /// The audio clock, when following audio (else null).
     [[nodiscard]] const audio_clock* audio() const noexcept { return m_audio.get(); }
 
@@ -137,6 +156,7 @@ private:
     hal::audio_output* m_card = nullptr;
     outside_clock* m_clock = nullptr;
     std::unique_ptr<outside_clock> m_owned_clock;
+    std::shared_ptr<live_aim_box> m_aims;
     std::unique_ptr<audio_clock> m_audio;
     bool m_card_playing = false;
 };

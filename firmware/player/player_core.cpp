@@ -197,6 +197,7 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
             targets_from_samples();
             hold_targets();
         }
+        apply_aims(now);
         move_axes();
         write_outputs(now, false);
         publish_all();
@@ -422,6 +423,36 @@ void player_core<T>::targets_safe(bool at_show_end) noexcept {
             // No safe pose: it stops where braking at its acceleration limit takes it.
             a.target = a.limiter.stopping_point(m_dt);
         } // at the show's end it settles on the last frame (its target now)
+    }
+}
+
+// A live pan-tilt's aim, blended with the show's targets: weight = blended ticks / the blend's
+// ticks, one tick more each tick while the aim lasts, one less after. While any of it is in,
+// the targets are held (floor = ceiling = target): where a point from outside goes next is not
+// known ahead, so the envelope brakes for the target itself.
+template <typename T>
+void player_core<T>::apply_aims(core::micros now) noexcept {
+    for (std::size_t o = 0; o < m_rig.outputs.size(); ++o) {
+        const output_entry<T>& e = m_rig.outputs[o];
+        if (!e.live || e.axis_count < 2) {
+            continue;
+        }
+        output_state<T>& s = m_memory.outputs[o];
+        const auto ticks = static_cast<std::int32_t>(e.blend * m_rate_hz / 1'000'000);
+        const std::int32_t full = ticks > 0 ? ticks : 1;
+        s.blended_ticks += now < s.aim_until ? 1 : -1;
+        s.blended_ticks = s.blended_ticks < 0 ? 0 : (s.blended_ticks > full ? full : s.blended_ticks);
+        if (s.blended_ticks == 0) {
+            continue;
+        }
+        const T weight = T(s.blended_ticks) / T(full);
+        axis_state<T>& pan = m_memory.axes[e.first_axis];
+        axis_state<T>& tilt = m_memory.axes[e.first_axis + 1];
+        const pan_tilt_degrees<T> live = pan_tilt_targets(e, s.aim, pan.limiter.position());
+        pan.target = pan.target + (live.pan - pan.target) * weight;
+        tilt.target = tilt.target + (live.tilt - tilt.target) * weight;
+        pan.floor = pan.ceiling = pan.target;
+        tilt.floor = tilt.ceiling = tilt.target;
     }
 }
 

@@ -64,6 +64,10 @@ struct output_state {
     digital_output_state<T> digital;
     T value{};          ///< what the show asks of a line or coil this tick
     bool level = false; ///< the level written last
+    // A live pan-tilt's aim (player_core::aim).
+    core::quat<core::unit_t<T>> aim{};
+    core::micros aim_until = 0;
+    std::int32_t blended_ticks = 0; ///< how far the aim is blended in: 0 (the show) … its blend in ticks
 };
 
 /// How the player watches one device's frames to notice it is lost.
@@ -128,6 +132,16 @@ public:
         m_memory.axes[i].limiter.reset(position);
         m_memory.axes[i].known = true;
     }
+    /// Live pan-tilt output `output` aims at `orientation` (the head's, in the rig's axes) until
+    /// `until` on the player's clock, while playing: blended in over the output's blend time
+    /// instead of the show's channel, through the envelope, and back to the show over the same
+    /// time after `until`. A new aim replaces the last. Not a live pan-tilt: ignored.
+    void aim(std::size_t output, core::quat<core::unit_t<T>> orientation, core::micros until) noexcept {
+        if (output < m_rig.outputs.size() && m_rig.outputs[output].live) {
+            m_memory.outputs[output].aim = orientation;
+            m_memory.outputs[output].aim_until = until;
+        }
+    }
     /// Show time from `timebase` instead of the tick index (null: the tick index at --speed).
     /// It must outlive the player; set it before the play starts.
     void set_timebase(const play_timebase* timebase) noexcept { m_timebase = timebase; }
@@ -187,6 +201,7 @@ private:
     void targets_from_samples() noexcept;
     void targets_safe(bool at_show_end) noexcept;
     void move_axes() noexcept;
+    void apply_aims(core::micros now) noexcept;
     [[nodiscard]] bool axes_settled() const noexcept;
     void begin_frames() noexcept;
     void put_level(output_sink& sink, const output_entry<T>& o, bool level) noexcept;

@@ -49,11 +49,11 @@ enum class device_fault_policy : std::uint8_t { stop_all, continue_others };
 /// One actuator axis: a register output, an RGB component, a pan or a tilt.
 template <typename T>
 struct axis_entry {
-    std::uint16_t output = 0;        ///< index of the output it belongs to
+    std::uint16_t output = 0; ///< index of the output it belongs to
     /// The envelope, in channel units before trim: the rig's limits less the trim (without
     /// limits the widest the type holds).
     core::motion_limits<T> limits{};
-    bool has_limits = false; ///< the rig gave limits: the trimmed value is clamped to them
+    bool has_limits = false;        ///< the rig gave limits: the trimmed value is clamped to them
     T trimmed_min{}, trimmed_max{}; ///< the rig's limits, bounding the value after trim
     bool has_safe = false;
     T safe{};
@@ -95,6 +95,10 @@ struct output_entry {
     /// rgb, fixed point: value^gamma at i/gamma_segments, raw Q16.16, gamma_segments + 1 entries;
     /// null when gamma is 1.
     const std::int32_t* gamma_table = nullptr;
+    /// pan_tilt: aimed from outside too (player_core::aim; keyrig serve's look_at), blended in
+    /// over `blend` instead of the show's channel and back out after the aim's end.
+    bool live = false;
+    core::micros blend = 0;
 };
 
 struct device_entry {

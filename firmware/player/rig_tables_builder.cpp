@@ -143,6 +143,8 @@ output_entry<T> make_output(const rig::output_model& o, range_check& check) {
     case rig::output_kind::rgb: e.type = output_type::rgb; break;
     case rig::output_kind::pan_tilt: e.type = output_type::pan_tilt; break;
     }
+    e.live = o.kind == rig::output_kind::pan_tilt && o.live;
+    e.blend = static_cast<core::micros>(std::llround(o.blend_ms * 1000));
     switch (o.estop) {
     case rig::estop_action::hold: e.estop = estop_response::hold; break;
     case rig::estop_action::safe: e.estop = estop_response::safe; break;
@@ -202,10 +204,10 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
     for (const rig::output_model& o : rig.outputs) {
         output_entry<T> e = make_output<T>(o, check);
         e.track = static_cast<std::uint16_t>(std::find(channels.begin(), channels.end(), o.channel) - channels.begin());
-        const auto device = static_cast<std::size_t>(
-            std::find_if(rig.devices.begin(), rig.devices.end(),
-                         [&](const rig::device_model& d) { return d.name == o.device; }) -
-            rig.devices.begin());
+        const auto device =
+            static_cast<std::size_t>(std::find_if(rig.devices.begin(), rig.devices.end(),
+                                                  [&](const rig::device_model& d) { return d.name == o.device; }) -
+                                     rig.devices.begin());
         e.device = static_cast<std::uint16_t>(device);
         e.first_axis = static_cast<std::uint16_t>(s.axes.size());
         const auto output_index = static_cast<std::uint16_t>(s.outputs.size());

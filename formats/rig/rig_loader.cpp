@@ -5,11 +5,14 @@
 #include <map>
 #include <set>
 
+#include "kr/core/geometry/euler.hpp"
 #include "kr/formats/json/json_checker.hpp"
 #include "kr/hal/register_bus.hpp"
 
 namespace kr::rig {
 namespace {
+
+constexpr double deg = 3.14159265358979323846 / 180.0;
 
 using formats::number_text;
 using hal::modbus::register_count;
@@ -45,8 +48,9 @@ public:
             error("", "a rig must be a JSON object, found " + formats::type_name(root));
             return rig;
         }
-        check_fields(root, "",
-                     {"keyrig_rig", "name", "description", "rate_hz", "audio_latency_ms", "devices", "outputs", "inputs"});
+        check_fields(
+            root, "",
+            {"keyrig_rig", "name", "description", "rate_hz", "audio_latency_ms", "devices", "outputs", "inputs"});
         if (!root.contains("keyrig_rig")) {
             error("", "missing \"keyrig_rig\": the rig format version, 1");
         } else if (!root["keyrig_rig"].is_number_integer() || root["keyrig_rig"].get<long long>() != 1) {
@@ -393,8 +397,9 @@ private:
         }
         if (d_lo < f_lo - 0.5 || d_hi >= f_hi + 0.5) {
             error(ptr + "/map", "the limits " + number_text(lo) + " … " + number_text(hi) + " map to " +
-                                    number_text(d_lo) + " … " + number_text(d_hi) + ", beyond what the register format holds (" +
-                                    number_text(f_lo) + " … " + number_text(f_hi) + ")");
+                                    number_text(d_lo) + " … " + number_text(d_hi) +
+                                    ", beyond what the register format holds (" + number_text(f_lo) + " … " +
+                                    number_text(f_hi) + ")");
         }
     }
 
@@ -553,6 +558,73 @@ private:
         parse_actuator(j, ptr, o.valve, true);
     }
 
+    // A live pan-tilt (docs/rig-format.md, "Live outputs"): where the head is in the room, and
+    // how a point from outside takes over from the show and gives it back.
+    void parse_live(const json& j, const std::string& ptr, output_model& o) {
+        if (j.contains("live")) {
+            if (!j["live"].is_boolean()) {
+                error(ptr + "/live", "\"live\" must be true or false");
+            } else {
+                o.live = j["live"].get<bool>();
+            }
+        }
+        if (!o.live) {
+            for (const char* m : {"mount", "blend_ms", "ttl_ms"}) {
+                if (j.contains(m)) {
+                    error(ptr + "/" + m, std::string("\"") + m + "\" is for a live output (\"live\": true)");
+                }
+            }
+            return;
+        }
+        if (j.contains("blend_ms")) {
+            o.blend_ms = number(j["blend_ms"], ptr + "/blend_ms", "\"blend_ms\"", 0, 60000).value_or(o.blend_ms);
+        }
+        if (j.contains("ttl_ms")) {
+            o.ttl_ms = number(j["ttl_ms"], ptr + "/ttl_ms", "\"ttl_ms\"", 10, 3.6e6).value_or(o.ttl_ms);
+        }
+        if (!j.contains("mount")) {
+            return; // at the room's origin, its axes the room's
+        }
+        const std::string mp = ptr + "/mount";
+        const json& m = j["mount"];
+        if (!m.is_object()) {
+            error(mp, "\"mount\" must be an object like {\"position\": [x, y, z], \"euler\": {\"order\": \"ZYX\", "
+                      "\"deg\": [90, 0, 0]}}");
+            return;
+        }
+        check_fields(m, mp, {"position", "euler"});
+        if (m.contains("position")) {
+            if (auto p = numbers<3>(m["position"], mp + "/position", "\"position\" [x, y, z] in metres", -1e4, 1e4)) {
+                o.mount_position = *p;
+            }
+        }
+        if (m.contains("euler")) {
+            const std::string ep = mp + "/euler";
+            const json& e = m["euler"];
+            if (!e.is_object()) {
+                error(ep, "\"euler\" must be an object like {\"order\": \"ZYX\", \"deg\": [90, 0, 0]}");
+                return;
+            }
+            check_fields(e, ep, {"order", "deg"});
+            core::euler_order order{};
+            if (!e.contains("order") || !e["order"].is_string() ||
+                !core::parse_euler_order(e["order"].get<std::string>().c_str(), order)) {
+                error(ep + (e.contains("order") ? "/order" : ""), "\"order\" must be an Euler order such as \"ZYX\" "
+                                                                  "(XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ)");
+                return;
+            }
+            if (!e.contains("deg")) {
+                error(ep, "missing \"deg\": [a, b, c], the three angles in degrees");
+                return;
+            }
+            if (auto a = numbers<3>(e["deg"], ep + "/deg", "Euler angles", -360, 360)) {
+                const core::quat<double> q =
+                    core::from_euler(order, core::vec3<double>{(*a)[0] * deg, (*a)[1] * deg, (*a)[2] * deg});
+                o.mount_rotation = {q.w, q.x, q.y, q.z};
+            }
+        }
+    }
+
     output_model parse_output(const json& j, const std::string& ptr, const rig_model& rig,
                               const std::map<std::string, std::size_t>& device_index) {
         output_model o;
@@ -586,7 +658,8 @@ private:
         const bool modbus_ok = !dev || is_modbus(dev->type) || dev->type == device_type::sim;
         if (j.contains("pan") || j.contains("tilt")) {
             o.kind = output_kind::pan_tilt;
-            fields({"pan", "tilt", "axes", "estop"});
+            fields({"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
+            parse_live(j, ptr, o);
             for (const char* axis : {"pan", "tilt"}) {
                 const std::string ap = ptr + "/" + axis;
                 if (!j.contains(axis) || !j[axis].is_object()) {

@@ -130,6 +130,13 @@ struct output_model {
     bool safe_level = false;                 ///< coil/line: the level of the safe pose
     actuator_model valve;                    ///< coil/line: the actuator keyrig sim models
     estop_action estop = estop_action::safe; ///< default: safe if a safe pose is given, else hold
+    /// pan_tilt: aimed at points from outside (keyrig serve's look_at), blended in over
+    /// blend_ms instead of the show's channel and back to it blend_ms after a point's ttl_ms.
+    bool live = false;
+    std::array<double, 3> mount_position{};           ///< live: the head's pivot in the room, metres
+    std::array<double, 4> mount_rotation{1, 0, 0, 0}; ///< live: w, x, y, z — the rig's axes in the room's
+    double blend_ms = 300;
+    double ttl_ms = 2000;
 };
 
 /// An input line that drives the show: where it is and how it reads.

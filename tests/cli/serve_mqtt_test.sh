@@ -192,6 +192,21 @@ cmd '{"cmd": "stop"}'
 wait_for keyrig/head/status '"state":"idle".*"show":"farewell"' >/dev/null
 echo "ok: a group's play, a stop"
 
+# Look-at: the bench rig's neck is live. A point that is not one is answered; points during a
+# play are taken (the status counts them; board.LookAtServe measures the aim itself).
+mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/head/look_at -m '{"x": 1, "y": 3}'
+wait_error '"pointer":"/z"'
+cmd '{"cmd": "play", "show": "greeting", "loop": 0}'
+wait_for keyrig/head/status '"state":"playing".*"show":"greeting"' >/dev/null
+for _ in 1 2 3; do
+    mosquitto_pub -h 127.0.0.1 -p "$port" -q 1 -t keyrig/head/look_at -m '{"x": -1.5, "y": 2.6, "z": 1.0}'
+    sleep 0.2
+done
+wait_for keyrig/head/status '"look_at_points":3' >/dev/null
+cmd '{"cmd": "stop"}'
+wait_for keyrig/head/status '"state":"idle"' >/dev/null
+echo "ok: look_at points taken, a bad one answered"
+
 # kill -9: no goodbye, the broker publishes the last will.
 kill -9 "$serve_pid"
 wait "$serve_pid" 2>/dev/null || true

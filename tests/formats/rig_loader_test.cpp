@@ -2,6 +2,8 @@
 // enforced with a positioned message — alone, and against a show.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
 
@@ -278,3 +280,49 @@ TEST(RigFiles, AudioLatencyIsMillisecondsWithinTwoSeconds) {
                        "must be a number");
 }
 } // namespace
+
+namespace {
+const std::string head_board = R"([{"name": "head", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1502}])";
+std::string live_neck(const std::string& more) {
+    return R"([{"channel": "neck", "device": "head", "axes": {"pan": "Z", "tilt": "Y"}, )" + more +
+           R"("pan": {"register": 100, "map": {"in": [-90, 90], "out": [500, 2500]}},
+              "tilt": {"register": 101, "map": {"in": [-45, 45], "out": [1000, 2000]}}}])";
+}
+} // namespace
+
+TEST(RigFiles, ALivePanTiltHasItsMountBlendAndTimeToLive) {
+    const auto r = load_rig_text(rig_with(head_board, live_neck(R"("live": true, "blend_ms": 250, "ttl_ms": 900,
+        "mount": {"position": [1, 2, 1.5], "euler": {"order": "ZYX", "deg": [90, 0, 0]}}, )")),
+                                 "r.json");
+    ASSERT_TRUE(r.rig) << r.problems[0].to_string();
+    const auto& o = r.rig->outputs[0];
+    EXPECT_TRUE(o.live);
+    EXPECT_DOUBLE_EQ(o.blend_ms, 250);
+    EXPECT_DOUBLE_EQ(o.ttl_ms, 900);
+    EXPECT_DOUBLE_EQ(o.mount_position[1], 2);
+    // A quarter turn about Z: (cos 45°, 0, 0, sin 45°).
+    EXPECT_NEAR(o.mount_rotation[0], std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(o.mount_rotation[3], std::sqrt(0.5), 1e-12);
+    const auto defaults = load_rig_text(rig_with(head_board, live_neck(R"("live": true, )")), "r.json");
+    ASSERT_TRUE(defaults.rig);
+    EXPECT_DOUBLE_EQ(defaults.rig->outputs[0].blend_ms, 300);
+    EXPECT_DOUBLE_EQ(defaults.rig->outputs[0].ttl_ms, 2000);
+    EXPECT_DOUBLE_EQ(defaults.rig->outputs[0].mount_rotation[0], 1);
+}
+
+TEST(RigFiles, LiveMembersAreChecked) {
+    expect_rig_problem(rig_with(head_board, live_neck(R"("live": "yes", )")), "/outputs/0/live", "true or false");
+    expect_rig_problem(rig_with(head_board, live_neck(R"("mount": {"position": [0, 0, 1]}, )")), "/outputs/0/mount",
+                       "for a live output");
+    expect_rig_problem(rig_with(head_board, live_neck(R"("live": true, "ttl_ms": 5, )")), "/outputs/0/ttl_ms",
+                       "ttl_ms");
+    expect_rig_problem(rig_with(head_board, live_neck(R"("live": true, "mount": {"euler": {"order": "ZZX",
+        "deg": [0, 0, 0]}}, )")),
+                       "/outputs/0/mount/euler/order", "Euler order");
+    expect_rig_problem(rig_with(head_board, live_neck(R"("live": true, "mount": {"position": [0, 0]}, )")),
+                       "/outputs/0/mount/position", "[x, y, z]");
+    expect_rig_problem(rig_with(head_board, live_neck(R"("live": true, "mount": {"place": [0, 0, 0]}, )")),
+                       "/outputs/0/mount/place", "");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "live": true}])"),
+                       "/outputs/0/live", "");
+}

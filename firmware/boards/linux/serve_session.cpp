@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "kr/firmware/boards/linux/look_at.hpp"
+
 namespace kr::player {
 
 serve_session::serve_session(const rig::rig_model& rig, rig::show_library library, std::vector<output_sink*> sinks,
@@ -14,6 +16,7 @@ serve_session::serve_session(const rig::rig_model& rig, rig::show_library librar
     if (!m_options.follow.empty()) {
         m_follow_topic = "keyrig/group/" + m_options.follow + "/position";
     }
+    m_look_at_topic = "keyrig/" + m_options.name + "/look_at";
 }
 
 std::vector<std::string> serve_session::ha_topics() const {
@@ -24,7 +27,80 @@ std::vector<std::string> serve_session::ha_topics() const {
     if (!m_follow_topic.empty()) {
         topics.push_back(m_follow_topic);
     }
+    topics.push_back(m_look_at_topic);
     return topics;
+}
+
+// {"x": 1.2, "y": 0.4, "z": 1.6, "frame": "room", "ttl_ms": 2000}: every live pan-tilt of the
+// rig aims there until the time to live is over (its own ttl_ms unless the point gives one).
+void serve_session::look_at(const std::string& topic, const std::string& payload) {
+    const nlohmann::json j = nlohmann::json::parse(payload, nullptr, false);
+    if (j.is_discarded()) {
+        refuse(topic, payload, "", "not JSON");
+        return;
+    }
+    if (!j.is_object()) {
+        refuse(topic, payload, "", "a point is an object like {\"x\": 1.2, \"y\": 0.4, \"z\": 1.6}");
+        return;
+    }
+    for (const auto& [key, value] : j.items()) {
+        if (key != "x" && key != "y" && key != "z" && key != "frame" && key != "ttl_ms") {
+            refuse(topic, payload, "/" + key,
+                   "unknown member \"" + key + "\" (a point takes x, y, z, frame and ttl_ms)");
+            return;
+        }
+    }
+    core::vec3<double> p{};
+    for (auto [name, out] : {std::pair{"x", &p.x}, std::pair{"y", &p.y}, std::pair{"z", &p.z}}) {
+        if (!j.contains(name) || !j[name].is_number() || !std::isfinite(j[name].get<double>()) ||
+            std::abs(j[name].get<double>()) > 1e4) {
+            refuse(topic, payload, std::string("/") + name,
+                   std::string("\"") + name + "\" must be a number of metres, -10000 … 10000");
+            return;
+        }
+        *out = j[name].get<double>();
+    }
+    point_frame frame = point_frame::room;
+    if (j.contains("frame")) {
+        if (j["frame"] == "mount") {
+            frame = point_frame::mount;
+        } else if (j["frame"] != "room") {
+            refuse(topic, payload, "/frame",
+                   "\"frame\" must be \"room\" (the default) or \"mount\" (the head's own axes)");
+            return;
+        }
+    }
+    std::optional<double> ttl_ms;
+    if (j.contains("ttl_ms")) {
+        if (!j["ttl_ms"].is_number() || !(j["ttl_ms"].get<double>() >= 10 && j["ttl_ms"].get<double>() <= 3.6e6)) {
+            refuse(topic, payload, "/ttl_ms", "\"ttl_ms\" must be a number of milliseconds, 10 … 3600000");
+            return;
+        }
+        ttl_ms = j["ttl_ms"].get<double>();
+    }
+    live_aims aims;
+    std::size_t n = 0;
+    const core::micros now = m_io.loop_clock_us();
+    for (std::size_t i = 0; i < m_rig.outputs.size() && n < live_aims::capacity; ++i) {
+        const rig::output_model& o = m_rig.outputs[i];
+        if (o.kind != rig::output_kind::pan_tilt || !o.live) {
+            continue;
+        }
+        const auto q = look_at_orientation(o, p, frame);
+        if (!q) {
+            refuse(topic, payload, "", "the point is at the pivot of " + o.channel + ": no direction to look in");
+            return;
+        }
+        const double ttl_us = ttl_ms.value_or(o.ttl_ms) * 1000;
+        aims.aims[n++] = {true, i, q->w, q->x, q->y, q->z, now + static_cast<core::micros>(std::llround(ttl_us))};
+    }
+    if (n == 0) {
+        refuse(topic, payload, "", "the rig has no live pan-tilt output (\"live\": true) to aim");
+        return;
+    }
+    m_aims->back() = aims;
+    m_aims->publish();
+    ++m_look_at_points;
 }
 
 void serve_session::publish_position(const play_position& p) {
@@ -100,6 +176,10 @@ bool serve_session::busy() const noexcept {
 void serve_session::handle(const std::string& topic, const std::string& payload) {
     if (!m_follow_topic.empty() && topic == m_follow_topic) {
         take_position(payload);
+        return;
+    }
+    if (topic == m_look_at_topic) {
+        look_at(topic, payload);
         return;
     }
     if (!m_options.ha_prefix.empty() && topic == ha_status_topic(m_ha)) {
@@ -224,6 +304,7 @@ void serve_session::poll() {
     po.fixed_point = m_options.fixed_point;
     po.speed = 1 + m_options.drift_ppm * 1e-6;
     auto next = std::make_unique<player>(*show, m_rig, m_sinks, m_inputs, po, m_options.rate_hz);
+    next->take_aims_from(m_aims);
     if (!m_follow_topic.empty()) {
         group_follow_options fo;
         fo.tick_rate_hz = m_options.rate_hz;

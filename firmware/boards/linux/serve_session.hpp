@@ -15,6 +15,9 @@
 // publishes where its play is on keyrig/NAME/position ten times a second, a sync master also on
 // keyrig/group/G/position for each of its groups, and a player that follows group G slaves each
 // of its plays' show time to the master's positions (group_follower.hpp).
+//
+// A point on keyrig/NAME/look_at aims the rig's live pan-tilts at it (look_at.hpp), for the
+// point's time to live, through the player's envelope (player_core::aim).
 #pragma once
 
 #include <deque>
@@ -76,13 +79,15 @@ public:
     /// and when Home Assistant says it is online). Nothing without discovery.
     void announce();
     /// The topics to subscribe to, besides the commands: Home Assistant's (none without
-    /// discovery) and the followed group's positions.
+    /// discovery), the followed group's positions, and look_at.
     [[nodiscard]] std::vector<std::string> ha_topics() const;
     /// Publishes `p` (keyrig/NAME/position; a sync master also keyrig/group/G/position), its
     /// tick moved onto CLOCK_REALTIME. Nothing when `p` is of a play the session has not seen
     /// taken yet (a hand-over in between: its show's name is not known here yet).
     void publish_position(const play_position& p);
-    /// Positions taken in from the followed group, and those refused (malformed).
+    /// Points taken on keyrig/NAME/look_at (each aimed the rig's live pan-tilts).
+    [[nodiscard]] std::uint64_t look_at_points() const noexcept { return m_look_at_points; }
+    /// Positions taken in from the followed group.
     [[nodiscard]] std::uint64_t positions_in() const noexcept { return m_positions_in; }
     /// Offers the next queued play when the stage has room, and lets go of retired players.
     /// Call often (after every message, and a few times a second).
@@ -98,6 +103,7 @@ private:
                 const std::string& message);
     [[nodiscard]] bool busy() const noexcept;
     void take_position(const std::string& payload);
+    void look_at(const std::string& topic, const std::string& payload);
 
     const rig::rig_model& m_rig;
     rig::show_library m_library;
@@ -116,6 +122,9 @@ private:
     std::string m_follow_topic; ///< keyrig/group/G/position of --follow G ("" without)
     std::shared_ptr<group_positions> m_positions = std::make_shared<group_positions>();
     std::uint64_t m_positions_in = 0;
+    std::string m_look_at_topic; ///< keyrig/NAME/look_at
+    std::uint64_t m_look_at_points = 0;
+    std::shared_ptr<live_aim_box> m_aims = std::make_shared<live_aim_box>();
 };
 
 } // namespace kr::player

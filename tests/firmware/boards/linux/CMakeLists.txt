@@ -9,6 +9,12 @@ add_executable(serve_session_test serve_session_test.cpp)
 target_link_libraries(serve_session_test PRIVATE kr::board_linux GTest::gtest_main)
 kr_target_flags(serve_session_test)
 gtest_discover_tests(serve_session_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
+# look_at: the geometry checked against Eigen (which the code does not use), the aim in a play.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_executable(look_at_test look_at_test.cpp)
+target_link_libraries(look_at_test PRIVATE kr::board_linux Eigen3::Eigen GTest::gtest_main)
+kr_target_flags(look_at_test)
+gtest_discover_tests(look_at_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
 
 if(KEYRIG_MQTT)
     add_executable(mqtt_link_test mqtt_link_test.cpp)
