@@ -208,19 +208,7 @@ int serve(serve_options o) {
     std::string last_status; // republished at every connect (a broker that restarted forgot it)
     std::unique_ptr<player::mqtt_link> link;
     mo.availability_topic = base + "/availability";
-    mo.topics = {base + "/cmd"};
-    for (const std::string& g : o.groups) {
-        mo.topics.push_back("keyrig/group/" + g + "/cmd");
-    }
-    if (!so.ha_prefix.empty()) {
-        const player::ha_player ha{so.ha_prefix, o.name, ""};
-        mo.topics.push_back(player::ha_select_topic(ha));
-        mo.topics.push_back(player::ha_status_topic(ha));
-    }
-    if (!o.follow.empty()) {
-        mo.topics.push_back("keyrig/group/" + o.follow + "/position");
-    }
-    mo.topics.push_back(base + "/look_at");
+    mo.topics = player::serve_subscriptions(so);
     std::atomic<bool> announce_due{false};
     mo.on_connect = [&] {
         announce_due = true; // Home Assistant's configs, from the command thread

@@ -1,5 +1,7 @@
 #include "kr/hal/alsa/alsa_capture.hpp"
 
+#include "alsa_pcm_setup.hpp"
+
 #include <alsa/asoundlib.h>
 
 #include <algorithm>
@@ -19,41 +21,25 @@ struct alsa_capture::pcm {
     }
 };
 
-namespace {
-void quiet(const char*, int, const char*, int, const char*, ...) {}
-} // namespace
-
 std::variant<std::unique_ptr<alsa_capture>, std::string> alsa_capture::open(const capture_options& options,
                                                                             block_handler handler) {
-    snd_lib_error_set_handler(quiet);
+    quiet_alsa();
     auto p = std::make_unique<pcm>();
     int rc = snd_pcm_open(&p->handle, options.device.c_str(), SND_PCM_STREAM_CAPTURE, 0);
     if (rc < 0) {
         p->handle = nullptr;
         return "cannot open the ALSA capture device \"" + options.device + "\": " + snd_strerror(rc);
     }
-    snd_pcm_hw_params_t* hw = nullptr;
-    snd_pcm_hw_params_alloca(&hw);
-    unsigned buffer_us = static_cast<unsigned>(options.buffer_us), period_us = static_cast<unsigned>(options.period_us);
-    if ((rc = snd_pcm_hw_params_any(p->handle, hw)) < 0 ||
-        (rc = snd_pcm_hw_params_set_access(p->handle, hw, SND_PCM_ACCESS_RW_INTERLEAVED)) < 0 ||
-        (rc = snd_pcm_hw_params_set_format(p->handle, hw, SND_PCM_FORMAT_S16_LE)) < 0 ||
-        (rc = snd_pcm_hw_params_set_channels(p->handle, hw, 1)) < 0 ||
-        (rc = snd_pcm_hw_params_set_rate(p->handle, hw, options.sample_rate, 0)) < 0 ||
-        (rc = snd_pcm_hw_params_set_buffer_time_near(p->handle, hw, &buffer_us, nullptr)) < 0 ||
-        (rc = snd_pcm_hw_params_set_period_time_near(p->handle, hw, &period_us, nullptr)) < 0 ||
-        (rc = snd_pcm_hw_params(p->handle, hw)) < 0) {
+    snd_pcm_uframes_t buffer = 0;
+    if ((rc = configure_pcm(p->handle,
+                            {1, options.sample_rate, static_cast<unsigned>(options.buffer_us),
+                             static_cast<unsigned>(options.period_us)},
+                            buffer, p->period)) < 0) {
         return "the ALSA capture device \"" + options.device + "\" cannot record one channel of 16-bit samples at " +
                std::to_string(options.sample_rate) + " Hz: " + snd_strerror(rc);
     }
-    snd_pcm_hw_params_get_period_size(hw, &p->period, nullptr);
     p->rate = options.sample_rate;
-    snd_pcm_sw_params_t* sw = nullptr;
-    snd_pcm_sw_params_alloca(&sw);
-    if ((rc = snd_pcm_sw_params_current(p->handle, sw)) < 0 ||
-        (rc = snd_pcm_sw_params_set_tstamp_mode(p->handle, sw, SND_PCM_TSTAMP_ENABLE)) < 0 ||
-        (rc = snd_pcm_sw_params_set_tstamp_type(p->handle, sw, SND_PCM_TSTAMP_TYPE_MONOTONIC)) < 0 ||
-        (rc = snd_pcm_sw_params(p->handle, sw)) < 0) {
+    if ((rc = configure_timestamps(p->handle, 0, 0)) < 0) {
         return "the ALSA capture device \"" + options.device + "\" refused timestamps: " + snd_strerror(rc);
     }
     std::string description = options.device + ": " + std::to_string(options.sample_rate) + " Hz, period " +

@@ -1,5 +1,7 @@
 #include "kr/hal/alsa/alsa_output.hpp"
 
+#include "alsa_pcm_setup.hpp"
+
 #include <alsa/asoundlib.h>
 
 #include <algorithm>
@@ -24,48 +26,27 @@ namespace {
 
 std::string alsa_error(const char* what, int rc) { return std::string(what) + ": " + snd_strerror(rc); }
 
-// libasound prints its own complaints to stderr (a missing card: eight lines of config
-// evaluation); keyrig says what went wrong itself, once.
-void quiet(const char*, int, const char*, int, const char*, ...) {}
-
 } // namespace
 
 std::variant<std::unique_ptr<alsa_output>, std::string> alsa_output::open(const alsa_options& options,
                                                                           audio_stream& stream) {
-    snd_lib_error_set_handler(quiet);
+    quiet_alsa();
     auto p = std::make_unique<pcm>();
     int rc = snd_pcm_open(&p->handle, options.device.c_str(), SND_PCM_STREAM_PLAYBACK, 0);
     if (rc < 0) {
         p->handle = nullptr;
         return "cannot open the ALSA device \"" + options.device + "\": " + snd_strerror(rc);
     }
-    snd_pcm_hw_params_t* hw = nullptr;
-    snd_pcm_hw_params_alloca(&hw);
-    unsigned rate = stream.sample_rate();
-    unsigned buffer_us = static_cast<unsigned>(options.buffer_us), period_us = static_cast<unsigned>(options.period_us);
-    if ((rc = snd_pcm_hw_params_any(p->handle, hw)) < 0 ||
-        (rc = snd_pcm_hw_params_set_access(p->handle, hw, SND_PCM_ACCESS_RW_INTERLEAVED)) < 0 ||
-        (rc = snd_pcm_hw_params_set_format(p->handle, hw, SND_PCM_FORMAT_S16_LE)) < 0 ||
-        (rc = snd_pcm_hw_params_set_channels(p->handle, hw, stream.channels())) < 0 ||
-        (rc = snd_pcm_hw_params_set_rate(p->handle, hw, rate, 0)) < 0 ||
-        (rc = snd_pcm_hw_params_set_buffer_time_near(p->handle, hw, &buffer_us, nullptr)) < 0 ||
-        (rc = snd_pcm_hw_params_set_period_time_near(p->handle, hw, &period_us, nullptr)) < 0 ||
-        (rc = snd_pcm_hw_params(p->handle, hw)) < 0) {
+    const unsigned rate = stream.sample_rate();
+    if ((rc = configure_pcm(p->handle,
+                            {stream.channels(), rate, static_cast<unsigned>(options.buffer_us),
+                             static_cast<unsigned>(options.period_us)},
+                            p->buffer, p->period)) < 0) {
         return "the ALSA device \"" + options.device + "\" cannot play " + std::to_string(stream.channels()) +
                " channel(s) of 16-bit samples at " + std::to_string(rate) + " Hz: " + snd_strerror(rc);
     }
-    snd_pcm_hw_params_get_buffer_size(hw, &p->buffer);
-    snd_pcm_hw_params_get_period_size(hw, &p->period, nullptr);
-    snd_pcm_sw_params_t* sw = nullptr;
-    snd_pcm_sw_params_alloca(&sw);
-    // Timestamps from the driver, on CLOCK_MONOTONIC (the player's clock); start when the
-    // queue is full, so the first frame plays a known queue after the first write.
-    if ((rc = snd_pcm_sw_params_current(p->handle, sw)) < 0 ||
-        (rc = snd_pcm_sw_params_set_tstamp_mode(p->handle, sw, SND_PCM_TSTAMP_ENABLE)) < 0 ||
-        (rc = snd_pcm_sw_params_set_tstamp_type(p->handle, sw, SND_PCM_TSTAMP_TYPE_MONOTONIC)) < 0 ||
-        (rc = snd_pcm_sw_params_set_start_threshold(p->handle, sw, p->buffer)) < 0 ||
-        (rc = snd_pcm_sw_params_set_avail_min(p->handle, sw, p->period)) < 0 ||
-        (rc = snd_pcm_sw_params(p->handle, sw)) < 0) {
+    // Start when the queue is full, so the first frame plays a known queue after the first write.
+    if ((rc = configure_timestamps(p->handle, p->buffer, p->period)) < 0) {
         return alsa_error(("the ALSA device \"" + options.device + "\" refused its software parameters").c_str(), rc);
     }
     snd_pcm_info_t* info = nullptr;

@@ -19,15 +19,21 @@ serve_session::serve_session(const rig::rig_model& rig, rig::show_library librar
     m_look_at_topic = "keyrig/" + m_options.name + "/look_at";
 }
 
-std::vector<std::string> serve_session::ha_topics() const {
-    std::vector<std::string> topics;
-    if (!m_options.ha_prefix.empty()) {
-        topics = {ha_select_topic(m_ha), ha_status_topic(m_ha)};
+std::vector<std::string> serve_subscriptions(const serve_session_options& options) {
+    const std::string base = "keyrig/" + options.name;
+    std::vector<std::string> topics = {base + "/cmd"};
+    for (const std::string& g : options.groups) {
+        topics.push_back("keyrig/group/" + g + "/cmd");
     }
-    if (!m_follow_topic.empty()) {
-        topics.push_back(m_follow_topic);
+    if (!options.ha_prefix.empty()) {
+        const ha_player ha{options.ha_prefix, options.name, ""};
+        topics.push_back(ha_select_topic(ha));
+        topics.push_back(ha_status_topic(ha));
     }
-    topics.push_back(m_look_at_topic);
+    if (!options.follow.empty()) {
+        topics.push_back("keyrig/group/" + options.follow + "/position");
+    }
+    topics.push_back(base + "/look_at");
     return topics;
 }
 

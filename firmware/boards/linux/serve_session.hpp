@@ -60,6 +60,11 @@ struct play_position {
     double show_time_s = 0;
 };
 
+/// Every topic a session with `options` takes messages from (subscribed at every connect): its
+/// commands and its groups', Home Assistant's select and status (with discovery), the followed
+/// group's positions, look_at.
+[[nodiscard]] std::vector<std::string> serve_subscriptions(const serve_session_options& options);
+
 /// What the session needs from outside: where answers go, the clocks, and how to reload.
 struct serve_session_io {
     std::function<void(const std::string& topic, const std::string& payload, bool retain)> publish;
@@ -78,9 +83,6 @@ public:
     /// Home Assistant's discovery configs and the selected show, retained (after every connect,
     /// and when Home Assistant says it is online). Nothing without discovery.
     void announce();
-    /// The topics to subscribe to, besides the commands: Home Assistant's (none without
-    /// discovery), the followed group's positions, and look_at.
-    [[nodiscard]] std::vector<std::string> ha_topics() const;
     /// Publishes `p` (keyrig/NAME/position; a sync master also keyrig/group/G/position), its
     /// tick moved onto CLOCK_REALTIME. Nothing when `p` is of a play the session has not seen
     /// taken yet (a hand-over in between: its show's name is not known here yet).

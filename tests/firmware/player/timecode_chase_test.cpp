@@ -4,7 +4,6 @@
 // The capture is simulated (48 kHz exactly, read in 10 ms blocks, 10 ms late); the truth is the
 // encoder's own frame starts. Error = the show time at each tick minus the timecode then.
 #include <gtest/gtest.h>
-#include <ltc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,71 +14,29 @@
 #include "kr/firmware/player/timecode_chase.hpp"
 #include "kr/formats/audio/ltc_reader.hpp"
 #include "player_fixture.hpp"
+#include "support/ltc_signal.hpp"
 
 namespace {
 
 using kr::core::micros;
 constexpr double capture_rate = 48000;
 
-struct encoded {
-    std::vector<float> samples;
-    std::vector<std::pair<double, double>> frames; ///< (first sample, timecode seconds)
-};
-
-encoded encode_ltc(double seconds, double ppm, double jump_at_s, double jump_by_s, double dropout_at_s,
-                   double dropout_s) {
-    encoded e;
-    // A source `ppm` fast: each of its frames spans fewer capture samples.
-    LTCEncoder* enc = ltc_encoder_create(capture_rate / (1 + ppm * 1e-6), 25, LTC_TV_625_50, LTC_BGF_DONT_TOUCH);
-    SMPTETimecode tc{};
-    tc.hours = 1;
-    ltc_encoder_set_timecode(enc, &tc);
-    double tc_s = 3600;
-    bool jumped = false;
-    while (static_cast<double>(e.samples.size()) < seconds * capture_rate) {
-        if (!jumped && static_cast<double>(e.samples.size()) >= jump_at_s * capture_rate) {
-            jumped = true;
-            tc_s += jump_by_s;
-            ltc_encoder_get_timecode(enc, &tc);
-            tc.secs = static_cast<unsigned char>(tc.secs + static_cast<int>(jump_by_s));
-            ltc_encoder_set_timecode(enc, &tc);
-        }
-        e.frames.emplace_back(static_cast<double>(e.samples.size()), tc_s);
-        ltc_encoder_encode_frame(enc);
-        ltcsnd_sample_t* buf = nullptr;
-        const int n = ltc_encoder_get_bufferptr(enc, &buf, 1);
-        for (int i = 0; i < n; ++i) {
-            e.samples.push_back((static_cast<float>(buf[i]) - 128.0f) / 127.0f);
-        }
-        ltc_encoder_inc_timecode(enc);
-        tc_s += 1.0 / 25;
-    }
-    ltc_encoder_free(enc);
-    const auto d0 = static_cast<std::size_t>(dropout_at_s * capture_rate);
-    const auto d1 = std::min(e.samples.size(), static_cast<std::size_t>((dropout_at_s + dropout_s) * capture_rate));
-    std::fill(e.samples.begin() + static_cast<std::ptrdiff_t>(d0), e.samples.begin() + static_cast<std::ptrdiff_t>(d1),
-              0.0f);
-    return e;
-}
-
-// The timecode at capture sample s, from the encoder's frame starts.
-double truth_at(const encoded& e, double s) {
-    const auto it =
-        std::upper_bound(e.frames.begin(), e.frames.end(), s, [](double v, const auto& f) { return v < f.first; });
-    if (it == e.frames.begin() || it == e.frames.end()) {
-        return -1;
-    }
-    const auto& a = *(it - 1);
-    const auto& b = *it;
-    if (b.second - a.second > 0.5) { // across the jump
-        return a.second + (s - a.first) / capture_rate;
-    }
-    return a.second + (b.second - a.second) * (s - a.first) / (b.first - a.first);
+kr::test::ltc_signal encode(double seconds, double ppm, double jump_at_s, int jump_by_s, double dropout_at_s,
+                            double dropout_s) {
+    kr::test::ltc_signal_options o;
+    o.sample_rate = capture_rate;
+    o.seconds = seconds;
+    o.ppm = ppm;
+    o.jump_at_s = jump_at_s;
+    o.jump_by_s = jump_by_s;
+    o.dropout_at_s = dropout_at_s;
+    o.dropout_s = dropout_s;
+    return kr::test::encode_ltc(o);
 }
 
 TEST(TimecodeChase, FollowsLtcThroughADropoutAndAJump) {
     const double seconds = 30, jump_at = 20, dropout_at = 10, dropout = 1.5;
-    const encoded e = encode_ltc(seconds, 1000, jump_at, 10, dropout_at, dropout);
+    const kr::test::ltc_signal e = encode(seconds, 1000, jump_at, 10, dropout_at, dropout);
     kr::formats::timecode_rate rate{25, false};
     kr::formats::ltc_reader reader(capture_rate, rate);
     kr::player::timecode_options o;
@@ -108,7 +65,7 @@ TEST(TimecodeChase, FollowsLtcThroughADropoutAndAJump) {
         chase.on_tick(j, now);
         stopped = stopped || chase.state() == kr::player::chase_state::stopped;
         const double t = static_cast<double>(now) / 1e6;
-        const double truth = truth_at(e, t * capture_rate);
+        const double truth = e.timecode_at(t * capture_rate);
         const bool settling = (t >= jump_at && t < jump_at + 0.5) || t < 1.0;
         if (truth > 0 && !settling && chase.state() != kr::player::chase_state::locking) {
             errors.push_back(std::abs(static_cast<double>(chase.elapsed(j)) / 1e6 - (truth - 3600)) * 1000);
@@ -131,7 +88,7 @@ TEST(TimecodeChase, FollowsLtcThroughADropoutAndAJump) {
 }
 
 TEST(TimecodeChase, StopsWhenTheTimecodeStopsBeyondTheFreewheel) {
-    const encoded e = encode_ltc(6, 0, 100, 0, 3, 10); // timecode for 3 s, then silence
+    const kr::test::ltc_signal e = encode(6, 0, 100, 0, 3, 10); // timecode for 3 s, then silence
     kr::formats::ltc_reader reader(capture_rate, {25, false});
     kr::player::timecode_options o;
     o.tc_start_s = 3600;

@@ -9,8 +9,6 @@
 //   ltc_chase_run SECONDS
 //   ltc_chase_run generate SECONDS    only plays that timecode (then stops): for keyrig play
 //                                     --clock ltc on the capture side (run.sh ltc-play)
-#include <ltc.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,73 +21,41 @@
 #include "kr/firmware/boards/linux/ltc_input.hpp"
 #include "kr/hal/alsa/alsa_output.hpp"
 #include "kr/hal/posix/posix_clock.hpp"
+#include "support/ltc_signal.hpp"
 
 namespace {
 
 constexpr double rate = 48000;
 
+// The timecode, played: the encoded signal as the loopback's playback stream.
 struct timecode_audio final : kr::hal::audio_stream {
-    std::vector<float> samples;
-    std::vector<std::pair<double, double>> frames; // (first sample, timecode seconds)
+    kr::test::ltc_signal signal;
     bool fill(std::int64_t first, float* out, std::uint32_t count) noexcept override {
         for (std::uint32_t i = 0; i < count; ++i) {
             const auto n = static_cast<std::size_t>(first + i);
-            out[i] = n < samples.size() ? samples[n] : 0.0f;
+            out[i] = n < signal.samples.size() ? signal.samples[n] : 0.0f;
         }
         return true;
     }
     std::uint32_t channels() const noexcept override { return 1; }
     std::uint32_t sample_rate() const noexcept override { return 48000; }
-
-    double timecode_at(double s) const {
-        const auto it =
-            std::upper_bound(frames.begin(), frames.end(), s, [](double v, const auto& f) { return v < f.first; });
-        if (it == frames.begin() || it == frames.end()) {
-            return -1;
-        }
-        const auto& a = *(it - 1);
-        const auto& b = *it;
-        const double span = b.second - a.second > 0.5 ? 1.0 / 25 : b.second - a.second; // across the jump
-        return a.second + span * (s - a.first) / (b.first - a.first);
-    }
+    double timecode_at(double s) const { return signal.timecode_at(s); }
 };
 
-// 25 fps LTC from 01:00:00:00, its source 0.1 % fast, silent for `dropout` s at `dropout_at`
-// and jumping +10 s at `jump_at`, for `seconds` + 2 s.
+// 25 fps LTC from 01:00:00:00 at half scale, its source 0.1 % fast, silent for `dropout` s at
+// `dropout_at` and jumping +10 s at `jump_at`, for `seconds` + 2 s.
 timecode_audio make_timecode(double seconds, double dropout_at, double dropout, double jump_at) {
+    kr::test::ltc_signal_options o;
+    o.sample_rate = rate;
+    o.seconds = seconds + 2;
+    o.ppm = 1000;
+    o.amplitude = 0.5f;
+    o.jump_at_s = jump_at;
+    o.jump_by_s = 10;
+    o.dropout_at_s = dropout_at;
+    o.dropout_s = dropout;
     timecode_audio tc;
-    LTCEncoder* enc = ltc_encoder_create(rate / 1.001, 25, LTC_TV_625_50, LTC_BGF_DONT_TOUCH);
-    SMPTETimecode t{};
-    t.hours = 1;
-    ltc_encoder_set_timecode(enc, &t);
-    double tc_s = 3600;
-    bool jumped = false;
-    while (static_cast<double>(tc.samples.size()) < (seconds + 2) * rate) {
-        if (!jumped && static_cast<double>(tc.samples.size()) >= jump_at * rate) {
-            jumped = true;
-            tc_s += 10;
-            ltc_encoder_get_timecode(enc, &t);
-            t.secs = static_cast<unsigned char>(t.secs + 10);
-            if (t.secs >= 60) {
-                t.secs = static_cast<unsigned char>(t.secs - 60);
-                ++t.mins;
-            }
-            ltc_encoder_set_timecode(enc, &t);
-        }
-        tc.frames.emplace_back(static_cast<double>(tc.samples.size()), tc_s);
-        ltc_encoder_encode_frame(enc);
-        ltcsnd_sample_t* buf = nullptr;
-        const int n = ltc_encoder_get_bufferptr(enc, &buf, 1);
-        for (int i = 0; i < n; ++i) {
-            tc.samples.push_back(0.5f * (static_cast<float>(buf[i]) - 128.0f) / 127.0f);
-        }
-        ltc_encoder_inc_timecode(enc);
-        tc_s += 1.0 / 25;
-    }
-    ltc_encoder_free(enc);
-    std::fill(tc.samples.begin() + static_cast<std::ptrdiff_t>(dropout_at * rate),
-              tc.samples.begin() + static_cast<std::ptrdiff_t>((dropout_at + dropout) * rate), 0.0f);
-
+    tc.signal = kr::test::encode_ltc(o);
     return tc;
 }
 

@@ -374,3 +374,22 @@ TEST_F(ServeSession, HomeAssistantsSelectAndPlayButtonPlayTheSelectedShow) {
 }
 
 } // namespace
+
+namespace {
+TEST(ServeSubscriptions, EveryTopicTheSessionTakesMessagesFrom) {
+    kr::player::serve_session_options o;
+    o.name = "head";
+    o.groups = {"hall", "stage"};
+    o.follow = "hall";
+    const std::vector<std::string> expected = {
+        "keyrig/head/cmd",      "keyrig/group/hall/cmd",      "keyrig/group/stage/cmd", "keyrig/head/ha/show/set",
+        "homeassistant/status", "keyrig/group/hall/position", "keyrig/head/look_at"};
+    const auto topics = kr::player::serve_subscriptions(o);
+    for (const std::string& t : expected) {
+        EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end()) << t;
+    }
+    o.ha_prefix.clear();
+    o.follow.clear();
+    EXPECT_EQ(kr::player::serve_subscriptions(o).size(), 4U) << "commands, groups' commands, look_at";
+}
+} // namespace
