@@ -49,5 +49,9 @@ endif()
 
 # keyrig's Debian packages (scripts/package: release builds for amd64, armhf and arm64, a few
 # minutes the first time), unpacked into scratch roots and run there (armhf, arm64: qemu-user).
-add_test(NAME cli.package_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_deb_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.package_deb PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+# The packages are built with every backend: so is the build that tests them (not the
+# without-backends sub-build, which would only build the same packages again).
+if(KEYRIG_MODBUS AND KEYRIG_GPIOD AND KEYRIG_MQTT AND KEYRIG_AUDIO)
+    add_test(NAME cli.package_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_deb_test.sh ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.package_deb PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+endif()
