@@ -506,32 +506,11 @@ namespace {
 constexpr bool is_digital(output_type t) noexcept { return t == output_type::coil || t == output_type::line; }
 } // namespace
 
+// One frame to every device: each line or coil at the level `level_of(i, output)` decides, each
+// axis whose `axis_words(a)` leaves its words in `written` (false: that axis is left alone).
 template <typename T>
-void player_core<T>::write_outputs(core::micros now, bool digital_safe) noexcept {
-    begin_frames();
-    for (std::size_t i = 0; i < m_memory.axes.size(); ++i) {
-        m_memory.axes[i].written = map_axis(i);
-    }
-    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
-        const output_entry<T>& o = m_rig.outputs[i];
-        output_sink* sink = m_sinks[o.device];
-        if (sink == nullptr) {
-            continue;
-        }
-        if (is_digital(o.type)) {
-            output_state<T>& s = m_memory.outputs[i];
-            s.level = digital_safe ? s.digital.update_level(o.safe_level, now) : s.digital.update(s.value, now);
-            put_level(*sink, o, s.level);
-            continue;
-        }
-        for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
-            put_words(*sink, m_rig.axes[a], m_memory.axes[a].written.words);
-        }
-    }
-}
-
-template <typename T>
-void player_core<T>::write_park_outputs() noexcept {
+template <typename LevelOf, typename AxisWords>
+void player_core<T>::write_frame(LevelOf level_of, AxisWords axis_words) noexcept {
     begin_frames();
     for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
         const output_entry<T>& o = m_rig.outputs[i];
@@ -540,12 +519,11 @@ void player_core<T>::write_park_outputs() noexcept {
             continue;
         }
         if (is_digital(o.type)) {
-            put_level(*sink, o, o.safe_level);
+            put_level(*sink, o, level_of(i, o));
             continue;
         }
         for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
-            if (m_rig.axes[a].has_safe) { // where one without a safe pose is, nobody knows: left alone
-                m_memory.axes[a].written = map_axis(a);
+            if (axis_words(a)) {
                 put_words(*sink, m_rig.axes[a], m_memory.axes[a].written.words);
             }
         }
@@ -553,30 +531,48 @@ void player_core<T>::write_park_outputs() noexcept {
 }
 
 template <typename T>
+void player_core<T>::write_outputs(core::micros now, bool digital_safe) noexcept {
+    for (std::size_t i = 0; i < m_memory.axes.size(); ++i) {
+        m_memory.axes[i].written = map_axis(i); // every axis, also one whose device is not open
+    }
+    write_frame(
+        [&](std::size_t i, const output_entry<T>& o) {
+            output_state<T>& s = m_memory.outputs[i];
+            s.level = digital_safe ? s.digital.update_level(o.safe_level, now) : s.digital.update(s.value, now);
+            return s.level;
+        },
+        [](std::size_t) { return true; });
+}
+
+template <typename T>
+void player_core<T>::write_park_outputs() noexcept {
+    write_frame([](std::size_t, const output_entry<T>& o) { return o.safe_level; },
+                [&](std::size_t a) {
+                    if (!m_rig.axes[a].has_safe) {
+                        return false; // where one without a safe pose is, nobody knows: left alone
+                    }
+                    m_memory.axes[a].written = map_axis(a);
+                    return true;
+                });
+}
+
+template <typename T>
 void player_core<T>::write_estop_outputs() noexcept {
-    begin_frames();
-    for (std::size_t i = 0; i < m_rig.outputs.size(); ++i) {
-        const output_entry<T>& o = m_rig.outputs[i];
-        output_sink* sink = m_sinks[o.device];
-        if (sink == nullptr) {
-            continue;
-        }
-        if (is_digital(o.type)) {
+    write_frame(
+        [&](std::size_t i, const output_entry<T>& o) {
             output_state<T>& s = m_memory.outputs[i];
             if (o.estop == estop_response::off) {
                 s.level = false;
             } else if (o.estop == estop_response::safe) {
                 s.level = o.safe_level;
             }
-            put_level(*sink, o, s.level);
-            continue;
-        }
-        for (std::size_t a = o.first_axis; a < static_cast<std::size_t>(o.first_axis + o.axis_count); ++a) {
-            axis_state<T>& s = m_memory.axes[a];
-            s.written = o.estop == estop_response::off ? off_words(m_rig.axes[a]) : map_axis(a);
-            put_words(*sink, m_rig.axes[a], s.written.words);
-        }
-    }
+            return s.level;
+        },
+        [&](std::size_t a) {
+            const estop_response r = m_rig.outputs[m_rig.axes[a].output].estop;
+            m_memory.axes[a].written = r == estop_response::off ? off_words(m_rig.axes[a]) : map_axis(a);
+            return true;
+        });
 }
 
 template <typename T>

@@ -207,6 +207,8 @@ private:
     void put_level(output_sink& sink, const output_entry<T>& o, bool level) noexcept;
     void put_words(output_sink& sink, const axis_entry<T>& a, const hal::modbus::encoded_words& w) noexcept;
     void write_outputs(core::micros now, bool digital_safe) noexcept;
+    template <typename LevelOf, typename AxisWords>
+    void write_frame(LevelOf level_of, AxisWords axis_words) noexcept;
     void write_estop_outputs() noexcept;
     void write_park_outputs() noexcept;
     void publish_all() noexcept;
