@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +25,9 @@
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 #include "kr/firmware/boards/linux/serve_session.hpp"
 #include "kr/firmware/boards/linux/serve_stage.hpp"
+#if defined(KR_HAVE_AUDIO)
+#include "kr/firmware/boards/linux/serve_sound.hpp"
+#endif
 #include "kr/firmware/player/tick_loop.hpp"
 #include "kr/formats/rig/show_library.hpp"
 #include "kr/hal/newest_frame_mailbox.hpp"
@@ -52,7 +56,14 @@ struct serve_options {
     bool sync_master = false;
     std::string follow;
     double drift_ppm = 0;
+    std::string audio_device = "default";
+    std::optional<double> audio_latency_ms; // none: the rig's audio_latency_ms
+    bool no_audio = false;
 };
+
+bool any_show_has_audio(const rig::show_library& library) {
+    return std::any_of(library.shows.begin(), library.shows.end(), [](const auto& s) { return s.second.audio; });
+}
 
 /// The first frame of a play, from the tick thread: when the loop actually woke for it.
 struct first_frame_note {
@@ -165,8 +176,37 @@ int serve(serve_options o) {
     if (!(o.late_start_ms >= 0 && o.late_start_ms <= 60000)) {
         return bad_argument("--late-start-ms must be 0 … 60000");
     }
+    if (o.audio_latency_ms && !(*o.audio_latency_ms >= 0 && *o.audio_latency_ms <= 2000)) {
+        return bad_argument("--audio-latency-ms must be 0 … 2000");
+    }
+    // The sound: the shows' soundtracks play on one card, unless this player follows a group
+    // (the master's sound is the clock) or is told not to. Checked now, before anything moves.
+    const bool with_sound = !o.no_audio && o.follow.empty() && any_show_has_audio(*library.library);
+    if (!o.no_audio && !o.follow.empty() && any_show_has_audio(*library.library)) {
+        std::cerr << "keyrig serve: --follow " << o.follow
+                  << ": the shows' soundtracks are not played here; the group's master plays its sound and this "
+                     "player's show time follows it\n";
+    }
+#if defined(KR_HAVE_AUDIO)
+    std::optional<player::sound_format> sound_format;
+    if (with_sound) {
+        const player::sound_check checked = player::check_library_sound(*library.library, std::nullopt, true);
+        if (report_problems(checked.problems, "nothing was served")) {
+            return exit_bad_input;
+        }
+        sound_format = checked.format;
+    }
+#else
+    if (with_sound) {
+        std::cerr << "keyrig serve: this keyrig was built without audio (-DKEYRIG_AUDIO=OFF): give --no-audio to "
+                     "play the shows' motion on the tick clock\n";
+        return exit_device_error;
+    }
+#endif
     player::serve_session_options so;
     so.name = o.name;
+    so.audio_latency_us =
+        static_cast<core::micros>(std::llround(o.audio_latency_ms.value_or(rigged.rig->audio_latency_ms) * 1000));
     so.busy = o.busy == "restart" ? player::busy_policy::restart
                                   : (o.busy == "queue" ? player::busy_policy::queue : player::busy_policy::ignore);
     so.late_start_us = static_cast<core::micros>(o.late_start_ms * 1000);
@@ -193,6 +233,25 @@ int serve(serve_options o) {
     if (!open_devices(*rigged.rig, o.rig_file, clock, trig, devices, "keyrig serve", "nothing was served")) {
         return exit_device_error;
     }
+    // The sound card, for the whole serve (before the stage: its players' outputs are on it).
+#if defined(KR_HAVE_AUDIO)
+    std::unique_ptr<player::serve_sound> sound;
+    if (sound_format) {
+        auto opened = player::serve_sound::open(o.audio_device, *sound_format);
+        if (auto* why = std::get_if<std::string>(&opened)) {
+            std::cerr << "keyrig serve: " << *why << "\n"
+                      << "keyrig serve: no sound card to play the shows' audio; nothing was served (--audio-device "
+                         "NAME picks another, --no-audio plays the motion on the tick clock)\n";
+            devices.release_all();
+            return exit_device_error;
+        }
+        sound = std::move(std::get<std::unique_ptr<player::serve_sound>>(opened));
+        std::cerr << "keyrig serve: sound on " << sound->description() << "\n";
+    }
+    const hal::audio_output* const card_used = sound ? &sound->card() : nullptr;
+#else
+    const hal::audio_output* const card_used = nullptr;
+#endif
     // The names of the rig's axes and devices, for the status (every player of the rig has them).
     std::vector<std::string> axis_names, device_names;
     {
@@ -236,7 +295,28 @@ int serve(serve_options o) {
         return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     };
     io.loop_clock_us = [&] { return clock.now(); };
-    io.reload = [&] { return rig::load_show_library(o.shows_dir, rigged, o.rig_file); };
+    io.reload = [&] {
+        rig::show_library_result r = rig::load_show_library(o.shows_dir, rigged, o.rig_file);
+#if defined(KR_HAVE_AUDIO)
+        if (r.library && !o.no_audio && o.follow.empty()) {
+            const std::optional<player::sound_format> card =
+                sound ? std::optional<player::sound_format>(sound->format()) : std::nullopt;
+            player::sound_check checked = player::check_library_sound(*r.library, card, sound != nullptr);
+            if (!checked.problems.empty()) {
+                r.library.reset(); // all or nothing: the shows stay as they were
+                r.problems = std::move(checked.problems);
+            }
+        }
+#endif
+        return r;
+    };
+#if defined(KR_HAVE_AUDIO)
+    if (sound) {
+        io.sound_for = [&](const std::string&, const show::show_model& show, double from_s, std::uint32_t loops) {
+            return sound->sound_for(show, from_s, loops);
+        };
+    }
+#endif
     player::serve_session session(*rigged.rig, std::move(*library.library), devices.sink_pointers(), trig, stage, so,
                                   io);
     // At start the rig is parked: the safe pose sent once on the first tick (the first play
@@ -289,7 +369,7 @@ int serve(serve_options o) {
                     first_frames->publish();
                 }
                 if (k % position_every == 0) {
-                    positions->back() = {play, tick_at, p->play_time_us(), p->show_time()};
+                    positions->back() = player::position_of(*p, play, tick_at);
                     positions->publish();
                 }
             }
@@ -298,7 +378,8 @@ int serve(serve_options o) {
             }
             last = p->state();
             next_report = k + so.rate_hz;
-            take_snapshot(*p, loop.stats(), mailbox->back(), nullptr);
+            take_snapshot(*p, loop.stats(), mailbox->back(), card_used);
+            mailbox->back().audio_latency_ms = static_cast<double>(so.audio_latency_us) / 1000;
             mailbox->publish();
         });
         loop.run(g_serve_stop, 0, {});
@@ -388,6 +469,12 @@ void add_serve_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--follow", o->follow, "Slave its plays' show time to the positions of group G's sync master");
     cmd->add_option("--drift-ppm", o->drift_ppm,
                     "Run its show clock this many ppm fast (negative: slow), to rehearse followers (default 0)");
+    cmd->add_option("--audio-device", o->audio_device,
+                    "The ALSA device the shows' soundtracks play on (default \"default\"), opened at start");
+    cmd->add_option(
+        "--audio-latency-ms", o->audio_latency_ms,
+        "Output latency after the card (DAC, amplifier), 0 … 2000 ms (default: the rig's audio_latency_ms)");
+    cmd->add_flag("--no-audio", o->no_audio, "Play no soundtrack: every show's motion runs on the tick clock");
     cmd->add_flag("--ha-remove", o->ha_remove,
                   "Remove this player from Home Assistant (its discovery configs published empty), then exit");
     cmd->callback([o, &run] { run = [o] { return serve(*o); }; });

@@ -31,6 +31,7 @@ add_library(kr_board_linux STATIC
     boards/linux/serve_session.cpp
     boards/linux/ha_discovery.cpp
     boards/linux/look_at.cpp
+    boards/linux/shared_sound_card.cpp
 )
 add_library(kr::board_linux ALIAS kr_board_linux)
 kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)
@@ -41,8 +42,8 @@ if(KEYRIG_MODBUS)
     target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_MODBUS=1)
 endif()
 if(KEYRIG_AUDIO)
-    # Timecode from a sound input: ALSA capture and libltc.
-    target_sources(kr_board_linux PRIVATE boards/linux/ltc_input.cpp)
+    # Timecode from a sound input (ALSA capture and libltc); keyrig serve's sound card.
+    target_sources(kr_board_linux PRIVATE boards/linux/ltc_input.cpp boards/linux/serve_sound.cpp)
     target_link_libraries(kr_board_linux PUBLIC kr::hal_alsa kr::audio_file)
 endif()
 if(KEYRIG_GPIOD)

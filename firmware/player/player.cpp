@@ -144,6 +144,11 @@ void player::follow_audio(hal::audio_output& card, const audio_clock_options& op
     m_audio = std::make_unique<audio_clock>(card, options);
     std::visit([&](auto& e) { e->core.set_timebase(m_audio.get()); }, m_engine);
 }
+void player::follow_audio(std::unique_ptr<hal::audio_output> card, const audio_clock_options& options) {
+    m_owned_card = std::move(card);
+    follow_audio(*m_owned_card, options);
+}
+
 void player::request_start() noexcept {
     std::visit([](auto& e) { e->core.request_start(); }, m_engine);
 }

@@ -104,6 +104,9 @@ public:
     /// started when a play begins, stopped when it ends; the show clock follows its position
     /// (audio_clock.hpp). `card` must outlive the player. Call before the first tick.
     void follow_audio(hal::audio_output& card, const audio_clock_options& options);
+    /// As above, the player owning the card's output (keyrig serve: a play's own output on the
+    /// serve's one card, shared_sound_card).
+    void follow_audio(std::unique_ptr<hal::audio_output> card, const audio_clock_options& options);
     /// Show time from `clock` (timecode): asked every playing tick, and the play stops when it
     /// ends. `clock` must outlive the player. Call before the first tick.
     void follow_clock(outside_clock& clock);
@@ -154,6 +157,7 @@ private:
     std::vector<std::string> m_device_names;
     std::vector<std::pair<std::size_t, std::size_t>> m_axes_of;
     hal::audio_output* m_card = nullptr;
+    std::unique_ptr<hal::audio_output> m_owned_card; // before m_audio, which reads it
     outside_clock* m_clock = nullptr;
     std::unique_ptr<outside_clock> m_owned_clock;
     std::shared_ptr<live_aim_box> m_aims;

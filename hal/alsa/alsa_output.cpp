@@ -73,6 +73,7 @@ alsa_output::~alsa_output() {
 }
 
 status alsa_output::do_start() noexcept {
+    m_run.fetch_add(1, std::memory_order_acq_rel);
     m_playing = true;
     return status::ok;
 }
@@ -80,10 +81,11 @@ status alsa_output::do_start() noexcept {
 void alsa_output::do_stop() noexcept { m_playing = false; }
 
 audio_position alsa_output::do_position() const noexcept {
-    if (m_positions.take()) {
+    const std::uint32_t run = m_run.load(std::memory_order_acquire);
+    if (m_positions.take() && m_positions.front().run == run) {
         m_last = m_positions.front();
     }
-    return m_last;
+    return m_last.run == run ? m_last.position : audio_position{};
 }
 
 audio_counters alsa_output::do_counters() const noexcept {
@@ -100,6 +102,7 @@ void alsa_output::run() noexcept {
     snd_pcm_status_t* st = nullptr;
     snd_pcm_status_alloca(&st);
     bool was_playing = false;
+    std::uint32_t run = 0; // the run being played
     std::int64_t next = 0; // the stream frame written next
     std::uint64_t sequence = 0;
     core::micros last_at = 0; // the newest reading's time (readings only go forward)
@@ -118,7 +121,8 @@ void alsa_output::run() noexcept {
             std::this_thread::sleep_for(std::chrono::milliseconds(2));
             continue;
         }
-        if (!was_playing) {
+        if (!was_playing || run != m_run.load(std::memory_order_acquire)) {
+            run = m_run.load(std::memory_order_acquire);
             snd_pcm_drop(h);
             snd_pcm_prepare(h);
             next = 0;
@@ -155,10 +159,11 @@ void alsa_output::run() noexcept {
             const core::micros at = static_cast<core::micros>(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
             // Right after the start the driver has no timestamp yet (0): not a reading.
             if (at > last_at) {
-                audio_position& p = m_positions.back();
-                p.frame = next - snd_pcm_status_get_delay(st);
-                p.at = at;
-                p.sequence = ++sequence;
+                run_position& r = m_positions.back();
+                r.position.frame = next - snd_pcm_status_get_delay(st);
+                r.position.at = at;
+                r.position.sequence = ++sequence;
+                r.run = run;
                 m_positions.publish();
                 m_readings.fetch_add(1, std::memory_order_relaxed);
                 last_at = at;

@@ -6,6 +6,11 @@
 //
 // An underrun (the card ran dry: the thread was starved) is counted and the card restarted;
 // the stream goes on from where it was, so the show clock sees the stall and follows it.
+//
+// Every start() is a run of its own: the stream from its frame 0 again, even when the stop
+// before it came too soon for the thread to notice, and position() only ever answers with a
+// reading of the present run (sequence 0 until there is one) — a play that starts the card
+// again (keyrig serve's next play) never sees where the last one was.
 #pragma once
 
 #include <atomic>
@@ -53,13 +58,19 @@ private:
     audio_stream& m_stream;
     std::string m_description;
     std::thread m_thread;
+    /// A reading and the run it belongs to.
+    struct run_position {
+        audio_position position;
+        std::uint32_t run = 0;
+    };
     std::atomic<bool> m_playing{false};
+    std::atomic<std::uint32_t> m_run{0}; ///< start()s so far
     std::atomic<bool> m_quit{false};
     std::atomic<std::uint64_t> m_readings{0};
     std::atomic<std::uint64_t> m_underruns{0};
     std::atomic<std::uint64_t> m_written{0};
-    mutable newest_frame_mailbox<audio_position> m_positions;
-    mutable audio_position m_last{};
+    mutable newest_frame_mailbox<run_position> m_positions;
+    mutable run_position m_last{};
 };
 
 } // namespace kr::hal::alsa

@@ -109,8 +109,17 @@ void serve_session::look_at(const std::string& topic, const std::string& payload
     ++m_look_at_points;
 }
 
+play_position position_of(const player& p, std::uint32_t play, core::micros tick_at) noexcept {
+    play_position pos{play, tick_at, p.play_time_us(), p.show_time()};
+    pos.audio = p.audio() != nullptr;
+    pos.settled = !pos.audio || p.audio()->stats().locked;
+    return pos;
+}
+
 void serve_session::publish_position(const play_position& p) {
-    if (p.play != m_taken || m_current_show.empty()) {
+    // Before its card has locked a play with sound holds its first frame: it says where it is
+    // once its clock is set (its followers, cued alike, run on their own clocks meanwhile).
+    if (p.play != m_taken || m_current_show.empty() || !p.settled) {
         return;
     }
     // The tick's deadline on CLOCK_REALTIME: the two clocks read back to back, here.
@@ -123,7 +132,7 @@ void serve_session::publish_position(const play_position& p) {
     j["at"] = at;
     const std::string payload = j.dump();
     m_io.publish("keyrig/" + m_options.name + "/position", payload, false);
-    if (m_options.sync_master) {
+    if (m_options.sync_master || p.audio) {
         for (const std::string& g : m_options.groups) {
             m_io.publish("keyrig/group/" + g + "/position", payload, false);
         }
@@ -245,7 +254,7 @@ void serve_session::handle(const std::string& topic, const std::string& payload)
             case busy_policy::queue: break;
             }
         }
-        m_queue.push_back(c);
+        m_queue.push_back({c, topic, payload});
         break;
     }
     case serve_verb::stop:
@@ -289,7 +298,8 @@ void serve_session::poll() {
     if (m_queue.empty() || m_stage.offer_waiting()) {
         return;
     }
-    serve_command c = m_queue.front();
+    const queued_play q = m_queue.front();
+    const serve_command& c = q.command;
     m_queue.pop_front();
     const show::show_model* show = m_library.find(c.show);
     if (show == nullptr) {
@@ -309,8 +319,24 @@ void serve_session::poll() {
     po.loops = c.loops;
     po.fixed_point = m_options.fixed_point;
     po.speed = 1 + m_options.drift_ppm * 1e-6;
+    // Its sound on the card, unless it follows a group (then the master's sound is the clock).
+    std::unique_ptr<hal::audio_output> sound;
+    if (m_io.sound_for && m_follow_topic.empty()) {
+        auto made = m_io.sound_for(c.show, *show, c.from_s, static_cast<std::uint32_t>(c.loops));
+        if (auto* why = std::get_if<std::string>(&made)) {
+            refuse(q.topic, q.payload, "/show", *why);
+            return;
+        }
+        sound = std::move(std::get<std::unique_ptr<hal::audio_output>>(made));
+    }
     auto next = std::make_unique<player>(*show, m_rig, m_sinks, m_inputs, po, m_options.rate_hz);
     next->take_aims_from(m_aims);
+    if (sound) {
+        audio_clock_options ao;
+        ao.tick_rate_hz = m_options.rate_hz;
+        ao.latency_us = m_options.audio_latency_us;
+        next->follow_audio(std::move(sound), ao);
+    }
     if (!m_follow_topic.empty()) {
         group_follow_options fo;
         fo.tick_rate_hz = m_options.rate_hz;

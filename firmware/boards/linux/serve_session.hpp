@@ -16,6 +16,11 @@
 // keyrig/group/G/position for each of its groups, and a player that follows group G slaves each
 // of its plays' show time to the master's positions (group_follower.hpp).
 //
+// A show with audio plays its soundtrack on the serve's sound card (io.sound_for; the serve has
+// one card, shared_sound_card) and its show time follows the card — and such a play, like a sync
+// master's, publishes its positions for its groups: the sound is the clock the group keeps. A
+// follower plays no soundtrack of its own (its show time is the master's).
+//
 // A point on keyrig/NAME/look_at aims the rig's live pan-tilts at it (look_at.hpp), for the
 // point's time to live, through the player's envelope (player_core::aim).
 #pragma once
@@ -24,6 +29,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "kr/firmware/boards/linux/ha_discovery.hpp"
@@ -48,8 +54,10 @@ struct serve_session_options {
     bool sync_master = false;                ///< publishes its positions for its groups' followers
     std::string follow;                      ///< a group whose master's positions its plays follow
     /// Its show clock this many ppm fast (negative: slow), to rehearse followers against a
-    /// master on a clock of its own (a sound card's). 0 in a real show.
+    /// master on a clock of its own (a sound card's). 0 in a real show; plays with sound follow
+    /// the card instead.
     double drift_ppm = 0;
+    core::micros audio_latency_us = 0; ///< the sound is heard this long after the card plays it
 };
 
 /// Where the current play was at one tick, from the tick thread (the loop's after-tick hook).
@@ -58,7 +66,13 @@ struct play_position {
     core::micros tick_at = 0;      ///< the tick's deadline, the loop's clock
     core::micros play_time_us = 0; ///< player::play_time_us()
     double show_time_s = 0;
+    bool audio = false;  ///< the play's show time follows its sound card
+    bool settled = true; ///< its clock is set: not a play with sound whose card has not locked yet
 };
+
+/// Where `p` (the stage's current player, play number `play`) is at the tick due at `tick_at`:
+/// on the tick thread.
+[[nodiscard]] play_position position_of(const player& p, std::uint32_t play, core::micros tick_at) noexcept;
 
 /// Every topic a session with `options` takes messages from (subscribed at every connect): its
 /// commands and its groups', Home Assistant's select and status (with discovery), the followed
@@ -71,6 +85,12 @@ struct serve_session_io {
     std::function<double()> realtime_s;          ///< CLOCK_REALTIME, seconds
     std::function<core::micros()> loop_clock_us; ///< the tick loop's clock
     std::function<rig::show_library_result()> reload;
+    /// The output that plays show `name`'s soundtrack (from `from_s`, `loops` times: 0 for ever)
+    /// on the serve's card, null when the show has none or the serve plays no sound — or why it
+    /// cannot (the play is refused). Unset: no play has sound.
+    std::function<std::variant<std::unique_ptr<hal::audio_output>, std::string>(
+        const std::string& name, const show::show_model& show, double from_s, std::uint32_t loops)>
+        sound_for;
 };
 
 class serve_session {
@@ -114,7 +134,11 @@ private:
     serve_stage& m_stage;
     serve_session_options m_options;
     serve_session_io m_io;
-    std::deque<serve_command> m_queue; ///< plays not yet offered
+    struct queued_play {
+        serve_command command;
+        std::string topic, payload; ///< where it came from, for a refusal
+    };
+    std::deque<queued_play> m_queue;   ///< plays not yet offered
     std::deque<std::string> m_offered; ///< shows offered, not yet taken by the stage
     std::uint32_t m_taken = 0;         ///< the stage's plays_taken() last seen
     std::string m_current_show;

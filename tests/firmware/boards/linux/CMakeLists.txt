@@ -9,6 +9,11 @@ add_executable(serve_session_test serve_session_test.cpp)
 target_link_libraries(serve_session_test PRIVATE kr::board_linux GTest::gtest_main)
 kr_target_flags(serve_session_test)
 gtest_discover_tests(serve_session_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
+# keyrig serve's one sound card for successive plays (no ALSA: a card of the test's own).
+add_executable(shared_sound_card_test shared_sound_card_test.cpp)
+target_link_libraries(shared_sound_card_test PRIVATE kr::board_linux GTest::gtest_main Threads::Threads)
+kr_target_flags(shared_sound_card_test)
+gtest_discover_tests(shared_sound_card_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
 # look_at: the geometry checked against Eigen (which the code does not use), the aim in a play.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_executable(look_at_test look_at_test.cpp)

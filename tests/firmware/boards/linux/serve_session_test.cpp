@@ -6,14 +6,17 @@
 // (holds 30 for 1 s).
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "kr/firmware/boards/linux/ha_discovery.hpp"
 #include "kr/firmware/boards/linux/serve_session.hpp"
+#include "kr/firmware/boards/linux/shared_sound_card.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/firmware/player/tick_loop.hpp"
+#include "kr/hal/sim/sim_audio_output.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
 
 namespace {
@@ -36,6 +39,11 @@ protected:
         ASSERT_TRUE(rig.rig) << rig.problems[0].to_string();
         m_rig = std::move(*rig.rig);
         m_device = kr::player::simulate_device(m_rig, "bench", m_clock);
+        rebuild({});
+    }
+    /// A new session over the shows "up" and "high", its options and io as SetUp makes them
+    /// and then as `tweak` says.
+    void rebuild(const std::function<void(kr::player::serve_session_options&, kr::player::serve_session_io&)>& tweak) {
         kr::rig::show_library library;
         library.folder = "shows";
         for (const auto& [name, text] : {std::pair{"up", up_text}, std::pair{"high", high_text}}) {
@@ -58,6 +66,9 @@ protected:
         kr::player::serve_session_options o;
         o.name = "head";
         o.busy = busy;
+        if (tweak) {
+            tweak(o, io);
+        }
         m_session = std::make_unique<kr::player::serve_session>(
             m_rig, std::move(library), std::vector<kr::player::output_sink*>{m_device.sink.get()}, m_inputs, m_stage, o,
             io);
@@ -74,6 +85,11 @@ protected:
                 m_session->handle(select ? "keyrig/head/ha/show/set" : "keyrig/head/cmd", it->second);
             }
             m_session->poll();
+            // Positions as keyrig serve publishes them: ten a second while a play runs.
+            if (const kr::player::player* p = m_stage.current();
+                publish_positions && p != nullptr && p->state() == player_state::playing && k % 10 == 0) {
+                m_session->publish_position(kr::player::position_of(*p, m_stage.plays_taken(), tick_time));
+            }
             states.push_back(m_stage.state());
             times.push_back(tick_time);
             show_times.push_back(m_stage.current() != nullptr ? m_stage.current()->show_time() : -1.0);
@@ -92,6 +108,7 @@ protected:
         return v;
     }
     kr::player::busy_policy busy = kr::player::busy_policy::ignore;
+    bool publish_positions = false; ///< run() publishes the positions, as keyrig serve does
     std::vector<std::pair<std::string, nlohmann::json>> answers;
     std::vector<std::pair<std::string, std::string>> published; ///< retained: discovery, the selected show
     std::vector<player_state> states;
@@ -371,6 +388,114 @@ TEST_F(ServeSession, HomeAssistantsSelectAndPlayButtonPlayTheSelectedShow) {
     EXPECT_NEAR(peak(values()), 3000, 20) << "high played";
     ASSERT_FALSE(published.empty());
     EXPECT_EQ(published.back(), (std::pair<std::string, std::string>{"keyrig/head/ha/show", "high"}));
+}
+
+/// A soundtrack of silence: the simulated card plays nothing, only its clock counts.
+class quiet_stream final : public kr::hal::audio_stream {
+public:
+    bool fill(std::int64_t, float* out, std::uint32_t count) noexcept override {
+        std::fill(out, out + count * 2, 0.0f);
+        return true;
+    }
+    [[nodiscard]] std::uint32_t channels() const noexcept override { return 2; }
+    [[nodiscard]] std::uint32_t sample_rate() const noexcept override { return 48000; }
+};
+
+/// The positions published on `topic`, as JSON.
+std::vector<nlohmann::json> positions_on(const std::vector<std::pair<std::string, std::string>>& published,
+                                         const std::string& topic) {
+    std::vector<nlohmann::json> out;
+    for (const auto& [t, payload] : published) {
+        if (t == topic) {
+            out.push_back(nlohmann::json::parse(payload));
+        }
+    }
+    return out;
+}
+
+TEST_F(ServeSession, AShowWithSoundFollowsTheCardAndLeadsItsGroupOnceTheCardHasLocked) {
+    // "up" has a soundtrack, on a card 0.5 % fast (10 ms over the 2 s show: a show on the tick
+    // clock would be that far off by its end). The player is no sync master, yet its play with
+    // sound publishes the group's positions — only once the card has locked (before, the show
+    // holds its first frame) — and they say where the sound is. "high", silent, after it: its
+    // own positions only.
+    kr::hal::sim::sim_audio_options ao;
+    ao.rate_error_ppm = 5000;
+    kr::hal::sim::sim_audio_output card(m_clock, ao);
+    kr::player::shared_sound_card share(2, 48000);
+    share.attach(card);
+    std::vector<std::string> asked;
+    publish_positions = true;
+    rebuild([&](kr::player::serve_session_options& o, kr::player::serve_session_io& io) {
+        o.groups = {"stage"};
+        io.sound_for = [&](const std::string& name, const kr::show::show_model&, double,
+                           std::uint32_t) -> std::variant<std::unique_ptr<kr::hal::audio_output>, std::string> {
+            asked.push_back(name);
+            if (name != "up") {
+                return std::unique_ptr<kr::hal::audio_output>{};
+            }
+            return share.output_for(std::make_unique<quiet_stream>());
+        };
+    });
+    run(6, {{10, R"({"cmd": "play", "show": "up"})"}, {400, R"({"cmd": "play", "show": "high"})"}});
+    EXPECT_TRUE(answers.empty()) << answers.front().second.dump();
+    EXPECT_EQ(asked, (std::vector<std::string>{"up", "high"}));
+
+    const auto group = positions_on(published, "keyrig/group/stage/position");
+    const auto own = positions_on(published, "keyrig/head/position");
+    ASSERT_GE(group.size(), 10U);
+    for (const auto& g : group) {
+        EXPECT_EQ(g["show"], "up") << "only the play with sound leads the group";
+    }
+    EXPECT_GE(group.front()["play_time"].get<double>(), 0.15)
+        << "nothing before the card's 16 readings (0.16 s): the show held its first frame meanwhile";
+    std::size_t checked = 0;
+    for (const auto& g : group) {
+        // The sound at that instant: the card's true frame (the loop's clock is CLOCK_REALTIME
+        // less 1.8e9 s here).
+        const auto t = static_cast<micros>(std::llround((g["at"].get<double>() - 1'800'000'000.0) * 1e6));
+        const double heard_s = card.true_frame_at(t) / 48000.0;
+        if (g["play_time"].get<double>() > 1.0) {
+            EXPECT_NEAR(g["play_time"].get<double>(), heard_s, 0.0015) << "at " << g["at"];
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 5U);
+    const bool high_positions = std::any_of(own.begin(), own.end(), [](const auto& j) { return j["show"] == "high"; });
+    EXPECT_TRUE(high_positions) << "the silent play says where it is on its own topic";
+    EXPECT_TRUE(share.loaded(nullptr)) << "the play with sound, retired, left the card";
+}
+
+TEST_F(ServeSession, AFollowerPlaysNoSoundtrackOfItsOwn) {
+    int asked = 0;
+    rebuild([&](kr::player::serve_session_options& o, kr::player::serve_session_io& io) {
+        o.groups = {"stage"};
+        o.follow = "stage";
+        io.sound_for = [&](const std::string&, const kr::show::show_model&, double,
+                           std::uint32_t) -> std::variant<std::unique_ptr<kr::hal::audio_output>, std::string> {
+            ++asked;
+            return std::string("a follower must not ask");
+        };
+    });
+    run(3, {{10, R"({"cmd": "play", "show": "up"})"}});
+    EXPECT_TRUE(answers.empty()) << answers.front().second.dump();
+    EXPECT_EQ(asked, 0);
+    EXPECT_NEAR(peak(values()), 2000, 20) << "it played (on its own clock: no master here)";
+}
+
+TEST_F(ServeSession, APlayWhoseSoundCannotBeOpenedIsRefusedAndNothingMoves) {
+    rebuild([&](kr::player::serve_session_options&, kr::player::serve_session_io& io) {
+        io.sound_for = [&](const std::string&, const kr::show::show_model&, double,
+                           std::uint32_t) -> std::variant<std::unique_ptr<kr::hal::audio_output>, std::string> {
+            return std::string("cannot open the audio \"gone.wav\": no such file");
+        };
+    });
+    run(2, {{10, R"({"cmd": "play", "show": "up"})"}});
+    ASSERT_EQ(answers.size(), 1U);
+    EXPECT_EQ(answers[0].second["error"], "cannot open the audio \"gone.wav\": no such file");
+    EXPECT_EQ(answers[0].second["pointer"], "/show");
+    EXPECT_TRUE(values().empty()) << "nothing moved";
+    EXPECT_EQ(states.back(), player_state::idle);
 }
 
 } // namespace
