@@ -107,7 +107,40 @@ set +e
 code=$?
 set -e
 [ "$code" -eq 2 ] && grep -q "topic level" "$work/err" || fail "--name a/b: exit $code"
-echo "ok: bad input is exit 2"
+# Soundtracks: checked at start against one card's format; a card that cannot be opened is exit 3.
+mkdir -p "$work/sound"
+python3 - "$examples/animatronic-head.json" "$work/sound" <<'PY'
+import json, sys, wave
+show = json.load(open(sys.argv[1]))
+for name, rate, channels in (("a", 48000, 2), ("b", 44100, 2)):
+    w = wave.open("%s/%s.wav" % (sys.argv[2], name), "wb")
+    w.setnchannels(channels); w.setsampwidth(2); w.setframerate(rate)
+    w.writeframes(b"\0\0" * channels * rate)
+    w.close()
+    show["audio"] = {"file": name + ".wav", "offset": 0}
+    json.dump(show, open("%s/%s.json" % (sys.argv[2], name), "w"))
+show["audio"] = {"file": "gone.wav"}
+json.dump(show, open(sys.argv[2] + "/gone.json.off", "w"))
+PY
+serve_sound() { # exit code of keyrig serve on the shows of $work/sound, stderr in $work/err
+    set +e
+    "$keyrig" serve --rig "$rig" --shows "$work/sound" --mqtt "127.0.0.1:$port" "$@" 2>"$work/err"
+    code=$?
+    set -e
+}
+serve_sound
+[ "$code" -eq 2 ] && grep -q 'b.json.*/audio/file.*44100 Hz, 2 channels.*48000 Hz, 2 channels (show a)' "$work/err" ||
+    fail "soundtracks of two rates: exit $code, $(cat "$work/err")"
+rm "$work/sound/b.json"
+mv "$work/sound/gone.json.off" "$work/sound/gone.json"
+serve_sound
+[ "$code" -eq 2 ] && grep -q 'gone.json.*/audio/file: cannot open the audio' "$work/err" ||
+    fail "a missing soundtrack: exit $code, $(cat "$work/err")"
+rm "$work/sound/gone.json"
+serve_sound --audio-device keyrig-test-no-such-card
+[ "$code" -eq 3 ] && grep -q 'no sound card to play the shows' "$work/err" ||
+    fail "no sound card: exit $code, $(cat "$work/err")"
+echo "ok: bad input is exit 2 (soundtracks too), no sound card exit 3"
 
 start_broker
 "$keyrig" serve --rig "$rig" --shows "$work/shows" --mqtt "127.0.0.1:$port" --name head --group hall --realtime \

@@ -70,6 +70,15 @@ add_test(NAME player.play_ltc_aloop
                  $<TARGET_FILE:ltc_chase_run> ${CMAKE_CURRENT_SOURCE_DIR}/aloop/timecode-show.json
                  ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
 set_tests_properties(player.play_ltc_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+# keyrig serve's one card for successive plays, with mosquitto in the guest: two shows with
+# sound and one without, one after another; the card's capture side holds each play's own
+# tone, once, in order; the plays with sound lead the group's positions, locked to the card.
+if(KEYRIG_MQTT)
+add_test(NAME cli.serve_audio_aloop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} serve $<TARGET_FILE:keyrig>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/aloop/serve-shows ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
+set_tests_properties(cli.serve_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+endif()
 endif()
 
 if(KEYRIG_GPIOD)

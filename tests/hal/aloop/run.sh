@@ -11,6 +11,10 @@
 #                                        the timecode `GENERATOR generate 40` plays (0.1 % fast, a
 #                                        1.5 s dropout at 10 s, +10 s at 30 s, then it stops;
 #                                        --freewheel-ms 2000 rides out the dropout)
+#   run.sh OUT serve KEYRIG SHOWS RIG    keyrig serve on hw:Loopback,0,0 (0.1 % fast), mosquitto in
+#                                        the guest: plays SHOWS' tone-a, tone-b (sound) and quiet
+#                                        one after another; the card's capture side is recorded and
+#                                        checked here: each play's own tone, once, in order
 # Prints what the guest printed and fails if a run failed.   (OUT: prepared by gpio_sim/prepare.sh)
 set -euo pipefail
 out=$(realpath "$1")
@@ -27,6 +31,26 @@ cp -r /usr/share/alsa "$extra/usr/share/alsa"
 guest_add_program "$(realpath "$3")" program
 seconds=${4:-0}
 case $mode in
+serve)
+    cp -r "$(realpath "$4")" "$extra/test/shows"
+    cp "$(realpath "$5")" "$extra/test/rig.json"
+    for p in /usr/sbin/mosquitto /usr/bin/mosquitto_pub /usr/bin/mosquitto_sub /usr/bin/arecord; do
+        guest_add_program "$p"
+    done
+    mkdir -p "$extra/etc"
+    echo 'root:x:0:0:root:/root:/bin/sh' >"$extra/etc/passwd"
+    echo 'root:x:0:' >"$extra/etc/group"
+    # The soundtracks: 4 s of 220 Hz (a.wav) and of 330 Hz (b.wav), 48 kHz stereo.
+    python3 - "$extra/test/shows" <<'PY'
+import math, struct, sys, wave
+for name, hz in (("a.wav", 220), ("b.wav", 330)):
+    w = wave.open(sys.argv[1] + "/" + name, "wb")
+    w.setnchannels(2); w.setsampwidth(2); w.setframerate(48000)
+    w.writeframes(b"".join(struct.pack("<hh", v, v) for v in (int(8000 * math.sin(2 * math.pi * hz * i / 48000)) for i in range(4 * 48000))))
+    w.close()
+PY
+    seconds=60
+    ;;
 play | ltc-play)
     [ "$mode" = play ] || guest_add_program "$(realpath "$4")" generator
     show=$(realpath "${@: -2:1}")
@@ -65,6 +89,58 @@ expect() { # the summary has this text
     tail -n 1 play.out | grep -q "\$1" || { echo "keyrig-play-expected: \$1"; rc=1; }
 }
 case $mode in
+serve)
+    ./amixer -q -c Loopback cset numid=1 99900
+    ./amixer -q -c Loopback cset numid=7 99900
+    ip link set lo up
+    printf 'listener 1883 127.0.0.1\nallow_anonymous true\npersistence false\nuser root\nlog_dest none\n' >broker.conf
+    ./mosquitto -c broker.conf &
+    broker=\$!
+    sleep 2
+    ./mosquitto_sub -h 127.0.0.1 -v -t 'keyrig/#' -W 40 >mqtt.log 2>&1 &
+    sub=\$!
+    ./program serve --rig rig.json --shows shows --mqtt 127.0.0.1 --name head --group stage --ha-prefix none \\
+        --audio-device hw:Loopback,0,0 2>serve.err &
+    serve=\$!
+    for i in \$(seq 100); do grep -q 'sound on' serve.err && break; sleep 0.2; done
+    # The capture side: what the card played, 8 kHz mono (plug converts from the card's 48 kHz stereo).
+    ./arecord -q -D plughw:Loopback,1,0 -f S16_LE -r 8000 -c 1 -d 24 cap.wav &
+    rec=\$!
+    sleep 2
+    pub() { ./mosquitto_pub -h 127.0.0.1 -q 1 -t keyrig/head/cmd -m "\$1"; }
+    pub '{"cmd": "play", "show": "tone-a"}'
+    sleep 6
+    pub '{"cmd": "play", "show": "tone-b"}'
+    sleep 6
+    pub '{"cmd": "play", "show": "quiet"}'
+    sleep 4
+    kill -TERM \$serve
+    wait \$serve
+    code=\$?
+    wait \$rec
+    wait \$sub
+    kill \$broker
+    sed 's/^/keyrig-serve-stderr: /' serve.err
+    echo "keyrig-serve-exit: \$code"
+    [ \$code -eq 0 ] || rc=1
+    grep -q 'sound on hw:Loopback,0,0' serve.err || { echo "keyrig-serve-expected: sound on the card"; rc=1; }
+    for show in tone-a tone-b; do
+        n=\$(grep '^keyrig/group/stage/position ' mqtt.log | grep -c "\"show\":\"\$show\"")
+        locked=\$(grep '^keyrig/head/status ' mqtt.log | grep "\"show\":\"\$show\"" | grep -c '"locked":true')
+        echo "keyrig-serve-mqtt: \$show group_positions=\$n locked_statuses=\$locked"
+        [ \$n -ge 20 ] && [ \$locked -ge 2 ] || rc=1
+    done
+    n=\$(grep '^keyrig/group/stage/position ' mqtt.log | grep -c '"show":"quiet"')
+    q=\$(grep '^keyrig/head/position ' mqtt.log | grep -c '"show":"quiet"')
+    echo "keyrig-serve-mqtt: quiet group_positions=\$n own_positions=\$q"
+    [ \$n -eq 0 ] && [ \$q -ge 5 ] || rc=1
+    grep '^keyrig/head/status ' mqtt.log | grep '"locked":true' | tail -n 1 | sed 's/^/keyrig-serve-status: /'
+    grep '^keyrig/head/status ' mqtt.log | grep '"locked":true' | grep -v '"underruns":0' | head -n 1 |
+        sed 's/^/keyrig-serve-underrun: /'
+    echo KEYRIG-CAPTURE-BEGIN
+    base64 cap.wav
+    echo KEYRIG-CAPTURE-END
+    ;;
 play)
     ./amixer -q -c Loopback cset numid=1 99900
     ./amixer -q -c Loopback cset numid=7 99900
@@ -110,5 +186,36 @@ INIT
 result=0
 # Two vCPUs: with one, the card's writer thread underran (the recipe).
 guest_boot "$out" 2 $((3 * seconds + 300)) KEYRIG-ALOOP-RESULT || result=$?
-tr -d '\r' <"$work/console.log" | grep -E "^audio-lock|^audio_lock_run|^keyrig-play|^ltc-chase|^ltc_chase_run|^ltc-generate" || true
+tr -d '\r' <"$work/console.log" |
+    grep -E "^audio-lock|^audio_lock_run|^keyrig-play|^keyrig-serve|^ltc-chase|^ltc_chase_run|^ltc-generate" || true
+if [ "$mode" = serve ] && [ "$result" -eq 0 ]; then
+    # What the card played, from its capture side: in 0.1 s windows, silence or a tone (its
+    # frequency from its zero crossings). Each play's own soundtrack, once, in order, and silence after them.
+    tr -d '\r' <"$work/console.log" | sed -n '/^KEYRIG-CAPTURE-BEGIN$/,/^KEYRIG-CAPTURE-END$/p' | sed '1d;$d' |
+        base64 -d >"$work/cap.wav"
+    python3 - "$work/cap.wav" <<'PY' || result=1
+import array, math, sys, wave
+w = wave.open(sys.argv[1])
+rate = w.getframerate()
+x = array.array("h", w.readframes(w.getnframes()))
+step = rate // 10
+kinds = []
+for i in range(0, len(x) - step + 1, step):
+    block = x[i:i + step]
+    if math.sqrt(sum(v * v for v in block) / step) < 300:
+        kinds.append("-")
+        continue
+    # A pure tone: its frequency from its zero crossings (two per cycle).
+    f = sum(1 for u, v in zip(block, block[1:]) if (u < 0) != (v < 0)) * 10 / 2
+    kinds.append("a" if 210 <= f <= 230 else "b" if 320 <= f <= 340 else "?")
+s = "".join(kinds)
+a, b, other = s.count("a") / 10, s.count("b") / 10, s.count("?")
+tail = len(s) - 1 - max(s.rfind("a"), s.rfind("b"))
+print("serve-audio: captured %.1f s: tone_a_s=%.1f tone_b_s=%.1f other_windows=%d silence_after_s=%.1f" % (len(s) / 10, a, b, other, tail / 10))
+print("serve-audio: " + s)
+ok = 3.7 <= a <= 4.3 and 3.7 <= b <= 4.3 and other <= 4 and tail >= 20
+ok = ok and s.find("a") > 0 and s.rfind("a") < s.find("b")  # silence, then A, then B
+sys.exit(0 if ok else 1)
+PY
+fi
 exit $result
