@@ -32,11 +32,12 @@ add_library(kr_board_linux STATIC
     boards/linux/ha_discovery.cpp
     boards/linux/look_at.cpp
     boards/linux/shared_sound_card.cpp
+    boards/linux/pca9685_sink.cpp
 )
 add_library(kr::board_linux ALIAS kr_board_linux)
 kr_public_headers(kr_board_linux kr/firmware/boards/linux ${CMAKE_CURRENT_SOURCE_DIR}/boards/linux)
 find_package(glm REQUIRED) # look_at's geometry (GLM, as the design names it)
-target_link_libraries(kr_board_linux PUBLIC kr::player kr::hal_modbus kr::hal_sim kr::hal_posix PRIVATE glm::glm)
+target_link_libraries(kr_board_linux PUBLIC kr::player kr::hal_modbus kr::hal_i2c kr::hal_sim kr::hal_posix PRIVATE glm::glm)
 if(KEYRIG_MODBUS)
     target_link_libraries(kr_board_linux PUBLIC kr::hal_libmodbus)
     target_compile_definitions(kr_board_linux PUBLIC KEYRIG_HAVE_MODBUS=1)

@@ -42,6 +42,14 @@ if(KEYRIG_GPIOD)
     kr_target_flags(kr_hal_gpiod)
 endif()
 
+# PCA9685 PWM boards: the register encoding and the I/O worker (any i2c_register_device), and
+# the chip on a Linux I2C bus through i2c-dev (the kernel's headers; no library).
+add_library(kr_hal_i2c STATIC i2c/pca9685_output.cpp i2c/i2c_dev.cpp)
+add_library(kr::hal_i2c ALIAS kr_hal_i2c)
+kr_public_headers(kr_hal_i2c kr/hal/i2c ${CMAKE_CURRENT_SOURCE_DIR}/i2c)
+target_link_libraries(kr_hal_i2c PUBLIC kr::hal Threads::Threads)
+kr_target_flags(kr_hal_i2c)
+
 # Linux: the monotonic clock with absolute-deadline sleep, real-time scheduling.
 add_library(kr_hal_posix STATIC posix/posix_clock.cpp posix/realtime.cpp)
 add_library(kr::hal_posix ALIAS kr_hal_posix)

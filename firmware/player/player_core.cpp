@@ -580,7 +580,7 @@ mapped_register<T> player_core<T>::map_axis(std::size_t i) const noexcept {
     const axis_entry<T>& a = m_rig.axes[i];
     const output_entry<T>& o = m_rig.outputs[a.output];
     const T position = m_memory.axes[i].limiter.position();
-    if (o.type == output_type::rgb) {
+    if (o.led) {
         return map_rgb_component(o, a, position);
     }
     return map_register(a, position);

@@ -91,8 +91,11 @@ struct output_entry {
     T half_band{};
     core::micros min_on = 0, min_off = 0;
     std::uint8_t pan_axis = 2, tilt_axis = 1; ///< pan_tilt: 0 = X, 1 = Y, 2 = Z
-    double gamma = 1;                         ///< rgb, floating point: value^gamma
-    /// rgb, fixed point: value^gamma at i/gamma_segments, raw Q16.16, gamma_segments + 1 entries;
+    /// An LED level: clamped to [0, 1] and raised to `gamma` before its map (every RGB output,
+    /// and a PCA9685 duty channel).
+    bool led = false;
+    double gamma = 1; ///< led, floating point: value^gamma
+    /// led, fixed point: value^gamma at i/gamma_segments, raw Q16.16, gamma_segments + 1 entries;
     /// null when gamma is 1.
     const std::int32_t* gamma_table = nullptr;
     /// pan_tilt: aimed from outside too (player_core::aim; keyrig serve's look_at), blended in

@@ -160,6 +160,8 @@ output_entry<T> make_output(const rig::output_model& o, range_check& check) {
     e.min_off = core::micros_from_seconds(o.min_off_ms * 1e-3);
     e.pan_axis = static_cast<std::uint8_t>(axis_index(o.pan_axis));
     e.tilt_axis = static_cast<std::uint8_t>(axis_index(o.tilt_axis));
+    e.led =
+        o.kind == rig::output_kind::rgb || (o.kind == rig::output_kind::reg && o.target.pwm == rig::pwm_signal::duty);
     e.gamma = o.gamma;
     return e;
 }
@@ -221,7 +223,15 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
             ++e.axis_count;
         };
         switch (o.kind) {
-        case rig::output_kind::reg: add_axis(o.target, o.channel, false, o.pointer); break;
+        case rig::output_kind::reg:
+            add_axis(o.target, o.channel, e.led, o.pointer);
+            if constexpr (core::is_fixed_v<T>) {
+                if (e.led && o.gamma != 1.0) {
+                    s.gamma_tables.push_back(fixed_gamma_table(o.gamma));
+                    e.gamma_table = s.gamma_tables.back().data();
+                }
+            }
+            break;
         case rig::output_kind::rgb:
             add_axis(o.rgb[0], o.channel + ".r", true, o.pointer);
             add_axis(o.rgb[1], o.channel + ".g", true, o.pointer);

@@ -67,12 +67,12 @@ void write_output(std::ostream& o, const output_entry<q16_16>& e, const std::str
     o << "    {.type = ::kr::player::output_type::" << type_name(e.type)
       << ", .estop = ::kr::player::estop_response::" << estop_name(e.estop) << ", .track = " << e.track
       << ", .device = " << e.device << ", .first_axis = " << e.first_axis << ", .axis_count = " << e.axis_count
-      << ", .line_index = " << e.line_index << ", .line = " << e.line << ", .coil_unit = " << int{e.coil_unit} << ", .coil = " << e.coil
-      << ",\n     .safe_level = " << flag(e.safe_level) << ", .threshold = " << v16(e.threshold)
-      << ", .half_band = " << v16(e.half_band) << ", .min_on = " << int64_literal(e.min_on)
-      << ", .min_off = " << int64_literal(e.min_off) << ", .pan_axis = " << int{e.pan_axis}
-      << ", .tilt_axis = " << int{e.tilt_axis} << ", .gamma = " << real(e.gamma)
-      << ", .gamma_table = " << gamma_table << "},\n";
+      << ", .line_index = " << e.line_index << ", .line = " << e.line << ", .coil_unit = " << int{e.coil_unit}
+      << ", .coil = " << e.coil << ",\n     .safe_level = " << flag(e.safe_level)
+      << ", .threshold = " << v16(e.threshold) << ", .half_band = " << v16(e.half_band)
+      << ", .min_on = " << int64_literal(e.min_on) << ", .min_off = " << int64_literal(e.min_off)
+      << ", .pan_axis = " << int{e.pan_axis} << ", .tilt_axis = " << int{e.tilt_axis} << ", .led = " << flag(e.led)
+      << ", .gamma = " << real(e.gamma) << ", .gamma_table = " << gamma_table << "},\n";
 }
 
 } // namespace

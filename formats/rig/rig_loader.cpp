@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <set>
 
 #include "kr/core/geometry/euler.hpp"
 #include "kr/formats/json/json_checker.hpp"
+#include "kr/hal/pca9685_timing.hpp"
 #include "kr/hal/register_bus.hpp"
 
 namespace kr::rig {
@@ -23,7 +25,8 @@ using nlohmann::json;
 const std::map<std::string_view, device_type> device_types = {{"modbus-tcp", device_type::modbus_tcp},
                                                               {"modbus-rtu", device_type::modbus_rtu},
                                                               {"gpiod", device_type::gpiod},
-                                                              {"sim", device_type::sim}};
+                                                              {"sim", device_type::sim},
+                                                              {"pca9685", device_type::pca9685}};
 const std::map<std::string_view, register_format> formats = {{"u16", register_format::u16},
                                                              {"s16", register_format::s16},
                                                              {"u32", register_format::u32},
@@ -139,11 +142,11 @@ private:
         }
         d.name = string_field(j, ptr, "name", true).value_or("");
         if (!j.contains("type")) {
-            error(ptr, "missing \"type\": modbus-tcp, modbus-rtu, gpiod or sim");
+            error(ptr, "missing \"type\": modbus-tcp, modbus-rtu, gpiod, pca9685 or sim");
             return d;
         }
         const auto type = name_in(j["type"], ptr + "/type", "device type", device_types,
-                                  {"modbus-tcp", "modbus-rtu", "gpiod", "sim"});
+                                  {"modbus-tcp", "modbus-rtu", "gpiod", "pca9685", "sim"});
         if (!type) {
             return d;
         }
@@ -186,6 +189,7 @@ private:
             d.chip = string_field(j, ptr, "chip", true).value_or("");
             break;
         case device_type::sim: check_fields(j, ptr, {"name", "type", "on_fault", "fault_after_ms"}); break;
+        case device_type::pca9685: parse_pca9685(j, ptr, d); break;
         }
         if (j.contains("on_fault")) {
             if (auto p =
@@ -198,6 +202,124 @@ private:
             d.sim = parse_bus_simulation(j["sim"], ptr + "/sim");
         }
         return d;
+    }
+
+    // A PCA9685 PWM board on a Linux I2C bus (docs/rig-format.md, "PCA9685 boards").
+    void parse_pca9685(const json& j, const std::string& ptr, device_model& d) {
+        check_fields(
+            j, ptr,
+            {"name", "type", "bus", "address", "pwm_hz", "oscillator_hz", "all_call", "on_fault", "fault_after_ms"});
+        d.i2c_bus = string_field(j, ptr, "bus", true).value_or("");
+        bool all_call = false;
+        if (j.contains("all_call")) {
+            if (!j["all_call"].is_boolean()) {
+                error(ptr + "/all_call", "\"all_call\" must be true or false");
+            } else {
+                all_call = j["all_call"].get<bool>();
+            }
+        }
+        if (j.contains("address")) {
+            const std::string ap = ptr + "/address";
+            const json& a = j["address"];
+            std::optional<int> address;
+            if (a.is_string()) { // "0x40", as the board's silkscreen and i2cdetect write it
+                const std::string text = a.get<std::string>();
+                char* end = nullptr;
+                const long v = std::strtol(text.c_str(), &end, 0);
+                if (text.empty() || *end != '\0' || v < 0 || v > 0x7f) {
+                    error(ap, "\"address\" must be a 7-bit I2C address, 0x40 … 0x7f (a number, or a string like "
+                              "\"0x40\"), found \"" +
+                                  text + "\"");
+                } else {
+                    address = static_cast<int>(v);
+                }
+            } else {
+                address = int_field(j, ptr, "address", 0, 127, false);
+            }
+            if (address) {
+                if (*address == 0x70 && !all_call) {
+                    error(ap, "0x70 is the PCA9685's LED All Call address: every board on the bus answers it; give "
+                              "\"all_call\": true to drive them all as one");
+                } else if (*address < 0x40) {
+                    error(ap, "a PCA9685 answers at 0x40 … 0x7f (its address is 1 A5 A4 A3 A2 A1 A0), found " +
+                                  std::to_string(*address));
+                } else {
+                    d.i2c_address = *address;
+                }
+            }
+        }
+        if (j.contains("pwm_hz")) {
+            d.pwm_hz =
+                number(j["pwm_hz"], ptr + "/pwm_hz", "\"pwm_hz\"", hal::pca9685::min_pwm_hz, hal::pca9685::max_pwm_hz)
+                    .value_or(d.pwm_hz);
+        }
+        if (j.contains("oscillator_hz")) {
+            d.oscillator_hz = number(j["oscillator_hz"], ptr + "/oscillator_hz",
+                                     "\"oscillator_hz\" (the internal one is nominally 25000000)", 1e6, 50e6)
+                                  .value_or(d.oscillator_hz);
+        }
+        if (const auto p = hal::pca9685::prescale_for(d.oscillator_hz, d.pwm_hz)) {
+            d.prescale = *p;
+        } else {
+            error(ptr + "/pwm_hz", "\"pwm_hz\" " + number_text(d.pwm_hz) + " at an oscillator of " +
+                                       number_text(d.oscillator_hz) +
+                                       " Hz needs a PRE_SCALE outside the chip's 3 … 255");
+        }
+    }
+
+    /// Which of "pwm" and "channel_index" (the same thing) `j` names its channel with.
+    const char* pwm_field(const json& j, const std::string& ptr) {
+        if (j.contains("pwm") && j.contains("channel_index")) {
+            error(ptr + "/channel_index", "give \"pwm\" or \"channel_index\" (the same: the channel), not both");
+        }
+        return j.contains("channel_index") ? "channel_index" : "pwm";
+    }
+
+    /// A register target parsed from a PCA9685 output: its address is a channel; a pulse map
+    /// in µs within the PWM period, or a duty 0 … 1 (then scaled to 4095 counts).
+    void pca9685_target(const json& j, const std::string& ptr, const char* channel_field, const device_model& d,
+                        bool duty, register_target& t) {
+        const std::string cp = ptr + "/" + channel_field;
+        if (channel_field != nullptr && (t.address < 0 || t.address > 15)) {
+            error(cp, std::string("\"") + channel_field + "\" must be a channel of the board, 0 … 15, found " +
+                          std::to_string(t.address));
+        }
+        t.unit = 0;
+        if (duty) {
+            t.pwm = pwm_signal::duty;
+            if (!j.contains("map")) {
+                t.map = {0, 1, 0, 1};
+            }
+            const double lo = std::max(t.limits.present ? t.limits.min : 0.0, 0.0);
+            const double hi = std::min(t.limits.present ? t.limits.max : 1.0, 1.0);
+            const double d0 = t.map.apply(lo), d1 = t.map.apply(hi);
+            if (std::min(d0, d1) < 0 || std::max(d0, d1) > 1) {
+                error(ptr + "/map", "a duty is 0 … 1 of the period; the map gives " + number_text(std::min(d0, d1)) +
+                                        " … " + number_text(std::max(d0, d1)));
+            }
+            t.map.out0 *= 4095; // the word is the OFF count (ON at 0)
+            t.map.out1 *= 4095;
+            return;
+        }
+        t.pwm = pwm_signal::pulse_us;
+        if (!j.contains("map")) {
+            error(ptr, "a servo on a PCA9685 needs \"map\" from its channel's units to the pulse in µs, like "
+                       "{\"in\": [0, 180], \"out\": [500, 2500]} (or \"duty\": true for an LED)");
+            return;
+        }
+        const double lo = t.limits.present ? t.limits.min : std::min(t.map.in0, t.map.in1);
+        const double hi = t.limits.present ? t.limits.max : std::max(t.map.in0, t.map.in1);
+        const double p_lo = std::min(t.map.apply(lo), t.map.apply(hi));
+        const double p_hi = std::max(t.map.apply(lo), t.map.apply(hi));
+        const double period = hal::pca9685::period_us(d.oscillator_hz, d.prescale);
+        if (p_lo <= 0 || p_hi >= period) {
+            error(ptr + "/map", std::string("pulses of ") + number_text(p_lo) + " … " + number_text(p_hi) + " µs (" +
+                                    (t.limits.present ? "the limits" : "the map's \"in\" ends") +
+                                    " mapped) do not fit the PWM period: \"" + d.name + "\" runs at " +
+                                    number_text(hal::pca9685::actual_pwm_hz(d.oscillator_hz, d.prescale)) +
+                                    " Hz, a period of " + number_text(period) +
+                                    " µs; every pulse must be above 0 and below it");
+        }
     }
 
     bus_simulation parse_bus_simulation(const json& j, const std::string& ptr) {
@@ -625,6 +747,88 @@ private:
         }
     }
 
+    // An output on a PCA9685: a servo or an LED duty on "pwm" N, an RGB LED on "pwms" [r, g, b],
+    // a pan-tilt whose "pan" and "tilt" each name a "pwm". No units, formats or "off" words: a
+    // channel's word is its pulse (or duty), and e-stop "off" is the chip's full-off bit.
+    template <typename Fields>
+    void parse_pca9685_output(const json& j, const std::string& ptr, const device_model& d, output_model& o,
+                              Fields& fields) {
+        const std::vector<std::string_view> servo = {"map",       "limits",           "reverse", "trim",
+                                                     "max_speed", "max_acceleration", "safe",    "actuator"};
+        auto with = [&](std::vector<std::string_view> a, const std::vector<std::string_view>& b) {
+            a.insert(a.end(), b.begin(), b.end());
+            return a;
+        };
+        if (j.contains("pan") || j.contains("tilt")) {
+            o.kind = output_kind::pan_tilt;
+            fields({"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
+            parse_live(j, ptr, o);
+            for (const char* axis : {"pan", "tilt"}) {
+                const std::string ap = ptr + "/" + axis;
+                if (!j.contains(axis) || !j[axis].is_object()) {
+                    error(j.contains(axis) ? ap : ptr,
+                          std::string("a pan-tilt output needs \"") + axis + "\": {\"pwm\": …, \"map\": …}");
+                    continue;
+                }
+                check_fields(j[axis], ap, with({"pwm", "channel_index"}, servo));
+                const char* field = pwm_field(j[axis], ap);
+                register_target& t = axis[0] == 'p' ? o.pan : o.tilt;
+                parse_register_target(j[axis], ap, field, 0, t);
+                pca9685_target(j[axis], ap, field, d, false, t);
+            }
+            if (o.pan.has_safe != o.tilt.has_safe) {
+                error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
+            }
+            parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
+        } else if (j.contains("pwms")) {
+            o.kind = output_kind::rgb;
+            fields({"pwms", "map", "limits", "gamma", "max_speed", "max_acceleration", "safe", "estop", "actuator"});
+            const auto pwms = numbers<3>(j["pwms"], ptr + "/pwms", "\"pwms\" [r, g, b]", 0, 15);
+            parse_register_target(j, ptr, nullptr, 0, o.rgb[0], true);
+            pca9685_target(j, ptr, nullptr, d, true, o.rgb[0]);
+            o.rgb[1] = o.rgb[2] = o.rgb[0];
+            for (std::size_t c = 0; c < 3; ++c) {
+                o.rgb[c].address = pwms ? static_cast<int>((*pwms)[c]) : 0;
+            }
+            if (j.contains("gamma")) {
+                o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
+            }
+            if (j.contains("safe")) {
+                if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
+                    for (std::size_t c = 0; c < 3; ++c) {
+                        set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
+                    }
+                }
+            }
+            parse_estop(j, ptr, o, o.rgb[0].has_safe);
+        } else if (j.contains("pwm") || j.contains("channel_index")) {
+            o.kind = output_kind::reg;
+            fields(with({"pwm", "channel_index", "duty", "gamma", "estop"}, servo));
+            bool duty = false;
+            if (j.contains("duty")) {
+                if (!j["duty"].is_boolean()) {
+                    error(ptr + "/duty", "\"duty\" must be true (an LED: 0 … 1 of the period) or false (a servo)");
+                } else {
+                    duty = j["duty"].get<bool>();
+                }
+            }
+            if (j.contains("gamma")) {
+                if (!duty) {
+                    error(ptr + "/gamma", "\"gamma\" is for an LED (\"duty\": true)");
+                } else {
+                    o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
+                }
+            }
+            const char* field = pwm_field(j, ptr);
+            parse_register_target(j, ptr, field, 0, o.target, duty);
+            pca9685_target(j, ptr, field, d, duty, o.target);
+            parse_estop(j, ptr, o, o.target.has_safe);
+        } else {
+            error(ptr, "an output on a PCA9685 needs \"pwm\": its channel, 0 … 15 (or \"pwms\": [r, g, b] for an "
+                       "RGB LED, or \"pan\" and \"tilt\" each with a \"pwm\")");
+        }
+    }
+
     output_model parse_output(const json& j, const std::string& ptr, const rig_model& rig,
                               const std::map<std::string, std::size_t>& device_index) {
         output_model o;
@@ -656,6 +860,10 @@ private:
             check_fields(j, ptr, more);
         };
         const bool modbus_ok = !dev || is_modbus(dev->type) || dev->type == device_type::sim;
+        if (dev && dev->type == device_type::pca9685) {
+            parse_pca9685_output(j, ptr, *dev, o, fields);
+            return o;
+        }
         if (j.contains("pan") || j.contains("tilt")) {
             o.kind = output_kind::pan_tilt;
             fields({"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
@@ -771,6 +979,11 @@ private:
             const int last = t.address + register_count(t.format) - 1;
             auto& list = registers[{o.device, t.unit}];
             for (const span_use& u : list) {
+                if (t.address <= u.last && last >= u.first && t.pwm != pwm_signal::none) {
+                    error(where, "PWM channel " + std::to_string(t.address) + " of \"" + o.device +
+                                     "\" is already driven by " + u.pointer);
+                    return;
+                }
                 if (t.address <= u.last && last >= u.first) {
                     error(where, "registers " + std::to_string(t.address) + "…" + std::to_string(last) + " on unit " +
                                      std::to_string(t.unit) + " of \"" + o.device + "\" overlap those of " + u.pointer);
@@ -783,16 +996,20 @@ private:
             if (o.device.empty()) {
                 continue;
             }
+            const bool pwm = (o.kind == output_kind::reg && o.target.pwm != pwm_signal::none) ||
+                             (o.kind == output_kind::rgb && o.rgb[0].pwm != pwm_signal::none) ||
+                             (o.kind == output_kind::pan_tilt && o.pan.pwm != pwm_signal::none);
             switch (o.kind) {
-            case output_kind::reg: use(o, o.target, o.pointer + "/register"); break;
+            case output_kind::reg: use(o, o.target, o.pointer + (pwm ? "/pwm" : "/register")); break;
             case output_kind::rgb:
                 for (int c = 0; c < 3; ++c) {
-                    use(o, o.rgb[static_cast<std::size_t>(c)], o.pointer + "/registers/" + std::to_string(c));
+                    use(o, o.rgb[static_cast<std::size_t>(c)],
+                        o.pointer + (pwm ? "/pwms/" : "/registers/") + std::to_string(c));
                 }
                 break;
             case output_kind::pan_tilt:
-                use(o, o.pan, o.pointer + "/pan/register");
-                use(o, o.tilt, o.pointer + "/tilt/register");
+                use(o, o.pan, o.pointer + (pwm ? "/pan/pwm" : "/pan/register"));
+                use(o, o.tilt, o.pointer + (pwm ? "/tilt/pwm" : "/tilt/register"));
                 break;
             case output_kind::coil: {
                 const auto [it, fresh] = coils.emplace(std::make_tuple(o.device, o.target.unit, o.coil), o.pointer);

@@ -12,7 +12,7 @@
 
 namespace kr::rig {
 
-enum class device_type : std::uint8_t { modbus_tcp, modbus_rtu, gpiod, sim };
+enum class device_type : std::uint8_t { modbus_tcp, modbus_rtu, gpiod, sim, pca9685 };
 
 /// What a device's loss does to the show (docs/rig-format.md, "Faults").
 enum class fault_policy : std::uint8_t {
@@ -52,9 +52,14 @@ struct device_model {
     char parity = 'N';
     int data_bits = 8;
     int stop_bits = 1;
-    int unit = 1;        ///< Modbus slave id
-    int timeout_ms = 50; ///< Modbus response timeout
-    std::string chip;    ///< gpiod: "gpiochip0" or a path
+    int unit = 1;                      ///< Modbus slave id
+    int timeout_ms = 50;               ///< Modbus response timeout
+    std::string chip;                  ///< gpiod: "gpiochip0" or a path
+    std::string i2c_bus;               ///< pca9685: the i2c-dev node, e.g. /dev/i2c-1 ("bus")
+    int i2c_address = 0x40;            ///< pca9685: 7-bit ("address")
+    double pwm_hz = 50;                ///< pca9685: the PWM frequency asked for
+    double oscillator_hz = 25'000'000; ///< pca9685: the chip's oscillator (measured, ideally)
+    std::uint8_t prescale = 121;       ///< pca9685: PRE_SCALE for pwm_hz (computed)
     fault_policy on_fault = fault_policy::stop_all;
     int fault_after_ms = 1000; ///< lost when no frame has been written for this long
     bus_simulation sim;        ///< modbus-tcp / modbus-rtu: how keyrig sim simulates the slave
@@ -92,6 +97,13 @@ struct limits_model {
 };
 
 /// One servo-like register target (also each axis of a pan-tilt output).
+/// What a PCA9685 channel's word is (docs/rig-format.md, "PCA9685 boards").
+enum class pwm_signal : std::uint8_t {
+    none,     ///< not a PCA9685 channel: a register
+    pulse_us, ///< a servo pulse, µs (the map's "out"); 0: full off
+    duty,     ///< a duty of 4096 counts (the map's "out", 0 … 1, scaled to 0 … 4095); 0: full off
+};
+
 struct register_target {
     int unit = 1;
     int address = 0;
@@ -108,6 +120,7 @@ struct register_target {
     double safe = 0;     ///< the safe pose: homing starts here, stopping ends here
     double off_word = 0; ///< e-stop "off": this device value is written (default 0)
     actuator_model actuator;
+    pwm_signal pwm = pwm_signal::none; ///< on a PCA9685: the address is its channel, 0 … 15
 };
 
 enum class output_kind : std::uint8_t { reg, coil, line, rgb, pan_tilt };

@@ -1,10 +1,14 @@
 #include "kr/firmware/boards/linux/rig_devices.hpp"
 
+#include <cstdio>
 #include <thread>
+#include <variant>
 
 #include "kr/firmware/boards/linux/direct_sink.hpp"
+#include "kr/firmware/boards/linux/pca9685_sink.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
 #include "kr/firmware/player/player.hpp"
+#include "kr/hal/i2c/i2c_dev.hpp"
 #include "kr/hal/sim/sim_inputs.hpp"
 #if KEYRIG_HAVE_GPIOD
 #include "kr/hal/gpiod/gpiod_lines.hpp"
@@ -66,6 +70,13 @@ void opened_devices::release_all() noexcept {
 std::string opened_devices::details(std::size_t device) const {
     if (device >= devices.size() || !devices[device].sink) {
         return "";
+    }
+    if (const pca9685_sink* p = devices[device].pca9685) {
+        const hal::pca9685::counters c = p->details();
+        return "transfers " + std::to_string(c.transfers) + ", set-ups " + std::to_string(c.setups) +
+               " (MODE1 found reset " + std::to_string(c.mode1_lost) + "), errors " + std::to_string(c.errors) +
+               ", dropped: replaced " + std::to_string(c.dropped_replaced) + ", error " +
+               std::to_string(c.dropped_error) + ", at stop " + std::to_string(c.dropped_at_stop);
     }
     if (const modbus_sink* m = devices[device].modbus) {
         const hal::modbus::output_counters c = m->details();
@@ -149,6 +160,30 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             out.problems.push_back(where(rig_file, d) +
                                    "this keyrig was built without GPIO support (KEYRIG_GPIOD=OFF)");
 #endif
+            break;
+        }
+        case rig::device_type::pca9685: {
+            if (!drives) {
+                break;
+            }
+            char address[8];
+            std::snprintf(address, sizeof address, "0x%02x", d.i2c_address);
+            auto opened = hal::i2c::i2c_dev::open(d.i2c_bus, d.i2c_address);
+            if (auto* why = std::get_if<std::string>(&opened)) {
+                out.problems.push_back(where(rig_file, d) + *why);
+                break;
+            }
+            auto sink =
+                std::make_unique<pca9685_sink>(std::shared_ptr<hal::i2c_register_device>(
+                                                   std::move(std::get<std::unique_ptr<hal::i2c::i2c_dev>>(opened))),
+                                               clock, pca9685_settings_for(rig, d.name), pca9685_sink::worker::thread);
+            if (const hal::status s = sink->initialise(); s != hal::status::ok) {
+                out.problems.push_back(where(rig_file, d) + "no PCA9685 answers at " + address + " on " + d.i2c_bus +
+                                       " (" + hal::to_string(s) + "; i2cdetect -y N lists what answers)");
+                break;
+            }
+            dev.pca9685 = sink.get();
+            dev.sink = std::move(sink);
             break;
         }
         case rig::device_type::sim: {

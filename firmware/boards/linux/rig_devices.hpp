@@ -1,6 +1,7 @@
 // Opens every device a rig names, as the player's sinks and trigger inputs: Modbus TCP/RTU
 // through libmodbus (each on its own I/O worker thread), GPIO through libgpiod 1.6, and the
-// simulated device (records what it is sent; its inputs never change). Opening happens before
+// simulated device (records what it is sent; its inputs never change), PCA9685 boards
+// through i2c-dev (set up at open; each on its own I/O worker thread). Opening happens before
 // the first tick and may block (connecting); a device that cannot be opened is a start-up error
 // that names the device, where it is in the rig, and what went wrong — as is a device whose
 // backend this keyrig was built without (KEYRIG_MODBUS=OFF, KEYRIG_GPIOD=OFF).
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "kr/firmware/boards/linux/modbus_sink.hpp"
+#include "kr/firmware/boards/linux/pca9685_sink.hpp"
 #include "kr/firmware/player/output_sink.hpp"
 #include "kr/firmware/player/triggers.hpp"
 #include "kr/formats/rig/rig_model.hpp"
@@ -24,6 +26,7 @@ struct opened_device {
     std::unique_ptr<output_sink> sink;       ///< null if it drives nothing
     std::shared_ptr<hal::input_bank> inputs; ///< null if it has no inputs
     modbus_sink* modbus = nullptr;           ///< the sink, when it is a Modbus one
+    pca9685_sink* pca9685 = nullptr;         ///< the sink, when it is a PCA9685 board
 };
 
 struct opened_devices {
