@@ -279,10 +279,10 @@ private:
     /// in µs within the PWM period, or a duty 0 … 1 (then scaled to 4095 counts).
     void pca9685_target(const json& j, const std::string& ptr, const char* channel_field, const device_model& d,
                         bool duty, register_target& t) {
-        const std::string cp = ptr + "/" + channel_field;
         if (channel_field != nullptr && (t.address < 0 || t.address > 15)) {
-            error(cp, std::string("\"") + channel_field + "\" must be a channel of the board, 0 … 15, found " +
-                          std::to_string(t.address));
+            error(ptr + "/" + channel_field, std::string("\"") + channel_field +
+                                                 "\" must be a channel of the board, 0 … 15, found " +
+                                                 std::to_string(t.address));
         }
         t.unit = 0;
         if (duty) {

@@ -50,7 +50,7 @@ std::vector<kr::formats::diagnostic> against_head_show(const std::string& rig_te
 TEST(RigFiles, ExamplesLoad) {
     for (const char* name :
          {"rigs/modbus-servo-board.json", "rigs/gpio-led-valve-board.json", "rigs/pan-tilt-head.json",
-          "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
+          "rigs/pca9685-head.rig.json", "animatronic-head.rig.json", "animatronic-head.bench.rig.json"}) {
         const auto r = load_rig_file(examples + "/" + name);
         EXPECT_TRUE(r.rig.has_value()) << name << ": " << (r.problems.empty() ? "" : r.problems[0].to_string());
     }
@@ -326,3 +326,102 @@ TEST(RigFiles, LiveMembersAreChecked) {
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1, "live": true}])"),
                        "/outputs/0/live", "");
 }
+
+namespace {
+const std::string pca = R"([{"name": "servos", "type": "pca9685", "bus": "/dev/i2c-1", "address": 64, "pwm_hz": 50}])";
+const std::string servo0 =
+    R"({"channel": "jaw", "device": "servos", "pwm": 0, "map": {"in": [0, 180], "out": [500, 2500]}})";
+
+TEST(RigFiles, APca9685BoardTakesServosLedsAndPanTilts) {
+    const auto r = load_rig_text(
+        rig_with(
+            R"([{"name": "servos", "type": "pca9685", "bus": "/dev/i2c-1", "address": "0x41", "pwm_hz": 60,
+                      "oscillator_hz": 26000000}])",
+            R"([{"channel": "jaw", "device": "servos", "channel_index": 0, "map": {"in": [0, 180], "out": [500, 2500]},
+                      "estop": "off"},
+                     {"channel": "glow", "device": "servos", "pwm": 1, "duty": true, "gamma": 2.2},
+                     {"channel": "eyes", "device": "servos", "pwms": [2, 3, 4]},
+                     {"channel": "neck", "device": "servos",
+                      "pan": {"pwm": 5, "map": {"in": [-90, 90], "out": [500, 2500]}},
+                      "tilt": {"pwm": 6, "map": {"in": [-45, 45], "out": [1000, 2000]}}}])"),
+        "r.json");
+    ASSERT_TRUE(r.rig.has_value()) << r.problems[0].to_string();
+    const kr::rig::device_model& d = r.rig->devices[0];
+    EXPECT_EQ(d.type, kr::rig::device_type::pca9685);
+    EXPECT_EQ(d.i2c_bus, "/dev/i2c-1");
+    EXPECT_EQ(d.i2c_address, 0x41);
+    // The data sheet's PRE_SCALE = round(osc / (4096 × f)) − 1: 26e6 / (4096 × 60) = 105.79 → 105.
+    EXPECT_EQ(d.prescale, 105);
+    const auto& o = r.rig->outputs;
+    EXPECT_EQ(o[0].target.pwm, kr::rig::pwm_signal::pulse_us);
+    EXPECT_EQ(o[0].target.address, 0);
+    EXPECT_EQ(o[0].estop, kr::rig::estop_action::off);
+    EXPECT_EQ(o[0].target.off_word, 0) << "e-stop off: the word 0, the chip's full-off bit";
+    EXPECT_EQ(o[1].target.pwm, kr::rig::pwm_signal::duty);
+    EXPECT_DOUBLE_EQ(o[1].target.map.apply(1.0), 4095) << "a duty of 1 is 4095 counts";
+    EXPECT_DOUBLE_EQ(o[1].gamma, 2.2);
+    EXPECT_EQ(o[2].kind, kr::rig::output_kind::rgb);
+    EXPECT_EQ(o[2].rgb[2].address, 4);
+    EXPECT_EQ(o[2].rgb[2].pwm, kr::rig::pwm_signal::duty);
+    EXPECT_EQ(o[3].tilt.address, 6);
+    EXPECT_EQ(o[3].tilt.pwm, kr::rig::pwm_signal::pulse_us);
+}
+
+TEST(RigFiles, Pca9685RulesAreChecked) {
+    auto with_device = [](const std::string& device_members) {
+        return rig_with(R"([{"name": "servos", "type": "pca9685", "bus": "/dev/i2c-1", )" + device_members + "}]",
+                        "[" + servo0 + "]");
+    };
+    expect_rig_problem(with_device(R"("address": 112)"), "/devices/0/address", "All Call");
+    EXPECT_TRUE(load_rig_text(with_device(R"("address": 112, "all_call": true)"), "r.json").rig.has_value())
+        << "0x70 when asked for";
+    expect_rig_problem(with_device(R"("address": 32)"), "/devices/0/address", "0x40 … 0x7f");
+    expect_rig_problem(with_device(R"("address": 128)"), "/devices/0/address", "\"address\"");
+    expect_rig_problem(with_device(R"("address": "0x4g")"), "/devices/0/address", "7-bit I2C address");
+    expect_rig_problem(with_device(R"("pwm_hz": 20)"), "/devices/0/pwm_hz", "\"pwm_hz\"");
+    expect_rig_problem(with_device(R"("pwm_hz": 1600)"), "/devices/0/pwm_hz", "\"pwm_hz\"");
+    expect_rig_problem(with_device(R"("pwm_hz": 1526, "oscillator_hz": 20000000)"), "/devices/0/pwm_hz",
+                       "PRE_SCALE outside the chip's 3 … 255");
+    expect_rig_problem(rig_with(R"([{"name": "servos", "type": "pca9685"}])", "[" + servo0 + "]"), "/devices/0",
+                       "missing \"bus\"");
+    expect_rig_problem(rig_with(pca, "[" + servo0 + "," + servo0 + "]"), "/outputs/1/pwm",
+                       "PWM channel 0 of \"servos\" is already driven by /outputs/0/pwm");
+    expect_rig_problem(
+        rig_with(pca,
+                 R"([{"channel": "jaw", "device": "servos", "pwm": 16, "map": {"in": [0, 1], "out": [1000, 2000]}}])"),
+        "/outputs/0/pwm", "0 … 15");
+    // At 50 Hz the period is 4096 × 122 / 25 MHz = 19988 µs: a 20000 µs pulse does not fit.
+    expect_rig_problem(
+        rig_with(pca,
+                 R"([{"channel": "jaw", "device": "servos", "pwm": 0, "map": {"in": [0, 1], "out": [1000, 20000]}}])"),
+        "/outputs/0/map", "period of 19988");
+    expect_rig_problem(
+        rig_with(pca, R"([{"channel": "jaw", "device": "servos", "pwm": 0, "map": {"in": [0, 1], "out": [0, 2000]}}])"),
+        "/outputs/0/map", "above 0");
+    EXPECT_TRUE(load_rig_text(
+                    rig_with(pca, R"([{"channel": "jaw", "device": "servos", "pwm": 0, "limits": {"min": 0.1, "max": 1},
+                                                  "map": {"in": [0, 1], "out": [0, 2000]}}])"),
+                    "r.json")
+                    .rig.has_value())
+        << "the limits keep the pulse above 0";
+    expect_rig_problem(rig_with(pca, R"([{"channel": "jaw", "device": "servos", "pwm": 0}])"), "/outputs/0",
+                       "needs \"map\"");
+    expect_rig_problem(
+        rig_with(
+            pca,
+            R"([{"channel": "jaw", "device": "servos", "pwm": 0, "duty": true, "map": {"in": [0, 1], "out": [0, 2]}}])"),
+        "/outputs/0/map", "duty is 0 … 1");
+    expect_rig_problem(rig_with(pca, R"([{"channel": "jaw", "device": "servos", "register": 0}])"), "/outputs/0",
+                       "needs \"pwm\"");
+    expect_rig_problem(
+        rig_with(
+            pca,
+            R"([{"channel": "jaw", "device": "servos", "pwm": 0, "off": 0, "map": {"in": [0, 1], "out": [1000, 2000]}}])"),
+        "/outputs/0/off", "");
+    expect_rig_problem(
+        rig_with(
+            pca,
+            R"([{"channel": "jaw", "device": "servos", "pwm": 0, "gamma": 2, "map": {"in": [0, 1], "out": [1000, 2000]}}])"),
+        "/outputs/0/gamma", "for an LED");
+}
+} // namespace

@@ -5,6 +5,12 @@ kr_target_flags(hal_sim_test)
 gtest_discover_tests(hal_sim_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
 
 find_package(Threads REQUIRED)
+# The PCA9685 backend against the simulated chip (the data sheet's behaviour).
+add_executable(hal_pca9685_test pca9685_test.cpp)
+target_link_libraries(hal_pca9685_test PRIVATE kr::hal_i2c kr::hal_sim GTest::gtest_main)
+kr_target_flags(hal_pca9685_test)
+gtest_discover_tests(hal_pca9685_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
+
 add_executable(hal_modbus_encoding_test modbus_encoding_test.cpp)
 target_link_libraries(hal_modbus_encoding_test PRIVATE kr::hal_modbus GTest::gtest_main)
 kr_target_flags(hal_modbus_encoding_test)

@@ -14,6 +14,11 @@ add_executable(shared_sound_card_test shared_sound_card_test.cpp)
 target_link_libraries(shared_sound_card_test PRIVATE kr::board_linux GTest::gtest_main Threads::Threads)
 kr_target_flags(shared_sound_card_test)
 gtest_discover_tests(shared_sound_card_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
+# A play on a PCA9685 (the simulated chip) against keyrig sim's words for the same show.
+add_executable(pca9685_sink_test pca9685_sink_test.cpp)
+target_link_libraries(pca9685_sink_test PRIVATE kr::board_linux GTest::gtest_main)
+kr_target_flags(pca9685_sink_test)
+gtest_discover_tests(pca9685_sink_test TEST_PREFIX "board." DISCOVERY_TIMEOUT 30)
 # look_at: the geometry checked against Eigen (which the code does not use), the aim in a play.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_executable(look_at_test look_at_test.cpp)
