@@ -98,7 +98,9 @@ status output::setup() {
     m_need_setup = false;
     m_known = 0; // every channel is written again
     m_setups.fetch_add(1, std::memory_order_relaxed);
-    return write_changes();
+    // Channel by channel, not through ALL_LED: after a set-up each channel's own registers are
+    // written, whatever the chip makes of ALL_LED (a clone, or i2c-stub, may ignore it).
+    return write_changes(false);
 }
 
 status output::write_channels(std::size_t first, std::size_t count) {
@@ -137,7 +139,7 @@ status output::write_channels(std::size_t first, std::size_t count) {
 
 // What differs from what the chip holds: all 16 to the same bytes through ALL_LED (4 bytes
 // instead of 64), else each run of consecutive changed channels, 8 channels a transfer.
-status output::write_changes() {
+status output::write_changes(bool all_led) {
     std::array<channel_bytes, channels> want{};
     std::uint16_t dirty = 0;
     for (std::size_t n = 0; n < channels; ++n) {
@@ -146,7 +148,7 @@ status output::write_changes() {
             dirty = static_cast<std::uint16_t>(dirty | (1u << n));
         }
     }
-    if (dirty == 0xffff) {
+    if (dirty == 0xffff && all_led) {
         bool same = true;
         for (std::size_t n = 1; n < channels; ++n) {
             same = same && want[n] == want[0];
@@ -222,7 +224,7 @@ bool output::service() {
     }
     if (m_have_frame) {
         m_have_frame = false;
-        if (write_changes() == status::ok) {
+        if (write_changes(true) == status::ok) {
             m_written.fetch_add(1, std::memory_order_relaxed);
         } else {
             m_dropped_error.fetch_add(1, std::memory_order_relaxed);

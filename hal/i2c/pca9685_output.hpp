@@ -5,7 +5,7 @@
 // four ALL_LED registers — through an i2c_register_device (Linux i2c-dev, or the simulated chip).
 //
 // The chip is set up at open (initialise()): asleep, PRE_SCALE, MODE2 totem-pole, awake,
-// RESTART, every channel written (those the rig does not use fully off). The worker reads MODE1
+// RESTART, every channel written one by one (those the rig does not use fully off). The worker reads MODE1
 // back ten times a second: a board that browned out wakes asleep with its power-on MODE1 and
 // prescale, so a MODE1 that is not keyrig's is set up again and every channel rewritten. A
 // failed transfer is counted, the frame dropped, and the chip set up again before the next one
@@ -95,7 +95,7 @@ public:
 private:
     void run();
     status setup();
-    status write_changes();
+    status write_changes(bool all_led);
     status write_channels(std::size_t first, std::size_t count);
 
     i2c_register_device& m_chip;

@@ -87,6 +87,16 @@ set_tests_properties(cli.serve_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim
 endif()
 endif()
 
+if(KEYRIG_MQTT)
+# A PCA9685 on a real kernel I2C adapter: i2c-stub in that kernel, keyrig play on the example
+# PCA9685 rig (only its bus changed), the registers read back with i2c-tools against keyrig
+# sim's words; a brown-out mid-show; keyrig serve's e-stop "off".
+add_test(NAME player.play_pca9685_i2c_stub
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/i2c_stub/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:keyrig>
+                 ${PROJECT_SOURCE_DIR}/examples/rigs/pca9685-head.rig.json ${CMAKE_CURRENT_SOURCE_DIR}/i2c_stub/plateaus.json)
+set_tests_properties(player.play_pca9685_i2c_stub PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+endif()
+
 if(KEYRIG_GPIOD)
 # libgpiod against a real kernel GPIO chip (gpio-sim) under qemu-system-x86_64.
 add_executable(hal_gpiod_sim_test gpiod_sim_test.cpp)
