@@ -5,7 +5,9 @@
 // rounded). Then an e-stop with "off": every channel's full-off bit.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "kr/firmware/boards/linux/pca9685_sink.hpp"
@@ -131,6 +133,49 @@ TEST(Pca9685Play, TheChipsRegistersAreKeyrigSimsWordsTickByTickAndAnEstopTurnsEv
     EXPECT_GE(after_estop, 40);
     EXPECT_GT(moving, 100) << "the jaw moved: the comparison is of a moving show";
     EXPECT_EQ(sink.counters().errors, 0U);
+}
+
+} // namespace
+
+namespace {
+
+TEST(Pca9685Play, ABoardThatStopsAnsweringIsLostAfterItsToleranceAndTheShowStops) {
+    // The rig's board: fault_after_ms 1000 (the default), on_fault stop. Unplugged at 1.0 s of
+    // the run: no frame is written from then on, and 1 s later the player calls it lost.
+    const loaded l;
+    kr::hal::sim::sim_clock clock{1'000'000};
+    auto chip = std::make_shared<kr::hal::sim::sim_pca9685>();
+    kr::hal::pca9685::settings s = kr::player::pca9685_settings_for(l.rig, "servos");
+    s.wait = [](micros) {};
+    kr::player::pca9685_sink sink(chip, clock, s, kr::player::pca9685_sink::worker::stepped);
+    ASSERT_EQ(sink.initialise(), kr::hal::status::ok);
+    kr::player::triggers trig;
+    kr::player::player_options po;
+    po.hold_at_end = true;
+    kr::player::player p(l.show, l.rig, {&sink}, trig, po, 100);
+    kr::player::tick_loop loop(clock, p, 100);
+    std::atomic<bool> stop{false};
+    std::int64_t unplugged_at = -1, lost_at = -1;
+    loop.set_after_tick([&](std::int64_t k, micros) {
+        (void)sink.service();
+        if (unplugged_at < 0 && clock.now() >= 2'000'000) {
+            chip->unplug(true);
+            unplugged_at = k;
+        }
+        if (lost_at < 0 && p.device(0).lost) {
+            lost_at = k;
+        }
+        if (k > 600) {
+            stop = true;
+        }
+    });
+    loop.run(stop, 0, {});
+    ASSERT_GE(unplugged_at, 0);
+    ASSERT_GE(lost_at, 0) << "never lost";
+    EXPECT_NEAR(static_cast<double>(lost_at - unplugged_at), 100, 3) << "lost after its 1000 ms, not before";
+    EXPECT_EQ(p.state(), kr::player::player_state::fault);
+    EXPECT_GT(sink.details().errors, 0U);
+    EXPECT_GT(sink.details().dropped_error, 0U);
 }
 
 } // namespace
