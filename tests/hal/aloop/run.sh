@@ -202,8 +202,12 @@ step = rate // 10
 kinds = []
 for i in range(0, len(x) - step + 1, step):
     block = x[i:i + step]
-    if math.sqrt(sum(v * v for v in block) / step) < 300:
+    quarters = [math.sqrt(sum(v * v for v in block[q:q + step // 4]) / (step // 4)) for q in range(0, step, step // 4)]
+    if max(quarters) < 300:
         kinds.append("-")
+        continue
+    if min(quarters) < 300:  # where a tone starts or ends: part sound, part silence
+        kinds.append("?")
         continue
     # A pure tone: its frequency from its zero crossings (two per cycle).
     f = sum(1 for u, v in zip(block, block[1:]) if (u < 0) != (v < 0)) * 10 / 2
@@ -213,7 +217,7 @@ a, b, other = s.count("a") / 10, s.count("b") / 10, s.count("?")
 tail = len(s) - 1 - max(s.rfind("a"), s.rfind("b"))
 print("serve-audio: captured %.1f s: tone_a_s=%.1f tone_b_s=%.1f other_windows=%d silence_after_s=%.1f" % (len(s) / 10, a, b, other, tail / 10))
 print("serve-audio: " + s)
-ok = 3.7 <= a <= 4.3 and 3.7 <= b <= 4.3 and other <= 4 and tail >= 20
+ok = 3.7 <= a <= 4.3 and 3.7 <= b <= 4.3 and other <= 6 and tail >= 20
 ok = ok and s.find("a") > 0 and s.rfind("a") < s.find("b")  # silence, then A, then B
 sys.exit(0 if ok else 1)
 PY
