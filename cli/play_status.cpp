@@ -64,6 +64,14 @@ nlohmann::ordered_json to_json(const status_snapshot& s, const std::vector<std::
             std::to_string(below ? player::lateness_histogram::bounds[b] : player::lateness_histogram::bounds.back());
         h[name] = s.loop.histogram.counts[b];
     }
+    // Percentiles of the wake-ups' lateness and of the ticks' own work (µs; each the upper edge
+    // of a fine bucket, so never below the truth), with the exact maximum.
+    j["lateness"] = {{"p50_us", s.loop.lateness.percentile(50)},
+                     {"p99_us", s.loop.lateness.percentile(99)},
+                     {"max_us", s.loop.lateness.max},
+                     {"at_least_1ms", s.loop.lateness.at_least(1000)}};
+    j["work"] = {
+        {"p50_us", s.loop.work.percentile(50)}, {"p99_us", s.loop.work.percentile(99)}, {"max_us", s.loop.work.max}};
     auto& limits = j["limit_hits"];
     limits = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < s.axis_count; ++i) {

@@ -37,6 +37,7 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
             m_stats.missed += static_cast<std::uint64_t>(skip);
         }
         m_stats.histogram.add(lateness);
+        m_stats.lateness.add(lateness);
         m_stats.max_lateness = lateness > m_stats.max_lateness ? lateness : m_stats.max_lateness;
         if (lateness >= late_after) {
             ++m_stats.late;
@@ -46,6 +47,7 @@ void tick_loop::run(const std::atomic<bool>& stop, core::micros duration, const 
             stop_asked = true;
         }
         m_player.tick(k, start + offset(k));
+        m_stats.work.add(m_clock.now() - woke);
         ++m_stats.ticks;
         if (m_after_tick) {
             m_after_tick(k, start + offset(k));

@@ -313,8 +313,74 @@ TEST(Player, ALateWakeUpSkipsTheMissedTicksAndKeepsTheShowOnTime) {
     EXPECT_EQ(loop.stats().late, 1u);
     EXPECT_EQ(loop.stats().max_lateness, 35'000) << "against the deadline missed, not the tick run instead";
     EXPECT_EQ(loop.stats().histogram.counts[8], 1u) << "35 ms lands in the ≥ 10 ms bucket";
+    EXPECT_EQ(loop.stats().lateness.max, 35'000);
+    EXPECT_EQ(loop.stats().lateness.at_least(1000), 1u) << "the one late wake-up, against its own deadline";
+    EXPECT_EQ(loop.stats().lateness.total, loop.stats().ticks) << "every wake-up recorded";
     // Three ticks fewer, and still 2 s of show plus the stop: the show kept its time.
     EXPECT_EQ(r.the_player->state(), player_state::done);
+}
+
+// A clock whose tick work takes 40 µs (every read after a wake-up is 40 µs later), and one
+// tick 900 µs: the work histogram says so, apart from when the ticks woke.
+class working_clock final : public kr::hal::monotonic_clock {
+    mutable micros m_now = 0;
+    mutable int m_reads = 0;
+    int m_ticks = 0;
+    micros do_now() const noexcept override {
+        ++m_reads;
+        if (m_reads == 2) { // the read after the wake-up's: the work done
+            m_now += m_ticks == 150 ? 900 : 40;
+        }
+        return m_now;
+    }
+    kr::hal::status do_sleep_until(micros deadline) noexcept override {
+        m_now = std::max(m_now, deadline);
+        m_reads = 0;
+        ++m_ticks;
+        return kr::hal::status::ok;
+    }
+};
+
+TEST(Player, EachTicksOwnWorkIsMeasuredFromItsWakeUp) {
+    sim_rig r(show_text, rig_text(""));
+    working_clock clock;
+    kr::player::tick_loop loop(clock, *r.the_player, 100);
+    std::atomic<bool> stop{false};
+    loop.run(stop, 0, {});
+    const kr::player::us_histogram& w = loop.stats().work;
+    EXPECT_EQ(w.total, loop.stats().ticks);
+    EXPECT_EQ(w.max, 900);
+    EXPECT_EQ(w.percentile(50), 40);
+    EXPECT_EQ(w.percentile(99), 40) << "one in " << w.total << " is above the 99th percentile";
+    EXPECT_EQ(w.percentile(100), 900);
+    EXPECT_EQ(w.at_least(100), 1u);
+}
+
+TEST(UsHistogram, PercentilesAreTheUpperEdgeOfTheirBucketAndNeverBelowTheTruth) {
+    kr::player::us_histogram h;
+    // 1 … 1000 µs once each: the true 99th percentile (nearest rank) is 990 µs, in the
+    // 990–999 µs bucket; the median 500 in 500–509.
+    for (micros v = 1; v <= 1000; ++v) {
+        h.add(v);
+    }
+    EXPECT_EQ(h.percentile(99), 999);
+    EXPECT_EQ(h.percentile(50), 509);
+    EXPECT_EQ(h.percentile(100), 1000);
+    EXPECT_EQ(h.at_least(1000), 1u);
+    EXPECT_EQ(h.at_least(100), 901u);
+    // Fine below 100 µs: exact.
+    kr::player::us_histogram f;
+    for (micros v : {3, 7, 7, 7, 42}) {
+        f.add(v);
+    }
+    EXPECT_EQ(f.percentile(50), 7);
+    EXPECT_EQ(f.percentile(99), 42);
+    // Beyond 100 ms: the maximum stands for the last bucket.
+    kr::player::us_histogram g;
+    g.add(250'000);
+    EXPECT_EQ(g.percentile(99), 250'000);
+    EXPECT_EQ(g.at_least(1000), 1u);
+    EXPECT_EQ(kr::player::us_histogram{}.percentile(99), 0);
 }
 
 } // namespace
