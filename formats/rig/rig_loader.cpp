@@ -747,63 +747,121 @@ private:
         }
     }
 
+    /// An output's members beside the ones every output has (channel, device, description).
+    void output_fields(const json& j, const std::string& ptr, std::vector<std::string_view> members) {
+        members.insert(members.end(), {"channel", "device", "description"});
+        check_fields(j, ptr, members);
+    }
+
+    /// One servo-like target, of a register (Modbus, sim: `address_field` "register") or of a
+    /// PCA9685 channel (`pca`: "pwm" or "channel_index", a pulse in µs) — its own members
+    /// checked, then parsed.
+    void parse_servo(const json& j, const std::string& ptr, int unit, const device_model* pca,
+                     std::vector<std::string_view> more, register_target& t) {
+        static const std::vector<std::string_view> servo = {"map",       "limits",           "reverse", "trim",
+                                                            "max_speed", "max_acceleration", "safe",    "actuator"};
+        more.insert(more.end(), servo.begin(), servo.end());
+        if (pca != nullptr) {
+            more.insert(more.end(), {"pwm", "channel_index"});
+            check_fields(j, ptr, more);
+            const char* field = pwm_field(j, ptr);
+            parse_register_target(j, ptr, field, 0, t);
+            pca9685_target(j, ptr, field, *pca, false, t);
+        } else {
+            more.insert(more.end(), {"register", "unit", "format", "word_order", "off"});
+            check_fields(j, ptr, more);
+            parse_register_target(j, ptr, "register", unit, t);
+        }
+    }
+
+    void parse_pan_tilt(const json& j, const std::string& ptr, int unit, const device_model* pca, output_model& o) {
+        o.kind = output_kind::pan_tilt;
+        output_fields(j, ptr, {"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
+        parse_live(j, ptr, o);
+        for (const char* axis : {"pan", "tilt"}) {
+            const std::string ap = ptr + "/" + axis;
+            if (!j.contains(axis) || !j[axis].is_object()) {
+                error(j.contains(axis) ? ap : ptr, std::string("a pan-tilt output needs \"") + axis + "\": {\"" +
+                                                       (pca != nullptr ? "pwm" : "register") + "\": …, \"map\": …}");
+                continue;
+            }
+            parse_servo(j[axis], ap, unit, pca, {}, axis[0] == 'p' ? o.pan : o.tilt);
+        }
+        if (j.contains("axes")) {
+            const std::string xp = ptr + "/axes";
+            const json& a = j["axes"];
+            check_fields(a, xp, {"pan", "tilt"});
+            auto axis_of = [&](const char* name, char& out) {
+                if (a.contains(name)) {
+                    const json& v = a[name];
+                    if (!v.is_string() || v.get<std::string>().size() != 1 ||
+                        std::string("XYZ").find(v.get<std::string>()[0]) == std::string::npos) {
+                        error(xp + "/" + name, std::string("\"") + name + "\" must be \"X\", \"Y\" or \"Z\"");
+                    } else {
+                        out = v.get<std::string>()[0];
+                    }
+                }
+            };
+            axis_of("pan", o.pan_axis);
+            axis_of("tilt", o.tilt_axis);
+            if (o.pan_axis == o.tilt_axis) {
+                error(xp, "pan and tilt must turn about different axes");
+            }
+        }
+        if (o.pan.has_safe != o.tilt.has_safe) {
+            error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
+        }
+        parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
+    }
+
+    /// An RGB LED: three registers ("registers") or three PCA9685 channels ("pwms", duties),
+    /// one map, limits and gamma for all three.
+    void parse_rgb(const json& j, const std::string& ptr, int unit, const device_model* pca, output_model& o) {
+        o.kind = output_kind::rgb;
+        const char* field = pca != nullptr ? "pwms" : "registers";
+        std::vector<std::string_view> members = {field,  "map",   "limits",  "gamma", "max_speed", "max_acceleration",
+                                                 "safe", "estop", "actuator"};
+        if (pca == nullptr) {
+            members.insert(members.end(), {"unit", "format", "word_order", "off"});
+        }
+        output_fields(j, ptr, members);
+        const auto addresses = numbers<3>(j[field], ptr + "/" + field, std::string("\"") + field + "\" [r, g, b]", 0,
+                                          pca != nullptr ? 15 : 65535);
+        // One format, map and limits for the three components; an address each.
+        parse_register_target(j, ptr, nullptr, unit, o.rgb[0], true);
+        if (pca != nullptr) {
+            pca9685_target(j, ptr, nullptr, *pca, true, o.rgb[0]);
+        }
+        o.rgb[1] = o.rgb[2] = o.rgb[0];
+        for (std::size_t c = 0; c < 3; ++c) {
+            o.rgb[c].address = addresses ? static_cast<int>((*addresses)[c]) : 0;
+            if (pca == nullptr && o.rgb[c].address + register_count(o.rgb[c].format) - 1 > 65535) {
+                error(ptr + "/registers/" + std::to_string(c), "a 32-bit value there would run past register 65535");
+            }
+        }
+        if (j.contains("gamma")) {
+            o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
+        }
+        if (j.contains("safe")) {
+            if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
+                for (std::size_t c = 0; c < 3; ++c) {
+                    set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
+                }
+            }
+        }
+        parse_estop(j, ptr, o, o.rgb[0].has_safe);
+    }
+
     // An output on a PCA9685: a servo or an LED duty on "pwm" N, an RGB LED on "pwms" [r, g, b],
     // a pan-tilt whose "pan" and "tilt" each name a "pwm". No units, formats or "off" words: a
     // channel's word is its pulse (or duty), and e-stop "off" is the chip's full-off bit.
-    template <typename Fields>
-    void parse_pca9685_output(const json& j, const std::string& ptr, const device_model& d, output_model& o,
-                              Fields& fields) {
-        const std::vector<std::string_view> servo = {"map",       "limits",           "reverse", "trim",
-                                                     "max_speed", "max_acceleration", "safe",    "actuator"};
-        auto with = [&](std::vector<std::string_view> a, const std::vector<std::string_view>& b) {
-            a.insert(a.end(), b.begin(), b.end());
-            return a;
-        };
+    void parse_pca9685_output(const json& j, const std::string& ptr, const device_model& d, output_model& o) {
         if (j.contains("pan") || j.contains("tilt")) {
-            o.kind = output_kind::pan_tilt;
-            fields({"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
-            parse_live(j, ptr, o);
-            for (const char* axis : {"pan", "tilt"}) {
-                const std::string ap = ptr + "/" + axis;
-                if (!j.contains(axis) || !j[axis].is_object()) {
-                    error(j.contains(axis) ? ap : ptr,
-                          std::string("a pan-tilt output needs \"") + axis + "\": {\"pwm\": …, \"map\": …}");
-                    continue;
-                }
-                check_fields(j[axis], ap, with({"pwm", "channel_index"}, servo));
-                const char* field = pwm_field(j[axis], ap);
-                register_target& t = axis[0] == 'p' ? o.pan : o.tilt;
-                parse_register_target(j[axis], ap, field, 0, t);
-                pca9685_target(j[axis], ap, field, d, false, t);
-            }
-            if (o.pan.has_safe != o.tilt.has_safe) {
-                error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
-            }
-            parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
+            parse_pan_tilt(j, ptr, 0, &d, o);
         } else if (j.contains("pwms")) {
-            o.kind = output_kind::rgb;
-            fields({"pwms", "map", "limits", "gamma", "max_speed", "max_acceleration", "safe", "estop", "actuator"});
-            const auto pwms = numbers<3>(j["pwms"], ptr + "/pwms", "\"pwms\" [r, g, b]", 0, 15);
-            parse_register_target(j, ptr, nullptr, 0, o.rgb[0], true);
-            pca9685_target(j, ptr, nullptr, d, true, o.rgb[0]);
-            o.rgb[1] = o.rgb[2] = o.rgb[0];
-            for (std::size_t c = 0; c < 3; ++c) {
-                o.rgb[c].address = pwms ? static_cast<int>((*pwms)[c]) : 0;
-            }
-            if (j.contains("gamma")) {
-                o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
-            }
-            if (j.contains("safe")) {
-                if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
-                    for (std::size_t c = 0; c < 3; ++c) {
-                        set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
-                    }
-                }
-            }
-            parse_estop(j, ptr, o, o.rgb[0].has_safe);
+            parse_rgb(j, ptr, 0, &d, o);
         } else if (j.contains("pwm") || j.contains("channel_index")) {
             o.kind = output_kind::reg;
-            fields(with({"pwm", "channel_index", "duty", "gamma", "estop"}, servo));
             bool duty = false;
             if (j.contains("duty")) {
                 if (!j["duty"].is_boolean()) {
@@ -812,16 +870,22 @@ private:
                     duty = j["duty"].get<bool>();
                 }
             }
-            if (j.contains("gamma")) {
-                if (!duty) {
+            if (!duty) {
+                parse_servo(j, ptr, 0, &d, {"channel", "device", "description", "duty", "gamma", "estop"}, o.target);
+                if (j.contains("gamma")) {
                     error(ptr + "/gamma", "\"gamma\" is for an LED (\"duty\": true)");
-                } else {
+                }
+            } else {
+                output_fields(j, ptr,
+                              {"pwm", "channel_index", "duty", "gamma", "map", "limits", "reverse", "trim", "max_speed",
+                               "max_acceleration", "safe", "estop", "actuator"});
+                const char* field = pwm_field(j, ptr);
+                parse_register_target(j, ptr, field, 0, o.target, true);
+                pca9685_target(j, ptr, field, d, true, o.target);
+                if (j.contains("gamma")) {
                     o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
                 }
             }
-            const char* field = pwm_field(j, ptr);
-            parse_register_target(j, ptr, field, 0, o.target, duty);
-            pca9685_target(j, ptr, field, d, duty, o.target);
             parse_estop(j, ptr, o, o.target.has_safe);
         } else {
             error(ptr, "an output on a PCA9685 needs \"pwm\": its channel, 0 … 15 (or \"pwms\": [r, g, b] for an "
@@ -854,98 +918,31 @@ private:
             }
         }
         const int unit = dev ? dev->unit : 1;
-        const std::vector<std::string_view> common = {"channel", "device", "description"};
-        auto fields = [&](std::vector<std::string_view> more) {
-            more.insert(more.end(), common.begin(), common.end());
-            check_fields(j, ptr, more);
-        };
         const bool modbus_ok = !dev || is_modbus(dev->type) || dev->type == device_type::sim;
         if (dev && dev->type == device_type::pca9685) {
-            parse_pca9685_output(j, ptr, *dev, o, fields);
+            parse_pca9685_output(j, ptr, *dev, o);
             return o;
         }
         if (j.contains("pan") || j.contains("tilt")) {
-            o.kind = output_kind::pan_tilt;
-            fields({"pan", "tilt", "axes", "estop", "live", "mount", "blend_ms", "ttl_ms"});
-            parse_live(j, ptr, o);
-            for (const char* axis : {"pan", "tilt"}) {
-                const std::string ap = ptr + "/" + axis;
-                if (!j.contains(axis) || !j[axis].is_object()) {
-                    error(j.contains(axis) ? ap : ptr,
-                          std::string("a pan-tilt output needs \"") + axis + "\": {\"register\": …, \"map\": …}");
-                    continue;
-                }
-                check_fields(j[axis], ap,
-                             {"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim",
-                              "max_speed", "max_acceleration", "safe", "off", "actuator"});
-                parse_register_target(j[axis], ap, "register", unit, axis[0] == 'p' ? o.pan : o.tilt);
-            }
-            if (j.contains("axes")) {
-                const std::string xp = ptr + "/axes";
-                const json& a = j["axes"];
-                check_fields(a, xp, {"pan", "tilt"});
-                auto axis_of = [&](const char* name, char& out) {
-                    if (a.contains(name)) {
-                        const json& v = a[name];
-                        if (!v.is_string() || v.get<std::string>().size() != 1 ||
-                            std::string("XYZ").find(v.get<std::string>()[0]) == std::string::npos) {
-                            error(xp + "/" + name, std::string("\"") + name + "\" must be \"X\", \"Y\" or \"Z\"");
-                        } else {
-                            out = v.get<std::string>()[0];
-                        }
-                    }
-                };
-                axis_of("pan", o.pan_axis);
-                axis_of("tilt", o.tilt_axis);
-                if (o.pan_axis == o.tilt_axis) {
-                    error(xp, "pan and tilt must turn about different axes");
-                }
-            }
-            if (o.pan.has_safe != o.tilt.has_safe) {
-                error(ptr, "give a \"safe\" pose for both pan and tilt, or for neither");
-            }
-            parse_estop(j, ptr, o, o.pan.has_safe && o.tilt.has_safe);
+            parse_pan_tilt(j, ptr, unit, nullptr, o);
         } else if (j.contains("registers")) {
-            o.kind = output_kind::rgb;
-            fields({"registers", "unit", "format", "word_order", "map", "limits", "gamma", "max_speed",
-                    "max_acceleration", "safe", "off", "estop", "actuator"});
-            const auto regs = numbers<3>(j["registers"], ptr + "/registers", "\"registers\" [r, g, b]", 0, 65535);
-            // One format, map and limits for the three components; an address each.
-            parse_register_target(j, ptr, nullptr, unit, o.rgb[0], true);
-            o.rgb[1] = o.rgb[2] = o.rgb[0];
-            for (std::size_t c = 0; c < 3; ++c) {
-                o.rgb[c].address = regs ? static_cast<int>((*regs)[c]) : 0;
-                if (o.rgb[c].address + register_count(o.rgb[c].format) - 1 > 65535) {
-                    error(ptr + "/registers/" + std::to_string(c),
-                          "a 32-bit value there would run past register 65535");
-                }
-            }
-            if (j.contains("gamma")) {
-                o.gamma = number(j["gamma"], ptr + "/gamma", "\"gamma\"", 0.1, 5).value_or(1);
-            }
-            if (j.contains("safe")) {
-                if (auto s3 = numbers<3>(j["safe"], ptr + "/safe", "\"safe\" [r, g, b]", 0, 1)) {
-                    for (std::size_t c = 0; c < 3; ++c) {
-                        set_safe(o.rgb[c], (*s3)[c], ptr + "/safe");
-                    }
-                }
-            }
-            parse_estop(j, ptr, o, o.rgb[0].has_safe);
+            parse_rgb(j, ptr, unit, nullptr, o);
         } else if (j.contains("register")) {
             o.kind = output_kind::reg;
-            fields({"register", "unit", "format", "word_order", "map", "limits", "reverse", "trim", "max_speed",
-                    "max_acceleration", "safe", "off", "estop", "actuator"});
-            parse_register_target(j, ptr, "register", unit, o.target);
+            parse_servo(j, ptr, unit, nullptr, {"channel", "device", "description", "estop"}, o.target);
             parse_estop(j, ptr, o, o.target.has_safe);
         } else if (j.contains("coil")) {
             o.kind = output_kind::coil;
-            fields({"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
+            output_fields(
+                j, ptr,
+                {"coil", "unit", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
             o.target.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(unit);
             o.coil = int_field(j, ptr, "coil", 0, 65535, true).value_or(0);
             parse_digital(j, ptr, o);
         } else if (j.contains("line")) {
             o.kind = output_kind::line;
-            fields({"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
+            output_fields(j, ptr,
+                          {"line", "threshold", "hysteresis", "min_on_ms", "min_off_ms", "safe", "estop", "actuator"});
             o.line = int_field(j, ptr, "line", 0, 1023, true).value_or(0);
             parse_digital(j, ptr, o);
             if (dev && dev->type != device_type::gpiod && dev->type != device_type::sim) {

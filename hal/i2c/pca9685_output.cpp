@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 
 namespace kr::hal::pca9685 {
 
@@ -23,10 +24,10 @@ status output::initialise() {
 }
 
 void output::start() {
-    if (m_stopped || m_running.exchange(true)) {
-        return;
+    if (!m_stopped) {
+        m_thread.start([this] { return service(); },
+                       [this] { return std::clamp<core::micros>(m_next_check - m_clock.now(), 1000, 100'000); });
     }
-    m_worker = std::thread([this] { run(); });
 }
 
 void output::stop() {
@@ -34,10 +35,7 @@ void output::stop() {
         return;
     }
     m_stopped = true;
-    if (m_running.exchange(false)) {
-        m_wake.release();
-        m_worker.join();
-    }
+    m_thread.stop();
     if (m_have_frame) {
         m_at_stop.fetch_add(1, std::memory_order_relaxed);
         m_have_frame = false;
@@ -50,9 +48,7 @@ void output::stop() {
 void output::publish() noexcept {
     m_mailbox.publish();
     m_published.fetch_add(1, std::memory_order_relaxed);
-    if (m_running.load(std::memory_order_relaxed)) {
-        m_wake.release();
-    }
+    m_thread.wake();
 }
 
 counters output::snapshot() const noexcept {
@@ -233,15 +229,6 @@ bool output::service() {
         did = true;
     }
     return did;
-}
-
-void output::run() {
-    while (m_running.load(std::memory_order_acquire)) {
-        if (!service()) {
-            const core::micros until = m_next_check - m_clock.now();
-            (void)m_wake.try_acquire_for(std::chrono::microseconds(std::clamp<core::micros>(until, 1000, 100'000)));
-        }
-    }
 }
 
 } // namespace kr::hal::pca9685

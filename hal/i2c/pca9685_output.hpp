@@ -20,10 +20,9 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <semaphore>
-#include <thread>
 
 #include "kr/hal/i2c_register_device.hpp"
+#include "kr/hal/io_worker.hpp"
 #include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/newest_frame_mailbox.hpp"
 #include "kr/hal/pca9685_registers.hpp"
@@ -93,7 +92,6 @@ public:
     [[nodiscard]] channel_bytes written(std::size_t n) const noexcept { return m_on_chip[n]; }
 
 private:
-    void run();
     status setup();
     status write_changes(bool all_led);
     status write_channels(std::size_t first, std::size_t count);
@@ -102,10 +100,8 @@ private:
     const monotonic_clock& m_clock;
     settings m_settings;
     newest_frame_mailbox<frame> m_mailbox;
-    std::counting_semaphore<> m_wake{0};
-    std::atomic<bool> m_running{false};
+    io_worker m_thread;
     bool m_stopped = false;
-    std::thread m_worker;
 
     std::atomic<std::uint64_t> m_published{0}, m_written{0}, m_dropped_error{0}, m_at_stop{0}, m_errors{0},
         m_transfers{0}, m_setups{0}, m_mode1_lost{0};

@@ -18,10 +18,9 @@ modbus_output::modbus_output(register_link& link, const monotonic_clock& clock, 
 modbus_output::~modbus_output() { stop(); }
 
 void modbus_output::start() {
-    if (m_stopped || m_running.exchange(true)) {
-        return;
+    if (!m_stopped) {
+        m_thread.start([this] { return service(); }, [this] { return idle_wait(); });
     }
-    m_worker = std::thread([this] { run(); });
 }
 
 void modbus_output::stop() {
@@ -29,10 +28,7 @@ void modbus_output::stop() {
         return;
     }
     m_stopped = true;
-    if (m_running.exchange(false)) {
-        m_wake.release();
-        m_worker.join();
-    }
+    m_thread.stop();
     // A frame taken but never written, or one still in the mailbox, did not reach the device.
     if (m_have_frame) {
         m_at_stop.fetch_add(1, std::memory_order_relaxed);
@@ -48,9 +44,7 @@ void modbus_output::stop() {
 void modbus_output::publish() noexcept {
     m_mailbox.publish();
     m_published.fetch_add(1, std::memory_order_relaxed);
-    if (m_running.load(std::memory_order_relaxed)) {
-        m_wake.release(); // never blocks: at most wakes the worker (stepped: nobody waits)
-    }
+    m_thread.wake(); // never blocks: at most wakes the worker (stepped: nobody waits)
 }
 
 output_counters modbus_output::counters() const noexcept {
@@ -156,14 +150,6 @@ core::micros modbus_output::idle_wait() const noexcept {
     constexpr core::micros idle = 100'000;
     const core::micros until_attempt = m_next_attempt - m_clock.now();
     return std::max<core::micros>(1000, m_link.connected() ? idle : std::min(idle, until_attempt));
-}
-
-void modbus_output::run() {
-    while (m_running.load(std::memory_order_acquire)) {
-        if (!service()) {
-            (void)m_wake.try_acquire_for(std::chrono::microseconds(idle_wait()));
-        }
-    }
 }
 
 } // namespace kr::hal::modbus

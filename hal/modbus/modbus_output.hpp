@@ -18,10 +18,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <semaphore>
-#include <thread>
 #include <vector>
 
+#include "kr/hal/io_worker.hpp"
 #include "kr/hal/modbus/request_batching.hpp"
 #include "kr/hal/monotonic_clock.hpp"
 #include "kr/hal/newest_frame_mailbox.hpp"
@@ -108,7 +107,6 @@ public:
     [[nodiscard]] bool link_up() const noexcept { return m_link_up.load(std::memory_order_relaxed); }
 
 private:
-    void run();
     bool write_frame(const output_frame& f);
     [[nodiscard]] core::micros idle_wait() const noexcept;
 
@@ -116,13 +114,9 @@ private:
     const monotonic_clock& m_clock;
     backoff_settings m_backoff;
     newest_frame_mailbox<output_frame> m_mailbox;
-    // Counting, not binary: releasing a binary semaphore that is already 1 is undefined, and the
-    // tick may publish again before the worker has woken.
-    std::counting_semaphore<> m_wake{0};
-    std::atomic<bool> m_running{false}; ///< the worker thread runs
+    io_worker m_thread;
     bool m_stopped = false;
     std::atomic<bool> m_link_up{false};
-    std::thread m_worker;
 
     // Counters written by one side each, read by anyone.
     std::atomic<std::uint64_t> m_published{0};

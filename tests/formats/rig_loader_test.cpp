@@ -341,7 +341,7 @@ TEST(RigFiles, APca9685BoardTakesServosLedsAndPanTilts) {
                       "estop": "off"},
                      {"channel": "glow", "device": "servos", "pwm": 1, "duty": true, "gamma": 2.2},
                      {"channel": "eyes", "device": "servos", "pwms": [2, 3, 4]},
-                     {"channel": "neck", "device": "servos",
+                     {"channel": "neck", "device": "servos", "axes": {"pan": "Y", "tilt": "X"},
                       "pan": {"pwm": 5, "map": {"in": [-90, 90], "out": [500, 2500]}},
                       "tilt": {"pwm": 6, "map": {"in": [-45, 45], "out": [1000, 2000]}}}])"),
         "r.json");
@@ -365,6 +365,8 @@ TEST(RigFiles, APca9685BoardTakesServosLedsAndPanTilts) {
     EXPECT_EQ(o[2].rgb[2].pwm, kr::rig::pwm_signal::duty);
     EXPECT_EQ(o[3].tilt.address, 6);
     EXPECT_EQ(o[3].tilt.pwm, kr::rig::pwm_signal::pulse_us);
+    EXPECT_EQ(o[3].pan_axis, 'Y');
+    EXPECT_EQ(o[3].tilt_axis, 'X');
 }
 
 TEST(RigFiles, Pca9685RulesAreChecked) {
