@@ -87,7 +87,7 @@ set_tests_properties(cli.serve_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim
 endif()
 endif()
 
-if(KEYRIG_MQTT)
+if(KEYRIG_MQTT AND (KEYRIG_GPIOD OR KEYRIG_AUDIO)) # the guest is gpio_sim's (its fixture)
 # A PCA9685 on a real kernel I2C adapter: i2c-stub in that kernel, keyrig play on the example
 # PCA9685 rig (only its bus changed), the registers read back with i2c-tools against keyrig
 # sim's words; a brown-out mid-show; keyrig serve's e-stop "off".
