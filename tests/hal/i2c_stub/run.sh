@@ -2,7 +2,7 @@
 # A PCA9685 on a real kernel I2C adapter (../shared/recipes/i2c-stub-qemu.md): Debian's kernel
 # (the one gpio_sim/prepare.sh fetched) under qemu with i2c-dev and i2c-stub, a chip of plain
 # registers at 0x40 on /dev/i2c-0. The rig is examples/rigs/pca9685-head.rig.json with only its
-# "bus" changed; the show holds four 4-second plateaus (plateaus.json).
+# "bus" changed; the show holds four 5-second plateaus (plateaus.json).
 #   run.sh OUT KEYRIG EXAMPLE_RIG SHOW
 # In the guest: keyrig play, the registers read back with i2c-tools' i2cdump in the middle of
 # each plateau, and once after a simulated brown-out (every register back to its power-on value
@@ -44,10 +44,11 @@ insmod /modules/i2c/i2c-dev.ko
 insmod /modules/i2c/i2c-stub.ko chip_addr=0x40
 cd /test
 rc=0
-dump() { # NAME: every register of the chip, between markers
-    echo "KEYRIG-I2C-DUMP $1"
+dump() { # NAME: every register of the chip, between markers with the play's show time before
+    # and after (each from the newest 1 Hz status line: up to a second behind)
+    echo "KEYRIG-I2C-DUMP $1 $(show_time)"
     ./i2cdump -y 0 0x40 b
-    echo "KEYRIG-I2C-END"
+    echo "KEYRIG-I2C-END $(show_time)"
 }
 show_time() { # the newest status line's show time
     tail -n 1 play.out 2>/dev/null | sed -n 's/.*"show_time":\([0-9.]*\).*/\1/p'
@@ -67,20 +68,19 @@ wait_show_time() { # until the play's show time reaches $1 (or 40 s pass)
 }
 ./keyrig play show.json --rig rig.json --status json >play.out 2>play.err &
 play=$!
-wait_show_time 1.5 && dump plateau-1
-wait_show_time 5.5 && dump plateau-2
-wait_show_time 9.0 && dump plateau-3
+wait_show_time 2.0 && dump plateau-1
+wait_show_time 6.8 && dump plateau-2
+wait_show_time 11.8 && dump plateau-3
 # A brown-out: every register back to its power-on value, the show in the middle of a plateau.
 # MODE1 last: a real chip resets all at once, and MODE1 is what keyrig reads back.
-n=0
-while [ $n -lt 16 ]; do
-    ./i2cset -y 0 0x40 $((6 + 4 * n)) 0x00 0x00 0x00 0x10 i
-    n=$((n + 1))
-done
+off8="0x00 0x00 0x00 0x10 0x00 0x00 0x00 0x10 0x00 0x00 0x00 0x10 0x00 0x00 0x00 0x10"
+./i2cset -y 0 0x40 0x06 $off8 $off8 i # channels 0-7: 32 bytes, one I2C block write
+./i2cset -y 0 0x40 0x26 $off8 $off8 i # channels 8-15
 ./i2cset -y 0 0x40 0xfe 0x1e
 ./i2cset -y 0 0x40 0x00 0x11
-wait_show_time 10.6 && dump plateau-3-after-brown-out
-wait_show_time 13.5 && dump plateau-4
+sleep 0.5 # keyrig reads MODE1 back ten times a second
+dump after-brown-out
+wait_show_time 17.0 && dump plateau-4
 wait $play
 code=$?
 sed 's/^/keyrig-play-stderr: /' play.err
@@ -102,7 +102,7 @@ serve=$!
 i=0
 while [ $i -lt 100 ] && ! grep -q 'serving' serve.err; do sleep 0.2; i=$((i + 1)); done
 sleep 1
-./mosquitto_pub -h 127.0.0.1 -q 1 -t keyrig/head/cmd -m '{"cmd": "play", "show": "plateaus", "from": 4}'
+./mosquitto_pub -h 127.0.0.1 -q 1 -t keyrig/head/cmd -m '{"cmd": "play", "show": "plateaus", "from": 5}'
 sleep 3
 dump before-estop
 ./mosquitto_pub -h 127.0.0.1 -q 1 -t keyrig/head/cmd -m '{"cmd": "estop"}'
@@ -163,9 +163,11 @@ dumps, name, regs = {}, None, None
 for line in open(console):
     line = line.rstrip("\n")
     if line.startswith("KEYRIG-I2C-DUMP "):
-        name, regs = line.split()[1], [None] * 256
-    elif line == "KEYRIG-I2C-END" and name:
-        dumps[name], name = regs, None
+        parts = line.split()
+        name, regs, before = parts[1], [None] * 256, float(parts[2]) if len(parts) > 2 else None
+    elif line.startswith("KEYRIG-I2C-END") and name:
+        parts = line.split()
+        dumps[name], name = (regs, before, float(parts[1]) if len(parts) > 1 else None), None
     elif name and len(line) > 4 and line[2] == ":" and line[:2].strip():
         base = int(line[:2], 16)
         for i, b in enumerate(line[4:4 + 47].split()):
@@ -178,14 +180,24 @@ def check(what, got, want):
         failures += 1
         print("i2c-stub: MISMATCH %s: registers %s, expected %s" % (what, got, want))
 
-# Each dump against the words in the middle of its plateau (the envelope settles within 0.5 s).
-for dump, show_time in (("plateau-1", 2.0), ("plateau-2", 6.0), ("plateau-3", 10.0),
-                        ("plateau-3-after-brown-out", 10.0), ("plateau-4", 14.0)):
-    regs = dumps.get(dump)
-    if regs is None:
+# Each dump against the words in the middle of the plateau it was taken in: the show time was
+# between the status before it and a second after the status after it (they come at 1 Hz), and
+# that span must lie in one plateau, 1.6 s or more after its step (the envelope has settled: the
+# neck's widest turn, 105° at 90°/s and 360°/s², takes 1.42 s). After the brown-out, smile
+# (constant from 10 s on) can only be right if the set-up rewrote it.
+for dump in ("plateau-1", "plateau-2", "plateau-3", "after-brown-out", "plateau-4"):
+    if dump not in dumps or dumps[dump][1] is None or dumps[dump][2] is None:
         print("i2c-stub: no dump %s" % dump)
         failures += 1
         continue
+    regs, before, after = dumps[dump]
+    plateau = int(before // 5)
+    if plateau != int((after + 1.0) // 5) or before - 5 * plateau < 1.6 or plateau > 3:
+        print("i2c-stub: dump %s was taken between %.2f and %.2f s of show time: not within one settled "
+              "plateau (the machine too slow for the test's timing)" % (dump, before, after + 1.0))
+        failures += 1
+        continue
+    show_time = 5 * plateau + 2.5
     check(dump + " MODE1 (RESTART aside)", regs[0] & 0x7F, 0x20)
     check(dump + " MODE2", regs[1], 0x04)
     check(dump + " PRE_SCALE", regs[0xFE], prescale)
@@ -193,9 +205,9 @@ for dump, show_time in (("plateau-1", 2.0), ("plateau-2", 6.0), ("plateau-3", 10
         check("%s channel %d (%s, %s %d)" % (dump, n, output, "pulse" if pulse[output] else "duty",
                                              words[show_time][output]),
               regs[6 + 4 * n:10 + 4 * n], expected_bytes(pulse[output], words[show_time][output]))
-    print("i2c-stub: %s: MODE1 0x%02x, PRE_SCALE %d, %d channels as keyrig sim's words at %.1f s" %
-          (dump, regs[0], regs[0xFE], len(channel_of), show_time))
-before, after = dumps.get("before-estop"), dumps.get("after-estop")
+    print("i2c-stub: %s (taken at %.1f-%.1f s): MODE1 0x%02x, PRE_SCALE %d, %d channels as keyrig sim's words "
+          "at %.1f s" % (dump, before, after + 1.0, regs[0], regs[0xFE], len(channel_of), show_time))
+before, after = dumps.get("before-estop", (None,))[0], dumps.get("after-estop", (None,))[0]
 if before is None or after is None:
     print("i2c-stub: no e-stop dumps")
     failures += 1
