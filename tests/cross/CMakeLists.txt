@@ -46,3 +46,19 @@ foreach(entry IN LISTS kr_cross_targets)
              COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${binary_dir} --output-on-failure --no-tests=error)
     set_tests_properties(cross.${target} PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The instruction-count benchmark image of each bare-metal target (bench/cortex_m), run here
+# rather than in the sub-build's ctest so its figures are in this suite's log: every
+# `insns KIND NUMERIC TARGET N` against bench/cortex_m/budgets.txt.
+foreach(entry IN ITEMS "cortex-m0|microbit" "cortex-m4f|mps2-an386")
+    string(REPLACE "|" ";" fields "${entry}")
+    list(GET fields 0 target)
+    list(GET fields 1 machine)
+    add_test(NAME cross.${target}.insns
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/firmware/boards/cortex_m/check_insns.py
+                     ${PROJECT_SOURCE_DIR}/bench/cortex_m/budgets.txt ${target} --
+                     qemu-system-arm -M ${machine} -nographic -monitor none -serial none
+                     -semihosting-config enable=on,target=native
+                     -kernel ${CMAKE_BINARY_DIR}/cross/${target}/bench/cortex_m/keyrig_insns_bench.elf)
+    set_tests_properties(cross.${target}.insns PROPERTIES TIMEOUT 900 LABELS bench)
+endforeach()

@@ -69,4 +69,6 @@ if(KR_HOST_KEYRIG)
         -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
         ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:keyrig_player>.map)
     set_target_properties(keyrig_player PROPERTIES SUFFIX ".elf")
+    add_custom_target(kr_show_tables DEPENDS ${kr_tables})
+    set(KR_SHOW_TABLES ${kr_tables} CACHE INTERNAL "the example show's tables, for bench/cortex_m")
 endif()

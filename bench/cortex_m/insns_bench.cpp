@@ -1,0 +1,355 @@
+// Instructions per sample of every interpolation kind, and per tick of the example show, on a
+// Cortex-M target in its own number types — counted, not timed (instruction_counter.hpp: run
+// under qemu-system-arm -icount shift=0). One line per figure, for tests/firmware/boards/
+// cortex_m/check_insns.py to hold against its budgets:
+//
+//   insns KIND NUMERIC TARGET N
+//
+// N is the worst, over the kind's variants (ease types, Bézier handle shapes, …), of the
+// average over one forward sweep of 61 sample times through its keys, taken on 8 tracks at once
+// through sample_clip as the player does (the call's own overhead, measured on an empty clip,
+// taken off). `tick` is the example show's whole player tick (sample, envelope, map and device
+// images for every output), its worst tick while playing. Each variant's own figure is printed
+// too, as `variant KIND NUMERIC TARGET NAME N`.
+#include <cstdint>
+#include <new>
+
+#include "instruction_counter.hpp"
+#include "kr/core/tracks/clip.hpp"
+#include "kr/firmware/boards/cortex_m/player/device_sink.hpp"
+#include "kr/firmware/boards/cortex_m/player/text_line.hpp"
+#include "kr/firmware/boards/cortex_m/semihosting.hpp"
+#include "kr/firmware/player/player_core.hpp"
+#include "show_tables.hpp"
+
+namespace {
+
+using namespace kr::core;
+using kr::baremetal::instruction_counter;
+using kr::baremetal::text_line;
+
+#if defined(KR_BOARD_MICROBIT)
+constexpr const char* target_name = "cortex-m0";
+#else
+constexpr const char* target_name = "cortex-m4f";
+#endif
+
+constexpr unsigned key_count = 8;
+constexpr unsigned tracks_per_clip = 8;
+constexpr int sweep_steps = 61;
+// Key times (s) deliberately uneven (1:3 neighbouring intervals) and values of a servo's range.
+constexpr double key_seconds[key_count] = {0.0, 0.4, 1.0, 1.3, 2.2, 2.6, 3.5, 4.0};
+constexpr double key_values[key_count] = {0, 35, -20, 40, 10, 60, -30, 5};
+
+void write(text_line& line) {
+    line.put("\n");
+    kr::baremetal::semihost_write(line.text());
+}
+
+template <typename V>
+const char* numeric_name() {
+    if constexpr (std::is_same_v<V, q16_16>) {
+        return "q16_16";
+    } else if constexpr (std::is_same_v<V, q3_29>) {
+        return "q3_29";
+    } else if constexpr (std::is_same_v<V, float>) {
+        return "float";
+    } else {
+        return "double";
+    }
+}
+
+// One clip of `tracks_per_clip` tracks over the same keys (each its own cursor), and the worst
+// figure over the variants measured into it.
+template <typename V>
+struct bench_clip {
+    using U = unit_t<V>;
+    scalar_key<V> scalars[key_count]{};
+    scalar_shape<V> shapes[key_count]{};
+    vec3_key<V> vec3s[key_count]{};
+    quat_key<U> quats[key_count]{};
+    track_desc tracks[tracks_per_clip]{};
+    track_cursor cursors[tracks_per_clip]{};
+    channel_sample<V> out[tracks_per_clip]{};
+    std::uint64_t worst = 0;
+
+    clip_view<V> view(unsigned track_count) const { return {{tracks, track_count}, scalars, shapes, vec3s, quats}; }
+
+    void use(channel_type type, interp channel_mode) {
+        for (auto& t : tracks) {
+            t = {type, channel_mode, 0, key_count};
+        }
+    }
+
+    // One forward sweep from before the first key to after the last, fresh cursors.
+    std::uint64_t sweep(unsigned track_count) {
+        for (auto& c : cursors) {
+            c = track_cursor{};
+        }
+        const clip_view<V> clip = view(track_count);
+        const micros first = micros_from_seconds(key_seconds[0]);
+        const micros last = micros_from_seconds(key_seconds[key_count - 1]);
+        return instruction_counter::measure([&] {
+            for (int i = 0; i < sweep_steps; ++i) {
+                const micros t = first + (last - first) * i / (sweep_steps - 1) + 1'234;
+                sample_clip<V>(clip, t, cursors, out);
+                asm volatile("" : : "r"(out) : "memory");
+            }
+        });
+    }
+
+    // Instructions per sample of the clip as set up now.
+    std::uint64_t per_sample() {
+        const std::uint64_t empty = sweep(0);
+        const std::uint64_t full = sweep(tracks_per_clip);
+        const std::uint64_t samples = std::uint64_t{sweep_steps} * tracks_per_clip;
+        return full > empty ? (full - empty + samples / 2) / samples : 0;
+    }
+
+    void variant(const char* kind, const char* numeric, const char* name) {
+        const std::uint64_t n = per_sample();
+        worst = n > worst ? n : worst;
+        text_line line;
+        line.put("variant ").put(kind).put(" ").put(numeric).put(" ").put(target_name).put(" ").put(name);
+        line.put(" ").put(static_cast<long long>(n));
+        write(line);
+    }
+
+    void report(const char* kind, const char* numeric) {
+        text_line line;
+        line.put("insns ").put(kind).put(" ").put(numeric).put(" ").put(target_name).put(" ");
+        line.put(static_cast<long long>(worst));
+        write(line);
+        worst = 0;
+    }
+
+    void scalar_keys(interp mode) {
+        for (unsigned i = 0; i < key_count; ++i) {
+            scalars[i] = {};
+            scalars[i].t = micros_from_seconds(key_seconds[i]);
+            scalars[i].v = from_double<V>(key_values[i]);
+            scalars[i].mode = mode;
+            shapes[i] = {};
+        }
+    }
+    void prepare_scalars() { prepare_scalar_keys(scalars, shapes, key_count); }
+
+    void vec3_keys(interp mode) {
+        for (unsigned i = 0; i < key_count; ++i) {
+            vec3s[i] = {};
+            vec3s[i].t = micros_from_seconds(key_seconds[i]);
+            vec3s[i].v = {from_double<V>(key_values[i] * 0.01), from_double<V>(0.5 - key_values[i] * 0.005),
+                          from_double<V>(key_values[(i + 3) % key_count] * 0.01)};
+            vec3s[i].mode = mode;
+        }
+    }
+
+    // A head looking around: each key turned up to ~50° from the previous one.
+    void quat_keys(interp mode) {
+        const double turns[key_count][4] = {
+            {1, 0, 0, 0},           {0.95, 0.1, 0.28, 0},   {0.9, -0.2, 0.35, 0.1}, {0.97, -0.05, -0.2, 0.1},
+            {0.85, 0.3, -0.4, 0.1}, {0.92, 0.2, 0.3, -0.1}, {0.88, -0.3, 0.2, 0.3}, {0.99, 0.05, -0.05, 0.1}};
+        for (unsigned i = 0; i < key_count; ++i) {
+            quats[i] = {};
+            quats[i].t = micros_from_seconds(key_seconds[i]);
+            quats[i].q = normalized(quat<U>{from_double<U>(turns[i][0]), from_double<U>(turns[i][1]),
+                                            from_double<U>(turns[i][2]), from_double<U>(turns[i][3])});
+            quats[i].mode = mode;
+        }
+        prepare_quat_keys(quats, key_count);
+    }
+};
+
+template <typename V>
+void bench_kinds(bench_clip<V>& b) {
+    using U = unit_t<V>;
+    const char* values = numeric_name<V>();
+    const char* rotations = numeric_name<U>();
+
+    b.use(channel_type::scalar, interp::linear);
+    b.scalar_keys(interp::step);
+    b.prepare_scalars();
+    b.variant("step", values, "step");
+    b.scalar_keys(interp::nearest);
+    b.prepare_scalars();
+    b.variant("step", values, "nearest");
+    b.report("step", values);
+
+    b.scalar_keys(interp::linear);
+    b.prepare_scalars();
+    b.variant("linear", values, "linear");
+    b.report("linear", values);
+
+    // Bézier: handles as an animator leaves them (a third of the interval, flat), and the
+    // shapes that make the time solve work hardest (handles reaching across the interval).
+    struct handles {
+        const char* name;
+        double out_reach, in_reach, out_slope, in_slope;
+    };
+    const handles shapes[] = {{"flat_thirds", 1.0 / 3, 1.0 / 3, 0, 0},
+                              {"sloped_thirds", 1.0 / 3, 1.0 / 3, 1.5, -1.0},
+                              {"long_reach", 0.95, 0.9, 0.2, 0.3},
+                              {"short_in_long_out", 0.98, 0.02, 2.0, 0}};
+    for (const handles& h : shapes) {
+        b.scalar_keys(interp::bezier);
+        for (unsigned i = 0; i < key_count; ++i) {
+            const double before = i > 0 ? key_seconds[i] - key_seconds[i - 1] : 0.5;
+            const double after = i + 1 < key_count ? key_seconds[i + 1] - key_seconds[i] : 0.5;
+            b.shapes[i].out_dt = micros_from_seconds(after * h.out_reach);
+            b.shapes[i].out_dv = from_double<V>(after * h.out_reach * h.out_slope * 40);
+            b.shapes[i].in_dt = -micros_from_seconds(before * h.in_reach);
+            b.shapes[i].in_dv = from_double<V>(-before * h.in_reach * h.in_slope * 40);
+        }
+        b.prepare_scalars();
+        b.variant("bezier", values, h.name);
+    }
+    b.report("bezier", values);
+
+    struct easing {
+        const char* name;
+        ease_type type;
+    };
+    const easing eases[] = {
+        {"sine", ease_type::sine},   {"quad", ease_type::quad},     {"cubic", ease_type::cubic},
+        {"quint", ease_type::quint}, {"expo", ease_type::expo},     {"circ", ease_type::circ},
+        {"back", ease_type::back},   {"bounce", ease_type::bounce}, {"elastic", ease_type::elastic}};
+    for (const easing& e : eases) {
+        b.scalar_keys(interp::ease);
+        for (auto& s : b.shapes) {
+            s.ease.type = e.type;
+            s.ease.mode = ease_mode::in_out;
+        }
+        b.prepare_scalars();
+        b.variant("ease", values, e.name);
+    }
+    b.report("ease", values);
+
+    b.scalar_keys(interp::catmull_rom);
+    b.prepare_scalars();
+    b.variant("catmull_rom", values, "catmull_rom");
+    b.report("catmull_rom", values);
+
+    b.use(channel_type::vec3, interp::linear);
+    b.vec3_keys(interp::catmull_rom);
+    b.variant("vec3_catmull_rom", values, "catmull_rom");
+    b.report("vec3_catmull_rom", values);
+
+    b.use(channel_type::quat, interp::slerp);
+    b.quat_keys(interp::slerp);
+    b.variant("slerp", rotations, "slerp");
+    b.report("slerp", rotations);
+
+    b.quat_keys(interp::catmull_rom);
+    b.variant("quat_catmull_rom", rotations, "catmull_rom");
+    b.report("quat_catmull_rom", rotations);
+
+    // One degree-(n − 1) Bézier through a run of n keys: runs of 4 and of all 8.
+    b.use(channel_type::scalar, interp::bezier_n);
+    b.scalar_keys(interp::linear);
+    b.prepare_scalars();
+    b.variant("bezier_n", values, "8_keys");
+    for (auto& t : b.tracks) {
+        t.key_count = 4;
+    }
+    b.variant("bezier_n", values, "4_keys");
+    b.report("bezier_n", values);
+}
+
+// The example show's player, as firmware/boards/cortex_m/player/player_main.cpp sets it up.
+namespace tables = show_tables;
+using V16 = q16_16;
+constexpr std::size_t at_least_one(std::size_t n) { return n > 0 ? n : 1; }
+track_cursor g_cursors[at_least_one(tables::track_count)]{};
+channel_sample<V16> g_samples[at_least_one(tables::track_count)]{};
+kr::player::axis_state<V16> g_axes[at_least_one(tables::axis_count)]{};
+kr::player::output_state<V16> g_outputs[at_least_one(tables::output_count)]{};
+kr::player::device_watch g_watch[at_least_one(tables::device_count)]{};
+lookahead_ring<V16> g_rings[at_least_one(tables::axis_count + tables::output_count)]{};
+V16 g_ring_storage[at_least_one(tables::lookahead_slots)]{};
+
+// The bare-metal player's devices: register images and the board's pins.
+kr::baremetal::device_sink g_devices[at_least_one(tables::device_count)]{};
+kr::player::output_sink* g_sinks[at_least_one(tables::device_count)]{};
+kr::player::triggers g_no_inputs;
+
+void bench_tick() {
+    constexpr kr::player::rig_tables<V16> rig = tables::rig();
+    for (const auto& o : tables::outputs) {
+        if (o.type == kr::player::output_type::line) {
+            g_devices[o.device].add_line(o.line_index, o.line);
+        }
+    }
+    for (std::size_t d = 0; d < tables::device_count; ++d) {
+        g_sinks[d] = &g_devices[d];
+    }
+    kr::player::player_core<V16> player(tables::view(), tables::show_end, rig,
+                                        {{g_cursors, tables::track_count},
+                                         {g_samples, tables::track_count},
+                                         {g_axes, tables::axis_count},
+                                         {g_outputs, tables::output_count},
+                                         {g_watch, tables::device_count},
+                                         {g_rings, tables::axis_count + tables::output_count},
+                                         {g_ring_storage, tables::lookahead_slots}},
+                                        {g_sinks, tables::device_count}, g_no_inputs, kr::player::player_options{});
+    const std::int64_t max_ticks = (tables::show_end / 1'000'000 + 120) * rig.rate_hz;
+    std::uint64_t worst = 0, total = 0, playing = 0;
+    std::int64_t worst_tick = -1;
+    const std::uint64_t empty = instruction_counter::measure([] {});
+    for (std::int64_t k = 0; k < max_ticks && !player.finished(); ++k) {
+        const bool was_playing = player.state() == kr::player::player_state::playing;
+        const std::uint64_t n = instruction_counter::measure([&] { player.tick(k, tick_time(k, rig.rate_hz)); });
+        const std::uint64_t work = n > empty ? n - empty : 0;
+        if (was_playing && player.state() == kr::player::player_state::playing) {
+            if (work > worst) {
+                worst = work;
+                worst_tick = k;
+            }
+            total += work;
+            ++playing;
+        }
+    }
+    text_line mean;
+    mean.put("variant tick q16_16 ").put(target_name).put(" mean_of_");
+    mean.put(static_cast<long long>(playing)).put("_playing_ticks ");
+    mean.put(static_cast<long long>(playing > 0 ? total / playing : 0));
+    write(mean);
+    text_line at;
+    at.put("variant tick q16_16 ").put(target_name).put(" worst_at_tick_").put(static_cast<long long>(worst_tick));
+    at.put(" ").put(static_cast<long long>(worst));
+    write(at);
+    text_line line;
+    line.put("insns tick q16_16 ").put(target_name).put(" ").put(static_cast<long long>(worst));
+    write(line);
+}
+
+bench_clip<q16_16> g_fixed;
+#if defined(__ARM_FP)
+bench_clip<float> g_float;
+#endif
+
+} // namespace
+
+void operator delete(void*) noexcept { kr::baremetal::semihost_exit(3); }
+void operator delete(void*, std::size_t) noexcept { kr::baremetal::semihost_exit(3); }
+
+int main() {
+    instruction_counter::start();
+    if (!instruction_counter::calibrate(500'000)) {
+        text_line line;
+        line.put("FAIL: SysTick does not count instructions (")
+            .put(static_cast<long long>(instruction_counter::milli_instructions_per_count()));
+        line.put(" milli-instructions per count): run under qemu-system-arm -icount shift=0");
+        write(line);
+        return 2;
+    }
+    text_line hello;
+    hello.put("calibrated: ").put(static_cast<long long>(instruction_counter::milli_instructions_per_count()));
+    hello.put(" milli-instructions per SysTick count on ").put(target_name);
+    write(hello);
+    bench_kinds(g_fixed);
+#if defined(__ARM_FP)
+    bench_kinds(g_float);
+#endif
+    bench_tick();
+    return 0;
+}
