@@ -1,7 +1,9 @@
 // Curve and sampler benchmarks, each beside its baseline in the same run (ratios printed at the
 // end, with whether each goal is met). Goals (issue 3): forward linear sampling ≤ 1 ns per
 // channel; slerp ≤ 0.6× Eigen's; Bézier time-curve evaluation ≤ 0.75× a Chromium-style
-// UnitBezier solver. The machine's noise moves single runs: use --benchmark_repetitions=5.
+// UnitBezier solver. Issue 14: quaternion Catmull–Rom ≤ 1.5× one Eigen slerp in double and ≤ 4×
+// in Q3.29; a random seek ≤ 12× a forward linear sample. The machine's noise moves single runs: use
+// --benchmark_repetitions=5.
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 
@@ -269,25 +271,57 @@ void BM_forward_linear_plain_arrays(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * n_channels);
 }
 
-// Quaternion Catmull-Rom: one channel, forward.
+// Quaternion Catmull-Rom: one channel, forward, over 100 keys of a head looking around (each
+// key turned 10°–60° from the last about a random axis, 0.1 s apart). `fitted` counts the
+// segments with a certified fit (quat_fit.hpp); the _exact variant drops every fit, so each
+// sample goes through the SLERP pyramid as a segment without one does.
 template <typename U>
-void BM_quat_catmull_rom(benchmark::State& state) {
+std::vector<quat_key<U>> head_keys(bool keep_fits) {
     std::vector<quat_key<U>> keys;
-    const auto q = random_quats();
+    std::uint64_t s = 11;
+    auto next = [&s] {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return double(s >> 11) / 9007199254740992.0;
+    };
+    quat<double> q = quat<double>::identity();
     for (int k = 0; k < 100; ++k) {
+        const double angle = 0.1745 + 0.8727 * next();
+        double ax = next() - 0.5, ay = next() - 0.5, az = next() - 0.5;
+        const double n = std::sqrt(ax * ax + ay * ay + az * az);
+        const double h = std::sin(angle / 2) / n;
+        q = normalized(q * quat<double>{std::cos(angle / 2), ax * h, ay * h, az * h});
         quat_key<U> key;
         key.t = k * 100000LL;
-        key.q = {from_double<U>(q[k].w), from_double<U>(q[k].x), from_double<U>(q[k].y), from_double<U>(q[k].z)};
+        key.q = {from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)};
         key.mode = interp::catmull_rom;
         keys.push_back(key);
     }
     prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
+    for (auto& key : keys) {
+        key.fit.valid = key.fit.valid && keep_fits;
+    }
+    return keys;
+}
+
+template <typename U, bool Fitted>
+void quat_catmull_rom(benchmark::State& state) {
+    const std::vector<quat_key<U>> keys = head_keys<U>(Fitted);
     track_cursor c;
     micros t = 0;
     for (auto _ : state) {
         benchmark::DoNotOptimize(sample_quat_track<U>(keys, t, c));
         t = t + 1000 < 9900000 ? t + 1000 : 0;
     }
+    state.counters["fitted"] =
+        static_cast<double>(std::count_if(keys.begin(), keys.end() - 1, [](const auto& k) { return k.fit.valid; }));
+}
+template <typename U>
+void BM_quat_catmull_rom(benchmark::State& state) {
+    quat_catmull_rom<U, true>(state);
+}
+template <typename U>
+void BM_quat_catmull_rom_exact(benchmark::State& state) {
+    quat_catmull_rom<U, false>(state);
 }
 
 BENCHMARK(BM_bezier_chromium);
@@ -308,6 +342,8 @@ BENCHMARK(BM_random_seek_linear<q16_16>);
 BENCHMARK(BM_quat_catmull_rom<double>);
 BENCHMARK(BM_quat_catmull_rom<float>);
 BENCHMARK(BM_quat_catmull_rom<q3_29>);
+BENCHMARK(BM_quat_catmull_rom_exact<double>);
+BENCHMARK(BM_quat_catmull_rom_exact<q3_29>);
 
 const std::vector<kr::bench::comparison> comparisons = {
     {"BM_bezier_keyrig<double>", "BM_bezier_chromium", 0.75},
@@ -320,8 +356,13 @@ const std::vector<kr::bench::comparison> comparisons = {
     {"BM_forward_linear<double>", "BM_forward_linear_plain_arrays", 0, 1.0},
     {"BM_forward_linear<float>", "BM_forward_linear_plain_arrays", 0, 1.0},
     {"BM_forward_linear<q16_16>", "BM_forward_linear_plain_arrays"},
-    {"BM_random_seek_linear<double>", "BM_forward_linear<double>"},
+    {"BM_random_seek_linear<double>", "BM_forward_linear<double>", 12},
     {"BM_random_seek_linear<q16_16>", "BM_forward_linear<q16_16>"},
+    {"BM_quat_catmull_rom<double>", "BM_slerp_eigen", 1.5},
+    {"BM_quat_catmull_rom<float>", "BM_slerp_eigen"},
+    {"BM_quat_catmull_rom<q3_29>", "BM_slerp_eigen", 4},
+    {"BM_quat_catmull_rom_exact<double>", "BM_slerp_eigen"},
+    {"BM_quat_catmull_rom_exact<q3_29>", "BM_slerp_eigen"},
 };
 
 } // namespace

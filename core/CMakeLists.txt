@@ -8,6 +8,7 @@ add_library(kr_core STATIC
     src/curves/easing.cpp
     src/curves/bezier.cpp
     src/curves/slerp.cpp
+    src/curves/quat_fit.cpp
     src/tracks/clip.cpp
 )
 add_library(kr::core ALIAS kr_core)

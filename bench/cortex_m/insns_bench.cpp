@@ -41,6 +41,44 @@ constexpr int sweep_steps = 61;
 constexpr double key_seconds[key_count] = {0.0, 0.4, 1.0, 1.3, 2.2, 2.6, 3.5, 4.0};
 constexpr double key_values[key_count] = {0, 35, -20, 40, 10, 60, -30, 5};
 
+extern "C" std::uint32_t _ebss, _estack;
+constexpr std::uint32_t stack_paint = 0x5AC0FFEEu;
+
+// Fills the unused stack (between the end of .bss and a little below the current frame) with
+// a pattern; stack_used() then finds the deepest word overwritten since.
+[[gnu::noinline]] void paint_stack() {
+    std::uint32_t here = 0;
+    asm volatile("mov %0, sp" : "=r"(here));
+    for (auto* p = &_ebss; reinterpret_cast<std::uintptr_t>(p) < here - 64; ++p) {
+        *p = stack_paint;
+    }
+}
+std::uint32_t stack_used() {
+    const auto* p = &_ebss;
+    while (p < &_estack && *p == stack_paint) {
+        ++p;
+    }
+    return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&_estack) - reinterpret_cast<std::uintptr_t>(p));
+}
+// The stack came within 64 bytes of .bss: the figures (and the counter, kept in .bss) cannot be
+// trusted. Stops the image with a failure.
+void check_stack() {
+    const auto room = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&_estack) -
+                                                 reinterpret_cast<std::uintptr_t>(&_ebss));
+    if (stack_used() + 64 > room) {
+        kr::baremetal::semihost_write("FAIL: the stack reached .bss: the figures are void\n");
+        kr::baremetal::semihost_exit(3);
+    }
+}
+
+// One line buffer for the whole image, not one per frame: the stack is what the M0's 16 KiB
+// leave after the tables, and the deepest sample path needs most of it.
+text_line g_line;
+text_line& new_line() {
+    g_line = text_line{};
+    return g_line;
+}
+
 void write(text_line& line) {
     line.put("\n");
     kr::baremetal::semihost_write(line.text());
@@ -108,15 +146,16 @@ struct bench_clip {
 
     void variant(const char* kind, const char* numeric, const char* name) {
         const std::uint64_t n = per_sample();
+        check_stack();
         worst = n > worst ? n : worst;
-        text_line line;
+        text_line& line = new_line();
         line.put("variant ").put(kind).put(" ").put(numeric).put(" ").put(target_name).put(" ").put(name);
-        line.put(" ").put(static_cast<long long>(n));
+        line.put(" ").put(static_cast<long long>(n)).put(" stack_bytes ").put(static_cast<long long>(stack_used()));
         write(line);
     }
 
     void report(const char* kind, const char* numeric) {
-        text_line line;
+        text_line& line = new_line();
         line.put("insns ").put(kind).put(" ").put(numeric).put(" ").put(target_name).put(" ");
         line.put(static_cast<long long>(worst));
         write(line);
@@ -145,18 +184,24 @@ struct bench_clip {
     }
 
     // A head looking around: each key turned up to ~50° from the previous one.
-    void quat_keys(interp mode) {
+    /// `seconds`: the key times (default: key_seconds). Returns how many segments have a fit.
+    unsigned quat_keys(interp mode, const double* seconds = key_seconds) {
         const double turns[key_count][4] = {
             {1, 0, 0, 0},           {0.95, 0.1, 0.28, 0},   {0.9, -0.2, 0.35, 0.1}, {0.97, -0.05, -0.2, 0.1},
             {0.85, 0.3, -0.4, 0.1}, {0.92, 0.2, 0.3, -0.1}, {0.88, -0.3, 0.2, 0.3}, {0.99, 0.05, -0.05, 0.1}};
         for (unsigned i = 0; i < key_count; ++i) {
             quats[i] = {};
-            quats[i].t = micros_from_seconds(key_seconds[i]);
+            quats[i].t = micros_from_seconds(seconds[i]);
             quats[i].q = normalized(quat<U>{from_double<U>(turns[i][0]), from_double<U>(turns[i][1]),
                                             from_double<U>(turns[i][2]), from_double<U>(turns[i][3])});
             quats[i].mode = mode;
         }
         prepare_quat_keys(quats, key_count);
+        unsigned fitted = 0;
+        for (unsigned i = 0; i + 1 < key_count; ++i) {
+            fitted += quats[i].fit.valid ? 1u : 0u;
+        }
+        return fitted;
     }
 };
 
@@ -239,9 +284,33 @@ void bench_kinds(bench_clip<V>& b) {
     b.variant("slerp", rotations, "slerp");
     b.report("slerp", rotations);
 
-    b.quat_keys(interp::catmull_rom);
-    b.variant("quat_catmull_rom", rotations, "catmull_rom");
+    // Quaternion Catmull–Rom: every segment of these keys has a certified fit (quat_fit.hpp),
+    // with even and with uneven (up to 1:2) intervals. A segment without one samples through the
+    // SLERP pyramid: its figure is printed apart (insns-unfitted), and docs/performance.md says
+    // which segments those are.
+    constexpr double even_seconds[key_count] = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5};
+    constexpr double uneven_seconds[key_count] = {0.0, 0.4, 1.0, 1.5, 2.2, 2.7, 3.3, 4.0};
+    if (b.quat_keys(interp::catmull_rom, even_seconds) != key_count - 1 ||
+        b.quat_keys(interp::catmull_rom, uneven_seconds) != key_count - 1) {
+        kr::baremetal::semihost_write("FAIL: a segment of the benchmark's rotation keys has no fit\n");
+        kr::baremetal::semihost_exit(3);
+    }
+    b.quat_keys(interp::catmull_rom, even_seconds);
+    b.variant("quat_catmull_rom", rotations, "even_intervals");
+    b.quat_keys(interp::catmull_rom, uneven_seconds);
+    b.variant("quat_catmull_rom", rotations, "uneven_intervals");
     b.report("quat_catmull_rom", rotations);
+    for (auto& q : b.quats) {
+        q.fit.valid = false;
+    }
+    b.variant("quat_catmull_rom", rotations, "no_fit_pyramid");
+    {
+        text_line& line = new_line();
+        line.put("insns-unfitted quat_catmull_rom ").put(rotations).put(" ").put(target_name).put(" ");
+        line.put(static_cast<long long>(b.worst));
+        write(line);
+        b.worst = 0;
+    }
 
     // One degree-(n − 1) Bézier through a run of n keys: runs of 4 and of all 8.
     b.use(channel_type::scalar, interp::bezier_n);
@@ -308,16 +377,16 @@ void bench_tick() {
             ++playing;
         }
     }
-    text_line mean;
+    text_line& mean = new_line();
     mean.put("variant tick q16_16 ").put(target_name).put(" mean_of_");
     mean.put(static_cast<long long>(playing)).put("_playing_ticks ");
     mean.put(static_cast<long long>(playing > 0 ? total / playing : 0));
     write(mean);
-    text_line at;
+    text_line& at = new_line();
     at.put("variant tick q16_16 ").put(target_name).put(" worst_at_tick_").put(static_cast<long long>(worst_tick));
     at.put(" ").put(static_cast<long long>(worst));
     write(at);
-    text_line line;
+    text_line& line = new_line();
     line.put("insns tick q16_16 ").put(target_name).put(" ").put(static_cast<long long>(worst));
     write(line);
 }
@@ -333,16 +402,17 @@ void operator delete(void*) noexcept { kr::baremetal::semihost_exit(3); }
 void operator delete(void*, std::size_t) noexcept { kr::baremetal::semihost_exit(3); }
 
 int main() {
+    paint_stack();
     instruction_counter::start();
     if (!instruction_counter::calibrate(500'000)) {
-        text_line line;
+        text_line& line = new_line();
         line.put("FAIL: SysTick does not count instructions (")
             .put(static_cast<long long>(instruction_counter::milli_instructions_per_count()));
         line.put(" milli-instructions per count): run under qemu-system-arm -icount shift=0");
         write(line);
         return 2;
     }
-    text_line hello;
+    text_line& hello = new_line();
     hello.put("calibrated: ").put(static_cast<long long>(instruction_counter::milli_instructions_per_count()));
     hello.put(" milli-instructions per SysTick count on ").put(target_name);
     write(hello);
@@ -351,5 +421,6 @@ int main() {
     bench_kinds(g_float);
 #endif
     bench_tick();
+    check_stack();
     return 0;
 }

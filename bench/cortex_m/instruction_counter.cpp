@@ -31,12 +31,16 @@ void instruction_counter::start() noexcept {
 }
 
 std::uint64_t instruction_counter::counts() noexcept {
-    // A wrap between the two reads of g_wraps makes the pair inconsistent: read again.
+    // A wrap between the two reads of g_wraps makes the pair inconsistent: read again. A wrap
+    // whose interrupt is still pending (ICSR.PENDSTSET) has reloaded the counter but not yet
+    // counted: count it here.
     for (;;) {
         const std::uint32_t wraps = g_wraps;
         const std::uint32_t value = board::reg(0xE000E018u) & (full_range - 1);
+        const bool pending = (board::reg(0xE000ED04u) & (1u << 26)) != 0;
         if (wraps == g_wraps) {
-            return std::uint64_t{wraps} * full_range + (full_range - 1 - value);
+            const std::uint32_t counted = wraps + (pending && value >= full_range / 2 ? 1u : 0u);
+            return std::uint64_t{counted} * full_range + (full_range - 1 - value);
         }
     }
 }

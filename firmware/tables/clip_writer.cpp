@@ -44,6 +44,26 @@ const char* channel_type_name(core::channel_type t) {
 std::string v16(q16_16 v) { return "V::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
+// A Catmull–Rom segment's certified fit (raw Q3.29 coefficients), or an empty one.
+void write_quat_fit(std::ostream& o, const core::quat_fit<q3_29>& fit) {
+    if (!fit.valid) {
+        o << "{}";
+        return;
+    }
+    o << "{{";
+    for (const auto& piece : fit.coef) {
+        o << "{";
+        for (const auto& component : piece) {
+            o << "{";
+            for (const q3_29 c : component) {
+                o << u29(c) << ", ";
+            }
+            o << "}, ";
+        }
+        o << "}, ";
+    }
+    o << "}, " << fit.ratio_scale << "u, " << static_cast<int>(fit.ratio_shift) << ", true}";
+}
 std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
 std::string ease(const core::ease_spec<q3_29>& e) {
     return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
@@ -99,7 +119,9 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     for (const auto& k : clip.quat_keys) {
         o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z)
           << "}, " << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", "
-          << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}},\n";
+          << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}, ";
+        write_quat_fit(o, k.fit);
+        o << "},\n";
     }
     if (clip.quat_keys.empty()) {
         o << "    {},\n";

@@ -448,6 +448,71 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
     }
 }
 
+// A head looking around (each key turned up to 60° from the last, intervals 0.3–2 s apart):
+// nearly every segment gets a certified fit (quat_fit.hpp), and the fitted curve, sampled
+// between the points it was certified at, stays within the bound of the exact pyramid (the
+// long-double reference, not our own).
+template <typename U>
+void fitted_quat_catmull_rom_matches_reference(double tolerance_rad) {
+    test_rng rng(1414);
+    int segments = 0, fitted = 0;
+    for (int n = 0; n < 60; ++n) {
+        std::vector<quat_key<U>> keys;
+        std::vector<ref::lquat> lq;
+        std::vector<ref::real> lt;
+        quat<double> q = quat<double>::identity();
+        double t = 0;
+        for (int k = 0; k < 6; ++k) {
+            if (k > 0) {
+                const double angle = rng.uniform(0, 1.0472);
+                vec3<double> axis{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+                axis = axis * (1 / std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z));
+                q = normalized(q * quat<double>{std::cos(angle / 2), std::sin(angle / 2) * axis.x,
+                                                std::sin(angle / 2) * axis.y, std::sin(angle / 2) * axis.z});
+            }
+            quat_key<U> key;
+            key.t = us(t);
+            key.q =
+                normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
+            key.mode = interp::catmull_rom;
+            keys.push_back(key);
+            lq.push_back(to_l(key.q));
+            lt.push_back(ref::real(key.t) / 1e6L);
+            t += rng.uniform(0.3, 2);
+        }
+        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
+        const auto n_keys = lq.size();
+        for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
+            ++segments;
+            fitted += keys[seg].fit.valid ? 1 : 0;
+            const ref::lquat q0 = seg > 0 ? lq[seg - 1] : ref::slerp(lq[1], lq[0], 2);
+            const ref::real t0 = seg > 0 ? lt[seg - 1] : 2 * lt[0] - lt[1];
+            const ref::lquat q3 = seg + 2 < n_keys ? lq[seg + 2] : ref::slerp(lq[n_keys - 2], lq[n_keys - 1], 2);
+            const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
+            for (int i = 1; i < 157; ++i) { // 157: prime, so never on the certification grid
+                const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 157;
+                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg],
+                                                                  lt[seg + 1], t3, ref::real(tt) / 1e6L);
+                track_cursor cursor;
+                const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
+                ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)
+                    << "case " << n << " segment " << seg << " step " << i << " fitted " << keys[seg].fit.valid;
+                const ref::lquat lg = to_l(got);
+                const double length =
+                    std::sqrt(static_cast<double>(lg.w * lg.w + lg.x * lg.x + lg.y * lg.y + lg.z * lg.z));
+                ASSERT_NEAR(length, 1.0, 1e-6);
+            }
+        }
+    }
+    // Today's figure for these keys is above 95 %; a broken fit or certification drops it.
+    EXPECT_GE(fitted, segments * 9 / 10) << fitted << " of " << segments << " segments fitted";
+    std::printf("quat-fit: %d of %d segments certified\n", fitted, segments);
+}
+
+TEST(QuatCatmullRom, DoubleFitsMatchReferencePyramid) { fitted_quat_catmull_rom_matches_reference<double>(1e-10); }
+TEST(QuatCatmullRom, FloatFitsMatchReferencePyramid) { fitted_quat_catmull_rom_matches_reference<float>(1e-5); }
+TEST(QuatCatmullRom, FixedFitsMatchReferencePyramid) { fitted_quat_catmull_rom_matches_reference<q3_29>(1e-4); }
+
 TEST(QuatCatmullRom, DoubleMatchesReferencePyramid) { quat_catmull_rom_matches_reference<double>(1e-10); }
 TEST(QuatCatmullRom, FloatMatchesReferencePyramid) { quat_catmull_rom_matches_reference<float>(1e-5); }
 TEST(QuatCatmullRom, FixedMatchesReferencePyramid) { quat_catmull_rom_matches_reference<q3_29>(1e-4); }

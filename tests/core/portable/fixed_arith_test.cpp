@@ -80,3 +80,27 @@ KR_TEST(fixed_convert_between_formats) {
     KR_CHECK(q3_29::convert(q16_16(1)).raw() == (1 << 29));
     KR_CHECK(q3_29::convert(q16_16(5)).raw() == INT32_MAX); // 5 is outside [−4, 4)
 }
+
+KR_TEST(wide_products_match_the_compilers) {
+    // detail::mul32x32 / umul32x32 (16-bit partial products on Cortex-M0) against the compiler's
+    // own 64-bit product (__aeabi_lmul there), over random operands of every magnitude and the
+    // corners.
+    using kr::core::detail::mul32x32;
+    using kr::core::detail::umul32x32;
+    const std::int32_t corners[] = {0, 1, -1, INT32_MAX, INT32_MIN, 0xFFFF, -0x10000, 0x7FFF8000};
+    for (const std::int32_t a : corners) {
+        for (const std::int32_t b : corners) {
+            KR_CHECK(mul32x32(a, b) == static_cast<std::int64_t>(a) * b);
+            const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+            KR_CHECK(umul32x32(ua, ub) == static_cast<std::uint64_t>(ua) * ub);
+        }
+    }
+    kr::test::test_rng rng(31);
+    for (int n = 0; n < 4000; ++n) {
+        const std::int32_t a = rng.next_i32() >> (rng.next_u64() & 31u);
+        const std::int32_t b = rng.next_i32() >> (rng.next_u64() & 31u);
+        KR_CHECK(mul32x32(a, b) == static_cast<std::int64_t>(a) * b);
+        const auto ua = static_cast<std::uint32_t>(rng.next_u64()), ub = static_cast<std::uint32_t>(rng.next_u64());
+        KR_CHECK(umul32x32(ua, ub) == static_cast<std::uint64_t>(ua) * ub);
+    }
+}

@@ -10,6 +10,37 @@
 
 namespace kr::core::detail {
 
+/// a·b, 32 × 32 → 64 bits unsigned. ARMv6-M multiplies 32 × 32 → 32 only, and the compiler's
+/// 64-bit product is a call to __aeabi_lmul (a full 64 × 64 product): four 16-bit partial
+/// products instead, exact, with no call.
+constexpr std::uint64_t umul32x32(std::uint32_t a, std::uint32_t b) noexcept {
+#if defined(__ARM_ARCH_6M__)
+    const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+    const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+    const std::uint32_t mid = lh + hl;
+    const std::uint32_t mid_carry = mid < lh ? 0x10000u : 0u; // lh + hl overflowed: 2^48
+    const std::uint32_t lo = ll + (mid << 16);
+    const std::uint32_t hi = hh + (mid >> 16) + mid_carry + (lo < ll ? 1u : 0u);
+    return (std::uint64_t{hi} << 32) | lo;
+#else
+    return std::uint64_t{a} * b;
+#endif
+}
+
+/// a·b, 32 × 32 → 64 bits signed (two's complement correction of the unsigned product).
+constexpr std::int64_t mul32x32(std::int32_t a, std::int32_t b) noexcept {
+#if defined(__ARM_ARCH_6M__)
+    const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+    const std::uint64_t p = umul32x32(ua, ub);
+    std::uint32_t hi = static_cast<std::uint32_t>(p >> 32);
+    hi -= a < 0 ? ub : 0u;
+    hi -= b < 0 ? ua : 0u;
+    return static_cast<std::int64_t>((std::uint64_t{hi} << 32) | static_cast<std::uint32_t>(p));
+#else
+    return std::int64_t{a} * b;
+#endif
+}
+
 /// Quotient and remainder of a 64-by-32-bit unsigned division.
 struct udiv_result {
     std::uint32_t quotient;

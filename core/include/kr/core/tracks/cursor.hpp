@@ -47,16 +47,34 @@ template <typename TimeOf>
     if (t >= time_of(last)) {
         return cursor.segment = last;
     }
-    // Binary search for the last key with time ≤ t, in [0, last).
+    // Binary search for the last key with time ≤ t, in [0, last): a fixed number of halvings
+    // with a conditional move instead of a branch, so a random seek costs no mispredictions.
     std::uint32_t lo = 0;
-    std::uint32_t hi = last;
-    while (hi - lo > 1) {
-        const std::uint32_t mid = lo + (hi - lo) / 2;
-        if (time_of(mid) <= t) {
-            lo = mid;
-        } else {
-            hi = mid;
+    std::uint32_t n = last;
+#if !(defined(KR_CORE_COMPACT) && KR_CORE_COMPACT)
+    // First, one guess in proportion to time: keys spread evenly land on their segment at once
+    // (a seek then costs two key reads, not log₂ n dependent ones); a miss narrows the search.
+    // Not on small microcontrollers, where the division is a software routine.
+    {
+        // float: a guess needs no more digits, and its division is the quicker.
+        const float f = static_cast<float>(t - time_of(0)) / static_cast<float>(time_of(last) - time_of(0));
+        std::uint32_t g = static_cast<std::uint32_t>(f * static_cast<float>(last));
+        g = g < last ? g : last - 1;
+        if (time_of(g) <= t && t < time_of(g + 1)) {
+            return cursor.segment = g;
         }
+        if (time_of(g) <= t) {
+            lo = g + 1; // time_of(g + 1) ≤ t: the answer is in [g + 1, last)
+            n = last - lo;
+        } else {
+            n = g; // the answer is in [0, g)
+        }
+    }
+#endif
+    while (n > 1) {
+        const std::uint32_t half = n / 2;
+        lo = time_of(lo + half) <= t ? lo + half : lo;
+        n -= half;
     }
     return cursor.segment = lo;
 }

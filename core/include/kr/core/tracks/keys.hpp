@@ -8,6 +8,7 @@
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
+#include "kr/core/curves/quat_fit.hpp"
 #include "kr/core/curves/slerp.hpp"
 #include "kr/core/geometry/quat.hpp"
 #include "kr/core/number/numeric.hpp"
@@ -85,20 +86,35 @@ struct vec3_key {
 };
 
 /// A rotation key: unit quaternion in the unit type U. `arc` caches the slerp arc to the next
-/// key; prepare_quat_keys() fills it once after loading.
+/// key, `fit` the certified fit of a Catmull–Rom segment (quat_fit.hpp); prepare_quat_keys()
+/// fills both once after loading.
 template <typename U>
 struct quat_key {
     micros t = 0;
     quat<U> q{};
     interp mode = interp::slerp;
     slerp_arc<U> arc{};
+    quat_fit<U> fit{};
 };
 
-/// Fills every key's arc (to its successor). Call once after the keys are final.
+/// Fills every key's arc (to its successor) and, for a Catmull–Rom segment, its fit — with the
+/// neighbours the sampler takes (clip.cpp: a phantom key mirrored beyond an end key). Call once
+/// after the keys are final.
 template <typename U>
 void prepare_quat_keys(quat_key<U>* keys, unsigned count) noexcept {
     for (unsigned i = 0; i + 1 < count; ++i) {
-        keys[i].arc = make_slerp_arc(keys[i].q, keys[i + 1].q);
+        quat_key<U>& k1 = keys[i];
+        const quat_key<U>& k2 = keys[i + 1];
+        k1.arc = make_slerp_arc(k1.q, k2.q);
+        k1.fit = {};
+        if (k1.mode == interp::catmull_rom) {
+            const bool before = i > 0, after = i + 2 < count;
+            const quat<U> q0 = before ? keys[i - 1].q : mirror_rotation(k1.q, k2.q);
+            const micros t0 = before ? keys[i - 1].t : k1.t - (k2.t - k1.t);
+            const quat<U> q3 = after ? keys[i + 2].q : mirror_rotation(k2.q, k1.q);
+            const micros t3 = after ? keys[i + 2].t : k2.t + (k2.t - k1.t);
+            k1.fit = make_quat_fit(q0, k1.q, k2.q, q3, t0, k1.t, k2.t, t3);
+        }
     }
 }
 

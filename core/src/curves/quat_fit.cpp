@@ -1,0 +1,245 @@
+#include "kr/core/curves/quat_fit.hpp"
+
+#include "kr/core/curves/slerp.hpp"
+
+namespace kr::core {
+namespace {
+
+using dquat = quat<double>;
+
+template <typename U>
+dquat to_dquat(quat<U> q) {
+    return {to_double(q.w), to_double(q.x), to_double(q.y), to_double(q.z)};
+}
+
+// The exact pyramid in double at a real time t (the fit's nodes fall between microseconds).
+struct pyramid {
+    dquat q[4];
+    double t[4];
+
+    dquat at(double time) const {
+        auto along = [&](dquat a, dquat b, double ta, double tb) { return slerp(a, b, (time - ta) / (tb - ta)); };
+        const dquat a1 = along(q[0], q[1], t[0], t[1]);
+        const dquat a2 = along(q[1], q[2], t[1], t[2]);
+        const dquat a3 = along(q[2], q[3], t[2], t[3]);
+        const dquat b1 = along(a1, a2, t[0], t[2]);
+        const dquat b2 = along(a2, a3, t[1], t[3]);
+        return normalized(along(b1, b2, t[1], t[2]));
+    }
+};
+
+double rotation_angle(dquat a, dquat b) {
+    const dquat d = conjugate(a) * b;
+    const double w = d.w < 0 ? -d.w : d.w;
+    return 2 * atan2(hypot(d.x, d.y, d.z), w);
+}
+
+constexpr double pi = 3.14159265358979323846;
+
+} // namespace
+
+// a·b / 2^29 for raw Q3.29 values: four 16-bit partial products in 32-bit arithmetic (one
+// instruction each on a Cortex-M0, which has no 32 × 32 → 64 multiply), the low × low one
+// only for its top three bits. Within 3 LSB (2^−29 each) below the exact product, and the
+// same on every target: the fit is certified with this very arithmetic. Valid while the
+// product is inside ±4, which the fit's coefficients guarantee (make_quat_fit).
+struct q29_halves {
+    std::int32_t hi; ///< a >> 16 (arithmetic)
+    std::int32_t lo; ///< a & 0xFFFF
+};
+[[gnu::always_inline]] inline q29_halves halves(std::int32_t a) { return {a >> 16, a & 0xFFFF}; }
+[[gnu::always_inline]] inline std::int32_t mul_q29(q29_halves a, q29_halves b) {
+    const auto hh = static_cast<std::uint32_t>(a.hi * b.hi) << 3; // · 2^32 / 2^29
+    const std::int32_t mid = ((a.hi * b.lo) >> 13) + ((a.lo * b.hi) >> 13);
+    const auto ll = (static_cast<std::uint32_t>(a.lo) * static_cast<std::uint32_t>(b.lo)) >> 29;
+    return static_cast<std::int32_t>(hh + static_cast<std::uint32_t>(mid) + ll);
+}
+[[gnu::always_inline]] inline std::int32_t mul_q29(std::int32_t a, std::int32_t b) {
+    return mul_q29(halves(a), halves(b));
+}
+
+template <typename U>
+quat<U> evaluate_quat_fit(const quat_fit<U>& fit, int piece, U u) noexcept {
+    constexpr int d = quat_fit<U>::degree;
+    if constexpr (is_fixed_v<U>) {
+        static_assert(U::frac_bits == 29, "the fixed-point fit is written for Q3.29");
+        std::int32_t c[4];
+        const q29_halves uh = halves(u.raw());
+        for (int k = 0; k < 4; ++k) {
+            const U* a = fit.coef[piece][k];
+            std::int32_t r = a[d].raw();
+            for (int j = d - 1; j >= 0; --j) {
+                r = mul_q29(halves(r), uh) + a[j].raw();
+            }
+            c[k] = r;
+        }
+        // One Newton step of 1/√n² from 1: (3 − n²)/2.
+        const std::int32_t n2 = mul_q29(c[0], c[0]) + mul_q29(c[1], c[1]) + mul_q29(c[2], c[2]) + mul_q29(c[3], c[3]);
+        const q29_halves scale = halves((3 * U::one_raw - n2) / 2);
+        return {U::from_raw(mul_q29(halves(c[0]), scale)), U::from_raw(mul_q29(halves(c[1]), scale)),
+                U::from_raw(mul_q29(halves(c[2]), scale)), U::from_raw(mul_q29(halves(c[3]), scale))};
+    } else {
+        U c[4];
+        for (int k = 0; k < 4; ++k) {
+            const U* a = fit.coef[piece][k];
+            U r = a[d];
+            for (int j = d - 1; j >= 0; --j) {
+                r = r * u + a[j];
+            }
+            c[k] = r;
+        }
+        const quat<U> q{c[0], c[1], c[2], c[3]};
+        const U scale = (U(3) - norm_squared(q)) * U(0.5);
+        return q * scale;
+    }
+}
+
+template <typename U>
+quat<U> sample_quat_fit(const quat_fit<U>& fit, micros elapsed, micros span) noexcept {
+    constexpr int pieces = quat_fit<U>::pieces;
+    if constexpr (is_fixed_v<U>) {
+        // x = pieces·elapsed/span in Q29, below pieces·2^29 = 2^31: the piece is its whole part,
+        // u = 2·frac − 1.
+        static_assert(pieces == 4, "x's whole part is its top two bits");
+        const std::uint32_t x =
+            fit.ratio_scale != 0
+                ? static_cast<std::uint32_t>(detail::umul32x32(static_cast<std::uint32_t>(elapsed), fit.ratio_scale) >>
+                                             fit.ratio_shift)
+                : static_cast<std::uint32_t>(detail::muldiv_round(U::one_raw, elapsed * pieces, span));
+        const int piece = static_cast<int>(x >> 29) < pieces ? static_cast<int>(x >> 29) : pieces - 1;
+        const std::uint32_t frac = x - (static_cast<std::uint32_t>(piece) << 29);
+        return evaluate_quat_fit(fit, piece, U::from_raw(static_cast<std::int32_t>(frac << 1) - U::one_raw));
+    } else {
+        // In U itself: float on an FPU that has no double (Cortex-M4F).
+        const U x = static_cast<U>(elapsed) * static_cast<U>(pieces) / static_cast<U>(span);
+        int piece = static_cast<int>(x);
+        piece = piece < pieces ? piece : pieces - 1;
+        return evaluate_quat_fit(fit, piece, U(2) * (x - static_cast<U>(piece)) - U(1));
+    }
+}
+
+template <typename U>
+quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
+                          micros t3) noexcept {
+    if constexpr (!quat_fit_traits<U>::enabled) {
+        return {};
+    }
+    constexpr int d = quat_fit<U>::degree;
+    constexpr int pieces = quat_fit<U>::pieces;
+    constexpr int nodes = d + 1;
+    constexpr int checks = 8 * nodes + 1;
+    const pyramid curve{
+        {to_dquat(q0), to_dquat(q1), to_dquat(q2), to_dquat(q3)},
+        {static_cast<double>(t0), static_cast<double>(t1), static_cast<double>(t2), static_cast<double>(t3)}};
+    const double span = static_cast<double>(t2 - t1);
+    auto time_of = [&](int piece, double u) { return static_cast<double>(t1) + span * (piece + (u + 1) / 2) / pieces; };
+
+    quat_fit<U> fit;
+    // Which of ±q the fit follows: continuous from the segment's first key on.
+    dquat previous = to_dquat(q1);
+    for (int p = 0; p < pieces; ++p) {
+        // The pyramid at the Chebyshev nodes u_k = cos(π(k + ½)/n), in increasing u.
+        dquat value[nodes];
+        double node[nodes];
+        previous = [&] {
+            dquat start = curve.at(time_of(p, -1));
+            return dot(start, previous) < 0 ? -start : start;
+        }();
+        for (int k = 0; k < nodes; ++k) {
+            node[k] = -cos(pi * (k + 0.5) / nodes);
+            dquat v = curve.at(time_of(p, node[k]));
+            if (dot(v, previous) < 0) {
+                v = -v;
+            }
+            value[k] = previous = v;
+        }
+        // Chebyshev coefficients of the interpolant, then its monomial coefficients in u
+        // (T_{j+1} = 2u·T_j − T_{j−1}, as coefficient arrays).
+        for (int comp = 0; comp < 4; ++comp) {
+            auto component = [&](const dquat& q) { return comp == 0 ? q.w : comp == 1 ? q.x : comp == 2 ? q.y : q.z; };
+            double mono[nodes] = {};
+            double t_prev[nodes] = {}, t_cur[nodes] = {};
+            t_cur[0] = 1; // T_0
+            for (int j = 0; j < nodes; ++j) {
+                double cj = 0;
+                for (int k = 0; k < nodes; ++k) {
+                    cj += component(value[k]) * cos(j * pi * (k + 0.5) / nodes);
+                }
+                // cos(j·acos(node)) with node = −cos(π(k + ½)/n): T_j(−x) = (−1)^j T_j(x).
+                cj *= (j % 2 == 0 ? 1.0 : -1.0) * 2.0 / nodes;
+                if (j == 0) {
+                    cj /= 2;
+                }
+                for (int i = 0; i < nodes; ++i) {
+                    mono[i] += cj * t_cur[i];
+                }
+                // Next Chebyshev polynomial.
+                double t_next[nodes] = {};
+                for (int i = 0; i < nodes; ++i) {
+                    if (j == 0) {
+                        t_next[i] = i > 0 ? t_cur[i - 1] : 0; // T_1 = u
+                    } else {
+                        t_next[i] = 2 * (i > 0 ? t_cur[i - 1] : 0) - t_prev[i];
+                    }
+                }
+                for (int i = 0; i < nodes; ++i) {
+                    t_prev[i] = t_cur[i];
+                    t_cur[i] = t_next[i];
+                }
+            }
+            double reach = 0; // Σ|c_i| bounds every Horner partial sum for |u| ≤ 1
+            for (int i = 0; i < nodes; ++i) {
+                reach += mono[i] < 0 ? -mono[i] : mono[i];
+                fit.coef[p][comp][i] = from_double<U>(mono[i]);
+            }
+            if constexpr (is_fixed_v<U>) {
+                // Q3.29 holds ±4: every partial sum, and its products with u, inside ±3.5.
+                if (!(reach < 3.5)) {
+                    return quat_fit<U>{};
+                }
+            }
+        }
+    }
+    if constexpr (is_fixed_v<U>) {
+        // The largest shift whose scale, round(pieces·2^(29 + shift)/span), fits 32 bits
+        // (udiv64_32 says when it no longer does; no 64-bit division on the M0).
+        const auto span_us = static_cast<std::uint64_t>(t2 - t1);
+        if (span_us < (std::uint64_t{1} << 31)) {
+            const auto den = static_cast<std::uint32_t>(span_us);
+            for (int shift = 0; shift < 32; ++shift) {
+                const std::uint64_t num = (std::uint64_t{pieces} << (29 + shift)) + den / 2;
+                const detail::udiv_result q = detail::udiv64_32(num, den);
+                if (q.overflow) {
+                    break;
+                }
+                fit.ratio_shift = static_cast<std::uint8_t>(shift);
+                fit.ratio_scale = q.quotient;
+            }
+        }
+    }
+    // Certify: the fit as the sampler evaluates it, in U, against the pyramid.
+    for (int p = 0; p < pieces; ++p) {
+        for (int i = 0; i < checks; ++i) {
+            const double u = -1 + 2.0 * i / (checks - 1);
+            const dquat got = to_dquat(evaluate_quat_fit(fit, p, from_double<U>(u)));
+            const dquat want = curve.at(time_of(p, u));
+            if (!(rotation_angle(got, want) <= quat_fit_traits<U>::tolerance_rad) ||
+                !(hypot(got.w, got.x, got.y, got.z) > 0.999 && hypot(got.w, got.x, got.y, got.z) < 1.001)) {
+                return quat_fit<U>{};
+            }
+        }
+    }
+    fit.valid = true;
+    return fit;
+}
+
+#define KR_INSTANTIATE(U)                                                                                              \
+    template quat_fit<U> make_quat_fit(quat<U>, quat<U>, quat<U>, quat<U>, micros, micros, micros, micros) noexcept;   \
+    template quat<U> sample_quat_fit(const quat_fit<U>&, micros, micros) noexcept;                                     \
+    template quat<U> evaluate_quat_fit(const quat_fit<U>&, int, U) noexcept;
+KR_INSTANTIATE(float)
+KR_INSTANTIATE(double)
+KR_INSTANTIATE(q3_29)
+#undef KR_INSTANTIATE
+
+} // namespace kr::core
