@@ -13,3 +13,7 @@ add_executable(curves_bench curves_bench.cpp)
 target_link_libraries(curves_bench PRIVATE kr::core benchmark::benchmark Eigen3::Eigen)
 kr_target_flags(curves_bench)
 target_compile_options(curves_bench PRIVATE -Wno-conversion)
+
+# A serial line at its baud rate between two ptys, for Modbus RTU at line rate (rtu_line/).
+add_executable(paced_pty_relay rtu_line/paced_pty_relay.cpp)
+kr_target_flags(paced_pty_relay)

@@ -162,8 +162,8 @@ private:
             break;
         case device_type::modbus_rtu: {
             check_fields(j, ptr,
-                         {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "unit", "timeout_ms",
-                          "on_fault", "fault_after_ms", "sim"});
+                         {"name", "type", "port", "baud", "parity", "data_bits", "stop_bits", "frame_gap_us", "unit",
+                          "timeout_ms", "on_fault", "fault_after_ms", "sim"});
             d.serial_port = string_field(j, ptr, "port", true).value_or("");
             d.baud = int_field(j, ptr, "baud", 1200, 4000000, false).value_or(115200);
             static const int standard[] = {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
@@ -180,6 +180,7 @@ private:
             }
             d.data_bits = int_field(j, ptr, "data_bits", 7, 8, false).value_or(8);
             d.stop_bits = int_field(j, ptr, "stop_bits", 1, 2, false).value_or(1);
+            d.frame_gap_us = int_field(j, ptr, "frame_gap_us", 0, 100000, false).value_or(0);
             d.unit = int_field(j, ptr, "unit", 1, 247, false).value_or(1);
             d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);
             break;

@@ -52,6 +52,7 @@ struct device_model {
     char parity = 'N';
     int data_bits = 8;
     int stop_bits = 1;
+    int frame_gap_us = 0;              ///< modbus-rtu: silence before each request (0: none)
     int unit = 1;                      ///< Modbus slave id
     int timeout_ms = 50;               ///< Modbus response timeout
     std::string chip;                  ///< gpiod: "gpiochip0" or a path

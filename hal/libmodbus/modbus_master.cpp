@@ -3,6 +3,7 @@
 #include <modbus.h>
 
 #include <cerrno>
+#include <thread>
 #include <vector>
 
 namespace kr::hal::modbus {
@@ -76,6 +77,13 @@ status modbus_master::resynchronise() noexcept {
     return status::ok;
 }
 
+void modbus_master::keep_frame_gap() noexcept {
+    // On the I/O worker's thread, never the tick's: sleeping here delays only the bus.
+    if (m_settings.type == link_settings::kind::rtu && m_settings.frame_gap.count() > 0) {
+        std::this_thread::sleep_until(m_line_quiet_since + m_settings.frame_gap);
+    }
+}
+
 status modbus_master::do_write_registers(std::uint8_t unit, std::uint16_t address,
                                          std::span<const std::uint16_t> values) noexcept {
     if (!m_connected) {
@@ -87,7 +95,9 @@ status modbus_master::do_write_registers(std::uint8_t unit, std::uint16_t addres
     modbus_set_slave(m_ctx, unit);
     // Always FC16, one register or many: one function code for devices to support.
     const int n = static_cast<int>(values.size());
+    keep_frame_gap();
     const int rc = modbus_write_registers(m_ctx, address, n, values.data());
+    m_line_quiet_since = std::chrono::steady_clock::now();
     return rc == n ? status::ok : fail(errno);
 }
 
@@ -105,7 +115,9 @@ status modbus_master::do_write_coils(std::uint8_t unit, std::uint16_t address, s
     for (std::size_t i = 0; i < n; ++i) {
         bits[i] = values[i] ? 1 : 0;
     }
+    keep_frame_gap();
     const int rc = modbus_write_bits(m_ctx, address, static_cast<int>(n), bits);
+    m_line_quiet_since = std::chrono::steady_clock::now();
     return rc == static_cast<int>(n) ? status::ok : fail(errno);
 }
 

@@ -36,6 +36,11 @@ struct link_settings {
     char parity = 'N';
     int data_bits = 8;
     int stop_bits = 1;
+    /// RTU: the least silence kept between the end of a reply (or of a failed exchange) and the
+    /// next request — the spec's inter-frame delay, 3.5 characters (1.75 ms above 19200 baud),
+    /// for slaves that insist on it. 0: the next request leaves as soon as it is ready, as
+    /// libmodbus does (docs/rig-format.md).
+    std::chrono::microseconds frame_gap{0};
     /// How long a request may wait for its reply.
     std::chrono::microseconds response_timeout{50'000};
 };
@@ -66,8 +71,11 @@ private:
     status do_write_coils(std::uint8_t unit, std::uint16_t address, std::span<const bool> values) noexcept override;
     status fail(int err) noexcept;
     status resynchronise() noexcept;
+    /// RTU: waits until the line has been quiet for frame_gap since the last exchange ended.
+    void keep_frame_gap() noexcept;
 
     link_settings m_settings;
+    std::chrono::steady_clock::time_point m_line_quiet_since{};
     _modbus* m_ctx = nullptr;
     bool m_connected = false;
     bool m_resync = false; ///< a reply may still be on its way: resynchronise before the next request

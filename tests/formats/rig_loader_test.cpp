@@ -144,6 +144,9 @@ TEST(RigFiles, DevicesAreChecked) {
     expect_rig_problem(
         rig_with(R"([{"name": "a", "type": "modbus-rtu", "port": "/dev/ttyUSB0", "baud": 115201}])", "[]"),
         "/devices/0/baud", "not a standard rate");
+    expect_rig_problem(
+        rig_with(R"([{"name": "a", "type": "modbus-rtu", "port": "/dev/ttyUSB0", "frame_gap_us": -1}])", "[]"),
+        "/devices/0/frame_gap_us", "out of range");
     expect_rig_problem(rig_with(R"([{"name": "a", "type": "modbus-tcp", "host": "h", "port": 0}])", "[]"),
                        "/devices/0/port", "out of range");
     expect_rig_problem(rig_with(R"([{"name": "a", "type": "sim"}, {"name": "a", "type": "sim"}])", "[]"),

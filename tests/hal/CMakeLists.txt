@@ -34,6 +34,19 @@ add_test(NAME hal.modbus_slave_available
 set_tests_properties(hal.modbus_slave_available PROPERTIES FIXTURES_SETUP modbus_slave)
 gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
                      PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
+# Modbus RTU at line rate (bench/rtu_line): keyrig play at 1 kHz through a pty relay paced at
+# 115200 baud to the pymodbus slave, 10 s each, without and with the spec's 1.75 ms frame gap.
+# They fail on properties (every reply, whole writes, no error, the pacing, the gap kept) and
+# print the writes per second against the byte-time bound as `rtu-line:` lines.
+if(TARGET paced_pty_relay)
+    foreach(gap 0 1750)
+        add_test(NAME bench.rtu_line.frame_gap_${gap}
+                 COMMAND bash ${PROJECT_SOURCE_DIR}/bench/rtu_line/rtu_line_bench.sh 10 $<TARGET_FILE:keyrig>
+                         $<TARGET_FILE:paced_pty_relay> ${gap})
+        set_tests_properties(bench.rtu_line.frame_gap_${gap} PROPERTIES ENVIRONMENT RTU_LINE_CHECK=1 LABELS bench
+                             FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+    endforeach()
+endif()
 endif()
 
 # Debian's kernel and a busybox initramfs for qemu (the gpio-sim module built beside them):

@@ -120,6 +120,7 @@ opened_devices open_rig_devices(const rig::rig_model& rig, const std::string& ri
             link.parity = d.parity;
             link.data_bits = d.data_bits;
             link.stop_bits = d.stop_bits;
+            link.frame_gap = std::chrono::microseconds(d.frame_gap_us);
             link.response_timeout = std::chrono::milliseconds(d.timeout_ms);
             auto sink = std::make_unique<modbus_sink>(std::make_shared<hal::modbus::modbus_master>(link), clock,
                                                       modbus_sink::worker::thread);
