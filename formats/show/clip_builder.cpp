@@ -1,5 +1,7 @@
 #include "kr/formats/show/clip_builder.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "kr/core/curves/bezier.hpp"
@@ -30,8 +32,30 @@ template <typename Shape>
 void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
     using V = decltype(shapes[0].in_dv);
     const std::size_t n = ch.keys.size();
+    // A handle's direction, lengthened to a second (or to what the value range holds): the
+    // slope survives the handle's time being rounded to whole µs (a 0.4-frame handle's would be
+    // off by 1e-5, and the line by that much per unit of distance).
+    auto along_handle = [](core::micros& dt, V& dv, const std::array<double, 2>& handle) {
+        if (handle[0] == 0) {
+            dt = 0;
+            dv = V{};
+            return;
+        }
+        const double slope = handle[1] / handle[0];
+        const double reach = std::min(1.0, 30000.0 / std::max(std::abs(slope), 1e-300));
+        dt = core::micros_from_seconds(handle[0] < 0 ? -reach : reach);
+        dv = core::from_double<V>(slope * static_cast<double>(dt) / 1e6);
+    };
     if (n < 2) {
-        shapes[0].in_dt = shapes[0].out_dt = 0; // one key: nothing to follow
+        // One key: a linear (or step) one holds; any other follows its own handles, as Blender
+        // extrapolates a lone BEZIER key (slope co − handle_left before it, handle_right − co after).
+        const core::interp m = ch.keys[0].mode;
+        if (m == core::interp::linear || m == core::interp::step || m == core::interp::nearest) {
+            shapes[0].in_dt = shapes[0].out_dt = 0;
+        } else {
+            along_handle(shapes[0].in_dt, shapes[0].in_dv, ch.keys[0].in);
+            along_handle(shapes[0].out_dt, shapes[0].out_dv, ch.keys[0].out);
+        }
         return;
     }
     const key_model& first = ch.keys[0];
@@ -43,12 +67,14 @@ void prepare_extrapolation(const channel_model& ch, Shape* shapes) {
     switch (first.mode) {
     case core::interp::step:
     case core::interp::nearest: set(shapes[0].in_dt, shapes[0].in_dv, 0, 0); break;
-    default: break; // the in handle as given (or computed)
+    case core::interp::linear: break; // the core takes the end segment's slope from the keys
+    default: along_handle(shapes[0].in_dt, shapes[0].in_dv, first.in); break;
     }
     switch (last.mode) {
     case core::interp::step:
     case core::interp::nearest: set(shapes[n - 1].out_dt, shapes[n - 1].out_dv, 0, 0); break;
-    default: break; // the out handle as given (or computed)
+    case core::interp::linear: break;
+    default: along_handle(shapes[n - 1].out_dt, shapes[n - 1].out_dv, last.out); break;
     }
 }
 

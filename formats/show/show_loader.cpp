@@ -312,7 +312,7 @@ private:
             error(ptr, "a channel must be an object, found " + type_name(j));
             return ch;
         }
-        check_fields(j, ptr, {"name", "type", "interp", "ease", "extrapolate", "keys", "description"});
+        check_fields(j, ptr, {"name", "type", "interp", "ease", "extrapolate", "handles", "keys", "description"});
         if (!j.contains("name")) {
             error(ptr, "missing \"name\"");
         } else if (!j["name"].is_string() || j["name"].get<std::string>().empty()) {
@@ -346,6 +346,17 @@ private:
                                  std::string("interp for a ") + type_word(ch.type) + " channel", interp_names,
                                  allowed_interps)) {
                 ch.mode = *m;
+            }
+        }
+        if (j.contains("handles")) {
+            static const std::map<std::string_view, bool> styles = {{"auto_clamped", true}, {"auto", false}};
+            if (auto clamped = name_in(j["handles"], ptr + "/handles", "automatic handle style", styles,
+                                       {"auto_clamped", "auto"})) {
+                if (ch.type != core::channel_type::scalar) {
+                    error(ptr + "/handles", "\"handles\" is for scalar channels (Bézier handles)");
+                } else {
+                    ch.auto_clamped = *clamped;
+                }
             }
         }
         if (j.contains("extrapolate")) {

@@ -41,6 +41,7 @@ struct channel_model {
     core::channel_type type = core::channel_type::scalar;
     core::interp mode = core::interp::linear;                   ///< channel default (bezier_n: channel-wide)
     core::extrapolation extend = core::extrapolation::constant; ///< "extrapolate" (scalar channels)
+    bool auto_clamped = true;         ///< "handles": automatic handles auto-clamped (Blender's default) or auto
     std::size_t components_first = 0; ///< mode components: the index of the w channel (x, y, z follow)
     std::vector<key_model> keys;
 };

@@ -10,7 +10,8 @@ File > Export > keyrig show (.json). From a script or the command line:
 Each F-curve becomes a scalar channel, in the F-curve's own units (rotations in radians):
 ``location.x``, ``rotation_euler.z``, ``rotation_quaternion.w``, ``scale.y``, a custom property
 ``["jaw"]`` as ``jaw``; other paths as ``path[index]``. Times are seconds from the scene's start
-frame (frame_start ↦ 0) at the scene's frame rate. Each key keeps Blender's exact handles
+frame (frame_start ↦ 0) at the scene's frame rate — or from the earliest key, when a key comes before
+the start frame (keyrig's show time starts at 0; the description says which frame that is). Each key keeps Blender's exact handles
 (absolute points, converted to keyrig's relative (seconds, value) handles; keyrig shortens
 overreaching handles the way Blender does when it evaluates), its interpolation (CONSTANT → step,
 LINEAR → linear, BEZIER → bezier, the easing modes → ease with Blender's type, direction,
@@ -61,7 +62,7 @@ def easing_mode(kp):
     return {"EASE_IN": "in", "EASE_OUT": "out", "EASE_IN_OUT": "in_out"}[kp.easing]
 
 
-def export_fcurve(fcurve, fps, frame_start):
+def export_fcurve(fcurve, fps, origin):
     """One F-curve as a keyrig scalar channel (a dict ready for JSON)."""
     if len(fcurve.modifiers) > 0:
         raise ExportError(f"{fcurve.data_path}[{fcurve.array_index}]: F-curve modifiers are not supported")
@@ -71,9 +72,7 @@ def export_fcurve(fcurve, fps, frame_start):
     keys = []
     for kp in points:
         frame, value = kp.co
-        if frame < frame_start:
-            raise ExportError(f"{channel_name(fcurve)}: a key at frame {frame} is before the scene's start frame {frame_start}")
-        key = {"t": (frame - frame_start) / fps, "v": value,
+        key = {"t": (frame - origin) / fps, "v": value,
                # Blender's handles are absolute points; keyrig's are relative to the key.
                "in": [(kp.handle_left[0] - frame) / fps, kp.handle_left[1] - value],
                "out": [(kp.handle_right[0] - frame) / fps, kp.handle_right[1] - value]}
@@ -116,7 +115,14 @@ def export_fcurve(fcurve, fps, frame_start):
     return channel
 
 
-def export_sound(scene):
+def show_origin(action, scene):
+    """The frame keyrig's show time 0 stands for: the scene's start frame, or the earliest key
+    when one comes before it (Blender's start frame cannot go below 0; keys can)."""
+    earliest = min((kp.co[0] for fc in action.fcurves for kp in fc.keyframe_points), default=scene.frame_start)
+    return min(scene.frame_start, earliest)
+
+
+def export_sound(scene, origin):
     """The scene's sound strip as the show's audio ({"file": absolute path, "offset": s}), or None.
     keyrig plays one file whole from its first sample, at the offset: a trimmed, retimed or
     second sound strip is refused rather than exported as a different sound."""
@@ -137,8 +143,8 @@ def export_sound(scene):
         raise ExportError(where + " is played faster or slower: keyrig plays sound at its own speed")
     import bpy
     fps = scene.render.fps / scene.render.fps_base
-    # Its first sample plays at the strip's start frame: show time 0 is the scene's first frame.
-    return {"file": bpy.path.abspath(strip.sound.filepath), "offset": (strip.frame_start - scene.frame_start) / fps}
+    # Its first sample plays at the strip's start frame; show time 0 is the origin frame.
+    return {"file": bpy.path.abspath(strip.sound.filepath), "offset": (strip.frame_start - origin) / fps}
 
 
 def export_action(obj, scene):
@@ -146,7 +152,8 @@ def export_action(obj, scene):
         raise ExportError("the active object has no action to export")
     fps = scene.render.fps / scene.render.fps_base
     action = obj.animation_data.action
-    channels = [export_fcurve(fc, fps, scene.frame_start) for fc in action.fcurves]
+    origin = show_origin(action, scene)
+    channels = [export_fcurve(fc, fps, origin) for fc in action.fcurves]
     # A quaternion rotation: its four component curves (w, x, y, z in a row), then the
     # orientation keyrig samples from them — each component on its own curve, normalised, which
     # is what Blender shows (it does not slerp).
@@ -161,8 +168,9 @@ def export_action(obj, scene):
     names = [c["name"] for c in channels]
     if len(set(names)) != len(names):
         raise ExportError("two F-curves map to the same channel name")
-    show = {"keyrig": 1, "name": action.name, "description": f"exported from Blender {obj.name} at {fps:g} fps"}
-    audio = export_sound(scene)
+    show = {"keyrig": 1, "name": action.name,
+            "description": f"exported from Blender {obj.name} at {fps:g} fps, show time 0 at frame {origin:g}"}
+    audio = export_sound(scene, origin)
     if audio is not None:
         show["audio"] = audio
     show["channels"] = channels

@@ -93,6 +93,35 @@ fc.extrapolation = "LINEAR"
 for kp in fc.keyframe_points:
     kp.interpolation = "LINEAR"
 keyed("rotation_euler", 2, [(1, 0.0), (15, 1.2), (40, -0.4)])
+# A lone BEZIER key with sloped handles and linear extrapolation: Blender goes on along the
+# handles on both sides.
+obj["single"] = 0.0
+fc = keyed('["single"]', 0, [(20, 3.0)])
+fc.extrapolation = "LINEAR"
+kp = fc.keyframe_points[0]
+kp.handle_left_type = kp.handle_right_type = "FREE"
+kp.handle_left, kp.handle_right = (14, 1.0), (23, 7.5)
+# A key before the scene's start frame (frame −5 < frame_start 1): the show's time starts there.
+obj["early"] = 0.0
+fc = keyed('["early"]', 0, [(-5, 2.0), (6, -1.0), (18, 4.0)])
+# keyrig's own automatic handles against Blender's, AUTO and AUTO_CLAMPED, each with constant and
+# linear extrapolation: uneven intervals from 1:10 to 10:1 (Blender limits a handle's reach to 5×
+# the other side's interval), extremes, a plateau and both end keys.
+auto_keys = [(1, 0.0), (2, 5.0), (12, 2.0), (14, 2.0), (34, 8.0), (36, -3.0), (37, -2.5), (47, 4.0), (50, 4.0),
+             (51, 1.0)]
+auto_channels = []
+for handle in ("AUTO", "AUTO_CLAMPED"):
+    for extrapolation in ("CONSTANT", "LINEAR"):
+        name = f"keyrig_{handle.lower()}_{extrapolation.lower()}"
+        obj[name] = 0.0
+        fc = keyed(f'["{name}"]', 0, auto_keys)
+        fc.auto_smoothing = "NONE"  # classic handles (Blender 3.4's factory default is continuous acceleration)
+        for kp in fc.keyframe_points:
+            kp.handle_left_type = kp.handle_right_type = handle
+        fc.extrapolation = extrapolation
+        fc.update()
+        auto_channels.append({"name": name + "_own", "type": "scalar", "interp": "bezier", "handles": handle.lower(),
+                              "extrapolate": extrapolation.lower(), "keys": [{"t": f, "v": v} for f, v in auto_keys]})
 # Quaternion rotation: Blender keys and evaluates each component on its own.
 obj.rotation_mode = "QUATERNION"
 for frame, q in [(1, (1, 0, 0, 0)), (18, (0.8, 0.2, -0.3, 0.47)), (44, (0.2, -0.6, 0.5, 0.59))]:
@@ -112,10 +141,20 @@ scene.sequence_editor_create()
 scene.sequence_editor.sequences.new_sound("voice", voice, 1, 13)
 
 show = keyrig_export.export_active(os.path.join(out_dir, "show.json"))
+# Show time 0: the earliest key (frame −5, before the start frame), worked out here on its own.
+origin = min([scene.frame_start] + [kp.co[0] for fc in obj.animation_data.action.fcurves for kp in fc.keyframe_points])
+# keyrig's automatic handles: the same keys without handles, times in seconds from the origin.
+for ch in auto_channels:
+    for k in ch["keys"]:
+        k["t"] = (k["t"] - origin) / 25
+with open(os.path.join(out_dir, "auto.json"), "w") as f:
+    json.dump({"keyrig": 1, "name": "automatic handles", "channels": auto_channels}, f)
 frames = [1 - 10 + 0.25 * i for i in range(4 * 70)]  # frames −9 … 60.75
-expected = {"fps": 25, "frame_start": 1, "frames": frames, "curves": {}}
+expected = {"fps": 25, "frame_start": 1, "origin": origin, "frames": frames, "curves": {}}
 for fc in obj.animation_data.action.fcurves:
     expected["curves"][keyrig_export.channel_name(fc)] = [fc.evaluate(f) for f in frames]
+for ch in auto_channels:  # keyrig's own handles, held to the same Blender curve
+    expected["curves"][ch["name"]] = expected["curves"][ch["name"][:-len("_own")]]
 with open(os.path.join(out_dir, "expected.json"), "w") as f:
     json.dump(expected, f)
 print("keyrig-blender: exported", len(show["channels"]), "channels;", len(frames), "frames evaluated")

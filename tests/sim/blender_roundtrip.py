@@ -32,12 +32,13 @@ refused = "keyrig-blender: refused:" in run.stdout and "modifiers are not suppor
 print(("ok  " if refused else "FAIL") + " an F-curve with a modifier is refused with a message naming the curve")
 # The sound strip: the show's audio, relative to the show, starting where the strip starts.
 exported = json.load(open(os.path.join(workdir, "show.json")))
-audio_ok = exported.get("audio") == {"file": "voice.wav", "offset": 0.48}
+# The strip starts at frame 13; show time 0 is the earliest key's frame (−5, before the start frame).
+audio_ok = exported.get("audio") == {"file": "voice.wav", "offset": (13 - expected["origin"]) / 25}
 print(("ok  " if audio_ok else "FAIL") + " the sound strip is the show's audio: %s" % exported.get("audio"))
 checked = subprocess.run([keyrig, "check", os.path.join(workdir, "show.json")], capture_output=True, text=True)
 audio_ok = audio_ok and checked.returncode == 0 and "voice.wav: ok: 1 s, 22050 Hz, 1 channel" in checked.stdout
 print(("ok  " if audio_ok else "FAIL") + " keyrig check opens it: " + (checked.stdout + checked.stderr).strip().replace("\n", "; "))
-fps, start = expected["fps"], expected["frame_start"]
+fps, start = expected["fps"], expected["origin"]
 times = [(f - start) / fps for f in expected["frames"]]
 at = ",".join(repr(t) for t in times)
 sample = subprocess.run([keyrig, "sample", os.path.join(workdir, "show.json"), "--at", at], capture_output=True, text=True)
@@ -47,6 +48,18 @@ if sample.returncode != 0:
     sys.exit(1)
 rows = [l.split(",") for l in sample.stdout.splitlines()]
 header = rows[0]
+# keyrig's own automatic handles (auto.json: the keys alone) against Blender's.
+auto = subprocess.run([keyrig, "sample", os.path.join(workdir, "auto.json"), "--at", at], capture_output=True, text=True)
+if auto.returncode != 0:
+    print(auto.stderr)
+    print("FAIL: keyrig sample refused the automatic-handle show")
+    sys.exit(1)
+auto_rows = [l.split(",") for l in auto.stdout.splitlines()]
+for i, name in enumerate(auto_rows[0]):
+    if name != "t":
+        header.append(name)
+        for r, a in zip(rows[1:], auto_rows[1:]):
+            r.append(a[i])
 failures = 0
 for name, blender_values in expected["curves"].items():
     column = header.index(name)
