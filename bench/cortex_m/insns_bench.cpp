@@ -16,11 +16,9 @@
 
 #include "instruction_counter.hpp"
 #include "kr/core/tracks/clip.hpp"
-#include "kr/firmware/boards/cortex_m/player/device_sink.hpp"
+#include "kr/firmware/boards/cortex_m/player/show_player.hpp"
 #include "kr/firmware/boards/cortex_m/player/text_line.hpp"
 #include "kr/firmware/boards/cortex_m/semihosting.hpp"
-#include "kr/firmware/player/player_core.hpp"
-#include "show_tables.hpp"
 
 namespace {
 
@@ -324,42 +322,12 @@ void bench_kinds(bench_clip<V>& b) {
     b.report("bezier_n", values);
 }
 
-// The example show's player, as firmware/boards/cortex_m/player/player_main.cpp sets it up.
+// The example show's player, as the player image has it (show_player.hpp).
 namespace tables = show_tables;
-using V16 = q16_16;
-constexpr std::size_t at_least_one(std::size_t n) { return n > 0 ? n : 1; }
-track_cursor g_cursors[at_least_one(tables::track_count)]{};
-channel_sample<V16> g_samples[at_least_one(tables::track_count)]{};
-kr::player::axis_state<V16> g_axes[at_least_one(tables::axis_count)]{};
-kr::player::output_state<V16> g_outputs[at_least_one(tables::output_count)]{};
-kr::player::device_watch g_watch[at_least_one(tables::device_count)]{};
-lookahead_ring<V16> g_rings[at_least_one(tables::axis_count + tables::output_count)]{};
-V16 g_ring_storage[at_least_one(tables::lookahead_slots)]{};
-
-// The bare-metal player's devices: register images and the board's pins.
-kr::baremetal::device_sink g_devices[at_least_one(tables::device_count)]{};
-kr::player::output_sink* g_sinks[at_least_one(tables::device_count)]{};
-kr::player::triggers g_no_inputs;
 
 void bench_tick() {
-    constexpr kr::player::rig_tables<V16> rig = tables::rig();
-    for (const auto& o : tables::outputs) {
-        if (o.type == kr::player::output_type::line) {
-            g_devices[o.device].add_line(o.line_index, o.line);
-        }
-    }
-    for (std::size_t d = 0; d < tables::device_count; ++d) {
-        g_sinks[d] = &g_devices[d];
-    }
-    kr::player::player_core<V16> player(tables::view(), tables::show_end, rig,
-                                        {{g_cursors, tables::track_count},
-                                         {g_samples, tables::track_count},
-                                         {g_axes, tables::axis_count},
-                                         {g_outputs, tables::output_count},
-                                         {g_watch, tables::device_count},
-                                         {g_rings, tables::axis_count + tables::output_count},
-                                         {g_ring_storage, tables::lookahead_slots}},
-                                        {g_sinks, tables::device_count}, g_no_inputs, kr::player::player_options{});
+    constexpr kr::player::rig_tables<q16_16> rig = tables::rig();
+    kr::player::player_core<q16_16> player = kr::baremetal::show_player::make(rig);
     const std::int64_t max_ticks = (tables::show_end / 1'000'000 + 120) * rig.rate_hz;
     std::uint64_t worst = 0, total = 0, playing = 0;
     std::int64_t worst_tick = -1;

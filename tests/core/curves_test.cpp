@@ -407,6 +407,27 @@ TEST(Slerp, TakesTheShortestPath) {
     EXPECT_NEAR(std::abs(h2.w * e.w() + h2.z * e.z()), 1.0, 1e-15);
 }
 
+// A Catmull–Rom rotation key at t seconds, q in U (normalised there).
+template <typename U>
+quat_key<U> catmull_rom_key(double t, quat<double> q) {
+    quat_key<U> key;
+    key.t = us(t);
+    key.q = normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
+    key.mode = interp::catmull_rom;
+    return key;
+}
+
+// The long-double pyramid of segment seg at time t (s), with the sampler's phantom end keys.
+ref::lquat reference_pyramid(const std::vector<ref::lquat>& lq, const std::vector<ref::real>& lt, std::size_t seg,
+                             ref::real t) {
+    const std::size_t n_keys = lq.size();
+    const ref::lquat q0 = seg > 0 ? lq[seg - 1] : ref::slerp(lq[1], lq[0], 2);
+    const ref::real t0 = seg > 0 ? lt[seg - 1] : 2 * lt[0] - lt[1];
+    const ref::lquat q3 = seg + 2 < n_keys ? lq[seg + 2] : ref::slerp(lq[n_keys - 2], lq[n_keys - 1], 2);
+    const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
+    return ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg], lt[seg + 1], t3, t);
+}
+
 template <typename U>
 void quat_catmull_rom_matches_reference(double tolerance_rad) {
     test_rng rng(606);
@@ -418,11 +439,7 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
         const int count = 2 + static_cast<int>(rng.next_u64() % 5);
         for (int k = 0; k < count; ++k) {
             const quat<double> q = random_unit(rng);
-            quat_key<U> key;
-            key.t = us(t);
-            key.q =
-                normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
-            key.mode = interp::catmull_rom;
+            const quat_key<U> key = catmull_rom_key<U>(t, q);
             keys.push_back(key);
             lq.push_back(to_l(q));
             lt.push_back(ref::real(key.t) / 1e6L);
@@ -431,14 +448,9 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
         prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
         const auto n_keys = lq.size();
         for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
-            const ref::lquat q0 = seg > 0 ? lq[seg - 1] : ref::slerp(lq[1], lq[0], 2);
-            const ref::real t0 = seg > 0 ? lt[seg - 1] : 2 * lt[0] - lt[1];
-            const ref::lquat q3 = seg + 2 < n_keys ? lq[seg + 2] : ref::slerp(lq[n_keys - 2], lq[n_keys - 1], 2);
-            const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
             for (int i = 1; i < 20; ++i) {
                 const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 20;
-                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg],
-                                                                  lt[seg + 1], t3, ref::real(tt) / 1e6L);
+                const ref::lquat expected = reference_pyramid(lq, lt, seg, ref::real(tt) / 1e6L);
                 track_cursor cursor;
                 const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
                 ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)
@@ -470,11 +482,7 @@ void fitted_quat_catmull_rom_matches_reference(double tolerance_rad) {
                 q = normalized(q * quat<double>{std::cos(angle / 2), std::sin(angle / 2) * axis.x,
                                                 std::sin(angle / 2) * axis.y, std::sin(angle / 2) * axis.z});
             }
-            quat_key<U> key;
-            key.t = us(t);
-            key.q =
-                normalized(quat<U>{from_double<U>(q.w), from_double<U>(q.x), from_double<U>(q.y), from_double<U>(q.z)});
-            key.mode = interp::catmull_rom;
+            const quat_key<U> key = catmull_rom_key<U>(t, q);
             keys.push_back(key);
             lq.push_back(to_l(key.q));
             lt.push_back(ref::real(key.t) / 1e6L);
@@ -485,14 +493,9 @@ void fitted_quat_catmull_rom_matches_reference(double tolerance_rad) {
         for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
             ++segments;
             fitted += keys[seg].fit.valid ? 1 : 0;
-            const ref::lquat q0 = seg > 0 ? lq[seg - 1] : ref::slerp(lq[1], lq[0], 2);
-            const ref::real t0 = seg > 0 ? lt[seg - 1] : 2 * lt[0] - lt[1];
-            const ref::lquat q3 = seg + 2 < n_keys ? lq[seg + 2] : ref::slerp(lq[n_keys - 2], lq[n_keys - 1], 2);
-            const ref::real t3 = seg + 2 < n_keys ? lt[seg + 2] : 2 * lt[n_keys - 1] - lt[n_keys - 2];
             for (int i = 1; i < 157; ++i) { // 157: prime, so never on the certification grid
                 const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 157;
-                const ref::lquat expected = ref::quat_catmull_rom(q0, lq[seg], lq[seg + 1], q3, t0, lt[seg],
-                                                                  lt[seg + 1], t3, ref::real(tt) / 1e6L);
+                const ref::lquat expected = reference_pyramid(lq, lt, seg, ref::real(tt) / 1e6L);
                 track_cursor cursor;
                 const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
                 ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)

@@ -41,20 +41,22 @@ print(("ok  " if audio_ok else "FAIL") + " keyrig check opens it: " + (checked.s
 fps, start = expected["fps"], expected["origin"]
 times = [(f - start) / fps for f in expected["frames"]]
 at = ",".join(repr(t) for t in times)
-sample = subprocess.run([keyrig, "sample", os.path.join(workdir, "show.json"), "--at", at], capture_output=True, text=True)
-if sample.returncode != 0:
-    print(sample.stderr)
-    print("FAIL: keyrig sample refused the exported show")
-    sys.exit(1)
-rows = [l.split(",") for l in sample.stdout.splitlines()]
+
+
+def sampled(show_file, what):
+    """keyrig sample's rows (header first) for the show at every tested time."""
+    run = subprocess.run([keyrig, "sample", os.path.join(workdir, show_file), "--at", at], capture_output=True, text=True)
+    if run.returncode != 0:
+        print(run.stderr)
+        print(f"FAIL: keyrig sample refused {what}")
+        sys.exit(1)
+    return [l.split(",") for l in run.stdout.splitlines()]
+
+
+rows = sampled("show.json", "the exported show")
 header = rows[0]
 # keyrig's own automatic handles (auto.json: the keys alone) against Blender's.
-auto = subprocess.run([keyrig, "sample", os.path.join(workdir, "auto.json"), "--at", at], capture_output=True, text=True)
-if auto.returncode != 0:
-    print(auto.stderr)
-    print("FAIL: keyrig sample refused the automatic-handle show")
-    sys.exit(1)
-auto_rows = [l.split(",") for l in auto.stdout.splitlines()]
+auto_rows = sampled("auto.json", "the automatic-handle show")
 for i, name in enumerate(auto_rows[0]):
     if name != "t":
         header.append(name)

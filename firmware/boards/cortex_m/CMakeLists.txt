@@ -17,6 +17,20 @@ set(KR_HEAP_LINK_GUARD
     "-Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=_calloc_r,--wrap=realloc,--wrap=_realloc_r,--wrap=_sbrk,--wrap=_Znwj,--wrap=_Znaj"
     CACHE INTERNAL "")
 
+# kr_baremetal_image(<target>): links an executable as an image for this board — its linker
+# script, no heap (KR_HEAP_LINK_GUARD), a map file, the .elf suffix — with the player's portable
+# part, the core and the start-up code.
+function(kr_baremetal_image target)
+    string(TOUPPER "${KR_BAREMETAL_BOARD}" board_upper)
+    target_compile_definitions(${target} PRIVATE KR_BOARD_${board_upper})
+    target_link_libraries(${target} PRIVATE kr_player_portable kr::core kr_baremetal)
+    kr_target_flags(${target} CORE)
+    target_link_options(${target} PRIVATE
+        -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
+        ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:${target}>.map)
+    set_target_properties(${target} PROPERTIES SUFFIX ".elf")
+endfunction()
+
 # kr_add_baremetal_test(<name> <sources>…): an image of the portable test runner with <sources>,
 # a test that runs it under qemu (pass/fail = exit status), and a test that its symbol table
 # has no heap or exception allocation.
@@ -61,14 +75,7 @@ if(KR_HOST_KEYRIG)
         COMMENT "keyrig compile examples/animatronic-head.json --rig … (for ${KR_BAREMETAL_BOARD})")
     add_executable(keyrig_player player/player_main.cpp ${kr_tables})
     target_include_directories(keyrig_player PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-    string(TOUPPER "${KR_BAREMETAL_BOARD}" kr_board_upper)
-    target_compile_definitions(keyrig_player PRIVATE KR_BOARD_${kr_board_upper})
-    target_link_libraries(keyrig_player PRIVATE kr_player_portable kr::core kr_baremetal)
-    kr_target_flags(keyrig_player CORE)
-    target_link_options(keyrig_player PRIVATE
-        -T${KR_LINKER_SCRIPT_DIR}/${KR_BAREMETAL_BOARD}.ld -L${KR_LINKER_SCRIPT_DIR}
-        ${KR_HEAP_LINK_GUARD} -Wl,-Map=$<TARGET_FILE:keyrig_player>.map)
-    set_target_properties(keyrig_player PROPERTIES SUFFIX ".elf")
+    kr_baremetal_image(keyrig_player)
     add_custom_target(kr_show_tables DEPENDS ${kr_tables})
     set(KR_SHOW_TABLES ${kr_tables} CACHE INTERNAL "the example show's tables, for bench/cortex_m")
 endif()

@@ -16,31 +16,17 @@
 #include <new>
 
 #include "kr/firmware/boards/cortex_m/player/board.hpp"
-#include "kr/firmware/boards/cortex_m/player/device_sink.hpp"
+#include "kr/firmware/boards/cortex_m/player/show_player.hpp"
 #include "kr/firmware/boards/cortex_m/player/text_line.hpp"
 #include "kr/firmware/boards/cortex_m/semihosting.hpp"
-#include "kr/firmware/player/player_core.hpp"
-#include "show_tables.hpp"
 
 namespace {
 
 namespace tables = show_tables;
 using V = kr::core::q16_16;
 using kr::baremetal::text_line;
-
-// C++ has no zero-length arrays.
-constexpr std::size_t at_least_one(std::size_t n) { return n > 0 ? n : 1; }
-
-kr::core::track_cursor g_cursors[at_least_one(tables::track_count)]{};
-kr::core::channel_sample<V> g_samples[at_least_one(tables::track_count)]{};
-kr::player::axis_state<V> g_axes[at_least_one(tables::axis_count)]{};
-kr::player::output_state<V> g_outputs[at_least_one(tables::output_count)]{};
-kr::player::device_watch g_watch[at_least_one(tables::device_count)]{};
-kr::core::lookahead_ring<V> g_rings[at_least_one(tables::axis_count + tables::output_count)]{};
-V g_ring_storage[at_least_one(tables::lookahead_slots)]{};
-kr::baremetal::device_sink g_devices[at_least_one(tables::device_count)]{};
-kr::player::output_sink* g_sinks[at_least_one(tables::device_count)]{};
-kr::player::triggers g_no_inputs; // no trigger lines on this board: the show starts by itself
+using kr::baremetal::show_player::g_devices;
+using kr::baremetal::show_player::g_samples;
 
 volatile std::uint32_t g_ticks = 0;
 
@@ -130,20 +116,7 @@ extern "C" void kr_systick_handler() { g_ticks = g_ticks + 1; }
 
 int main() {
     constexpr kr::player::rig_tables<V> rig = tables::rig();
-    for (const auto& o : tables::outputs) {
-        if (o.type == kr::player::output_type::line) {
-            g_devices[o.device].add_line(o.line_index, o.line);
-        }
-    }
-    for (std::size_t d = 0; d < tables::device_count; ++d) {
-        g_sinks[d] = &g_devices[d];
-    }
-    kr::player::player_core<V> player(
-        tables::view(), tables::show_end, rig,
-        {{g_cursors, tables::track_count}, {g_samples, tables::track_count}, {g_axes, tables::axis_count},
-         {g_outputs, tables::output_count}, {g_watch, tables::device_count},
-         {g_rings, tables::axis_count + tables::output_count}, {g_ring_storage, tables::lookahead_slots}},
-        {g_sinks, tables::device_count}, g_no_inputs, kr::player::player_options{});
+    kr::player::player_core<V> player = kr::baremetal::show_player::make(rig);
 
     text_line hello;
     hello.put("keyrig bare-metal player on ").put(kr::baremetal::board::name).put(": ");

@@ -15,7 +15,8 @@ public:
         char digits[24];
         unsigned d = 0;
         const bool negative = v < 0;
-        unsigned long long m = negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
+        unsigned long long m =
+            negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
         do {
             digits[d++] = static_cast<char>('0' + m % 10);
             m /= 10;
