@@ -145,10 +145,16 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
     }
     const Key& k1 = keys[i + 1];
     const micros elapsed = t - k.t;
-    if constexpr (is_scalar && !is_fixed_v<V>) {
-        // The common case first: a multiply by the prepared 1/span instead of a division.
+    if constexpr (is_scalar) {
+        // The common case first: a multiply by the prepared slope instead of a division.
         if (k.mode == interp::linear) {
-            return k.v + static_cast<V>(elapsed) * k.slope;
+            if constexpr (is_fixed_v<V>) {
+                if (k.slope_shift != fixed_line_unprepared) {
+                    return V::from_raw(detail::fixed_line_at(k.v.raw(), k.slope.raw(), k.slope_shift, elapsed));
+                }
+            } else {
+                return k.v + static_cast<V>(elapsed) * k.slope;
+            }
         }
     }
     const micros span = k1.t - k.t;
@@ -281,11 +287,15 @@ template <typename V>
 }
 
 // The value elapsed µs into the linear span of key k (t ≥ k.t, elapsed < k.linear_span) — what
-// the general path computes there, bit for bit: v + elapsed·slope in floating point; the exact
-// interpolation toward the next key in fixed point, and the key's own value in its hold.
+// the general path computes there, bit for bit: v + elapsed·slope (a step's slope is 0) in
+// floating point; the prepared line in fixed point (the exact interpolation toward the next key
+// for a span too long to prepare), and the key's own value in its hold.
 template <typename V>
 inline V linear_from_key(const scalar_key<V>* k, micros elapsed) {
     if constexpr (is_fixed_v<V>) {
+        if (k->slope_shift != fixed_line_unprepared) {
+            return V::from_raw(detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, elapsed));
+        }
         return k->linear_span == INT64_MAX ? k->v : lerp_time(k->v, k[1].v, elapsed, k->linear_span);
     } else {
         return k->v + static_cast<V>(elapsed) * k->slope;

@@ -21,16 +21,67 @@ template <typename V>
 struct scalar_key {
     micros t = 0;
     /// How long after t the value is v + (t − t_key)·slope — the fast path of forward playback,
-    /// filled by prepare_scalar_keys: the segment's length for a linear segment, 0 for every
-    /// other mode (no fast path), and INT64_MAX for the last key (it holds: slope 0).
+    /// filled by prepare_scalar_keys: the segment's length for a linear or a step segment (a
+    /// step's slope is 0), 0 for every other mode (no fast path), and INT64_MAX for the last key
+    /// (it holds: slope 0).
     micros linear_span = 0;
     V v{};
-    /// (v_next − v)/(t_next − t) per µs for a linear segment, filled by prepare_scalar_keys for
-    /// floating point: one key read, no division. Fixed point interpolates exactly per sample
-    /// instead (slope stays 0).
+    /// (v_next − v)/(t_next − t) per µs for a linear segment, filled by prepare_scalar_keys: one
+    /// key read, no division. Fixed point keeps it scaled, as the raw dv·2^slope_shift/span, and
+    /// samples v + round(elapsed·slope / 2^slope_shift) — within 1.5 LSB of the exact line —
+    /// with one 32 × 32-bit product, not a 64-bit division (see fixed_line_slope).
     V slope{};
     interp mode = interp::linear;
+    /// Fixed point: slope's scale (above); fixed_line_unprepared for a span beyond 2^31 µs,
+    /// which interpolates exactly per sample instead.
+    std::uint8_t slope_shift = 0;
 };
+
+/// slope_shift of a fixed-point segment too long for a prepared slope.
+inline constexpr std::uint8_t fixed_line_unprepared = 255;
+
+namespace detail {
+
+/// The prepared slope of a fixed-point line rising dv (raw, 33 bits) over span µs: the largest
+/// shift whose round(|dv|·2^shift/span) fits 31 bits, and that value with dv's sign. Uses
+/// udiv64_32 only (no 64-bit division on the M0).
+struct fixed_slope {
+    std::int32_t slope;
+    std::uint8_t shift;
+};
+constexpr fixed_slope fixed_line_slope(std::int64_t dv, micros span) noexcept {
+    if (span <= 0 || span >= (micros{1} << 31)) {
+        return {0, fixed_line_unprepared};
+    }
+    if (dv == 0) {
+        return {0, 0};
+    }
+    const std::uint64_t mag = dv < 0 ? static_cast<std::uint64_t>(-dv) : static_cast<std::uint64_t>(dv);
+    const auto den = static_cast<std::uint32_t>(span);
+    fixed_slope best{0, fixed_line_unprepared};
+    for (int shift = 0; shift <= 62 && (mag >> (62 - shift)) == 0; ++shift) {
+        const udiv_result q = udiv64_32((mag << shift) + den / 2, den);
+        if (q.overflow || q.quotient > static_cast<std::uint32_t>(INT32_MAX)) {
+            break;
+        }
+        best = {dv < 0 ? -static_cast<std::int32_t>(q.quotient) : static_cast<std::int32_t>(q.quotient),
+                static_cast<std::uint8_t>(shift)};
+    }
+    return best;
+}
+
+/// v + round(elapsed·slope / 2^shift), saturated: a prepared fixed-point line (0 ≤ elapsed <
+/// 2^31).
+constexpr std::int32_t fixed_line_at(std::int32_t v, std::int32_t slope, std::uint8_t shift, micros elapsed) noexcept {
+    if (slope == 0) {
+        return v; // a hold (a step, or a line that does not change): no product
+    }
+    const std::int64_t p = mul32x32(static_cast<std::int32_t>(elapsed), slope);
+    const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
+    return add_wide(v, (p + half) >> shift);
+}
+
+} // namespace detail
 
 /// The shape data of the segment starting at a key, in an array parallel to the keys: Bézier
 /// handles relative to the key (in_dt ≤ 0 ≤ out_dt in µs, dv in values), the easing, and the
@@ -53,6 +104,7 @@ void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned 
     if (count > 0) {
         keys[count - 1].linear_span = INT64_MAX;
         keys[count - 1].slope = V{};
+        keys[count - 1].slope_shift = 0;
     }
     for (unsigned i = 0; i + 1 < count; ++i) {
         scalar_key<V>& k = keys[i];
@@ -61,12 +113,21 @@ void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned 
         const micros span = next.t - k.t < INT64_MAX ? next.t - k.t : INT64_MAX - 1;
         k.linear_span = 0;
         k.slope = V{};
+        k.slope_shift = 0;
         if (k.mode == interp::linear) {
             k.linear_span = span;
-            if constexpr (!is_fixed_v<V>) {
+            if constexpr (is_fixed_v<V>) {
+                const detail::fixed_slope line =
+                    detail::fixed_line_slope(detail::wide_difference(next.v.raw(), k.v.raw()), span);
+                k.slope = V::from_raw(line.slope);
+                k.slope_shift = line.shift;
+            } else {
                 k.slope = static_cast<V>((static_cast<double>(next.v) - static_cast<double>(k.v)) /
                                          static_cast<double>(span));
             }
+        }
+        if (k.mode == interp::step) {
+            k.linear_span = span; // the fast path holds the key's value: slope 0
         }
         if (k.mode == interp::bezier) {
             scalar_shape<V>& sh = shapes[i];
