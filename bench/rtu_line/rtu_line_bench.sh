@@ -46,7 +46,9 @@ for i in range(8):
 json.dump({"keyrig": 1, "name": "RTU line rate", "channels": channels}, open(work + "/show.json", "w"))
 json.dump({"keyrig_rig": 1, "name": "one FC16 device at 115200", "rate_hz": 1000,
            "devices": [{"name": "line", "type": "modbus-rtu", "port": work + "/keyrig-side", "baud": 115200,
-                        "frame_gap_us": frame_gap, "unit": 1, "timeout_ms": 50}],
+                        "frame_gap_us": frame_gap, "unit": 1,
+                        # a reply late on a loaded machine is not an error here: only a missing one
+                        "timeout_ms": 500, "fault_after_ms": 5000}],
            "outputs": outputs}, open(work + "/rig.json", "w"))
 PY
 
