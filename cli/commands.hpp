@@ -21,6 +21,7 @@ inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_device_error = 3;    ///< a device could not be opened at start
 inline constexpr int exit_estop = 4;           ///< the e-stop tripped (and was not reset)
 inline constexpr int exit_device_fault = 5;    ///< a device was lost and its policy stopped the show
+inline constexpr int exit_output_error = 74;   ///< an output could not be written (EX_IOERR): stdout closed, disk full
 inline constexpr int exit_internal_error = 70; ///< a bug in keyrig (EX_SOFTWARE of sysexits.h)
 
 /// Prints each problem (FILE:LINE:COL: POINTER: message) and the count with what it means for

@@ -1,6 +1,7 @@
 // keyrig sample: the show's channels at chosen times, as CSV.
-#include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "kr/cli/commands.hpp"
+#include "kr/cli/sample_schedule.hpp"
 #include "kr/formats/show/clip_builder.hpp"
 #include "kr/formats/show/show_loader.hpp"
 
@@ -26,11 +28,6 @@ struct sample_options {
     bool raw = false;
 };
 
-struct sample_time {
-    core::micros t;
-    std::string text; ///< printed in the t column
-};
-
 std::vector<std::string> split(const std::string& s, char sep) {
     std::vector<std::string> out;
     std::string cur;
@@ -44,33 +41,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
     }
     out.push_back(cur);
     return out;
-}
-
-std::optional<double> parse_seconds(const std::string& text) {
-    double v = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec != std::errc{} || ptr != end || !std::isfinite(v) || std::fabs(v) > 1e9) {
-        return std::nullopt;
-    }
-    return v;
-}
-
-/// Exact decimal seconds of a µs time: 250000 → "0.25".
-std::string seconds_text(core::micros t) {
-    const bool negative = t < 0;
-    const auto mag = static_cast<unsigned long long>(negative ? -t : t);
-    std::string s = std::to_string(mag / 1000000);
-    unsigned long long frac = mag % 1000000;
-    if (frac != 0) {
-        std::string digits = std::to_string(frac);
-        digits.insert(0, 6 - digits.size(), '0');
-        while (digits.back() == '0') {
-            digits.pop_back();
-        }
-        s += "." + digits;
-    }
-    return negative ? "-" + s : s;
 }
 
 template <typename T>
@@ -87,14 +57,22 @@ void append_number(std::string& out, T v, bool raw) {
     out.append(buf, static_cast<std::size_t>(n));
 }
 
+/// Writes the CSV row by row, in blocks of about 64 KiB: memory does not grow with the output.
+/// Returns false when stdout refuses the output (a full disk, a closed pipe).
 template <typename V>
-std::string render(const show::show_model& show, const std::vector<std::size_t>& selected,
-                   const std::vector<sample_time>& times, bool raw = false) {
+bool render(const show::show_model& show, const std::vector<std::size_t>& selected, const sample_schedule& times,
+            bool raw = false) {
     const show::clip_storage<V> clip = show::build_clip<V>(show);
     const core::clip_view<V> view = clip.view();
     std::vector<core::track_cursor> cursors(clip.tracks.size());
     std::vector<core::channel_sample<V>> values(clip.tracks.size());
+    constexpr std::size_t block = 64 * 1024;
     std::string out = "t";
+    auto flush = [&out] {
+        const bool ok = std::fwrite(out.data(), 1, out.size(), stdout) == out.size();
+        out.clear();
+        return ok;
+    };
     for (std::size_t c : selected) {
         const std::string& name = clip.names[c];
         switch (clip.tracks[c].type) {
@@ -104,7 +82,8 @@ std::string render(const show::show_model& show, const std::vector<std::size_t>&
         }
     }
     out += "\n";
-    for (const sample_time& st : times) {
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const sample_time st = times.row(i);
         core::sample_clip(view, st.t, std::span(cursors), std::span(values));
         out += st.text;
         for (std::size_t c : selected) {
@@ -120,8 +99,11 @@ std::string render(const show::show_model& show, const std::vector<std::size_t>&
             }
         }
         out += "\n";
+        if (out.size() >= block && !flush()) {
+            return false;
+        }
     }
-    return out;
+    return flush() && std::fflush(stdout) == 0;
 }
 
 int bad(const std::string& message) {
@@ -131,42 +113,9 @@ int bad(const std::string& message) {
 
 int run_sample(const sample_options& o) {
     // Times first: argument errors need no file.
-    std::vector<sample_time> times;
-    const bool have_range = !o.from.empty() || !o.to.empty() || !o.step.empty();
-    if (o.at.empty() == !have_range) {
-        return bad("give either --at T1,T2,… or all of --from, --to and --step");
-    }
-    constexpr std::size_t max_rows = 10'000'000;
-    if (!o.at.empty()) {
-        for (const std::string& token : split(o.at, ',')) {
-            const auto s = parse_seconds(token);
-            if (!s) {
-                return bad("--at: \"" + token + "\" is not a time in seconds");
-            }
-            times.push_back({core::micros_from_seconds(*s), token});
-        }
-    } else {
-        if (o.from.empty() || o.to.empty() || o.step.empty()) {
-            return bad("--from, --to and --step go together");
-        }
-        const auto from = parse_seconds(o.from), to = parse_seconds(o.to), step = parse_seconds(o.step);
-        if (!from || !to || !step) {
-            return bad("--from, --to and --step must be times in seconds");
-        }
-        const core::micros a = core::micros_from_seconds(*from), b = core::micros_from_seconds(*to),
-                           d = core::micros_from_seconds(*step);
-        if (d <= 0) {
-            return bad("--step must be at least 1 µs (0.000001)");
-        }
-        if (b < a) {
-            return bad("--to must not be before --from");
-        }
-        if (static_cast<std::size_t>((b - a) / d) + 1 > max_rows) {
-            return bad("that is more than " + std::to_string(max_rows) + " rows; use a larger --step");
-        }
-        for (core::micros t = a; t <= b; t += d) {
-            times.push_back({t, seconds_text(t)});
-        }
+    const sample_schedule::parsed times = sample_schedule::parse(o.at, o.from, o.to, o.step);
+    if (!times.schedule) {
+        return bad(times.error);
     }
     if (o.numeric != "double" && o.numeric != "float" && o.numeric != "fixed") {
         return bad("--numeric must be double, float or fixed");
@@ -198,15 +147,18 @@ int run_sample(const sample_options& o) {
             selected.push_back(c);
         }
     }
-    std::string csv;
+    bool written = false;
     if (o.numeric == "fixed") {
-        csv = render<core::q16_16>(*r.show, selected, times, o.raw);
+        written = render<core::q16_16>(*r.show, selected, *times.schedule, o.raw);
     } else if (o.numeric == "float") {
-        csv = render<float>(*r.show, selected, times);
+        written = render<float>(*r.show, selected, *times.schedule);
     } else {
-        csv = render<double>(*r.show, selected, times);
+        written = render<double>(*r.show, selected, *times.schedule);
     }
-    std::fwrite(csv.data(), 1, csv.size(), stdout);
+    if (!written) {
+        std::cerr << "keyrig sample: cannot write the CSV to stdout: " << std::strerror(errno) << "\n";
+        return exit_output_error;
+    }
     return exit_ok;
 }
 

@@ -7,9 +7,15 @@
 # Cache options read here:
 #   KR_SANITIZE   comma list passed to -fsanitize= (host only), e.g. "address,undefined"
 #   KR_WERROR     warnings are errors (ON by default)
+#   KR_FUZZ       the libFuzzer build (clang only; scripts/fuzz): every target gets libFuzzer's
+#                 coverage instrumentation, and tests/fuzz builds the fuzz targets
 
 set(KR_SANITIZE "" CACHE STRING "Sanitizers for host builds, e.g. address,undefined")
 option(KR_WERROR "Treat warnings as errors" ON)
+option(KR_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see scripts/fuzz)" OFF)
+if(KR_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KR_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+endif()
 
 function(kr_target_flags target)
     cmake_parse_arguments(PARSE_ARGV 1 arg "CORE" "" "")
@@ -36,5 +42,8 @@ function(kr_target_flags target)
         target_compile_options(${target} ${scope} -fsanitize=${KR_SANITIZE} -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=all)
         target_link_options(${target} ${scope} -fsanitize=${KR_SANITIZE})
+    endif()
+    if(KR_FUZZ)
+        target_compile_options(${target} ${scope} -fsanitize=fuzzer-no-link)
     endif()
 endfunction()

@@ -404,6 +404,14 @@ private:
                   "the two \"in\" ends are equal (" + number_text((*in)[0]) + "): the map would divide by zero");
             return std::nullopt;
         }
+        // Ends closer than this make the slope huge (or, near the smallest doubles, infinite):
+        // no channel is authored that finely (keys are µs apart; Q16.16 steps by 1.5e-5).
+        if (std::fabs((*in)[1] - (*in)[0]) < min_map_input_span) {
+            error(ptr + "/in", "the two \"in\" ends are " + number_text(std::fabs((*in)[1] - (*in)[0])) +
+                                   " apart; they must be at least " + number_text(min_map_input_span) +
+                                   " apart (channel units)");
+            return std::nullopt;
+        }
         return linear_map{(*in)[0], (*in)[1], (*out)[0], (*out)[1]};
     }
 

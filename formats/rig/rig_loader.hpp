@@ -20,6 +20,8 @@ struct rig_load_result {
 };
 
 inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
+/// A map's two "in" ends are at least this far apart (channel units).
+inline constexpr double min_map_input_span = 1e-6;
 
 /// The rig file alone: syntax, fields, ranges, devices, overlaps.
 [[nodiscard]] rig_load_result load_rig_file(const std::string& path);

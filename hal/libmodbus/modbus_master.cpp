@@ -2,6 +2,8 @@
 
 #include <modbus.h>
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <thread>
 #include <vector>
@@ -21,7 +23,11 @@ void modbus_master::do_disconnect() noexcept {
     m_connected = false;
 }
 
-status modbus_master::do_connect() noexcept {
+status modbus_master::do_connect() noexcept { return open_link(-1); }
+
+status modbus_master::adopt_descriptor(int fd) noexcept { return open_link(fd); }
+
+status modbus_master::open_link(int adopted_fd) noexcept {
     do_disconnect();
     if (m_settings.type == link_settings::kind::tcp) {
         m_ctx = modbus_new_tcp(m_settings.host.c_str(), m_settings.port);
@@ -30,6 +36,9 @@ status modbus_master::do_connect() noexcept {
                                m_settings.stop_bits);
     }
     if (m_ctx == nullptr) {
+        if (adopted_fd >= 0) {
+            ::close(adopted_fd);
+        }
         m_error = {status::io_error, "cannot create the libmodbus context: " + std::string(modbus_strerror(errno))};
         return status::io_error;
     }
@@ -37,7 +46,9 @@ status modbus_master::do_connect() noexcept {
     modbus_set_response_timeout(m_ctx, static_cast<std::uint32_t>(us / 1'000'000),
                                 static_cast<std::uint32_t>(us % 1'000'000));
     modbus_set_error_recovery(m_ctx, MODBUS_ERROR_RECOVERY_NONE);
-    if (modbus_connect(m_ctx) != 0) {
+    if (adopted_fd >= 0) {
+        modbus_set_socket(m_ctx, adopted_fd);
+    } else if (modbus_connect(m_ctx) != 0) {
         m_error = {status::disconnected, "cannot connect: " + std::string(modbus_strerror(errno))};
         modbus_free(m_ctx);
         m_ctx = nullptr;

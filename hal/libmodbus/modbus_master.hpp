@@ -59,6 +59,12 @@ public:
     modbus_master& operator=(const modbus_master&) = delete;
 
     // connect() blocks up to the connect timeout; returns ok, or disconnected / io_error.
+
+    /// For tests (the reply fuzzer): takes `fd`, already open (one end of a socketpair), as the
+    /// link instead of opening the host or the device; framing, timeouts and the handling of
+    /// replies are those of the link type. The master closes it. A later reconnect opens the
+    /// host or device as usual.
+    [[nodiscard]] status adopt_descriptor(int fd) noexcept;
     [[nodiscard]] const last_error& error() const noexcept { return m_error; }
     [[nodiscard]] const link_settings& settings() const noexcept { return m_settings; }
 
@@ -69,6 +75,7 @@ private:
     status do_write_registers(std::uint8_t unit, std::uint16_t address,
                               std::span<const std::uint16_t> values) noexcept override;
     status do_write_coils(std::uint8_t unit, std::uint16_t address, std::span<const bool> values) noexcept override;
+    status open_link(int adopted_fd) noexcept; ///< adopted_fd < 0: open the host or device
     status fail(int err) noexcept;
     status resynchronise() noexcept;
     /// RTU: waits until the line has been quiet for frame_gap since the last exchange ended.

@@ -132,6 +132,14 @@ TEST(RigFiles, MapWithEqualInEnds) {
     expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
                                           "map": {"in": [10, 10], "out": [1000, 2000]}}])"),
                        "/outputs/0/map/in", "the two \"in\" ends are equal");
+    // Found by fuzz_register_mapping: ends a denormal apart made the slope infinite (every
+    // word sent was the format's extreme).
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+                                          "map": {"in": [2.7922281614910613e-309, 0], "out": [0, 2000]}}])"),
+                       "/outputs/0/map/in", "they must be at least 1e-06 apart");
+    expect_rig_problem(rig_with(bus, R"([{"channel": "jaw", "device": "bus", "register": 1,
+                                          "map": {"in": [5, 5.0000005], "out": [0, 2000]}}])"),
+                       "/outputs/0/map/in", "the two \"in\" ends are 4.999999996e-07 apart");
 }
 
 TEST(RigFiles, RateOutOfRange) {
