@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -23,6 +25,26 @@ inline constexpr int exit_estop = 4;           ///< the e-stop tripped (and was 
 inline constexpr int exit_device_fault = 5;    ///< a device was lost and its policy stopped the show
 inline constexpr int exit_output_error = 74;   ///< an output could not be written (EX_IOERR): stdout closed, disk full
 inline constexpr int exit_internal_error = 70; ///< a bug in keyrig (EX_SOFTWARE of sysexits.h)
+
+/// An option's number must be finite and within [lo, hi] (or (lo, hi] with `lo_open`): CLI11's
+/// own range checks let NaN through (every comparison with it is false).
+inline CLI::Validator finite_number(double lo, double hi, bool lo_open = false) {
+    const std::string range = (lo_open ? "(" : "[") + CLI::detail::to_string(lo) + ", " +
+                              CLI::detail::to_string(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, lo_open, range](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) {
+                return "\"" + text + "\" is not a finite number";
+            }
+            if (v < lo || v > hi || (lo_open && v == lo)) {
+                return text + " is outside " + range;
+            }
+            return {};
+        },
+        "NUMBER in " + range);
+}
 
 /// Prints each problem (FILE:LINE:COL: POINTER: message) and the count with what it means for
 /// the command ("nothing was played"); returns whether there were any.

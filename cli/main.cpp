@@ -30,6 +30,16 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
+        // CLI11 says "A subcommand is required" for a misspelt one too: name it, and what exists.
+        if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+            std::string known;
+            for (const CLI::App* sub : app.get_subcommands({})) {
+                known += (known.empty() ? "" : ", ") + sub->get_name();
+            }
+            std::cerr << "keyrig: unknown command \"" << argv[1] << "\"; the commands are " << known
+                      << "\n(run 'keyrig --help' for usage)\n";
+            return kr::cli::exit_bad_input;
+        }
         std::cerr << "keyrig: " << e.what() << "\n(run 'keyrig --help' for usage)\n";
         return kr::cli::exit_bad_input;
     }

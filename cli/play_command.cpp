@@ -61,6 +61,15 @@ struct play_options {
     double freewheel_ms = 1000;
 };
 
+/// "the rig's estop input: line 4 of device "pins", active low" — for people who must find the button.
+std::string describe_input(const rig::input_model& in) {
+    if (!in.present) {
+        return "not from an input: the rig has none";
+    }
+    return "the rig's estop input: line " + std::to_string(in.line) + " of device \"" + in.device + "\", active " +
+           (in.active_high ? "high" : "low");
+}
+
 int exit_code_for(const player::player& p) {
     if (p.state() == player::player_state::fault) {
         return exit_device_fault;
@@ -232,22 +241,43 @@ int play(const play_options& o) {
     }
 #endif
 
-    // 3. Status lines: the loop hands a snapshot over without waiting; this thread prints.
+    // 3. Status lines: the loop hands a snapshot over once a second without waiting; this thread
+    //    prints them (--status json) and says on stderr when the e-stop holds the show — else a
+    //    play that starts with the e-stop pressed would sit silent.
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
     std::binary_semaphore fresh{0};
     std::atomic<bool> loop_done{false};
     const bool json_status = o.status == "json";
-    std::thread printer;
-    if (json_status) {
-        printer = std::thread([&] {
-            while (!loop_done.load()) {
-                (void)fresh.try_acquire_for(std::chrono::milliseconds(100));
-                if (mailbox->take() && !loop_done.load()) {
-                    std::cout << to_json(mailbox->front(), p, "status").dump() << std::endl;
+    const std::string estop_input = describe_input(rigged.rig->inputs.estop);
+    std::thread printer([&] {
+        bool in_estop = false;
+        while (!loop_done.load()) {
+            (void)fresh.try_acquire_for(std::chrono::milliseconds(100));
+            if (!mailbox->take() || loop_done.load()) {
+                continue;
+            }
+            const status_snapshot& s = mailbox->front();
+            const bool now_estop = s.state == player::player_state::estop;
+            if (now_estop != in_estop) {
+                in_estop = now_estop;
+                if (now_estop) {
+                    std::cerr << "keyrig play: E-STOP active (" << estop_input
+                              << "): every output has taken its e-stop action; release it and give a reset to "
+                                 "go on, or stop keyrig (Ctrl-C)"
+                              << std::endl;
+                } else {
+                    std::cerr << "keyrig play: e-stop reset; " << player::to_string(s.state) << std::endl;
                 }
             }
-        });
-    }
+            if (json_status) {
+                nlohmann::ordered_json j = to_json(s, p, "status");
+                if (now_estop) {
+                    j["estop_input"] = estop_input;
+                }
+                std::cout << j.dump() << std::endl;
+            }
+        }
+    });
 
     struct sigaction action {};
     action.sa_handler = on_stop_signal;
@@ -258,12 +288,10 @@ int play(const play_options& o) {
     player::tick_loop loop(clock, p, rate);
     const auto duration = core::micros_from_seconds(o.duration_s);
     loop.run(g_stop_signal, duration, [&](const player::loop_stats& stats) {
-        if (json_status) {
-            take_snapshot(p, stats, mailbox->back(), card_used, timecode_used);
-            mailbox->back().audio_latency_ms = latency_ms;
-            mailbox->publish();
-            fresh.release();
-        }
+        take_snapshot(p, stats, mailbox->back(), card_used, timecode_used);
+        mailbox->back().audio_latency_ms = latency_ms;
+        mailbox->publish();
+        fresh.release();
     });
     loop_done = true;
     if (printer.joinable()) {
@@ -281,7 +309,9 @@ int play(const play_options& o) {
         nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
         j["exit_code"] = code;
         std::cout << j.dump() << std::endl;
-    } else {
+    }
+    // People read stderr: the summary goes there too, with --status json when the play failed.
+    if (!json_status || code != exit_ok) {
         std::cerr << "keyrig play: " << player::to_string(p.state()) << " (" << player::to_string(p.reason())
                   << ") after " << loop.stats().ticks << " ticks; show time " << p.show_time() << " s, "
                   << loop.stats().late << " late, " << loop.stats().missed << " missed, max lateness "
@@ -329,10 +359,13 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
     auto loop_text = std::make_shared<std::string>();
     CLI::Option* loop =
         cmd->add_option("--loop", *loop_text, "Play the show N times (--loop=N), or forever (--loop)")->expected(0, 1);
-    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)");
-    cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
-    cmd->add_option("--speed", o->speed, "Playback speed scale (1 = as written)");
-    cmd->add_option("--duration", o->duration_s, "Stop (with the stop ramp) after this many seconds");
+    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--from", o->from_s, "Start this many seconds into the show")->check(finite_number(0, 86400));
+    cmd->add_option("--speed", o->speed, "Playback speed scale, (0, 100] (1 = as written)")
+        ->check(finite_number(0, 100, true));
+    cmd->add_option("--duration", o->duration_s, "Stop (with the stop ramp) after this many seconds, > 0")
+        ->check(finite_number(0, 1e9, true));
     cmd->add_option("--status", o->status, "json: one status line per second on stdout, and a summary")
         ->check(CLI::IsMember({"json"}));
     cmd->add_flag("--hold", o->hold, "At the end of the show hold the last frame (until stopped)");
@@ -368,7 +401,18 @@ void add_play_command(CLI::App& app, std::function<int()>& run) {
                     o->loops = static_cast<int>(n);
                 }
             }
-            return play(*o);
+            const int code = play(*o);
+            if (code == exit_device_error && o->status == "json") {
+                // Nothing played, but a --status json reader is promised a summary line at exit.
+                nlohmann::ordered_json j;
+                j["type"] = "summary";
+                j["state"] = "idle";
+                j["reason"] = "device error";
+                j["ticks"] = 0;
+                j["exit_code"] = code;
+                std::cout << j.dump() << std::endl;
+            }
+            return code;
         };
     });
 }

@@ -52,7 +52,7 @@ void append_number(std::string& out, T v, bool raw) {
         }
     }
     char buf[64];
-    const double d = core::to_double(v);
+    const double d = core::to_double(v) + 0.0; // -0 prints as 0
     const int n = std::snprintf(buf, sizeof buf, std::is_same_v<T, double> ? "%.17g" : "%.9g", d);
     out.append(buf, static_cast<std::size_t>(n));
 }

@@ -1,8 +1,10 @@
 // keyrig sim: the show through the rig on simulated devices in virtual time, with a report.
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +39,31 @@ struct sim_cli_options {
     double audio_rate_ppm = 0;
 };
 
+/// Makes `dir` (and dir/plots) a folder keyrig can write its results into, or says why it cannot.
+std::optional<std::string> output_folder_problem(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(dir, ec);
+    if (fs::exists(st) && !fs::is_directory(st)) {
+        return std::string("it exists and is not a folder");
+    }
+    fs::create_directories(fs::path(dir) / "plots", ec);
+    if (ec) {
+        return "cannot create the folder: " + ec.message();
+    }
+    for (const char* name : {"report.html", "trace.csv", "modbus.csv"}) {
+        const fs::path file = fs::path(dir) / name;
+        if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) {
+            return file.string() + " exists and is not a regular file";
+        }
+        std::ofstream probe(file, std::ios::app);
+        if (!probe) {
+            return "cannot write " + file.string() + ": " + std::strerror(errno);
+        }
+    }
+    return std::nullopt;
+}
+
 int run_sim_command(const sim_cli_options& o) {
     const rig::show_and_rig loaded = rig::load_show_and_rig(o.show_file, o.rig_file);
     if (report_problems(loaded.problems, "nothing was simulated")) {
@@ -47,9 +74,24 @@ int run_sim_command(const sim_cli_options& o) {
     if (!rig) {
         rig = sim::default_rig(*shown.show);
     }
-    if (o.speed <= 0 || o.speed > 100 || o.loops < 1 || o.from_s < 0 ||
-        (o.rate_hz != 0 && (o.rate_hz < 1 || o.rate_hz > 1000))) {
-        std::cerr << "keyrig sim: --speed must be in (0, 100], --loop ≥ 1, --from ≥ 0, --rate 1…1000\n";
+    // (--speed, --loop, --from and --rate were range-checked with the options.)
+    const double show_s = core::seconds_from_micros(show::show_end(*shown.show));
+    if (o.from_s > show_s) {
+        std::cerr << "keyrig sim: --from " << formats::number_text(o.from_s) << " is after the show's end ("
+                  << formats::number_text(show_s) << " s)\n";
+        return exit_bad_input;
+    }
+    if (const double virtual_s = show_s * o.loops / o.speed; virtual_s > sim::max_virtual_seconds) {
+        std::cerr << "keyrig sim: --loop " << o.loops << " of this " << formats::number_text(show_s)
+                  << " s show at speed " << formats::number_text(o.speed) << " is " << formats::number_text(virtual_s)
+                  << " s of virtual time; a simulation runs at most " << formats::number_text(sim::max_virtual_seconds)
+                  << " s (24 h)\n";
+        return exit_bad_input;
+    }
+
+    // Where the results go is checked before any work: a run of hours must not end in "cannot write".
+    if (const auto why = output_folder_problem(o.out)) {
+        std::cerr << "keyrig sim: --out " << o.out << ": " << *why << "; nothing was simulated\n";
         return exit_bad_input;
     }
 
@@ -124,7 +166,6 @@ int run_sim_command(const sim_cli_options& o) {
         };
     }
     // Every request the simulated Modbus slaves accept, as it arrives (streamed: bounded memory).
-    std::filesystem::create_directories(o.out);
     const std::string bus_log = o.out + "/modbus.csv";
     std::ofstream bus(bus_log, std::ios::binary);
     bus << "tick,t_s,device,unit,function,address,values\n";
@@ -178,10 +219,12 @@ void add_sim_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--rig", o->rig_file, "Rig file (JSON); without one every channel goes to one simulated device");
     cmd->add_option("--out", o->out, "Directory for report.html, trace.csv and plots/ (default: sim-report)");
     cmd->add_flag("--realtime", o->realtime, "Pace the ticks to the wall clock instead of running as fast as possible");
-    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)");
-    cmd->add_option("--from", o->from_s, "Start this many seconds into the show");
-    cmd->add_option("--speed", o->speed, "Playback speed scale");
-    cmd->add_option("--loop", o->loops, "Play the show N times");
+    cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--from", o->from_s, "Start this many seconds into the show")->check(finite_number(0, 86400));
+    cmd->add_option("--speed", o->speed, "Playback speed scale, (0, 100]")->check(finite_number(0, 100, true));
+    cmd->add_option("--loop", o->loops, "Play the show N times (at most 24 h of virtual time in all)")
+        ->check(CLI::Range(1, 100'000'000));
     cmd->add_option("--numeric", o->numeric,
                     "double (default), or fixed: the player in Q16.16 as a microcontroller without an FPU runs it "
                     "(the words of `keyrig compile --rig`'s firmware)")

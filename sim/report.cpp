@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace kr::sim {
@@ -395,9 +396,14 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
              << " jump" << (r.audio_clock.jumps == 1 ? "" : "s") << ", the first lock included; last error "
              << r.audio_clock.last_error << " µs).</p>\n";
     }
+    std::set<std::string> used_files; // names that differ may sanitise alike ("a b", "a_b")
     auto emit = [&](const std::string& name, const std::string& svg) {
         html << "<section><h2>" << escape(name) << "</h2>\n" << svg << "</section>\n";
-        const std::string path = (fs::path(dir) / "plots" / (file_name(name) + ".svg")).string();
+        std::string file = file_name(name);
+        for (int n = 2; !used_files.insert(file).second; ++n) {
+            file = file_name(name) + "-" + std::to_string(n);
+        }
+        const std::string path = (fs::path(dir) / "plots" / (file + ".svg")).string();
         std::ofstream(path) << svg;
         written.push_back(path);
     };

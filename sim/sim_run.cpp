@@ -6,6 +6,7 @@
 
 #include "kr/firmware/boards/linux/modbus_sink.hpp"
 #include "kr/firmware/boards/linux/simulated_device.hpp"
+#include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/hal/posix/posix_clock.hpp"
 #include "kr/hal/sim/sim_audio_output.hpp"
 #include "kr/hal/sim/sim_clock.hpp"
@@ -205,7 +206,7 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             digital_slave.push_back(out.kind == rig::output_kind::coil ? slaves[device_index(out.device)].get()
                                                                        : nullptr);
             valves.emplace_back(out.valve);
-            r.digitals.push_back({out.channel, {}, {}, {}});
+            r.digitals.push_back({player::output_name(rig, out), {}, {}, {}});
             if (resolve_actuator(out, out.target) == rig::actuator_kind::none) {
                 valves.back() = valve_model(rig::actuator_model{rig::actuator_kind::none, 0, 0, 0, 0, 0, 0});
             }

@@ -20,6 +20,9 @@
 
 namespace kr::sim {
 
+/// The longest run keyrig sim does: 24 h of virtual time (a day-long soak).
+inline constexpr double max_virtual_seconds = 86400;
+
 /// One actuator axis over the run (a register output, an RGB component, a pan or a tilt).
 struct axis_trace {
     std::string name;    ///< "jaw", "eye_rgb.r", "neck.pan"
@@ -60,7 +63,7 @@ struct sim_options {
     player::player_options play;
     int rate_hz = 0;            ///< 0: the rig's
     bool realtime = false;      ///< pace the ticks to the wall clock
-    double max_seconds = 86400; ///< stop (with the stop ramp) after this much time
+    double max_seconds = max_virtual_seconds; ///< stop (with the stop ramp) after this much time
     /// Called now and then with the fraction done (0…1), for a progress bar.
     std::function<void(double)> progress;
     /// Show time from a simulated sound card playing the show's audio (hal/sim/sim_audio_output.hpp)

@@ -222,9 +222,10 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
             s.axis_names.push_back(name);
             ++e.axis_count;
         };
+        const std::string base = output_name(rig, o);
         switch (o.kind) {
         case rig::output_kind::reg:
-            add_axis(o.target, o.channel, e.led, o.pointer);
+            add_axis(o.target, base, e.led, o.pointer);
             if constexpr (core::is_fixed_v<T>) {
                 if (e.led && o.gamma != 1.0) {
                     s.gamma_tables.push_back(fixed_gamma_table(o.gamma));
@@ -233,9 +234,9 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
             }
             break;
         case rig::output_kind::rgb:
-            add_axis(o.rgb[0], o.channel + ".r", true, o.pointer);
-            add_axis(o.rgb[1], o.channel + ".g", true, o.pointer);
-            add_axis(o.rgb[2], o.channel + ".b", true, o.pointer);
+            add_axis(o.rgb[0], base + ".r", true, o.pointer);
+            add_axis(o.rgb[1], base + ".g", true, o.pointer);
+            add_axis(o.rgb[2], base + ".b", true, o.pointer);
             if constexpr (core::is_fixed_v<T>) {
                 if (o.gamma != 1.0) {
                     s.gamma_tables.push_back(fixed_gamma_table(o.gamma));
@@ -244,8 +245,8 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
             }
             break;
         case rig::output_kind::pan_tilt:
-            add_axis(o.pan, o.channel + ".pan", false, o.pointer + "/pan");
-            add_axis(o.tilt, o.channel + ".tilt", false, o.pointer + "/tilt");
+            add_axis(o.pan, base + ".pan", false, o.pointer + "/pan");
+            add_axis(o.tilt, base + ".tilt", false, o.pointer + "/tilt");
             break;
         case rig::output_kind::line:
             if (device < lines_so_far.size()) {
@@ -257,6 +258,12 @@ rig_table_storage<T> build_rig_tables(const rig::rig_model& rig, std::span<const
         s.outputs.push_back(e);
     }
     return s;
+}
+
+std::string output_name(const rig::rig_model& rig, const rig::output_model& output) {
+    const auto uses = std::count_if(rig.outputs.begin(), rig.outputs.end(),
+                                    [&](const rig::output_model& o) { return o.channel == output.channel; });
+    return uses > 1 ? output.channel + "@" + output.device : output.channel;
 }
 
 template rig_table_storage<double> build_rig_tables<double>(const rig::rig_model&, std::span<const std::string>, int);

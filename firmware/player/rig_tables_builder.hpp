@@ -45,6 +45,10 @@ struct rig_table_storage {
     [[nodiscard]] rig_tables<T> view() const noexcept { return {outputs, axes, devices, rate_hz, horizon}; }
 };
 
+/// How reports, status lines and plots name an output: its channel ("jaw"), or, when the
+/// channel drives more than one output, the channel at its device ("jaw@left_board").
+[[nodiscard]] std::string output_name(const rig::rig_model& rig, const rig::output_model& output);
+
 /// The tables of `rig` for a clip whose tracks are named `channels` (every output's channel
 /// among them: check_rig_against_show has said so to the user). `rate_hz` 0: the rig's.
 template <typename T>

@@ -57,11 +57,29 @@ std::optional<std::string> read_document_file(const std::string& path, std::size
     const std::string the = std::string("the ") + what;
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) {
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+        // ELOOP (a symlink loop), EACCES on a folder on the way, ENAMETOOLONG…: say which.
+        return fail("cannot read " + the + ": " + ec.message());
+    }
+    if (!std::filesystem::exists(status)) {
+        std::error_code link_ec;
+        if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, link_ec))) {
+            return fail("cannot read " + the + ": it is a symbolic link to nothing (" +
+                        std::filesystem::read_symlink(path, link_ec).string() + " does not exist)");
+        }
         return fail("cannot read " + the + ": no such file");
     }
     if (std::filesystem::is_directory(status)) {
         return fail("cannot read " + the + ": it is a directory, not a file");
+    }
+    if (!std::filesystem::is_regular_file(status)) {
+        // A FIFO, a device (/dev/zero), a socket: no size to check, maybe no end.
+        const char* kind = std::filesystem::is_fifo(status)             ? "a named pipe (FIFO)"
+                           : std::filesystem::is_character_file(status) ? "a character device"
+                           : std::filesystem::is_block_file(status)     ? "a block device"
+                           : std::filesystem::is_socket(status)         ? "a socket"
+                                                                        : "not a regular file";
+        return fail("cannot read " + the + ": it is " + std::string(kind) + ", not a regular file");
     }
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -77,6 +78,14 @@ inline std::string number_text(double v) {
     return s.str();
 }
 
+/// The shortest text that reads back as exactly `v` (86400.000001, not 86400): for a value
+/// refused against a bound it would otherwise print as.
+inline std::string exact_number_text(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
 class json_checker {
 public:
     json_checker(std::string file, std::string_view text) : m_file(std::move(file)), m_positions(text) {}
@@ -121,7 +130,8 @@ public:
         }
         if (v < lo || v > hi) {
             error(ptr,
-                  what + " " + number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) + "]");
+                  what + " " + exact_number_text(v) + " is out of range [" + number_text(lo) + ", " + number_text(hi) +
+                      "]");
             return std::nullopt;
         }
         return v;

@@ -1,6 +1,9 @@
 #include "kr/formats/rig/rig_loader.hpp"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -8,11 +11,47 @@
 
 #include "kr/core/geometry/euler.hpp"
 #include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/json/name_rules.hpp"
 #include "kr/hal/pca9685_timing.hpp"
 #include "kr/hal/register_bus.hpp"
 
 namespace kr::rig {
 namespace {
+
+bool is_ip_address(const std::string& s) {
+    unsigned char buf[sizeof(in6_addr)];
+    return inet_pton(AF_INET, s.c_str(), buf) == 1 || inet_pton(AF_INET6, s.c_str(), buf) == 1;
+}
+
+/// RFC 1123: dot-separated labels of letters, digits and hyphens (not at a label's ends), each
+/// 1…63 characters, 253 in all. Whether it resolves is known only on the show's network.
+bool is_host_name(const std::string& s) {
+    if (s.empty() || s.size() > 253) {
+        return false;
+    }
+    std::size_t label = 0;
+    char previous = '.';
+    for (char c : s) {
+        if (c == '.') {
+            if (label == 0 || previous == '-') {
+                return false;
+            }
+            label = 0;
+        } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '-') {
+            if ((label == 0 && c == '-') || ++label > 63) {
+                return false;
+            }
+        } else {
+            return false;
+        }
+        previous = c;
+    }
+    // An all-digit last label is a mistyped IPv4 address (300.1.1.1), not a name.
+    const std::size_t last = s.find_last_of('.') == std::string::npos ? 0 : s.find_last_of('.') + 1;
+    const bool digits_only = std::all_of(s.begin() + static_cast<std::ptrdiff_t>(last), s.end(),
+                                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+    return previous != '-' && !digits_only;
+}
 
 constexpr double deg = 3.14159265358979323846 / 180.0;
 
@@ -56,7 +95,7 @@ public:
             {"keyrig_rig", "name", "description", "rate_hz", "audio_latency_ms", "devices", "outputs", "inputs"});
         if (!root.contains("keyrig_rig")) {
             error("", "missing \"keyrig_rig\": the rig format version, 1");
-        } else if (!root["keyrig_rig"].is_number_integer() || root["keyrig_rig"].get<long long>() != 1) {
+        } else if (!root["keyrig_rig"].is_number() || root["keyrig_rig"].get<double>() != 1.0) { // 1 or 1.0
             error("/keyrig_rig", "\"keyrig_rig\" must be 1, found " + root["keyrig_rig"].dump());
         }
         if (root.contains("rate_hz")) {
@@ -141,6 +180,9 @@ private:
             return d;
         }
         d.name = string_field(j, ptr, "name", true).value_or("");
+        if (const auto why = formats::name_problem(d.name); why && !d.name.empty()) {
+            error(ptr + "/name", *why);
+        }
         if (!j.contains("type")) {
             error(ptr, "missing \"type\": modbus-tcp, modbus-rtu, gpiod, pca9685 or sim");
             return d;
@@ -156,6 +198,11 @@ private:
             check_fields(j, ptr,
                          {"name", "type", "host", "port", "unit", "timeout_ms", "on_fault", "fault_after_ms", "sim"});
             d.host = string_field(j, ptr, "host", true).value_or("");
+            if (!d.host.empty() && !is_ip_address(d.host) && !is_host_name(d.host)) {
+                error(ptr + "/host", "\"host\" must be an IP address (192.0.2.10, fd00::10) or a host name "
+                                     "(plc-1.local: letters, digits, hyphens and dots); found \"" +
+                                         d.host + "\"");
+            }
             d.port = int_field(j, ptr, "port", 1, 65535, false).value_or(502);
             d.unit = int_field(j, ptr, "unit", 0, 255, false).value_or(1);
             d.timeout_ms = int_field(j, ptr, "timeout_ms", 1, 10000, false).value_or(50);

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "kr/formats/json/json_checker.hpp"
+#include "kr/formats/json/name_rules.hpp"
 #include "kr/formats/show/value_range.hpp"
 
 #include "kr/core/curves/bezier.hpp"
@@ -84,7 +85,7 @@ public:
         check_fields(root, "", {"keyrig", "name", "description", "audio", "channels"});
         if (!root.contains("keyrig")) {
             error("", "missing \"keyrig\": the format version, 1");
-        } else if (!root["keyrig"].is_number_integer() || root["keyrig"].get<long long>() != 1) {
+        } else if (!root["keyrig"].is_number() || root["keyrig"].get<double>() != 1.0) { // 1 or 1.0: one number
             error("/keyrig", "\"keyrig\" must be 1 (the only show format version), found " + root["keyrig"].dump());
         }
         if (root.contains("name")) {
@@ -319,9 +320,8 @@ private:
             error(ptr + "/name", "\"name\" must be a non-empty string");
         } else {
             ch.name = j["name"].get<std::string>();
-            if (ch.name.find_first_of(",\"\n\r") != std::string::npos) {
-                error(ptr + "/name",
-                      "a channel name may not contain a comma, quote or line break (it becomes a CSV column)");
+            if (const auto why = formats::name_problem(ch.name)) {
+                error(ptr + "/name", *why);
             }
         }
         bool type_known = false;

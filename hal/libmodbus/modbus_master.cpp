@@ -30,7 +30,9 @@ status modbus_master::adopt_descriptor(int fd) noexcept { return open_link(fd); 
 status modbus_master::open_link(int adopted_fd) noexcept {
     do_disconnect();
     if (m_settings.type == link_settings::kind::tcp) {
-        m_ctx = modbus_new_tcp(m_settings.host.c_str(), m_settings.port);
+        // The protocol-independent context: the host may be a name (resolved with getaddrinfo
+        // at each connect, on the I/O worker) or an IPv4 or IPv6 address.
+        m_ctx = modbus_new_tcp_pi(m_settings.host.c_str(), std::to_string(m_settings.port).c_str());
     } else {
         m_ctx = modbus_new_rtu(m_settings.device.c_str(), m_settings.baud, m_settings.parity, m_settings.data_bits,
                                m_settings.stop_bits);

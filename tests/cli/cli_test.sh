@@ -222,7 +222,7 @@ cat >"$work/names.json" <<'JSON'
 {"keyrig": 1, "channels": [
   {"name": "ends in a backslash \\", "type": "scalar", "keys": [{"t": 0, "v": 0}]},
   {"name": "); int injected_by_show = 42; //", "type": "scalar", "keys": [{"t": 0, "v": 0}]},
-  {"name": "tab\there \\x41 \\101", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]}
+  {"name": "escapes \\x41 \\101 ??/ \\u00e9 é", "type": "scalar", "keys": [{"t": 0, "v": 0}]}]}
 JSON
 run compile-hostile-names 0 "$keyrig" compile "$work/names.json" -o "$work/names.hpp" --namespace names
 cat >"$work/names.cpp" <<'CPP'
@@ -232,7 +232,7 @@ int main() { for (const char* n : names::channel_names) { std::printf("[%s]\n", 
 CPP
 if c++ -std=c++20 -I"$examples/../core/include" -I"$work" "$work/names.cpp" -o "$work/names" 2>"$work/cc-err" &&
     "$work/names" >"$work/names-out"; then
-    printf '[ends in a backslash \\]\n[); int injected_by_show = 42; //]\n[tab\there \\x41 \\101]\n' >"$work/names-want"
+    printf '[ends in a backslash \\]\n[); int injected_by_show = 42; //]\n[escapes \\x41 \\101 ??/ \\u00e9 é]\n' >"$work/names-want"
     check "the names compile back to exactly themselves, nothing injected" cmp -s "$work/names-out" "$work/names-want"
 else
     ok=1
@@ -295,6 +295,88 @@ run check-audio-offset 2 "$keyrig" check "$work/with-number.json"
 check "offset must be a number" stderr_has "with-number.json:2:43: /audio/offset: \"offset\" must be a number"
 run check-audio-no-file 2 "$keyrig" check "$work/with-nothing.json"
 check "audio needs a file" stderr_has "/audio: missing \"file\""
+
+# Issue 10's findings, each as a user met it.
+one_key() { printf '{"keyrig": %s, "channels": [{"name": "%s", "type": "scalar", "keys": [{"t": %s, "v": %s}, {"t": 2, "v": 0}]}]}\n' "$@"; }
+one_key 1 'a\u0000b' 0 0 >"$work/nul.json"
+run name-nul 2 "$keyrig" check "$work/nul.json"
+check "a NUL in a channel name is refused at its name" stderr_has "nul.json:1:[0-9]+: /channels/0/name: a name may not contain control characters; character 2 is U\+0000"
+check "nothing on stdout" empty_stdout
+one_key 1 'tab\there' 0 0 >"$work/tab.json"
+run name-tab 2 "$keyrig" check "$work/tab.json"
+check "a tab in a channel name is refused" stderr_has "/channels/0/name: a name may not contain control characters; character 4 is U\+0009"
+one_key 1 "$(printf 'n%.0s' $(seq 65))" 0 0 >"$work/long-name.json"
+run name-long 2 "$keyrig" check "$work/long-name.json"
+check "a name over 64 bytes is refused" stderr_has "a name is at most 64 bytes; this one is 65"
+one_key 1.0 jaw 0 0 >"$work/version.json"
+run version-1.0 0 "$keyrig" check "$work/version.json"
+check '"keyrig": 1.0 is version 1' stdout_has "ok: 1 channels"
+one_key 1 jaw 86400.000001 0 >"$work/late.json"
+run key-too-late 2 "$keyrig" check "$work/late.json"
+check "the refused time is printed exactly" stderr_has '"t" 86400.000001 is out of range \[0, 86400\]'
+one_key 1 jaw 0 -0.0 >"$work/negzero.json"
+run csv-negative-zero 0 "$keyrig" sample "$work/negzero.json" --at 0
+check "CSV prints 0, not -0" [ "$(line 2)" = "0,0" ]
+ln -s loop-b "$work/loop-a"
+ln -s loop-a "$work/loop-b"
+run symlink-loop 2 "$keyrig" check "$work/loop-a"
+check "a symlink loop says so" stderr_has "loop-a: cannot read the show: Too many levels of symbolic links"
+ln -s "$work/nowhere.json" "$work/dangling.json"
+run symlink-dangling 2 "$keyrig" check "$work/dangling.json"
+check "a dangling symlink says where it points" stderr_has "dangling.json: cannot read the show: it is a symbolic link to nothing"
+run dev-zero 2 "$keyrig" check /dev/zero
+check "a device is not a show" stderr_has "/dev/zero: cannot read the show: it is a character device, not a regular file"
+mkfifo "$work/fifo"
+run fifo 2 timeout 10 "$keyrig" check "$work/fifo"
+check "a FIFO is refused without reading it" stderr_has "it is a named pipe \(FIFO\), not a regular file"
+run unknown-command 2 "$keyrig" frobnicate
+check "an unknown command is named, with the known ones" stderr_has 'unknown command "frobnicate"; the commands are check, sample'
+for bad in "--rate 0" "--speed nan" "--from nan" "--loop 0"; do
+    run "sim ${bad}" 2 "$keyrig" sim "$demo" $bad --out "$work/sim-bad-arg"
+    check "sim $bad is refused before any work" [ ! -e "$work/sim-bad-arg" ]
+done
+run sim-loop-too-long 2 "$keyrig" sim "$demo" --loop 100000 --out "$work/sim-too-long"
+check "more than 24 h of virtual time is refused, saying how much" stderr_has "is 300000 s of virtual time; a simulation runs at most 86400 s"
+for out in /dev/null "$demo" /proc/keyrig-cannot-be-here; do
+    run "sim --out $out" 2 "$keyrig" sim "$demo" --out "$out"
+    check "an --out that cannot take the results is refused before the run" stderr_has "--out .*nothing was simulated"
+done
+printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "sim"}],\n "outputs": [{"channel": "jaw", "device": "b", "register": 1}]}\n' >"$work/sim.rig.json"
+for bad in "--rate 0" "--duration 0" "--duration -1" "--duration nan" "--from nan" "--speed nan"; do
+    run "play ${bad}" 2 "$keyrig" play "$demo" --rig "$work/sim.rig.json" $bad
+    check "play $bad is refused" stderr_has "keyrig: --(rate|duration|from|speed): "
+done
+printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "sim"}], "outputs": [{"channel": "jaw", "device": "b", "register": 1}],\n "inputs": {"estop": {"device": "b", "line": 3, "active": "low"}}}\n' >"$work/estop.rig.json"
+run play-estop-at-start 4 timeout 20 "$keyrig" play "$demo" --rig "$work/estop.rig.json" --duration 1.5 --status json
+check "an e-stop active at start is said on stderr, naming the input" stderr_has 'E-STOP active \(the rig.s estop input: line 3 of device "b", active low\)'
+check "and in the status line" stdout_has '"estop_input":"the rig'"'"'s estop input: line 3 of device \"b\", active low"'
+check "the summary is on stderr too (exit 4)" stderr_has "keyrig play: done \(e-stop\)"
+if [ "$modbus" = ON ]; then
+    printf '{"keyrig_rig": 1, "devices": [{"name": "m", "type": "modbus-tcp", "host": "127.0.0.1", "port": 1, "fault_after_ms": 200}],\n "outputs": [{"channel": "jaw", "device": "m", "register": 1}]}\n' >"$work/nobody.rig.json"
+    run play-no-device-json 3 "$keyrig" play "$demo" --rig "$work/nobody.rig.json" --status json
+    check "exit 3 with --status json still ends with a summary line" stdout_has '{"type":"summary","state":"idle","reason":"device error","ticks":0,"exit_code":3}'
+    for host in "bad host" 300.1.1.1; do
+        printf '{"keyrig_rig": 1, "devices": [{"name": "m", "type": "modbus-tcp", "host": "%s"}],\n "outputs": [{"channel": "jaw", "device": "m", "register": 1}]}\n' "$host" >"$work/host.rig.json"
+        run "host $host" 2 "$keyrig" check "$demo" --rig "$work/host.rig.json"
+        check "a host that is neither an address nor a name is refused" stderr_has "/devices/0/host: \"host\" must be an IP address"
+    done
+    for host in localhost plc-1.local fd00::10; do
+        printf '{"keyrig_rig": 1, "devices": [{"name": "m", "type": "modbus-tcp", "host": "%s"}],\n "outputs": [{"channel": "jaw", "device": "m", "register": 1}]}\n' "$host" >"$work/host.rig.json"
+        run "host $host" 0 "$keyrig" check "$demo" --rig "$work/host.rig.json"
+        check "host $host is a name or an address" stdout_has "ok"
+    done
+fi
+printf '{"keyrig_rig": 1, "devices": [{"name": "left", "type": "sim"}, {"name": "right", "type": "sim"}],\n "outputs": [{"channel": "jaw", "device": "left", "register": 0}, {"channel": "jaw", "device": "right", "register": 0}]}\n' >"$work/two.rig.json"
+run sim-same-channel-twice 0 "$keyrig" sim "$demo" --rig "$work/two.rig.json" --out "$work/sim-two"
+check "each output of a shared channel has its own plot" [ -s "$work/sim-two/plots/jaw_left.svg" ] && [ -s "$work/sim-two/plots/jaw_right.svg" ]
+check "and its own trace rows" grep -q ",jaw@right," "$work/sim-two/trace.csv"
+# keyrig sample streams its CSV: two million rows (260 MB of text) in a few MB of memory.
+run sample-streams 0 python3 -c '
+import resource, subprocess, sys
+n = sum(1 for _ in subprocess.Popen(sys.argv[1:], stdout=subprocess.PIPE).stdout)
+print(n, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss // 1024)' "$keyrig" sample "$demo" --from 0 --to 2 --step 0.000001
+check "every row came: $(cat "$work/out")" [ "$(cut -d" " -f1 "$work/out")" = 2000002 ]
+check "in bounded memory (peak MB: $(cut -d" " -f2 "$work/out"), not the output's 260 MB" [ "$(cut -d" " -f2 "$work/out")" -lt 120 ]
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
