@@ -307,6 +307,12 @@ int play(const play_options& o) {
     const int code = exit_code_for(p);
     if (json_status) {
         nlohmann::ordered_json j = to_json(*final_snapshot, p, "summary");
+        // Each device's own counters: frames published = written + dropped, and why each drop.
+        for (std::size_t i = 0; i < p.device_names().size(); ++i) {
+            for (const auto& [name, count] : devices.detail_counts(i)) {
+                j["devices"][p.device_names()[i]]["detail"][name] = count;
+            }
+        }
         j["exit_code"] = code;
         std::cout << j.dump() << std::endl;
     }

@@ -295,6 +295,7 @@ int serve(serve_options o) {
         return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     };
     io.loop_clock_us = [&] { return clock.now(); };
+    io.note = [](const std::string& line) { std::cerr << "keyrig serve: " << line << std::endl; };
     io.reload = [&] {
         rig::show_library_result r = rig::load_show_library(o.shows_dir, rigged, o.rig_file);
 #if defined(KR_HAVE_AUDIO)

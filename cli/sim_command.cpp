@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -37,7 +38,11 @@ struct sim_cli_options {
     std::string numeric = "double";
     bool no_audio = false;
     double audio_rate_ppm = 0;
+    std::string trace = "auto";
 };
+
+/// Runs longer than this write a decimated trace unless --trace full asks otherwise.
+constexpr double full_trace_up_to_s = 3600;
 
 /// Makes `dir` (and dir/plots) a folder keyrig can write its results into, or says why it cannot.
 std::optional<std::string> output_folder_problem(const std::string& dir) {
@@ -88,6 +93,11 @@ int run_sim_command(const sim_cli_options& o) {
                   << " s (24 h)\n";
         return exit_bad_input;
     }
+
+    const sim::trace_detail detail =
+        o.trace == "none"                                                         ? sim::trace_detail::none
+        : o.trace == "full" || (o.trace == "auto" && show_s * o.loops / o.speed <= full_trace_up_to_s) ? sim::trace_detail::full
+                                                                                  : sim::trace_detail::decimated;
 
     // Where the results go is checked before any work: a run of hours must not end in "cannot write".
     if (const auto why = output_folder_problem(o.out)) {
@@ -165,11 +175,24 @@ int run_sim_command(const sim_cli_options& o) {
             }
         };
     }
-    // Every request the simulated Modbus slaves accept, as it arrives (streamed: bounded memory).
+    // Every request the simulated Modbus slaves accept, as it arrives (streamed: bounded memory),
+    // with the full trace; a decimated trace or none keeps no request log.
     const std::string bus_log = o.out + "/modbus.csv";
-    std::ofstream bus(bus_log, std::ios::binary);
-    bus << "tick,t_s,device,unit,function,address,values\n";
+    const bool has_modbus = std::any_of(rig->devices.begin(), rig->devices.end(), [](const rig::device_model& d) {
+        return d.type == rig::device_type::modbus_tcp || d.type == rig::device_type::modbus_rtu;
+    });
+    const bool log_bus = has_modbus && detail == sim::trace_detail::full;
+    std::ofstream bus;
+    if (log_bus) {
+        bus.open(bus_log, std::ios::binary | std::ios::trunc);
+        bus << "tick,t_s,device,unit,function,address,values\n";
+    } else {
+        std::filesystem::remove(bus_log);
+    }
     so.bus_write = [&](std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write& w) {
+        if (!log_bus) {
+            return;
+        }
         bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ','
             << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
         for (std::size_t i = 0; i < w.values.size(); ++i) {
@@ -177,15 +200,28 @@ int run_sim_command(const sim_cli_options& o) {
         }
         bus << '\n';
     };
+    const std::string trace = o.out + "/trace.csv";
+    std::ofstream trace_file;
+    if (detail != sim::trace_detail::none) {
+        trace_file.open(trace, std::ios::binary | std::ios::trunc);
+        so.trace_csv = &trace_file;
+    } else {
+        std::filesystem::remove(trace);
+    }
+    so.trace = detail;
     const sim::sim_result r = sim::run_sim(*shown.show, *rig, so);
     bus.close();
-    const std::string trace = o.out + "/trace.csv";
-    sim::write_trace_csv(r, trace);
+    trace_file.close();
+    const bool bus_failed = log_bus && !bus;
+    if (bus_failed || (detail != sim::trace_detail::none && !trace_file)) {
+        std::cerr << "keyrig sim: cannot write " << (bus_failed ? bus_log : trace) << ": " << std::strerror(errno)
+                  << "\n";
+        return exit_output_error;
+    }
     const std::vector<std::string> files =
         sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out,
                           envelope ? &*envelope : nullptr);
-    std::cout << "keyrig sim: " << r.time.size() << " ticks (" << (r.time.empty() ? 0 : r.time.back())
-              << " s of virtual time), " << player::to_string(r.final_state) << " (" << player::to_string(r.reason)
+    std::cout << "keyrig sim: " << r.ticks << " ticks (" << r.end_time << " s of virtual time), " << player::to_string(r.final_state) << " (" << player::to_string(r.reason)
               << ")\n";
     if (r.followed_audio) {
         std::cout << "  clock: a simulated sound card playing " << shown.show->audio->file << " ("
@@ -203,9 +239,16 @@ int run_sim_command(const sim_cli_options& o) {
                       << spans.size() << " span(s) where the actuator could not keep up\n";
         }
     }
-    std::cout << "  report: " << files.front() << "\n  trace:  " << trace << "\n  plots:  " << o.out << "/plots/ ("
-              << files.size() - 1 << " SVG files)\n  Modbus: " << bus_log
-              << " (every request the simulated slaves received)\n";
+    std::cout << "  report: " << files.front() << "\n  trace:  "
+              << (detail == sim::trace_detail::none ? std::string("none (--trace none)")
+                  : detail == sim::trace_detail::full
+                      ? trace
+                      : trace + " (decimated: about " + std::to_string(so.max_trace_points) + " rows per output)")
+              << "\n  plots:  " << o.out << "/plots/ ("
+              << files.size() - 1 << " SVG files)\n";
+    if (log_bus) {
+        std::cout << "  Modbus: " << bus_log << " (every request the simulated slaves received)\n";
+    }
     return exit_ok;
 }
 
@@ -219,6 +262,10 @@ void add_sim_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--rig", o->rig_file, "Rig file (JSON); without one every channel goes to one simulated device");
     cmd->add_option("--out", o->out, "Directory for report.html, trace.csv and plots/ (default: sim-report)");
     cmd->add_flag("--realtime", o->realtime, "Pace the ticks to the wall clock instead of running as fast as possible");
+    cmd->add_option("--trace", o->trace,
+                    "trace.csv (and modbus.csv): full (every tick), decimated (about 20,000 rows per output, "
+                    "no modbus.csv), none; auto (default): full up to 1 h of virtual time, else decimated")
+        ->check(CLI::IsMember({"auto", "full", "decimated", "none"}));
     cmd->add_option("--rate", o->rate_hz, "Ticks per second, 1…1000 (default: the rig's rate_hz)")
         ->check(CLI::Range(1, 1000));
     cmd->add_option("--from", o->from_s, "Start this many seconds into the show")->check(finite_number(0, 86400));

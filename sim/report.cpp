@@ -169,18 +169,12 @@ struct axis_summary {
     double flagged_s = 0;
 };
 
+/// From every tick of the run (not the plotted points).
 axis_summary summarize(const sim_result& r, const axis_trace& a) {
     axis_summary s;
-    const double dt = 1.0 / r.rate_hz;
-    for (std::size_t i = 1; i < a.position.size(); ++i) {
-        s.peak_speed = std::max(s.peak_speed, std::abs(a.position[i] - a.position[i - 1]) / dt);
-    }
-    for (std::size_t i = 0; i < a.position.size(); ++i) {
-        s.peak_error = std::max(s.peak_error, std::abs(a.modelled[i] - a.position[i]));
-    }
-    for (const tick_span& sp : tracking_spans(a)) {
-        s.flagged_s += static_cast<double>(sp.last - sp.first + 1) * dt;
-    }
+    s.peak_speed = a.peak_speed;
+    s.peak_error = a.peak_error;
+    s.flagged_s = static_cast<double>(a.lagging_ticks) / r.rate_hz;
     return s;
 }
 
@@ -240,7 +234,7 @@ std::string digital_svg(const sim_result& r, const digital_trace& d) {
       << "\" viewBox=\"0 0 " << f.w << ' ' << f.h << "\" width=\"" << f.w << "\" height=\"" << f.h
       << "\" font-family=\"sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << bands(f, r.time, spans_where(d.level.size(), [&](std::size_t i) { return d.level[i] != d.modelled[i]; }),
+      << bands(f, r.time, spans_where(d.mismatch.size(), [&](std::size_t i) { return d.mismatch[i] != 0; }),
                "rgba(255,150,0,0.30)", "tracking")
       << axes(f, "time (s)", d.name + ": line (lower), modelled valve (upper)")
       << polyline(f, r.time, level, "#1f6fd1", "class=\"envelope\"")
@@ -318,31 +312,11 @@ std::vector<tick_span> tracking_spans(const axis_trace& a) {
     if (a.actuator == rig::actuator_kind::none) {
         return {};
     }
-    return spans_where(a.position.size(),
-                       [&](std::size_t i) { return std::abs(a.modelled[i] - a.position[i]) > a.tracking_threshold; });
+    return spans_where(a.worst_error.size(), [&](std::size_t i) { return a.worst_error[i] > a.tracking_threshold; });
 }
 
 std::vector<tick_span> limit_spans(const axis_trace& a) {
     return spans_where(a.limit_hit.size(), [&](std::size_t i) { return a.limit_hit[i] != 0; });
-}
-
-void write_trace_csv(const sim_result& r, const std::string& path) {
-    std::ofstream out(path);
-    out << "tick,time_s,show_time_s,state,output,sampled,envelope,device,actuator\n";
-    char buf[256];
-    for (std::size_t i = 0; i < r.time.size(); ++i) {
-        const char* state = player::to_string(r.state[i]);
-        for (const axis_trace& a : r.axes) {
-            std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%s,%s,%.9g,%.9g,%.9g,%.9g\n", i, r.time[i], r.show_time[i],
-                          state, a.name.c_str(), a.target[i], a.position[i], a.device[i], a.modelled[i]);
-            out << buf;
-        }
-        for (const digital_trace& d : r.digitals) {
-            std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%s,%s,%.9g,%d,%d,%d\n", i, r.time[i], r.show_time[i], state,
-                          d.name.c_str(), d.value[i], d.level[i], d.level[i], d.modelled[i]);
-            out << buf;
-        }
-    }
 }
 
 std::vector<std::string> write_report(const sim_result& r, const show::show_model& show, const std::string& show_name,
@@ -356,9 +330,14 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
             "td,th{border:1px solid #ccc;padding:4px "
             "8px;text-align:right}th{background:#f4f4f4}td:first-child{text-align:left}"
             ".warn{background:#fff1dc}section{margin:24px 0}svg{max-width:100%;height:auto}</style></head><body>\n";
-    html << "<h1>keyrig sim: " << escape(show_name) << "</h1>\n<p>" << r.time.size() << " ticks at " << r.rate_hz
-         << " Hz (" << fmt(r.time.empty() ? 0 : r.time.back(), 6) << " s, virtual time); ended "
-         << player::to_string(r.final_state) << " (" << player::to_string(r.reason) << ").</p>\n";
+    html << "<h1>keyrig sim: " << escape(show_name) << "</h1>\n<p>" << r.ticks << " ticks at " << r.rate_hz
+         << " Hz (" << fmt(r.end_time, 6) << " s, virtual time); ended " << player::to_string(r.final_state) << " ("
+         << player::to_string(r.reason) << ").</p>\n";
+    if (r.stride > 1) {
+        html << "<p>The plots show one point per " << r.stride << " ticks (the last of each " << r.stride
+             << "); the bands mark a limit hit or a lagging actuator in any of its ticks, and the summary's figures "
+                "are from every tick.</p>\n";
+    }
     html
         << "<p>Plots: <span style=\"color:#999\">dashed grey</span> what the show (or homing, or the stop ramp) asked; "
            "<span style=\"color:#1f6fd1\">blue</span> after the safety envelope, as sent; "
@@ -378,10 +357,7 @@ std::vector<std::string> write_report(const sim_result& r, const show::show_mode
              << fmt(a.tracking_threshold) << "</td><td>" << fmt(s.flagged_s) << "</td></tr>\n";
     }
     for (const digital_trace& d : r.digitals) {
-        std::size_t mismatched = 0;
-        for (std::size_t i = 0; i < d.level.size(); ++i) {
-            mismatched += d.level[i] != d.modelled[i];
-        }
+        const auto mismatched = d.mismatched_ticks;
         html << "<tr><td>" << escape(d.name) << "</td><td>valve</td><td colspan=\"7\"></td><td>"
              << fmt(static_cast<double>(mismatched) / r.rate_hz) << "</td></tr>\n";
     }

@@ -1,6 +1,6 @@
-// What keyrig sim writes for people: trace.csv (every tick, every output), report.html (one
-// self-contained file, no scripts, no network: inline SVG plots and a summary table) and the
-// same plots as SVG files for a terminal or a pull request.
+// What keyrig sim writes for people besides trace.csv (streamed while it runs: trace_recorder.hpp):
+// report.html (one self-contained file, no scripts, no network: inline SVG plots and a summary
+// table) and the same plots as SVG files for a terminal or a pull request.
 #pragma once
 
 #include <string>
@@ -11,18 +11,16 @@
 
 namespace kr::sim {
 
-/// A span of ticks [first, last] where something was flagged.
+/// A span of points [first, last] where something was flagged.
 struct tick_span {
     std::size_t first = 0, last = 0;
 };
 
-/// Ticks where the modelled actuator was further than its threshold from the envelope's output.
+/// Points (sim_result::stride ticks each) where the modelled actuator was further than its
+/// threshold from the envelope's output in one of their ticks.
 [[nodiscard]] std::vector<tick_span> tracking_spans(const axis_trace& axis);
-/// Ticks where a limit changed the output.
+/// Points where a limit changed the output in one of their ticks.
 [[nodiscard]] std::vector<tick_span> limit_spans(const axis_trace& axis);
-
-/// Long format: tick,time_s,show_time_s,state,output,sampled,envelope,device,actuator
-void write_trace_csv(const sim_result& r, const std::string& path);
 
 /// The loudness of the show's audio over its own time: the peak |sample| (0…1) of each step.
 struct audio_envelope {

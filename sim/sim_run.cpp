@@ -168,6 +168,9 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
         } else {
             player::simulated_device sim = player::simulate_device(rig, d.name, clock);
             sim.bus->observe_writes({}, false); // nobody reads them back here: keep memory bounded
+            if (sim.lines) {
+                sim.lines->keep_frames(false);
+            }
             sinks.push_back(std::move(sim.sink));
         }
         raw.push_back(sinks.back().get());
@@ -206,7 +209,9 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
             digital_slave.push_back(out.kind == rig::output_kind::coil ? slaves[device_index(out.device)].get()
                                                                        : nullptr);
             valves.emplace_back(out.valve);
-            r.digitals.push_back({player::output_name(rig, out), {}, {}, {}});
+            digital_trace d;
+            d.name = player::output_name(rig, out);
+            r.digitals.push_back(std::move(d));
             if (resolve_actuator(out, out.target) == rig::actuator_kind::none) {
                 valves.back() = valve_model(rig::actuator_model{rig::actuator_kind::none, 0, 0, 0, 0, 0, 0});
             }
@@ -246,6 +251,13 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
         core::seconds_from_micros(show::show_end(show)) * std::max(1, options.play.loops) / options.play.speed;
     std::vector<core::limit_counters> before(r.axes.size());
     bool first_tick = true;
+    // A decimated trace.csv: about max_trace_points rows per output over the expected run.
+    const auto expected_ticks = static_cast<std::int64_t>(expected_s * r.rate_hz);
+    const std::int64_t csv_every =
+        options.max_trace_points > 0
+            ? std::max<std::int64_t>(1, expected_ticks / static_cast<std::int64_t>(options.max_trace_points))
+            : 1;
+    trace_recorder recorder(r, options.max_trace_points, options.trace_csv, options.trace, csv_every);
     player::tick_loop loop(clock, p, r.rate_hz);
     std::int64_t last_progress = -1;
     loop.set_after_tick([&](std::int64_t k, core::micros t) {
@@ -264,53 +276,50 @@ sim_result run_sim(const show::show_model& show, const rig::rig_model& rig, cons
                 (void)modbus[i]->service();
             }
         }
-        r.time.push_back(static_cast<double>(t - start) * 1e-6);
-        r.show_time.push_back(p.show_time());
-        r.state.push_back(p.state());
         for (std::size_t a = 0; a < r.axes.size(); ++a) {
             const player::axis_detail d = p.detail(a);
             const core::limit_counters c = p.axis(a).limits;
-            axis_trace& tr = r.axes[a];
-            tr.target.push_back(d.target);
-            tr.position.push_back(d.position);
+            axis_tick& v = recorder.axes()[a];
+            v.target = d.target;
+            v.position = d.position;
             // What the device holds: on a Modbus device, what its slave has received so far.
-            const double held = axis_slave[a] ? held_value(*axis_slave[a], *axis_target[a]) : d.device_value;
-            tr.device.push_back(held);
-            const bool hit = c.clamped != before[a].clamped || c.speed != before[a].speed ||
-                             c.acceleration != before[a].acceleration || c.forced_stop != before[a].forced_stop;
-            tr.limit_hit.push_back(hit ? 1 : 0);
+            v.device = axis_slave[a] ? held_value(*axis_slave[a], *axis_target[a]) : d.device_value;
+            v.limit_hit = c.clamped != before[a].clamped || c.speed != before[a].speed ||
+                          c.acceleration != before[a].acceleration || c.forced_stop != before[a].forced_stop;
             before[a] = c;
             if (servos[a]) {
                 if (first_tick && start_where_sent[a]) {
                     servos[a]->reset(d.position); // no safe pose: assume it starts where it is sent
                 }
-                tr.modelled.push_back(servos[a]->step(held, dt));
+                v.modelled = servos[a]->step(v.device, dt);
             } else {
-                tr.modelled.push_back(d.position);
+                v.modelled = d.position;
             }
         }
         for (std::size_t i = 0; i < digital_outputs.size(); ++i) {
             const player::digital_detail d = p.digital(digital_outputs[i]);
-            digital_trace& tr = r.digitals[i];
-            tr.value.push_back(d.value);
+            digital_tick& v = recorder.digitals()[i];
+            v.value = d.value;
             const rig::output_model& out = rig.outputs[digital_outputs[i]];
-            const bool level = digital_slave[i] ? digital_slave[i]->coil(static_cast<std::uint8_t>(out.target.unit),
-                                                                         static_cast<std::uint16_t>(out.coil))
-                                                : d.level;
-            tr.level.push_back(level ? 1 : 0);
-            tr.modelled.push_back(valves[i].step(level, dt) ? 1 : 0);
+            v.level = digital_slave[i] ? digital_slave[i]->coil(static_cast<std::uint8_t>(out.target.unit),
+                                                                static_cast<std::uint16_t>(out.coil))
+                                       : d.level;
+            v.modelled = valves[i].step(v.level, dt);
         }
+        const double time_s = static_cast<double>(t - start) * 1e-6;
+        recorder.record(k, time_s, p.show_time(), p.state());
         first_tick = false;
         if (options.progress && expected_s > 0) {
-            const auto tenth = static_cast<std::int64_t>(r.time.back() * 10);
+            const auto tenth = static_cast<std::int64_t>(time_s * 10);
             if (tenth != last_progress) {
                 last_progress = tenth;
-                options.progress(std::min(1.0, r.time.back() / expected_s));
+                options.progress(std::min(1.0, time_s / expected_s));
             }
         }
     });
     std::atomic<bool> never{false};
     loop.run(never, static_cast<core::micros>(options.max_seconds * 1e6), {});
+    recorder.finish();
     p.release_devices();
 
     r.loop = loop.stats();

@@ -17,6 +17,7 @@
 #include "kr/formats/rig/rig_model.hpp"
 #include "kr/formats/show/show_model.hpp"
 #include "kr/hal/sim/sim_register_bus.hpp"
+#include "kr/sim/trace_recorder.hpp"
 
 namespace kr::sim {
 
@@ -30,8 +31,14 @@ struct axis_trace {
     std::string unit;    ///< "deg" for pan/tilt, else "" (channel units)
     rig::actuator_kind actuator = rig::actuator_kind::none;
     double tracking_threshold = 0; ///< channel units
+    // One point per `sim_result::stride` ticks (trace_recorder.hpp): the values of its last tick,
     std::vector<double> target, position, device, modelled;
-    std::vector<std::uint8_t> limit_hit; ///< a limit changed the output this tick
+    std::vector<std::uint8_t> limit_hit; ///< a limit changed the output in one of its ticks
+    std::vector<double> worst_error;     ///< the largest |actuator − envelope| among its ticks
+    // and, from every tick of the run:
+    double peak_speed = 0;         ///< of the envelope's output, per second
+    double peak_error = 0;         ///< |actuator − envelope|
+    std::int64_t lagging_ticks = 0; ///< ticks the actuator was further behind than its threshold
 };
 
 /// One line or coil over the run.
@@ -39,12 +46,17 @@ struct digital_trace {
     std::string name;
     std::vector<double> value;
     std::vector<std::uint8_t> level, modelled;
+    std::vector<std::uint8_t> mismatch; ///< the valve differed from its command in one of the point's ticks
+    std::int64_t mismatched_ticks = 0;  ///< over the whole run
 };
 
 struct sim_result {
     int rate_hz = core::default_rate_hz;
-    std::vector<double> time;      ///< seconds since start, per tick
-    std::vector<double> show_time; ///< show seconds, per tick
+    std::int64_t ticks = 0;  ///< ticks run
+    double end_time = 0;     ///< seconds since start at the last tick
+    std::int64_t stride = 1; ///< ticks per kept point (1 unless the run outgrew max_trace_points)
+    std::vector<double> time;      ///< seconds since start, per point
+    std::vector<double> show_time; ///< show seconds, per point
     std::vector<player::player_state> state;
     std::vector<axis_trace> axes;
     std::vector<digital_trace> digitals;
@@ -63,7 +75,14 @@ struct sim_options {
     player::player_options play;
     int rate_hz = 0;            ///< 0: the rig's
     bool realtime = false;      ///< pace the ticks to the wall clock
-    double max_seconds = max_virtual_seconds; ///< stop (with the stop ramp) after this much time
+    /// Stop (with the stop ramp) after this much time: the longest show run and room to home
+    /// and stop around it.
+    double max_seconds = max_virtual_seconds + 3600;
+    /// The plots' points are at most twice this many, whatever the run's length (0: every tick).
+    std::size_t max_trace_points = 20'000;
+    /// trace.csv, streamed as the run goes (null: none), with every tick or only the kept points.
+    std::ostream* trace_csv = nullptr;
+    trace_detail trace = trace_detail::full;
     /// Called now and then with the fraction done (0…1), for a progress bar.
     std::function<void(double)> progress;
     /// Show time from a simulated sound card playing the show's audio (hal/sim/sim_audio_output.hpp)

@@ -30,6 +30,9 @@ public:
     /// From now on line `line` stays at `level` whatever is written.
     void stick(std::size_t line, bool level) { m_stuck.at(line) = level, m_levels.at(line) = level; }
     void reserve(std::size_t frames) { m_frames.reserve(frames); }
+    /// Whether every frame is kept (for tests that read them back; on by default). A long
+    /// simulation turns it off: the levels are all it needs, and memory stays flat.
+    void keep_frames(bool keep) { m_keep_frames = keep; }
 
     [[nodiscard]] const std::vector<recorded_frame<bool>>& frames() const noexcept { return m_frames; }
     [[nodiscard]] const std::vector<bool>& levels() const noexcept { return m_levels; }
@@ -44,7 +47,9 @@ private:
         for (std::size_t i = 0; i < levels.size(); ++i) {
             m_levels[i] = m_stuck[i] ? *m_stuck[i] : levels[i];
         }
-        m_frames.push_back({now, m_levels});
+        if (m_keep_frames) {
+            m_frames.push_back({now, m_levels});
+        }
         return status::ok;
     }
 
@@ -53,6 +58,7 @@ private:
     std::vector<std::optional<bool>> m_stuck;
     fault_script m_faults;
     std::vector<recorded_frame<bool>> m_frames;
+    bool m_keep_frames = true;
 };
 
 class sim_servo_outputs final : public servo_output_bank {

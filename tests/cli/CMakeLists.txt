@@ -13,17 +13,19 @@ if(KEYRIG_MODBUS)
                  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_modbus_e2e.py $<TARGET_FILE:keyrig>
                          ${kr_modbus_slave} ${CMAKE_CURRENT_BINARY_DIR}/e2e-${case} ${case})
         set_tests_properties(player.play_modbus_e2e.${case} PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120
-                             RUN_SERIAL TRUE)
+                             RUN_SERIAL TRUE LABELS timing)
     endforeach()
     add_test(NAME player.play_example_rig_e2e
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_example_rig_e2e.py $<TARGET_FILE:keyrig>
                      ${kr_modbus_slave} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-example)
-    set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
+    set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE
+                         LABELS timing)
     # keyrig sim's simulated slave receives, tick for tick, what pymodbus logs from keyrig play.
     add_test(NAME sim.matches_pymodbus_e2e
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_matches_modbus_e2e.py $<TARGET_FILE:keyrig>
                      ${kr_modbus_slave} ${CMAKE_CURRENT_BINARY_DIR}/e2e-sim-vs-pymodbus)
-    set_tests_properties(sim.matches_pymodbus_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE)
+    set_tests_properties(sim.matches_pymodbus_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE
+                         LABELS timing)
 endif()
 
 # keyrig play against a real kernel GPIO chip (gpio-sim under qemu; fixture in tests/hal).
@@ -33,18 +35,18 @@ if(KEYRIG_GPIOD)
                      "KR_GPIO_SIM_EXTRA=$<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples/eyes-and-valve.json ${PROJECT_SOURCE_DIR}/examples/rigs/gpio-led-valve-board.json"
                      ${PROJECT_SOURCE_DIR}/tests/hal/gpio_sim/run.sh ${CMAKE_BINARY_DIR}/gpio-sim
                      ${CMAKE_CURRENT_SOURCE_DIR}/gpio_play_check.sh)
-    set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+    set_tests_properties(player.play_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300 LABELS "timing;qemu")
 endif()
 
 # keyrig serve as deployed: mosquitto on the loopback address and its own clients.
 if(KEYRIG_MQTT)
     add_test(NAME cli.serve_mqtt
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_mqtt_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
-    set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+    set_tests_properties(cli.serve_mqtt PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE LABELS timing)
     # Two players in two network namespaces (root): synchronised starts, a follower, ptp4l.
     add_test(NAME cli.serve_sync_netns
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/serve_sync_test.sh $<TARGET_FILE:keyrig> ${PROJECT_SOURCE_DIR}/examples)
-    set_tests_properties(cli.serve_sync_netns PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+    set_tests_properties(cli.serve_sync_netns PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS timing)
 endif()
 
 # keyrig's Debian packages (scripts/package: release builds for amd64, armhf and arm64, a few

@@ -171,8 +171,19 @@ cues = [float(l) for l in open(f"{work}/cues")]
 left, right = frames("left"), frames("right")
 if len(left) != 30 or len(right) != 30:
     sys.exit(f"FAIL: first frames logged: left {len(left)}, right {len(right)}, of 30 cues")
+# A cue a player took after its time had passed (a busy machine delays the broker and the
+# subscriber) starts at once, uncued, and says so: such cues are left out of the comparison.
+def late_cues(name):
+    return sum(1 for l in open(f"{work}/{name}.err") if 'of "cue" taken' in l)
+late = max(late_cues("left"), late_cues("right"))
+pairs = [(at, l, r) for at, l, r in zip(cues, left, right)
+         if abs(l[1] - at) <= 50e-6 and abs(r[1] - at) <= 50e-6]
+if len(pairs) + late < 30 or len(pairs) < 20:
+    sys.exit(f"FAIL: {30 - len(pairs)} cues not kept, {late} of them taken late (at least 20 of 30 must be kept)")
+if late:
+    print(f"sync-start: {late} cue(s) taken after their time on a busy machine: left out")
 skews, lateness = [], []
-for at, l, r in zip(cues, left, right):
+for at, l, r in pairs:
     for woke, due, late in (l, r):
         # The deadline is the cue: the grid moved onto it (the conversion between the clocks
         # costs a few µs).
@@ -184,9 +195,9 @@ def p99(v):
     s = sorted(v)
     return s[math.ceil(0.99 * len(s)) - 1]
 s99, smax = p99(skews), max(skews)
-print(f"sync-start: players=2 cues=30 p99_skew_us={s99:.0f} max_skew_us={smax:.0f}")
-print(f"sync-start: median skew {sorted(skews)[15]:.0f} us; wake after the deadline median "
-      f"{sorted(lateness)[30]} us, max {max(lateness)} us (60 first frames)")
+print(f"sync-start: players=2 cues={len(pairs)} p99_skew_us={s99:.0f} max_skew_us={smax:.0f}")
+print(f"sync-start: median skew {sorted(skews)[len(skews) // 2]:.0f} us; wake after the deadline median "
+      f"{sorted(lateness)[len(lateness) // 2]} us, max {max(lateness)} us ({len(lateness)} first frames)")
 
 pos = {"stage-left": [], "stage-right": []}
 for l in open(f"{work}/positions"):

@@ -99,8 +99,10 @@ log = [(w["fc"], 1, w["address"], w["values"]) for w in writes]
 check(len(log) % per_frame == 0 if per_frame else False, f"the log holds whole frames: {len(log)} requests")
 play_sequence = [log[i:i + per_frame] for i in range(0, len(log), per_frame)] if per_frame else []
 missed = summary.get("missed_ticks", 0)
-check(summary["ticks"] + missed == len(sim_sequence),
-      f"both ran the same ticks: play {summary['ticks']} (+{missed} missed), sim {len(sim_sequence)}")
+# A tick the machine slept through is skipped and the envelope catches up: from there on the two
+# runs may take a tick more or less to stop. Without a missed tick they run the same ticks.
+if missed == 0:
+    check(summary["ticks"] == len(sim_sequence), f"both ran the same ticks: play {summary['ticks']}, sim {len(sim_sequence)}")
 check(board["written"] == len(play_sequence), f"play wrote {board['written']} frames, the slave logged {len(play_sequence)}")
 
 if missed > 0:

@@ -33,7 +33,7 @@ add_test(NAME hal.modbus_slave_available
          COMMAND /usr/bin/python3 -c "import pymodbus.server, pymodbus.datastore; import serial_asyncio")
 set_tests_properties(hal.modbus_slave_available PROPERTIES FIXTURES_SETUP modbus_slave)
 gtest_discover_tests(hal_modbus_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30
-                     PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120)
+                     PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 LABELS timing)
 # Modbus RTU at line rate (bench/rtu_line): keyrig play at 1 kHz through a pty relay paced at
 # 115200 baud to the pymodbus slave, 10 s each, without and with the spec's 1.75 ms frame gap.
 # They fail on properties (every reply, whole writes, no error, the pacing, the gap kept) and
@@ -43,7 +43,7 @@ if(TARGET paced_pty_relay)
         add_test(NAME bench.rtu_line.frame_gap_${gap}
                  COMMAND bash ${PROJECT_SOURCE_DIR}/bench/rtu_line/rtu_line_bench.sh 10 $<TARGET_FILE:keyrig>
                          $<TARGET_FILE:paced_pty_relay> ${gap})
-        set_tests_properties(bench.rtu_line.frame_gap_${gap} PROPERTIES ENVIRONMENT RTU_LINE_CHECK=1 LABELS bench
+        set_tests_properties(bench.rtu_line.frame_gap_${gap} PROPERTIES ENVIRONMENT RTU_LINE_CHECK=1 LABELS "bench;timing"
                              FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
     endforeach()
 endif()
@@ -66,7 +66,7 @@ target_link_libraries(audio_lock_run PRIVATE kr::player kr::hal_alsa kr::hal_pos
 kr_target_flags(audio_lock_run)
 add_test(NAME hal.alsa.audio_lock_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} lock $<TARGET_FILE:audio_lock_run> 120)
-set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
+set_tests_properties(hal.alsa.audio_lock_aloop PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 900 RUN_SERIAL TRUE)
 # SMPTE LTC chased on that card: libltc timecode (0.1 % fast, a dropout, a jump) played into
 # the loopback and chased from its capture side.
 find_package(PkgConfig REQUIRED)
@@ -76,19 +76,19 @@ target_link_libraries(ltc_chase_run PRIVATE kr::board_linux kr::hal_alsa kr::hal
 kr_target_flags(ltc_chase_run)
 add_test(NAME hal.alsa.ltc_chase_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} ltc $<TARGET_FILE:ltc_chase_run> 40)
-set_tests_properties(hal.alsa.ltc_chase_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(hal.alsa.ltc_chase_aloop PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 600 RUN_SERIAL TRUE)
 # keyrig play itself with a show's audio on that card (0.1 % fast): it plays, locks, ends.
 add_test(NAME player.play_audio_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} play $<TARGET_FILE:keyrig>
                  ${CMAKE_CURRENT_SOURCE_DIR}/aloop/jaw-to-a-tone.json ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
-set_tests_properties(player.play_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(player.play_audio_aloop PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 300 RUN_SERIAL TRUE)
 # keyrig play --clock ltc itself, chasing the timecode ltc_chase_run plays into that card: it
 # waits, locks, freewheels the dropout, relocates on the jump, and stops when the timecode does.
 add_test(NAME player.play_ltc_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} ltc-play $<TARGET_FILE:keyrig>
                  $<TARGET_FILE:ltc_chase_run> ${CMAKE_CURRENT_SOURCE_DIR}/aloop/timecode-show.json
                  ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
-set_tests_properties(player.play_ltc_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+set_tests_properties(player.play_ltc_aloop PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
 # keyrig serve's one card for successive plays, with mosquitto in the guest: two shows with
 # sound and one without, one after another; the card's capture side holds each play's own
 # tone, once, in order; the plays with sound lead the group's positions, locked to the card.
@@ -96,7 +96,7 @@ if(KEYRIG_MQTT)
 add_test(NAME cli.serve_audio_aloop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/aloop/run.sh ${KR_GPIO_SIM_DIR} serve $<TARGET_FILE:keyrig>
                  ${CMAKE_CURRENT_SOURCE_DIR}/aloop/serve-shows ${CMAKE_CURRENT_SOURCE_DIR}/aloop/sim-jaw.rig.json)
-set_tests_properties(cli.serve_audio_aloop PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+set_tests_properties(cli.serve_audio_aloop PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
 endif()
 
@@ -107,7 +107,7 @@ if(KEYRIG_MQTT AND (KEYRIG_GPIOD OR KEYRIG_AUDIO)) # the guest is gpio_sim's (it
 add_test(NAME player.play_pca9685_i2c_stub
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/i2c_stub/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:keyrig>
                  ${PROJECT_SOURCE_DIR}/examples/rigs/pca9685-head.rig.json ${CMAKE_CURRENT_SOURCE_DIR}/i2c_stub/plateaus.json)
-set_tests_properties(player.play_pca9685_i2c_stub PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
+set_tests_properties(player.play_pca9685_i2c_stub PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
 
 if(KEYRIG_GPIOD)
@@ -117,10 +117,10 @@ target_link_libraries(hal_gpiod_sim_test PRIVATE kr::hal_gpiod GTest::gtest_main
 kr_target_flags(hal_gpiod_sim_test)
 add_test(NAME hal.gpiod.kernel_gpio_sim
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpio_sim/run.sh ${KR_GPIO_SIM_DIR} $<TARGET_FILE:hal_gpiod_sim_test>)
-set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
+set_tests_properties(hal.gpiod.kernel_gpio_sim PROPERTIES LABELS "timing;qemu" FIXTURES_REQUIRED gpio_sim TIMEOUT 300)
 endif()
 
 add_executable(hal_posix_clock_test posix_clock_test.cpp)
 target_link_libraries(hal_posix_clock_test PRIVATE kr::hal_posix GTest::gtest_main)
 kr_target_flags(hal_posix_clock_test)
-gtest_discover_tests(hal_posix_clock_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(hal_posix_clock_test TEST_PREFIX "hal." DISCOVERY_TIMEOUT 30 PROPERTIES LABELS timing)

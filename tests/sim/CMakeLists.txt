@@ -17,3 +17,17 @@ add_test(NAME sim.blender_roundtrip
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/blender_roundtrip.py $<TARGET_FILE:keyrig>
                  ${CMAKE_CURRENT_BINARY_DIR}/blender-roundtrip)
 set_tests_properties(sim.blender_roundtrip PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# A day of the example show (`--loop 14400`, issue 10's soak) against an hour of it: memory that
+# does not grow with the run, no drift (sim_memory_test.py), and in a build without sanitizers
+# (whose shadow memory counts in RSS) at most 100 MB.
+if(KR_SANITIZE)
+    set(kr_soak_rss_mb 0)
+else()
+    set(kr_soak_rss_mb 100)
+endif()
+add_test(NAME sim.soak_24h_memory_stays_flat
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_memory_test.py $<TARGET_FILE:keyrig>
+                 ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
+                 ${PROJECT_SOURCE_DIR}/examples/animatronic-head.rig.json 600 14400 ${kr_soak_rss_mb})
+set_tests_properties(sim.soak_24h_memory_stays_flat PROPERTIES TIMEOUT 900)

@@ -91,13 +91,19 @@ struct run_fixture {
     show::show_model show;
     rig::rig_model rig;
     sim::sim_result result;
-    run_fixture(const char* show_text, const char* rig_text) {
+    /// Every tick kept (max_trace_points 0), unless `options` says otherwise.
+    run_fixture(const char* show_text, const char* rig_text, sim::sim_options options = every_tick()) {
         auto s = show::load_show_text(show_text, "s.json");
         auto r = rig::load_rig_text(rig_text, "r.json");
         EXPECT_TRUE(s.show && r.rig) << (r.problems.empty() ? "" : r.problems[0].to_string());
         show = *s.show;
         rig = *r.rig;
-        result = sim::run_sim(show, rig, {});
+        result = sim::run_sim(show, rig, options);
+    }
+    static sim::sim_options every_tick() {
+        sim::sim_options o;
+        o.max_trace_points = 0;
+        return o;
     }
 };
 
@@ -135,6 +141,58 @@ TEST(SimRun, ATenMinuteShowRunsInVirtualTime) {
     EXPECT_EQ(f.result.loop.late, 0u) << "virtual time is never late";
 }
 
+// A long run keeps a bounded number of points (trace_recorder.hpp) and hides no worst case: the
+// same run with every tick kept is the reference, point by point and for the whole-run figures.
+TEST(SimRun, ALongRunKeepsBoundedPointsAndEveryWorstCase) {
+    sim::sim_options every = run_fixture::every_tick();
+    every.play.loops = 9;
+    sim::sim_options bounded = every;
+    bounded.max_trace_points = 40;
+    const run_fixture full(step_show, step_rig, every), few(step_show, step_rig, bounded);
+    const sim::sim_result &f = full.result, &d = few.result;
+    ASSERT_EQ(f.stride, 1);
+    ASSERT_EQ(static_cast<std::int64_t>(f.time.size()), f.ticks);
+    EXPECT_EQ(d.ticks, f.ticks);
+    EXPECT_GT(d.stride, 1);
+    EXPECT_LE(d.time.size(), 2 * bounded.max_trace_points) << "points, whatever the length of the run";
+    ASSERT_EQ(static_cast<std::int64_t>(d.time.size()), (f.ticks + d.stride - 1) / d.stride);
+    const sim::axis_trace &fa = f.axes[0], &da = d.axes[0];
+    EXPECT_EQ(da.peak_speed, fa.peak_speed);
+    EXPECT_EQ(da.peak_error, fa.peak_error);
+    EXPECT_EQ(da.lagging_ticks, fa.lagging_ticks);
+    EXPECT_GT(fa.lagging_ticks, 0);
+    EXPECT_EQ(d.digitals[0].mismatched_ticks, f.digitals[0].mismatched_ticks);
+    EXPECT_GT(f.digitals[0].mismatched_ticks, 0);
+    for (std::size_t j = 0; j < d.time.size(); ++j) {
+        // Point j: ticks [j·stride, (j+1)·stride) — their last tick's values, their worst cases.
+        const auto first = j * static_cast<std::size_t>(d.stride);
+        const auto last = std::min(first + static_cast<std::size_t>(d.stride), f.time.size()) - 1;
+        ASSERT_EQ(d.time[j], f.time[last]) << j;
+        ASSERT_EQ(da.position[j], fa.position[last]) << j;
+        ASSERT_EQ(da.modelled[j], fa.modelled[last]) << j;
+        bool hit = false, mismatch = false;
+        double worst = 0;
+        for (std::size_t k = first; k <= last; ++k) {
+            hit = hit || fa.limit_hit[k] != 0;
+            mismatch = mismatch || f.digitals[0].level[k] != f.digitals[0].modelled[k];
+            worst = std::max(worst, std::abs(fa.modelled[k] - fa.position[k]));
+        }
+        ASSERT_EQ(da.limit_hit[j] != 0, hit) << j;
+        ASSERT_EQ(d.digitals[0].mismatch[j] != 0, mismatch) << j;
+        ASSERT_EQ(da.worst_error[j], worst) << j;
+    }
+    // Every lagging tick lies in a flagged point.
+    const auto spans = sim::tracking_spans(da);
+    std::int64_t covered = 0;
+    for (const auto& sp : spans) {
+        for (std::size_t k = sp.first * static_cast<std::size_t>(d.stride);
+             k < std::min((sp.last + 1) * static_cast<std::size_t>(d.stride), f.time.size()); ++k) {
+            covered += std::abs(fa.modelled[k] - fa.position[k]) > fa.tracking_threshold ? 1 : 0;
+        }
+    }
+    EXPECT_EQ(covered, fa.lagging_ticks);
+}
+
 // A Modbus device in keyrig sim: the real Modbus sink and worker over a simulated slave.
 const char* ramp_show = R"({"keyrig": 1, "name": "ramp", "channels": [
   {"name": "arm", "type": "scalar", "interp": "linear", "keys": [{"t": 0, "v": 0}, {"t": 2, "v": 100}]}]})";
@@ -157,6 +215,7 @@ struct bus_run {
             return;
         }
         sim::sim_options o;
+        o.max_trace_points = 0;
         o.bus_write = [&](std::size_t, std::int64_t tick, double, const hal::sim::recorded_write& w) {
             ticks.push_back(tick);
             words.push_back(w.values.at(0));
@@ -225,10 +284,13 @@ TEST(SimModbus, TimeoutsPastTheToleranceStopTheShowUnderPolicyStop) {
 }
 
 TEST(SimReport, WritesTheTraceTheReportAndThePlots) {
-    run_fixture f(step_show, step_rig);
     const std::string dir = ::testing::TempDir() + "/keyrig-sim-report";
     std::filesystem::remove_all(dir);
-    sim::write_trace_csv(f.result, dir + "-trace.csv");
+    std::ofstream trace_out(dir + "-trace.csv");
+    sim::sim_options o = run_fixture::every_tick();
+    o.trace_csv = &trace_out;
+    run_fixture f(step_show, step_rig, o);
+    trace_out.close();
     const auto files = sim::write_report(f.result, f.show, "step", dir);
     // trace.csv: a header and one row per tick and output.
     std::ifstream trace(dir + "-trace.csv");
@@ -285,6 +347,7 @@ TEST(SimFixedPoint, TheQ16PlayerSendsTheDoublePlayersWordsWithinItsRounding) {
     const auto rigged = rig::load_rig_file(std::string(KR_EXAMPLES_DIR) + "/animatronic-head.rig.json");
     ASSERT_TRUE(shown.show && rigged.rig);
     sim::sim_options o;
+    o.max_trace_points = 0;
     const sim::sim_result d = sim::run_sim(*shown.show, *rigged.rig, o);
     o.play.fixed_point = true;
     const sim::sim_result f = sim::run_sim(*shown.show, *rigged.rig, o);
@@ -481,6 +544,7 @@ TEST(SimLookahead, TheJawThatOvershotByHalfNowStopsAtTheShowsPeak) {
     ASSERT_TRUE(s.show && rg.rig);
     for (const bool fixed : {false, true}) {
         sim::sim_options o;
+        o.max_trace_points = 0;
         o.play.fixed_point = fixed;
         const sim::sim_result res = sim::run_sim(*s.show, *rg.rig, o);
         const auto& device = res.axes[0].device;

@@ -67,6 +67,33 @@ void opened_devices::release_all() noexcept {
     }
 }
 
+std::vector<std::pair<std::string, std::uint64_t>> opened_devices::detail_counts(std::size_t device) const {
+    if (device >= devices.size() || !devices[device].sink) {
+        return {};
+    }
+    if (const pca9685_sink* p = devices[device].pca9685) {
+        const hal::pca9685::counters c = p->details();
+        return {{"transfers", c.transfers},         {"setups", c.setups},
+                {"mode1_lost", c.mode1_lost},       {"errors", c.errors},
+                {"dropped_replaced", c.dropped_replaced}, {"dropped_error", c.dropped_error},
+                {"dropped_at_stop", c.dropped_at_stop}};
+    }
+    if (const modbus_sink* m = devices[device].modbus) {
+        const hal::modbus::output_counters c = m->details();
+        return {{"published", c.published},
+                {"written", c.written},
+                {"requests", c.requests},
+                {"reconnects", c.reconnects},
+                {"dropped_replaced", c.dropped_replaced},
+                {"dropped_timeout", c.dropped_timeout},
+                {"dropped_exception", c.dropped_exception},
+                {"dropped_disconnected", c.dropped_disconnected},
+                {"dropped_io_error", c.dropped_io_error},
+                {"dropped_at_stop", c.dropped_at_stop}};
+    }
+    return {};
+}
+
 std::string opened_devices::details(std::size_t device) const {
     if (device >= devices.size() || !devices[device].sink) {
         return "";
@@ -80,11 +107,13 @@ std::string opened_devices::details(std::size_t device) const {
     }
     if (const modbus_sink* m = devices[device].modbus) {
         const hal::modbus::output_counters c = m->details();
-        return "requests " + std::to_string(c.requests) + ", reconnects " + std::to_string(c.reconnects) +
-               ", dropped: replaced " + std::to_string(c.dropped_replaced) + ", timeout " +
-               std::to_string(c.dropped_timeout) + ", exception " + std::to_string(c.dropped_exception) +
-               ", disconnected " + std::to_string(c.dropped_disconnected) + ", I/O " +
-               std::to_string(c.dropped_io_error) + ", at stop " + std::to_string(c.dropped_at_stop);
+        return "published " + std::to_string(c.published) + " = written " + std::to_string(c.written) +
+               " + dropped " + std::to_string(c.dropped()) + "; requests " + std::to_string(c.requests) +
+               ", reconnects " + std::to_string(c.reconnects) + ", dropped: replaced " +
+               std::to_string(c.dropped_replaced) + ", timeout " + std::to_string(c.dropped_timeout) +
+               ", exception " + std::to_string(c.dropped_exception) + ", disconnected " +
+               std::to_string(c.dropped_disconnected) + ", I/O " + std::to_string(c.dropped_io_error) +
+               ", at stop " + std::to_string(c.dropped_at_stop);
     }
     return "";
 }

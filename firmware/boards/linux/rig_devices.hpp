@@ -37,6 +37,9 @@ struct opened_devices {
     /// A one-line description of a device's accounting for reports ("" if there is nothing more
     /// to say than the sink's counters).
     [[nodiscard]] std::string details(std::size_t device) const;
+    /// The same counters by name ("requests", "dropped_timeout", …), for --status json; empty for
+    /// devices that keep none (GPIO, sim).
+    [[nodiscard]] std::vector<std::pair<std::string, std::uint64_t>> detail_counts(std::size_t device) const;
     /// Lets go of every device (lines released, links closed).
     void release_all() noexcept;
 };

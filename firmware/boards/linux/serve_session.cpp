@@ -1,6 +1,7 @@
 #include "kr/firmware/boards/linux/serve_session.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "kr/firmware/boards/linux/look_at.hpp"
@@ -312,6 +313,11 @@ void serve_session::poll() {
         const double ahead_us = (*c.at - m_io.realtime_s()) * 1e6;
         if (ahead_us >= 0 || ahead_us < -static_cast<double>(m_options.late_start_us)) {
             cue = m_io.loop_clock_us() + static_cast<core::micros>(std::llround(ahead_us));
+        } else if (m_io.note) {
+            char line[160];
+            std::snprintf(line, sizeof line, "play of \"%s\" taken %.1f ms after its cue: it starts now, from its start",
+                          c.show.c_str(), -ahead_us / 1000);
+            m_io.note(line);
         }
     }
     player_options po;

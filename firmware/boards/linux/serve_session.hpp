@@ -91,6 +91,9 @@ struct serve_session_io {
     std::function<std::variant<std::unique_ptr<hal::audio_output>, std::string>(
         const std::string& name, const show::show_model& show, double from_s, std::uint32_t loops)>
         sound_for;
+    /// A line for the log (keyrig serve: stderr), for what is worth telling but is no error:
+    /// a cue that arrived too late to be kept. Unset: nothing is said.
+    std::function<void(const std::string& line)> note;
 };
 
 class serve_session {
