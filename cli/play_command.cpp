@@ -282,8 +282,13 @@ int play(const play_options& o) {
     struct sigaction action {};
     action.sa_handler = on_stop_signal;
     sigemptyset(&action.sa_mask);
+    // SIGINT, SIGTERM and SIGHUP (the terminal closed) all ask for the stop ramp; a second one
+    // during the ramp changes nothing — the ramp is the safe way down. A closed stdout (`--status
+    // json | head -1`) is no reason to stop: writes to it fail quietly and the show goes on.
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    sigaction(SIGHUP, &action, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
 
     player::tick_loop loop(clock, p, rate);
     const auto duration = core::micros_from_seconds(o.duration_s);

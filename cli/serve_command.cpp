@@ -333,6 +333,7 @@ int serve(serve_options o) {
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    sigaction(SIGHUP, &action, nullptr); // the terminal closed: the same safe stop
     std::signal(SIGPIPE, SIG_IGN); // a broker gone mid-write is an error code, not a signal
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
     auto positions = std::make_unique<hal::newest_frame_mailbox<player::play_position>>();

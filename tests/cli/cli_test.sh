@@ -370,6 +370,24 @@ printf '{"keyrig_rig": 1, "devices": [{"name": "left", "type": "sim"}, {"name": 
 run sim-same-channel-twice 0 "$keyrig" sim "$demo" --rig "$work/two.rig.json" --out "$work/sim-two"
 check "each output of a shared channel has its own plot" [ -s "$work/sim-two/plots/jaw_left.svg" ] && [ -s "$work/sim-two/plots/jaw_right.svg" ]
 check "and its own trace rows" grep -q ",jaw@right," "$work/sim-two/trace.csv"
+# Signals: SIGHUP is the same safe stop as SIGINT; a second signal does not skip the ramp; a
+# closed stdout does not kill the play.
+printf '{"keyrig_rig": 1, "devices": [{"name": "b", "type": "sim"}], "outputs": [{"channel": "jaw", "device": "b", "register": 1,\n "safe": 0, "max_speed": 20}]}\n' >"$work/ramp.rig.json"
+"$keyrig" play "$demo" --rig "$work/ramp.rig.json" --loop=100 >"$work/hup.out" 2>"$work/hup.err" &
+player=$!
+sleep 1.5
+kill -HUP "$player"
+sleep 0.05
+kill -INT "$player"
+wait "$player"
+rc=$?
+ok=1
+current=signal-hup
+check "SIGHUP then SIGINT: exit 0 after the stop ramp (exit $rc)" [ "$rc" -eq 0 ]
+check "the stop was the ramp, not a kill" grep -q "keyrig play: done (stop requested)" "$work/hup.err"
+run closed-stdout 0 bash -c "set -o pipefail; '$keyrig' play '$demo' --rig '$work/sim.rig.json' --status json --duration 2.5 | head -n 1"
+check "a closed stdout leaves the play to its end (exit 0, not SIGPIPE)" stdout_has '"type":"status"'
+
 # keyrig sample streams its CSV: two million rows (260 MB of text) in a few MB of memory.
 run sample-streams 0 python3 -c '
 import resource, subprocess, sys
