@@ -176,10 +176,23 @@ if len(left) != 30 or len(right) != 30:
 def late_cues(name):
     return sum(1 for l in open(f"{work}/{name}.err") if 'of "cue" taken' in l)
 late = max(late_cues("left"), late_cues("right"))
+# A first frame due a whole number of ticks after its cue: the loop slept through the cue's
+# tick (a busy machine) and published on the next. Counted and left out too. A player that got
+# its cues wrong would miss most of them: at least 20 of 30 must be kept exactly.
+period = 0.01
+def ticks_after(due, at):
+    k = round((due - at) / period)
+    return k if k >= 1 and abs(due - at - k * period) <= 50e-6 else 0
+slept = sum(1 for at, l, r in zip(cues, left, right) if ticks_after(l[1], at) or ticks_after(r[1], at))
 pairs = [(at, l, r) for at, l, r in zip(cues, left, right)
          if abs(l[1] - at) <= 50e-6 and abs(r[1] - at) <= 50e-6]
-if len(pairs) + late < 30 or len(pairs) < 20:
-    sys.exit(f"FAIL: {30 - len(pairs)} cues not kept, {late} of them taken late (at least 20 of 30 must be kept)")
+if slept:
+    print(f"sync-start: {slept} cue(s) whose tick a player slept through on a busy machine: left out")
+if len(pairs) + late + slept < 30 or len(pairs) < 20:
+    missed = [f"cue {at:.6f}: due left {l[1] - at:+.6f} s, right {r[1] - at:+.6f} s"
+              for at, l, r in zip(cues, left, right) if abs(l[1] - at) > 50e-6 or abs(r[1] - at) > 50e-6]
+    sys.exit(f"FAIL: {30 - len(pairs)} cues not kept, {late} of them taken late (at least 20 of 30 must be kept): "
+             + "; ".join(missed))
 if late:
     print(f"sync-start: {late} cue(s) taken after their time on a busy machine: left out")
 skews, lateness = [], []

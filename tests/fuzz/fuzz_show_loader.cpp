@@ -34,8 +34,8 @@ void check_problems(const std::vector<formats::diagnostic>& problems, std::strin
 }
 
 template <typename V>
-void sample_everywhere(const show::show_model& s, std::span<const core::micros> times) {
-    const show::clip_storage<V> clip = show::build_clip<V>(s);
+show::clip_storage<V> sample_everywhere(const show::show_model& s, std::span<const core::micros> times) {
+    show::clip_storage<V> clip = show::build_clip<V>(s);
     const core::clip_view<V> view = clip.view();
     std::vector<core::track_cursor> cursors(clip.tracks.size());
     std::vector<core::channel_sample<V>> values(clip.tracks.size());
@@ -58,12 +58,12 @@ void sample_everywhere(const show::show_model& s, std::span<const core::micros> 
             }
         }
     }
+    return clip;
 }
 
 /// At a scalar key's own time the channel is that key's value (docs/show-format.md), except in
 /// a bezier_n channel, whose curve passes through its end keys only.
-void keys_are_hit(const show::show_model& s) {
-    const show::clip_storage<double> clip = show::build_clip<double>(s);
+void keys_are_hit(const show::show_model& s, const show::clip_storage<double>& clip) {
     const core::clip_view<double> view = clip.view();
     std::vector<core::track_cursor> cursors(clip.tracks.size());
     std::vector<core::channel_sample<double>> values(clip.tracks.size());
@@ -100,9 +100,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
     }
     times.push_back(core::micros_from_seconds(show::max_time_seconds) + 1'000'000);
-    sample_everywhere<double>(*r.show, times);
-    sample_everywhere<float>(*r.show, times);
-    sample_everywhere<core::q16_16>(*r.show, times);
-    keys_are_hit(*r.show);
+    const auto clip = sample_everywhere<double>(*r.show, times);
+    (void)sample_everywhere<float>(*r.show, times);
+    (void)sample_everywhere<core::q16_16>(*r.show, times);
+    keys_are_hit(*r.show, clip);
     return 0;
 }
