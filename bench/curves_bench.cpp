@@ -111,9 +111,11 @@ void BM_bezier_chromium(benchmark::State& state) {
 template <typename V>
 void BM_bezier_keyrig(benchmark::State& state) {
     std::vector<bezier_segment<V>> segs;
+    std::vector<bezier_inverse_table<unit_t<V>>> tables(std::size(css_curves)); // as the loader gives them
     for (const auto& c : css_curves) {
         segs.push_back(make_bezier_segment<V>(0, V(0), micros_from_seconds(c[0]), from_double<V>(c[1]), 1000000, V(1),
                                               micros_from_seconds(c[2] - 1), from_double<V>(c[3] - 1)));
+        attach_bezier_inverse(segs.back(), tables[segs.size() - 1]);
     }
     std::vector<unit_t<V>> xs;
     for (double x : inputs())
@@ -275,9 +277,16 @@ void BM_forward_linear_plain_arrays(benchmark::State& state) {
 // key turned 10°–60° from the last about a random axis, 0.1 s apart). `fitted` counts the
 // segments with a certified fit (quat_fit.hpp); the _exact variant drops every fit, so each
 // sample goes through the SLERP pyramid as a segment without one does.
+// 100 keys of a turning head, with their fits (or without: the pyramid alone).
 template <typename U>
-std::vector<quat_key<U>> head_keys(bool keep_fits) {
+struct head_track {
     std::vector<quat_key<U>> keys;
+    std::vector<quat_fit<U>> fits; ///< the keys point here
+};
+
+template <typename U>
+void head_keys(bool keep_fits, head_track<U>& head) {
+    std::vector<quat_key<U>>& keys = head.keys;
     std::uint64_t s = 11;
     auto next = [&s] {
         s = s * 6364136223846793005ull + 1442695040888963407ull;
@@ -296,16 +305,16 @@ std::vector<quat_key<U>> head_keys(bool keep_fits) {
         key.mode = interp::catmull_rom;
         keys.push_back(key);
     }
-    prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
-    for (auto& key : keys) {
-        key.fit.valid = key.fit.valid && keep_fits;
-    }
-    return keys;
+    head.fits.resize(keep_fits ? keys.size() : 0);
+    prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()), head.fits.data(),
+                      static_cast<unsigned>(head.fits.size()));
 }
 
 template <typename U, bool Fitted>
 void quat_catmull_rom(benchmark::State& state) {
-    const std::vector<quat_key<U>> keys = head_keys<U>(Fitted);
+    head_track<U> head;
+    head_keys<U>(Fitted, head);
+    const std::vector<quat_key<U>>& keys = head.keys;
     track_cursor c;
     micros t = 0;
     for (auto _ : state) {
@@ -313,7 +322,7 @@ void quat_catmull_rom(benchmark::State& state) {
         t = t + 1000 < 9900000 ? t + 1000 : 0;
     }
     state.counters["fitted"] =
-        static_cast<double>(std::count_if(keys.begin(), keys.end() - 1, [](const auto& k) { return k.fit.valid; }));
+        static_cast<double>(std::count_if(keys.begin(), keys.end() - 1, [](const auto& k) { return k.fit != nullptr; }));
 }
 template <typename U>
 void BM_quat_catmull_rom(benchmark::State& state) {

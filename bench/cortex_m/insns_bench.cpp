@@ -104,6 +104,7 @@ struct bench_clip {
     scalar_shape<V> shapes[key_count]{};
     vec3_key<V> vec3s[key_count]{};
     quat_key<U> quats[key_count]{};
+    quat_fit<U> fits[key_count]{}; ///< the Catmull–Rom segments' (the keys point here)
     track_desc tracks[tracks_per_clip]{};
     track_cursor cursors[tracks_per_clip]{};
     channel_sample<V> out[tracks_per_clip]{};
@@ -194,10 +195,10 @@ struct bench_clip {
                                             from_double<U>(turns[i][2]), from_double<U>(turns[i][3])});
             quats[i].mode = mode;
         }
-        prepare_quat_keys(quats, key_count);
+        prepare_quat_keys(quats, key_count, fits, key_count);
         unsigned fitted = 0;
         for (unsigned i = 0; i + 1 < key_count; ++i) {
-            fitted += quats[i].fit.valid ? 1u : 0u;
+            fitted += quats[i].fit != nullptr ? 1u : 0u;
         }
         return fitted;
     }
@@ -299,7 +300,7 @@ void bench_kinds(bench_clip<V>& b) {
     b.variant("quat_catmull_rom", rotations, "uneven_intervals");
     b.report("quat_catmull_rom", rotations);
     for (auto& q : b.quats) {
-        q.fit.valid = false;
+        q.fit = nullptr;
     }
     b.variant("quat_catmull_rom", rotations, "no_fit_pyramid");
     {

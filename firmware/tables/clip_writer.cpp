@@ -1,5 +1,6 @@
 #include "kr/firmware/tables/clip_writer.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "kr/firmware/tables/cpp_text.hpp"
@@ -44,12 +45,8 @@ const char* channel_type_name(core::channel_type t) {
 std::string v16(q16_16 v) { return "V::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
-// A Catmull–Rom segment's certified fit (raw Q3.29 coefficients), or an empty one.
+// A Catmull–Rom segment's certified fit (raw Q3.29 coefficients).
 void write_quat_fit(std::ostream& o, const core::quat_fit<q3_29>& fit) {
-    if (!fit.valid) {
-        o << "{}";
-        return;
-    }
     o << "{{";
     for (const auto& piece : fit.coef) {
         o << "{";
@@ -115,12 +112,32 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     if (clip.vec3_keys.empty()) {
         o << "    {},\n";
     }
+    // The certified fits the Catmull–Rom segments point at (the clip keeps them in key order).
+    std::size_t fits = 0;
+    for (const auto& k : clip.quat_keys) {
+        if (k.fit != nullptr) {
+            fits = std::max(fits, static_cast<std::size_t>(k.fit - clip.quat_fits.data()) + 1);
+        }
+    }
+    o << "};\ninline constexpr ::kr::core::quat_fit<U> quat_fits[] = {\n";
+    for (std::size_t i = 0; i < fits; ++i) {
+        o << "    ";
+        write_quat_fit(o, clip.quat_fits[i]);
+        o << ",\n";
+    }
+    if (fits == 0) {
+        o << "    {},\n";
+    }
     o << "};\ninline constexpr ::kr::core::quat_key<U> quat_keys[] = {\n";
     for (const auto& k : clip.quat_keys) {
         o << "    {" << us(k.t) << ", {" << u29(k.q.w) << ", " << u29(k.q.x) << ", " << u29(k.q.y) << ", " << u29(k.q.z)
           << "}, " << mode(k.mode) << ", {" << u29(k.arc.omega) << ", " << u29(k.arc.sin_omega) << ", "
           << u29(k.arc.cos_omega) << ", " << (k.arc.flip ? "true" : "false") << "}, ";
-        write_quat_fit(o, k.fit);
+        if (k.fit != nullptr) {
+            o << "&quat_fits[" << (k.fit - clip.quat_fits.data()) << "]";
+        } else {
+            o << "nullptr";
+        }
         o << "},\n";
     }
     if (clip.quat_keys.empty()) {

@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace kr::formats {
 
@@ -42,6 +45,12 @@ std::optional<json> parse_json_document(std::string_view text, const std::string
         }
     }
     return std::nullopt;
+}
+
+void release_freed_memory() noexcept {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
 }
 
 std::optional<std::string> read_document_file(const std::string& path, std::size_t max_bytes, const char* what,

@@ -90,15 +90,23 @@ class json_checker {
 public:
     json_checker(std::string file, std::string_view text) : m_file(std::move(file)), m_positions(text) {}
 
-    std::vector<diagnostic> take_problems() { return std::move(m_problems); }
+    /// The problems found, each with its line:column (found now, in one walk of the text).
+    std::vector<diagnostic> take_problems() {
+        std::vector<json_positions::request> requests;
+        requests.reserve(m_unplaced.size());
+        for (const unplaced& u : m_unplaced) {
+            requests.push_back({m_problems[u.index].pointer, u.name, &m_problems[u.index].where});
+        }
+        m_positions.resolve(requests);
+        m_unplaced.clear();
+        return std::move(m_problems);
+    }
     [[nodiscard]] bool ok() const { return m_problems.empty(); }
     const json_positions& positions() const { return m_positions; }
 
-    void error(const std::string& pointer, const std::string& message) {
-        m_problems.push_back({m_file, m_positions.value(pointer), pointer, message});
-    }
+    void error(const std::string& pointer, const std::string& message) { add_problem(pointer, message, false); }
     void error_at_name(const std::string& pointer, const std::string& message) {
-        m_problems.push_back({m_file, m_positions.member_name(pointer), pointer, message});
+        add_problem(pointer, message, true);
     }
 
     void report_scanner_findings() {
@@ -177,6 +185,18 @@ protected:
     std::string m_file;
     json_positions m_positions;
     std::vector<diagnostic> m_problems;
+
+private:
+    // A problem whose position is still to be found (take_problems finds them all at once).
+    struct unplaced {
+        std::size_t index;
+        bool name;
+    };
+    void add_problem(const std::string& pointer, const std::string& message, bool at_name) {
+        m_unplaced.push_back({m_problems.size(), at_name});
+        m_problems.push_back({m_file, {}, pointer, message});
+    }
+    std::vector<unplaced> m_unplaced;
 };
 
 /// Parses `text`; on a syntax error, or a number too large for a double, adds the problem (with
@@ -190,6 +210,10 @@ protected:
 [[nodiscard]] std::optional<std::string> read_document_file(const std::string& path, std::size_t max_bytes,
                                                             const char* what, std::vector<diagnostic>& problems);
 
+/// Gives the heap's free pages back to the system (glibc keeps them otherwise): a large document's
+/// parsed tree, once freed, then no longer counts in the process's memory.
+void release_freed_memory() noexcept;
+
 /// The common path of every document loader: parse (reporting syntax errors with positions),
 /// report what only the scanner sees (duplicate names), run `Parser::parse`, and hand out the
 /// model only if there was no problem at all.
@@ -197,12 +221,17 @@ template <typename Model, typename Parser>
 void load_document(std::string_view text, const std::string& file_name, std::optional<Model>& model,
                    std::vector<diagnostic>& problems) {
     Parser parser(file_name, text);
-    const std::optional<nlohmann::json> root = parse_json_document(text, file_name, parser.positions(), problems);
+    std::optional<nlohmann::json> root = parse_json_document(text, file_name, parser.positions(), problems);
     if (!root) {
         return;
     }
     parser.report_scanner_findings();
-    Model parsed = parser.parse(*root);
+    Model parsed = parser.parse(*root); // may release parts of the tree as it goes
+    root.reset();                       // the tree (many times the text's size) before any further work
+    release_freed_memory();
+    if constexpr (requires { parser.finish(parsed); }) {
+        parser.finish(parsed);
+    }
     problems = parser.take_problems();
     if (problems.empty()) {
         model = std::move(parsed);

@@ -1,12 +1,17 @@
 // Where each value of a JSON text is (line:column), by JSON pointer, so that validation errors
 // can say "show.json:12:17: /channels/0/keys/3/t: …". nlohmann::json (3.11, as in Debian 12)
-// keeps no source positions, so this small scanner walks the text once beside it. It also
-// reports what nlohmann accepts silently: duplicate member names (nlohmann keeps the last one)
-// and numbers too large for a double.
+// keeps no source positions, so this small scanner walks the text beside it. It also reports
+// what nlohmann accepts silently: duplicate member names (nlohmann keeps the last one) and
+// numbers too large for a double.
+//
+// It keeps no index of the values (a 13 MB show has millions): only where each line starts.
+// A position is found when it is asked for, by walking the text again — once for a whole batch
+// of problems (resolve), so reporting stays linear in the file's size however many there are.
 #pragma once
 
-#include <map>
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,15 +29,26 @@ public:
     /// before they are parsed, so that no recursion can run out of stack.
     static constexpr int max_nesting = 64;
 
-    /// Indexes `text`. Stops quietly at the first syntax error (the JSON parser reports it).
+    /// Scans `text` (kept as a view: it must outlive this) for duplicate names, numbers beyond a
+    /// double and nesting past max_nesting. Stops quietly at the first syntax error (the JSON
+    /// parser reports it).
     explicit json_positions(std::string_view text);
 
-    /// Position of the value at `pointer`, or of its nearest indexed ancestor.
+    /// Position of the value at `pointer`, or of its nearest ancestor in the text.
     [[nodiscard]] text_position value(const std::string& pointer) const;
-    /// Position of the member name at `pointer` (for "unknown field"), else of the value.
+    /// Position of the member name at `pointer` (for "unknown field"), else as value().
     [[nodiscard]] text_position member_name(const std::string& pointer) const;
     /// Position of a byte offset.
     [[nodiscard]] text_position at_offset(std::size_t offset) const;
+
+    /// A position to find: the value at `pointer`, or its member name when `name` is set.
+    struct request {
+        std::string_view pointer;
+        bool name = false;
+        text_position* out = nullptr;
+    };
+    /// Fills every request's position in one walk of the text.
+    void resolve(std::span<const request> requests) const;
 
     struct finding {
         std::string pointer;
@@ -44,23 +60,11 @@ public:
     [[nodiscard]] const std::optional<finding>& too_deep() const { return m_too_deep; }
 
 private:
-    void scan_value(const std::string& pointer);
-    void scan_object(const std::string& pointer);
-    void scan_array(const std::string& pointer);
-    bool scan_string(std::string* out);
-    void scan_number(const std::string& pointer);
-    void skip_whitespace();
-
     std::string_view m_text;
-    std::size_t m_pos = 0;
-    bool m_failed = false;
     std::vector<std::size_t> m_line_starts;
-    std::map<std::string, std::size_t> m_values;
-    std::map<std::string, std::size_t> m_names;
     std::vector<finding> m_duplicates;
     std::vector<finding> m_overflows;
     std::optional<finding> m_too_deep;
-    int m_depth = 0;
 };
 
 /// RFC 6901 escaping of one reference token ("~" → "~0", "/" → "~1").

@@ -114,6 +114,10 @@ public:
         std::map<std::string, std::size_t> device_index;
         if (!root.contains("devices") || !root["devices"].is_array() || root["devices"].empty()) {
             error(root.contains("devices") ? "/devices" : "", "\"devices\" must be a non-empty array of devices");
+        } else if (root["devices"].size() > max_devices) {
+            error("/devices", "a rig has at most " + std::to_string(max_devices) + " devices, found " +
+                                  std::to_string(root["devices"].size()));
+            return rig;
         } else {
             for (std::size_t i = 0; i < root["devices"].size(); ++i) {
                 const std::string ptr = "/devices/" + std::to_string(i);
@@ -128,6 +132,11 @@ public:
         }
         if (!root.contains("outputs") || !root["outputs"].is_array()) {
             error(root.contains("outputs") ? "/outputs" : "", "\"outputs\" must be an array of outputs");
+            return rig;
+        }
+        if (root["outputs"].size() > max_outputs) {
+            error("/outputs", "a rig has at most " + std::to_string(max_outputs) + " outputs, found " +
+                                  std::to_string(root["outputs"].size()));
             return rig;
         }
         for (std::size_t i = 0; i < root["outputs"].size(); ++i) {
@@ -389,6 +398,11 @@ private:
         const json& faults = j["faults"];
         if (!faults.is_array()) {
             error(ptr + "/faults", "\"faults\" must be an array of {\"from\": s, \"to\": s, \"kind\": …}");
+            return b;
+        }
+        if (faults.size() > max_sim_faults) {
+            error(ptr + "/faults", "a device has at most " + std::to_string(max_sim_faults) + " faults, found " +
+                                       std::to_string(faults.size()));
             return b;
         }
         static const std::map<std::string_view, bus_fault::kind> kinds = {

@@ -20,6 +20,10 @@ struct rig_load_result {
 };
 
 inline constexpr std::size_t max_rig_file_bytes = 4u * 1024 * 1024;
+/// Counts a rig may hold (docs/rig-format.md, "Limits"); past them it is refused whole.
+inline constexpr std::size_t max_devices = 64;
+inline constexpr std::size_t max_outputs = 1024;
+inline constexpr std::size_t max_sim_faults = 1024; ///< a sim device's "faults"
 /// A map's two "in" ends are at least this far apart (channel units).
 inline constexpr double min_map_input_span = 1e-6;
 

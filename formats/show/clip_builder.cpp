@@ -108,6 +108,29 @@ clip_storage<V> build_clip(const show_model& show) {
     using core::from_double;
     using core::micros_from_seconds;
     clip_storage<V> clip;
+    // Every array sized once: no growth (a copy at twice the size) while a large show loads.
+    std::size_t counts[3] = {};
+    std::size_t bezier_segments = 0, catmull_rom_segments = 0;
+    for (const channel_model& ch : show.channels) {
+        counts[static_cast<std::size_t>(ch.type)] += ch.keys.size();
+        for (std::size_t i = 0; i + 1 < ch.keys.size(); ++i) {
+            const core::interp m = ch.keys[i].mode;
+            bezier_segments += ch.type == core::channel_type::scalar && m == core::interp::bezier ? 1 : 0;
+            catmull_rom_segments += ch.type == core::channel_type::quat && m == core::interp::catmull_rom ? 1 : 0;
+        }
+    }
+    clip.tracks.reserve(show.channels.size());
+    clip.scalar_keys.reserve(counts[0]);
+    clip.scalar_shapes.reserve(counts[0]);
+    clip.vec3_keys.reserve(counts[1]);
+    clip.quat_keys.reserve(counts[2]);
+    if constexpr (core::bezier_has_tables<V>) {
+        clip.bezier_tables.resize(std::min(bezier_segments, max_bezier_tables));
+    }
+    if constexpr (core::quat_fit_traits<U>::enabled) {
+        clip.quat_fits.resize(std::min(catmull_rom_segments, max_quat_fits));
+    }
+    std::size_t tables_used = 0, fits_used = 0;
     for (const channel_model& ch : show.channels) {
         core::track_desc d;
         d.type = ch.type;
@@ -130,8 +153,9 @@ clip_storage<V> build_clip(const show_model& show) {
                 clip.scalar_keys.push_back(key);
                 clip.scalar_shapes.push_back(shape);
             }
-            core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
-                                      d.key_count);
+            tables_used += core::prepare_scalar_keys(
+                clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key, d.key_count,
+                clip.bezier_tables.data() + tables_used, static_cast<unsigned>(clip.bezier_tables.size() - tables_used));
             if constexpr (core::is_fixed_v<V>) {
                 control_points_beyond_handles(ch, clip.scalar_shapes.data() + d.first_key);
             }
@@ -166,7 +190,9 @@ clip_storage<V> build_clip(const show_model& show) {
                 key.mode = k.mode;
                 clip.quat_keys.push_back(key);
             }
-            core::prepare_quat_keys(clip.quat_keys.data() + d.first_key, d.key_count);
+            fits_used += core::prepare_quat_keys(clip.quat_keys.data() + d.first_key, d.key_count,
+                                                 clip.quat_fits.data() + fits_used,
+                                                 static_cast<unsigned>(clip.quat_fits.size() - fits_used));
             break;
         }
         }

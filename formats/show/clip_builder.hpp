@@ -10,14 +10,33 @@
 
 namespace kr::show {
 
+/// The Bézier segments of a show that get an inverse table (core/curves/bezier.hpp: 2.5 KiB
+/// each in double, so 10 MiB at most); segments past it are sampled by the careful solver, to
+/// the same tolerance, a few times slower.
+inline constexpr std::size_t max_bezier_tables = 4096;
+/// The quaternion Catmull–Rom segments of a show that get a certified fit (core/curves/
+/// quat_fit.hpp: 768 bytes each in double, 6 MiB at most, and the fitting is most of a large
+/// show's load time); segments past it are sampled through the exact pyramid, slower.
+inline constexpr std::size_t max_quat_fits = 8192;
+
+/// Move-only: the Bézier segments in scalar_shapes point into bezier_tables, the quaternion keys
+/// into quat_fits.
 template <typename V>
 struct clip_storage {
+    clip_storage() = default;
+    clip_storage(clip_storage&&) noexcept = default;
+    clip_storage& operator=(clip_storage&&) noexcept = default;
+    clip_storage(const clip_storage&) = delete;
+    clip_storage& operator=(const clip_storage&) = delete;
+
     std::vector<std::string> names;
     std::vector<core::track_desc> tracks;
     std::vector<core::scalar_key<V>> scalar_keys;
     std::vector<core::scalar_shape<V>> scalar_shapes;
     std::vector<core::vec3_key<V>> vec3_keys;
     std::vector<core::quat_key<core::unit_t<V>>> quat_keys;
+    std::vector<core::bezier_inverse_table<core::unit_t<V>>> bezier_tables; ///< sized once, never grown
+    std::vector<core::quat_fit<core::unit_t<V>>> quat_fits;                 ///< sized once, never grown
 
     [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys}; }
 };

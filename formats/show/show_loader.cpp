@@ -76,7 +76,10 @@ class show_parser : public json_checker {
 public:
     using json_checker::json_checker;
 
-    show_model parse(const json& root) {
+    /// Reads the show out of `document`, releasing each channel's part of it once read (the
+    /// parsed tree and the model never both hold the whole show).
+    show_model parse(json& document) {
+        const json& root = document;
         show_model show;
         if (!root.is_object()) {
             error("", "a show must be a JSON object, found " + type_name(root));
@@ -113,6 +116,12 @@ public:
         if (channels.empty()) {
             error("/channels", "a show needs at least one channel");
         }
+        if (channels.size() > max_channels) {
+            error("/channels", "a show has at most " + std::to_string(max_channels) + " channels, found " +
+                                   std::to_string(channels.size()));
+            return show;
+        }
+        show.channels.reserve(channels.size());
         std::map<std::string, std::string> names;
         for (std::size_t c = 0; c < channels.size(); ++c) {
             const std::string ptr = "/channels/" + std::to_string(c);
@@ -127,11 +136,16 @@ public:
                 }
             }
             show.channels.push_back(std::move(ch));
+            document["channels"][c] = nullptr;
         }
+        return show;
+    }
+
+    /// What needs the whole model and none of the text's tree (load_document has freed it).
+    void finish(const show_model& show) {
         if (ok()) { // bounding the curves needs a show that is otherwise whole
             check_value_range(show);
         }
-        return show;
     }
 
 private:
@@ -391,6 +405,12 @@ private:
             error(ptr + "/keys", "a channel needs at least one key");
             return ch;
         }
+        if (keys.size() > max_keys_per_channel) {
+            error(ptr + "/keys", "a channel has at most " + std::to_string(max_keys_per_channel) + " keys, found " +
+                                     std::to_string(keys.size()));
+            return ch;
+        }
+        ch.keys.reserve(keys.size());
         if (ch.mode == core::interp::bezier_n &&
             (keys.size() < 2 || keys.size() > static_cast<std::size_t>(core::max_bezier_n))) {
             error(ptr + "/keys", "a bezier_n channel needs 2 to " + std::to_string(core::max_bezier_n) +

@@ -29,6 +29,10 @@ inline constexpr std::size_t max_show_file_bytes = 16u * 1024 * 1024;
 inline constexpr double max_abs_value = 30000.0;    ///< channel values and handle dv
 inline constexpr double max_time_seconds = 86400.0; ///< key times: 0 … 24 h
 
+/// Counts a show may hold (docs/show-format.md, "Limits"); past them it is refused whole.
+inline constexpr std::size_t max_channels = 1024;
+inline constexpr std::size_t max_keys_per_channel = 1'000'000;
+
 [[nodiscard]] show_load_result load_show_file(const std::string& path);
 [[nodiscard]] show_load_result load_show_text(std::string_view text, const std::string& file_name);
 

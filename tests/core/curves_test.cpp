@@ -49,6 +49,7 @@ template <typename V>
 struct scalar_track_data {
     std::vector<scalar_key<V>> keys;
     std::vector<scalar_shape<V>> shapes;
+    std::vector<bezier_inverse_table<unit_t<V>>> tables; ///< the Bézier segments' (they point here)
     const scalar_key<V>& operator[](std::size_t i) const { return keys[i]; }
     const scalar_key<V>& front() const { return keys.front(); }
     const scalar_key<V>& back() const { return keys.back(); }
@@ -76,7 +77,9 @@ scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
         d.keys.push_back(k);
         d.shapes.push_back(sh);
     }
-    prepare_scalar_keys(d.keys.data(), d.shapes.data(), static_cast<unsigned>(d.keys.size()));
+    const auto n = static_cast<unsigned>(d.keys.size());
+    d.tables.resize(bezier_segment_count(d.keys.data(), n));
+    prepare_scalar_keys(d.keys.data(), d.shapes.data(), n, d.tables.data(), static_cast<unsigned>(d.tables.size()));
     return d;
 }
 
@@ -145,9 +148,10 @@ TEST(Bezier, FixedMatchesReference) { bezier_matches_reference<q16_16>(); }
 // The solver on its own: u with x(u) = s, judged by x(u) in long double from the Bernstein form
 // (not the power form or the tables the solver uses). Random normalised curves — handles from
 // none to the full segment, both ends flat (x′ = 0) among them — at dense random s, so every
-// piece of the prepared inverse, certified or checked, is hit many times.
+// piece of the prepared inverse, certified or checked, is hit many times; and the same curves
+// without a table (the careful solver alone, as past the loader's table budget).
 template <typename V>
-void solver_finds_the_root() {
+void solver_finds_the_root(bool with_table) {
     using U = unit_t<V>;
     const long double tolerance = sizeof(U) == sizeof(float) ? 5e-7L : 2e-14L;
     test_rng rng(303);
@@ -160,7 +164,11 @@ void solver_finds_the_root() {
             (n % 2 ? x1 : x2) = corners[(n / 2) % 2]; // one end flat or one handle at full length
         }
         const micros span = 1000000;
-        const auto seg = make_bezier_segment<V>(0, V(0), us(x1), V(0), span, V(1), us(x2) - span, V(0));
+        auto seg = make_bezier_segment<V>(0, V(0), us(x1), V(0), span, V(1), us(x2) - span, V(0));
+        bezier_inverse_table<U> table;
+        if (with_table) {
+            attach_bezier_inverse(seg, table);
+        }
         const long double lx1 = static_cast<long double>(seg.x1), lx2 = static_cast<long double>(seg.x2);
         for (int i = 0; i < 4000; ++i) {
             const U s = static_cast<U>(rng.uniform(0, 1));
@@ -169,6 +177,14 @@ void solver_finds_the_root() {
             ASSERT_LE(std::fabs(static_cast<double>(x - static_cast<long double>(s))), static_cast<double>(tolerance))
                 << "x1 " << x1 << " x2 " << x2 << " s " << static_cast<double>(s) << " u " << static_cast<double>(u);
         }
+    }
+}
+
+template <typename V>
+void solver_finds_the_root() {
+    for (const bool with_table : {true, false}) {
+        SCOPED_TRACE(with_table ? "with an inverse table" : "without a table");
+        solver_finds_the_root<V>(with_table);
     }
 }
 
@@ -445,7 +461,10 @@ void quat_catmull_rom_matches_reference(double tolerance_rad) {
             lt.push_back(ref::real(key.t) / 1e6L);
             t += rng.uniform(0.2, 2);
         }
-        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
+        // Odd cases without fits: the pyramid alone, as past the loader's fit budget.
+        std::vector<quat_fit<U>> fits(n % 2 ? 0 : keys.size());
+        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()), fits.data(),
+                          static_cast<unsigned>(fits.size()));
         const auto n_keys = lq.size();
         for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
             for (int i = 1; i < 20; ++i) {
@@ -488,18 +507,20 @@ void fitted_quat_catmull_rom_matches_reference(double tolerance_rad) {
             lt.push_back(ref::real(key.t) / 1e6L);
             t += rng.uniform(0.3, 2);
         }
-        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()));
+        std::vector<quat_fit<U>> fits(keys.size());
+        prepare_quat_keys(keys.data(), static_cast<unsigned>(keys.size()), fits.data(),
+                          static_cast<unsigned>(fits.size()));
         const auto n_keys = lq.size();
         for (std::size_t seg = 0; seg + 1 < n_keys; ++seg) {
             ++segments;
-            fitted += keys[seg].fit.valid ? 1 : 0;
+            fitted += keys[seg].fit != nullptr ? 1 : 0;
             for (int i = 1; i < 157; ++i) { // 157: prime, so never on the certification grid
                 const micros tt = keys[seg].t + (keys[seg + 1].t - keys[seg].t) * i / 157;
                 const ref::lquat expected = reference_pyramid(lq, lt, seg, ref::real(tt) / 1e6L);
                 track_cursor cursor;
                 const quat<U> got = sample_quat_track<U>(keys, tt, cursor);
                 ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), expected)), tolerance_rad)
-                    << "case " << n << " segment " << seg << " step " << i << " fitted " << keys[seg].fit.valid;
+                    << "case " << n << " segment " << seg << " step " << i << " fitted " << (keys[seg].fit != nullptr);
                 const ref::lquat lg = to_l(got);
                 const double length =
                     std::sqrt(static_cast<double>(lg.w * lg.w + lg.x * lg.x + lg.y * lg.y + lg.z * lg.z));

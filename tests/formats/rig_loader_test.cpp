@@ -64,6 +64,27 @@ TEST(RigFiles, ExampleRigMatchesTheExampleShow) {
     EXPECT_EQ(rig.rig->rate_hz, 100);
 }
 
+TEST(RigFiles, CountsBeyondTheLimitsAreRefusedWhole) {
+    std::string devices = "[";
+    for (std::size_t d = 0; d <= kr::rig::max_devices; ++d) {
+        devices += (d ? ", " : "") + std::string(R"({"name": "d)") + std::to_string(d) + R"(", "type": "sim"})";
+    }
+    expect_rig_problem(rig_with(devices + "]", "[]"), "/devices", "at most 64 devices, found 65");
+    std::string outputs = "[";
+    for (std::size_t o = 0; o <= kr::rig::max_outputs; ++o) {
+        outputs += (o ? ", " : "") + std::string(R"({"channel": "c", "device": "pins", "line": 1})");
+    }
+    expect_rig_problem(rig_with(bus, outputs + "]"), "/outputs", "at most 1024 outputs, found 1025");
+    std::string faults = "[";
+    for (std::size_t f = 0; f <= kr::rig::max_sim_faults; ++f) {
+        faults += (f ? ", " : "") + std::string(R"({"from": 1, "to": 2, "kind": "timeout"})");
+    }
+    expect_rig_problem(rig_with(R"([{"name": "b", "type": "modbus-tcp", "host": "127.0.0.1", "sim": {"faults": )" +
+                                    faults + "]}}]",
+                                "[]"),
+                       "/devices/0/sim/faults", "at most 1024 faults, found 1025");
+}
+
 TEST(RigFiles, MapIsLinearFromChannelToDeviceUnits) {
     const kr::rig::linear_map m{0, 45, 1000, 2000};
     EXPECT_DOUBLE_EQ(m.apply(0), 1000);

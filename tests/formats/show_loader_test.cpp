@@ -201,6 +201,49 @@ TEST(ShowFiles, EveryProblemIsReportedNotJustTheFirst) {
     EXPECT_GE(r.problems.size(), 3u);
 }
 
+TEST(ShowFiles, CountsBeyondTheLimitsAreRefusedWhole) {
+    std::string channels;
+    for (std::size_t c = 0; c <= kr::show::max_channels; ++c) {
+        channels += (c ? ", " : "") + std::string(R"({"name": "c)") + std::to_string(c) +
+                    R"(", "type": "scalar", "keys": [{"t": 0, "v": 0}]})";
+    }
+    expect_problem(load(R"({"keyrig": 1, "channels": [)" + channels + "]}"), "/channels",
+                   "at most 1024 channels, found 1025");
+    std::string keys = "[";
+    for (std::size_t k = 0; k <= kr::show::max_keys_per_channel; ++k) {
+        keys += k ? ",0" : "0";
+    }
+    expect_problem(load(show_with(R"("type": "scalar")", keys + "]")), "/channels/0/keys",
+                   "at most 1000000 keys, found 1000001");
+}
+
+// Positions are found after the checks, in one walk of the text for all of them: each of many
+// problems still points at its own line and column (here one bad key per line).
+TEST(ShowFiles, ManyProblemsEachAtItsOwnPlace) {
+    std::string keys = "[";
+    const int n = 20000;
+    for (int k = 0; k < n; ++k) {
+        keys += std::string(k ? ",\n" : "\n") + "  {\"t\": " + std::to_string(k) + R"(, "v": "x"})";
+    }
+    const show_load_result r = load(show_with(R"("type": "scalar")", keys + "]"));
+    ASSERT_EQ(r.problems.size(), static_cast<std::size_t>(n));
+    for (int k = 0; k < n; k += 997) {
+        const auto& p = r.problems[static_cast<std::size_t>(k)];
+        EXPECT_EQ(p.pointer, "/channels/0/keys/" + std::to_string(k) + "/v");
+        EXPECT_EQ(p.where.line, k + 2) << p.to_string();
+        EXPECT_EQ(p.where.column, 16 + static_cast<int>(std::to_string(k).size())) << p.to_string();
+    }
+    // An unknown field points at its name.
+    const show_load_result u = load(show_with(R"("type": "scalar")", "[{\"t\": 0, \"v\": 1},\n {\"t\": 1, \"w\": 2}]"));
+    expect_problem(u, "/channels/0/keys/1/w", "unknown field");
+    for (const auto& p : u.problems) {
+        if (p.pointer == "/channels/0/keys/1/w") {
+            EXPECT_EQ(p.where.line, 2);
+            EXPECT_EQ(p.where.column, 11) << p.to_string();
+        }
+    }
+}
+
 // ---- automatic (auto-clamped) Bézier handles -----------------------------------------------
 
 kr::show::show_model load_ok(const std::string& text) {
@@ -214,6 +257,36 @@ double sample(const kr::show::show_model& show, double seconds) {
     kr::core::track_cursor c;
     return kr::core::sample_scalar_track<double>(clip.scalar_keys, clip.scalar_shapes, clip.tracks[0].channel_mode,
                                                  kr::core::micros_from_seconds(seconds), c);
+}
+
+// Past max_bezier_tables, Bézier segments have no inverse table and are solved the careful way:
+// the same values as a segment with its table, to far below what a servo can resolve.
+TEST(ShowFiles, BezierSegmentsPastTheTableBudgetSampleTheSame) {
+    std::string keys = "[";
+    const std::size_t n = kr::show::max_bezier_tables + 8;
+    for (std::size_t k = 0; k <= n; ++k) {
+        keys += std::string(k ? ", " : "") + R"({"t": )" + std::to_string(k) + R"(, "v": )" +
+                std::to_string(k % 2 ? 10 : -10) + R"(, "in": [-0.3, 2], "out": [0.6, 4]})";
+    }
+    const kr::show::show_model show = load_ok(show_with(R"("type": "scalar", "interp": "bezier")", keys + "]"));
+    const auto clip = kr::show::build_clip<double>(show);
+    ASSERT_EQ(clip.bezier_tables.size(), kr::show::max_bezier_tables);
+    EXPECT_NE(clip.scalar_shapes[0].bez.fast.inverse, nullptr);
+    EXPECT_EQ(clip.scalar_shapes[n - 1].bez.fast.inverse, nullptr);
+    // Segments k and k + 2 have the same shape: one with a table, one without (and the last one
+    // with a table against the first without, across the budget's edge).
+    for (const std::size_t k : {std::size_t{1}, kr::show::max_bezier_tables - 2, kr::show::max_bezier_tables - 1}) {
+        const std::size_t j = k < 2 ? n - 1 : k + 2;
+        ASSERT_EQ(k % 2, j % 2);
+        ASSERT_NE(clip.scalar_shapes[k].bez.fast.inverse, nullptr);
+        ASSERT_EQ(clip.scalar_shapes[j].bez.fast.inverse, nullptr);
+        for (int i = 1; i < 100; ++i) {
+            const double s = i / 100.0;
+            EXPECT_NEAR(kr::core::sample_bezier(clip.scalar_shapes[k].bez, s),
+                        kr::core::sample_bezier(clip.scalar_shapes[j].bez, s), 1e-9)
+                << "segments " << k << " and " << j << " at " << s;
+        }
+    }
 }
 
 TEST(AutoHandles, MonotoneKeysNeverOvershoot) {

@@ -21,6 +21,11 @@ struct mixed_clip {
     core::vec3_key<V> vec3s[vec3_count];
     core::quat_key<U> quats[quat_count];
     core::track_desc tracks[track_count];
+    core::bezier_inverse_table<U> bezier_tables[2]; ///< track 0's two Bézier segments
+    core::quat_fit<U> quat_fits[quat_count];        ///< the Catmull–Rom segments'
+
+    mixed_clip(const mixed_clip&) = delete; // its segments point into bezier_tables and quat_fits
+    mixed_clip& operator=(const mixed_clip&) = delete;
 
     mixed_clip() {
         using core::from_double;
@@ -67,9 +72,9 @@ struct mixed_clip {
                                                  from_double<U>(axes[i][2]), from_double<U>(axes[i][3])});
             k.mode = quat_modes[i];
         }
-        core::prepare_scalar_keys(scalars, shapes, 8);
+        core::prepare_scalar_keys(scalars, shapes, 8, bezier_tables, 2);
         core::prepare_scalar_keys(scalars + 8, shapes + 8, 6);
-        core::prepare_quat_keys(quats, quat_count);
+        core::prepare_quat_keys(quats, quat_count, quat_fits, quat_count);
         tracks[0] = {core::channel_type::scalar, interp::linear, 0, 8};
         tracks[1] = {core::channel_type::scalar, interp::bezier_n, 8, 6};
         tracks[2] = {core::channel_type::vec3, interp::linear, 0, vec3_count};

@@ -93,14 +93,14 @@ struct inverse_guess {
 };
 
 template <typename F, typename U>
-inline inverse_guess<U> evaluate_piece(const F& f, int k, U r, U s) {
-    const U* c = f.inverse[k];
+inline inverse_guess<U> evaluate_piece(const F& f, const bezier_inverse_table<U>& table, int k, U r, U s) {
+    const U* c = table.coef[k];
     const U r2 = r * r;
     const U u = (c[0] + c[1] * r) + r2 * ((c[2] + c[3] * r) + c[4] * r2);
     const U dp = (c[1] + U(2) * c[2] * r) + r2 * (U(3) * c[3] + U(4) * c[4] * r);
     const U u2 = u * u;
     const U err = (f.cx * u - s) + u2 * (f.bx + f.ax * u);
-    return {u, err, dp * static_cast<U>(F::pieces)};
+    return {u, err, dp * static_cast<U>(bezier_inverse_table<U>::pieces)};
 }
 
 template <typename F, typename U>
@@ -113,11 +113,12 @@ inline bool one_step_suffices(const F& f, const inverse_guess<U>& g, U error, U 
 // exact roots at the piece's Chebyshev nodes (which keep the largest error near the smallest a
 // polynomial of that degree can reach), fitted in double and stored in U; then each piece is
 // probed in U for certification.
-template <typename F>
-void build_inverse(F& f) {
-    using U = decltype(f.ax);
-    constexpr int n = F::pieces;
-    constexpr int m = F::inverse_degree + 1; // nodes per piece
+template <typename F, typename U>
+void build_inverse(const F& f, bezier_inverse_table<U>& table) {
+    using T = bezier_inverse_table<U>;
+    constexpr int n = T::pieces;
+    constexpr int m = T::degree + 1; // nodes per piece
+    table.checked_pieces = 0;
     if constexpr (n > 0) {
         struct {
             double ax, bx, cx;
@@ -148,7 +149,7 @@ void build_inverse(F& f) {
                 power[0] = dd[j] - power[0] * node[j];
             }
             for (int i = 0; i < m; ++i) {
-                f.inverse[k][i] = static_cast<U>(power[i]);
+                table.coef[k][i] = static_cast<U>(power[i]);
             }
             // Certified: x′ ≥ 0.05 all over the piece (x′ is a quadratic in u: its least value
             // is at an end or at its vertex) and every probe within the certified limits.
@@ -164,11 +165,11 @@ void build_inverse(F& f) {
             for (int probe = 0; probe <= 32 && certified; ++probe) {
                 const U r = static_cast<U>(probe) / U(32);
                 const U sk = (static_cast<U>(k) + r) / static_cast<U>(n);
-                certified = one_step_suffices(f, evaluate_piece(f, k, r, sk), certified_error<U>(),
+                certified = one_step_suffices(f, evaluate_piece(f, table, k, r, sk), certified_error<U>(),
                                               certified_slope_agreement<U>());
             }
             if (!certified) {
-                f.checked_pieces |= std::uint64_t{1} << k;
+                table.checked_pieces |= std::uint64_t{1} << k;
             }
             u_start = u_end;
         }
@@ -176,12 +177,16 @@ void build_inverse(F& f) {
 }
 
 // The solve for s ∈ (0, 1): the piece's guess and one Newton step — unchecked on a certified
-// piece, checked on the others — or else the careful solver. What the caller wants (u, or y at
+// piece, checked on the others — or else (and without a table) the careful solver. What the caller wants (u, or y at
 // u) comes from at_guess (given the guess, to take the step itself) or at_root (given u).
 template <typename F, typename U, typename AtGuess, typename AtRoot>
 inline auto solve_fast(const F& f, U s, AtGuess at_guess, AtRoot at_root) {
-    constexpr int n = F::pieces;
+    constexpr int n = bezier_inverse_table<U>::pieces;
     if constexpr (n > 0) {
+        if (f.inverse == nullptr) {
+            return at_root(solve_careful(f, s, s)); // x(u) ≈ u for the default one-third handles
+        }
+        const bezier_inverse_table<U>& table = *f.inverse;
         static_assert((n & (n - 1)) == 0 && n <= 64, "pieces: a power of two, one bit each in checked_pieces");
         // The rounding below needs arithmetic in the type's own precision (not x87's).
         static_assert(FLT_EVAL_METHOD == 0, "floating point must evaluate in its own precision");
@@ -197,8 +202,8 @@ inline auto solve_fast(const F& f, U s, AtGuess at_guess, AtRoot at_root) {
         __builtin_memcpy(&bits, &rounded, sizeof bits);
         const int k = static_cast<int>(bits & bits_t{n - 1});
         const U r = scaled - (rounded - magic);
-        const inverse_guess<U> g = evaluate_piece(f, k, r, s);
-        if (((f.checked_pieces >> k) & 1u) == 0 ||
+        const inverse_guess<U> g = evaluate_piece(f, table, k, r, s);
+        if (((table.checked_pieces >> k) & 1u) == 0 ||
             one_step_suffices(f, g, one_step_error<U>(), one_step_slope_agreement<U>())) {
             return at_guess(g);
         }
@@ -249,9 +254,16 @@ bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, 
         f.ay = seg.y3 - seg.y0 - f.cy - f.by;
         f.ay3 = V(3) * f.ay;
         f.by2 = V(2) * f.by;
-        build_inverse(f);
     }
     return seg;
+}
+
+template <typename V>
+void attach_bezier_inverse(bezier_segment<V>& seg, bezier_inverse_table<unit_t<V>>& table) noexcept {
+    if constexpr (bezier_has_tables<V>) {
+        build_inverse(seg.fast, table);
+        seg.fast.inverse = &table;
+    }
 }
 
 template <typename V>
@@ -343,6 +355,7 @@ V sample_bezier(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
 
 #define KR_INSTANTIATE(V)                                                                                              \
     template bezier_segment<V> make_bezier_segment(micros, V, micros, V, micros, V, micros, V) noexcept;               \
+    template void attach_bezier_inverse(bezier_segment<V>&, bezier_inverse_table<unit_t<V>>&) noexcept;                \
     template unit_t<V> solve_bezier_u(const bezier_segment<V>&, unit_t<V>) noexcept;                                   \
     template V bezier_y(const bezier_segment<V>&, unit_t<V>) noexcept;                                                 \
     template V sample_bezier(const bezier_segment<V>&, unit_t<V>) noexcept;

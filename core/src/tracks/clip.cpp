@@ -215,8 +215,8 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
     case interp::nearest: return 2 * elapsed >= span ? k1.q : k.q;
     case interp::nlerp: return nlerp(k.q, k1.q, unit_ratio<U>(elapsed, span));
     case interp::catmull_rom:
-        if (k.fit.valid) {
-            return sample_quat_fit(k.fit, elapsed, span);
+        if (k.fit != nullptr) {
+            return sample_quat_fit(*k.fit, elapsed, span);
         }
         return catmull_rom_segment<quat<U>>(
             keys, i, t, [](const quat_key<U>& key) { return key.q; },

@@ -16,37 +16,46 @@
 
 namespace kr::core {
 
-/// What floating point precomputes per segment for a fast solve: the power form, and the
-/// inverse u(s) of x(u) on 64 equal pieces of s, each as the degree-4 polynomial through the
-/// exact u at the piece's Chebyshev nodes. A sample evaluates its piece's polynomial (mostly
-/// within 1e-10 of the root) and takes one Newton step, whose slope is the polynomial's own
-/// (no division). The step is certain to finish the solve when the guess is within 1e-9 of s
-/// in x (1e-6 in float), x′ > 0.05 and the slopes agree: on a certified piece, whose probes
-/// show that with a margin, the sample goes unchecked; on the others it is checked, and a
-/// sample that fails — pieces where x′ < 0.05 (a handle with no time length makes the inverse
-/// vertical) — is solved the careful way. Fixed point carries none of this: it uses the
-/// Bernstein form, whose terms stay within Q3.29's range.
+/// What floating point precomputes per segment for a fast solve: the power form, and — when the
+/// owner of the keys gives it a table — the inverse u(s) of x(u) on 64 equal pieces of s, each as
+/// the degree-4 polynomial through the exact u at the piece's Chebyshev nodes. A sample
+/// evaluates its piece's polynomial (mostly within 1e-10 of the root) and takes one Newton step,
+/// whose slope is the polynomial's own (no division). The step is certain to finish the solve
+/// when the guess is within 1e-9 of s in x (1e-6 in float), x′ > 0.05 and the slopes agree: on
+/// a certified piece, whose probes show that with a margin, the sample goes unchecked; on the
+/// others it is checked, and a sample that fails — pieces where x′ < 0.05 (a handle with no
+/// time length makes the inverse vertical) — is solved the careful way (Newton safeguarded by
+/// bisection), as is every sample of a segment without a table. Fixed point carries none of
+/// this: it uses the Bernstein form, whose terms stay within Q3.29's range.
 ///
-/// The inverse tables cost 2.5 KiB per Bézier key in double (1.25 KiB in float). Builds for
-/// small microcontrollers define KR_CORE_COMPACT (the bare-metal CMake does) and keep only the
-/// power form: every sample then takes the bracketed solver, slower but 48 bytes.
+/// A table costs 2.5 KiB in double (1.25 KiB in float), so it lives apart from the segment, in
+/// an array the loader sizes to the Bézier segments it has (and bounds: a show of a million
+/// Bézier keys keeps tables for the first ones only). Builds for small microcontrollers define
+/// KR_CORE_COMPACT (the bare-metal CMake does) and have no tables: the segment is its power form.
 #if defined(KR_CORE_COMPACT) && KR_CORE_COMPACT
 inline constexpr int bezier_inverse_pieces = 0;
 #else
 inline constexpr int bezier_inverse_pieces = 64;
 #endif
 
+/// The inverse table of one floating-point segment (see bezier_fast_form).
+template <typename U>
+struct bezier_inverse_table {
+    static constexpr int pieces = bezier_inverse_pieces;
+    static constexpr int degree = 4;
+    /// u ≈ Σ c_i r^i, r = 64 s − k on piece k
+    U coef[pieces > 0 ? pieces : 1][degree + 1]{};
+    std::uint64_t checked_pieces = 0; ///< bit k: piece k is not certified (its samples are checked)
+};
+
 template <typename V, bool = is_fixed_v<V>>
 struct bezier_fast_form {
-    static constexpr int pieces = bezier_inverse_pieces;
-    static constexpr int inverse_degree = 4;
     unit_t<V> ax{}, bx{}, cx{}; ///< x(u) = ((ax u + bx) u + cx) u
     unit_t<V> ax3{}, bx2{};     ///< 3 ax, 2 bx: x′(u) = (ax3 u + bx2) u + cx
     V ay{}, by{}, cy{};         ///< y(u) = y0 + ((ay u + by) u + cy) u
     V ay3{}, by2{};             ///< 3 ay, 2 by: y′(u) = (ay3 u + by2) u + cy
-    /// u ≈ Σ c_i r^i, r = 64 s − k on piece k
-    unit_t<V> inverse[pieces > 0 ? pieces : 1][inverse_degree + 1]{};
-    std::uint64_t checked_pieces = 0; ///< bit k: piece k is not certified (its samples are checked)
+    /// The segment's inverse table, or none (every sample solved the careful way).
+    const bezier_inverse_table<unit_t<V>>* inverse = nullptr;
 };
 template <typename V>
 struct bezier_fast_form<V, true> {};
@@ -63,11 +72,20 @@ struct bezier_segment {
     [[no_unique_address]] bezier_fast_form<V> fast{};
 };
 
+/// Whether segments of V take an inverse table (floating point, outside compact builds).
+template <typename V>
+inline constexpr bool bezier_has_tables = !is_fixed_v<V> && bezier_inverse_pieces > 0;
+
 /// Builds the normalised segment, shortening handles that overreach (Blender's rule).
 /// Preconditions (validated by loaders): t1 > t0, out_dt ≥ 0, in_dt ≤ 0.
 template <typename V>
 [[nodiscard]] bezier_segment<V> make_bezier_segment(micros t0, V v0, micros out_dt, V out_dv, micros t1, V v1,
                                                     micros in_dt, V in_dv) noexcept;
+
+/// Fills `table` for `seg` (floating point; a no-op where bezier_has_tables is false) and points
+/// the segment at it. The table must outlive every copy of the segment.
+template <typename V>
+void attach_bezier_inverse(bezier_segment<V>& seg, bezier_inverse_table<unit_t<V>>& table) noexcept;
 
 /// u ∈ [0, 1] with x(u) = s (s clamped to [0, 1]): Newton steps safeguarded by bisection on a
 /// bracket, so flat spots (x′(u) = 0, e.g. zero-length handles) and double roots cannot

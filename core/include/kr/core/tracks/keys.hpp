@@ -97,10 +97,25 @@ struct scalar_shape {
     bezier_segment<V> bez{};
 };
 
-/// Fills each key's derived data (t_next, slope, the Bézier segment). Call once after the keys
-/// are final; sampling assumes it. `shapes` is parallel to `keys`.
+/// How many of the keys start a Bézier segment (the inverse tables prepare_scalar_keys can use).
 template <typename V>
-void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned count) noexcept {
+[[nodiscard]] constexpr unsigned bezier_segment_count(const scalar_key<V>* keys, unsigned count) noexcept {
+    unsigned n = 0;
+    for (unsigned i = 0; i + 1 < count; ++i) {
+        n += keys[i].mode == interp::bezier ? 1u : 0u;
+    }
+    return n;
+}
+
+/// Fills each key's derived data (t_next, slope, the Bézier segment). Call once after the keys
+/// are final; sampling assumes it. `shapes` is parallel to `keys`. The Bézier segments take the
+/// `table_count` inverse tables at `tables` in order, while they last (floating point; the rest
+/// solve each sample the careful way, to the same tolerance); returns how many were used. The
+/// tables must outlive the shapes.
+template <typename V>
+unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned count,
+                             bezier_inverse_table<unit_t<V>>* tables = nullptr, unsigned table_count = 0) noexcept {
+    unsigned tables_used = 0;
     if (count > 0) {
         keys[count - 1].linear_span = INT64_MAX;
         keys[count - 1].slope = V{};
@@ -133,8 +148,12 @@ void prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsigned 
             scalar_shape<V>& sh = shapes[i];
             sh.bez = make_bezier_segment(k.t, k.v, sh.out_dt, sh.out_dv, next.t, next.v, shapes[i + 1].in_dt,
                                          shapes[i + 1].in_dv);
+            if (bezier_has_tables<V> && tables_used < table_count) {
+                attach_bezier_inverse(sh.bez, tables[tables_used++]);
+            }
         }
     }
+    return tables_used;
 }
 
 /// A vec3 key (componentwise curves; no Bézier handles).
@@ -147,36 +166,55 @@ struct vec3_key {
 };
 
 /// A rotation key: unit quaternion in the unit type U. `arc` caches the slerp arc to the next
-/// key, `fit` the certified fit of a Catmull–Rom segment (quat_fit.hpp); prepare_quat_keys()
-/// fills both once after loading.
+/// key, `fit` points at the certified fit of a Catmull–Rom segment (quat_fit.hpp; none: the
+/// segment samples through the pyramid); prepare_quat_keys() fills both once after loading. A
+/// fit is 768 bytes in double, so the fits live apart, only for the segments that have one.
 template <typename U>
 struct quat_key {
     micros t = 0;
     quat<U> q{};
     interp mode = interp::slerp;
     slerp_arc<U> arc{};
-    quat_fit<U> fit{};
+    const quat_fit<U>* fit = nullptr;
 };
 
-/// Fills every key's arc (to its successor) and, for a Catmull–Rom segment, its fit — with the
-/// neighbours the sampler takes (clip.cpp: a phantom key mirrored beyond an end key). Call once
-/// after the keys are final.
+/// How many of the keys start a Catmull–Rom segment (the fits prepare_quat_keys can use).
 template <typename U>
-void prepare_quat_keys(quat_key<U>* keys, unsigned count) noexcept {
+[[nodiscard]] constexpr unsigned catmull_rom_segment_count(const quat_key<U>* keys, unsigned count) noexcept {
+    unsigned n = 0;
+    for (unsigned i = 0; i + 1 < count; ++i) {
+        n += keys[i].mode == interp::catmull_rom ? 1u : 0u;
+    }
+    return n;
+}
+
+/// Fills every key's arc (to its successor) and, for a Catmull–Rom segment, its fit — with the
+/// neighbours the sampler takes (clip.cpp: a phantom key mirrored beyond an end key) — into the
+/// `fit_count` fits at `fits`, in order, while they last; returns how many were used (a segment
+/// whose fit does not certify uses none). The fits must outlive the keys. Call once after the
+/// keys are final.
+template <typename U>
+unsigned prepare_quat_keys(quat_key<U>* keys, unsigned count, quat_fit<U>* fits = nullptr,
+                           unsigned fit_count = 0) noexcept {
+    unsigned fits_used = 0;
     for (unsigned i = 0; i + 1 < count; ++i) {
         quat_key<U>& k1 = keys[i];
         const quat_key<U>& k2 = keys[i + 1];
         k1.arc = make_slerp_arc(k1.q, k2.q);
-        k1.fit = {};
-        if (k1.mode == interp::catmull_rom) {
+        k1.fit = nullptr;
+        if (k1.mode == interp::catmull_rom && fits_used < fit_count) {
             const bool before = i > 0, after = i + 2 < count;
             const quat<U> q0 = before ? keys[i - 1].q : mirror_rotation(k1.q, k2.q);
             const micros t0 = before ? keys[i - 1].t : k1.t - (k2.t - k1.t);
             const quat<U> q3 = after ? keys[i + 2].q : mirror_rotation(k2.q, k1.q);
             const micros t3 = after ? keys[i + 2].t : k2.t + (k2.t - k1.t);
-            k1.fit = make_quat_fit(q0, k1.q, k2.q, q3, t0, k1.t, k2.t, t3);
+            fits[fits_used] = make_quat_fit(q0, k1.q, k2.q, q3, t0, k1.t, k2.t, t3);
+            if (fits[fits_used].valid) {
+                k1.fit = &fits[fits_used++];
+            }
         }
     }
+    return fits_used;
 }
 
 } // namespace kr::core
