@@ -20,6 +20,16 @@ if(KEYRIG_MODBUS)
                      ${kr_modbus_slave} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-example)
     set_tests_properties(player.play_example_rig_e2e PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 120 RUN_SERIAL TRUE
                          LABELS timing)
+    # Faults on the bus with every frame accounted (issue 10): a proxy (TCP) and a pty relay (RTU)
+    # that the test controls break the link in turns — late, garbled and exception replies, bad
+    # CRCs, silence, half-open connections, the slave killed and restarted.
+    foreach(link tcp rtu)
+        add_test(NAME player.play_modbus_faults_e2e.${link}
+                 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_modbus_faults_e2e.py $<TARGET_FILE:keyrig>
+                         ${kr_modbus_slave} ${CMAKE_CURRENT_BINARY_DIR}/e2e-faults-${link} ${link})
+        set_tests_properties(player.play_modbus_faults_e2e.${link} PROPERTIES FIXTURES_REQUIRED modbus_slave
+                             TIMEOUT 180 RUN_SERIAL TRUE LABELS timing)
+    endforeach()
     # keyrig sim's simulated slave receives, tick for tick, what pymodbus logs from keyrig play.
     add_test(NAME sim.matches_pymodbus_e2e
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_matches_modbus_e2e.py $<TARGET_FILE:keyrig>
