@@ -186,20 +186,18 @@ int run_sim_command(const sim_cli_options& o) {
     if (log_bus) {
         bus.open(bus_log, std::ios::binary | std::ios::trunc);
         bus << "tick,t_s,device,unit,function,address,values\n";
+        // Only then: a run that logs nothing makes no record of each request.
+        so.bus_write = [&](std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write& w) {
+            bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ','
+                << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
+            for (std::size_t i = 0; i < w.values.size(); ++i) {
+                bus << (i ? " " : "") << w.values[i];
+            }
+            bus << '\n';
+        };
     } else {
         std::filesystem::remove(bus_log);
     }
-    so.bus_write = [&](std::size_t device, std::int64_t tick, double t_s, const hal::sim::recorded_write& w) {
-        if (!log_bus) {
-            return;
-        }
-        bus << tick << ',' << formats::number_text(t_s) << ',' << rig->devices[device].name << ','
-            << static_cast<int>(w.unit) << ',' << (w.coils ? 15 : 16) << ',' << w.address << ',';
-        for (std::size_t i = 0; i < w.values.size(); ++i) {
-            bus << (i ? " " : "") << w.values[i];
-        }
-        bus << '\n';
-    };
     const std::string trace = o.out + "/trace.csv";
     std::ofstream trace_file;
     if (detail != sim::trace_detail::none) {

@@ -120,7 +120,7 @@ private:
             return s;
         }
         std::copy(values.begin(), values.end(), state->registers.begin() + address);
-        record({at, unit, address, false, {values.begin(), values.end()}});
+        record(at, unit, address, false, [&](std::vector<std::uint16_t>& v) { v.assign(values.begin(), values.end()); });
         return status::ok;
     }
 
@@ -131,21 +131,35 @@ private:
         if (s != status::ok) {
             return s;
         }
-        recorded_write w{at, unit, address, true, {}};
         for (std::size_t i = 0; i < values.size(); ++i) {
             state->coils[address + i] = values[i];
-            w.values.push_back(values[i] ? 1 : 0);
         }
-        record(std::move(w));
+        record(at, unit, address, true, [&](std::vector<std::uint16_t>& v) {
+            for (const bool b : values) {
+                v.push_back(b ? 1 : 0);
+            }
+        });
         return status::ok;
     }
 
-    void record(recorded_write w) {
+    // The write, for whoever wants it: built in one reused record (whose values keep their
+    // room), so a long simulation that keeps nothing allocates nothing per request.
+    template <typename Fill>
+    void record(core::micros at, std::uint8_t unit, std::uint16_t address, bool coils, Fill fill) {
+        if (!m_observer && !m_keep) {
+            return;
+        }
+        m_scratch.at = at;
+        m_scratch.unit = unit;
+        m_scratch.address = address;
+        m_scratch.coils = coils;
+        m_scratch.values.clear();
+        fill(m_scratch.values);
         if (m_observer) {
-            m_observer(w);
+            m_observer(m_scratch);
         }
         if (m_keep) {
-            m_writes.push_back(std::move(w));
+            m_writes.push_back(m_scratch);
         }
     }
 
@@ -163,6 +177,7 @@ private:
     const monotonic_clock& m_clock;
     std::map<std::uint8_t, unit_state> m_units;
     std::vector<recorded_write> m_writes;
+    recorded_write m_scratch;
     std::function<void(const recorded_write&)> m_observer;
     bool m_keep = true;
     fault_script m_link_faults;

@@ -6,6 +6,14 @@ kr_target_flags(sim_test)
 target_compile_definitions(sim_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 gtest_discover_tests(sim_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 30)
 
+# No allocation per tick in a long simulated run (every heap allocation of the program counted).
+add_executable(sim_alloc_test sim_alloc_test.cpp)
+target_link_libraries(sim_alloc_test PRIVATE kr_sim GTest::gtest_main)
+target_link_options(sim_alloc_test PRIVATE -Wl,--wrap=malloc)
+kr_target_flags(sim_alloc_test)
+target_compile_definitions(sim_alloc_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+gtest_discover_tests(sim_alloc_test TEST_PREFIX "sim." DISCOVERY_TIMEOUT 30)
+
 # The report in headless Chromium: no console messages, every plot present, a screenshot.
 add_test(NAME sim.report_in_chromium
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.py $<TARGET_FILE:keyrig>
