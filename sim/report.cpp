@@ -135,11 +135,32 @@ std::string bands(const frame& f, const std::vector<double>& time, const std::ve
                   const char* color, const char* what) {
     std::ostringstream s;
     const double half = time.size() > 1 ? (time[1] - time[0]) / 2 : 0.005;
-    for (const tick_span& sp : spans) {
-        const double a = f.px(time[sp.first] - half), b = f.px(time[sp.last] + half);
+    auto draw = [&](double a, double b, std::size_t first, std::size_t last) {
         s << "<rect class=\"" << what << "\" x=\"" << fmt(a, 6) << "\" y=\"" << f.top << "\" width=\""
           << fmt(std::max(b - a, 1.0), 6) << "\" height=\"" << f.h - f.top - f.bottom << "\" fill=\"" << color
-          << "\"><title>" << what << " " << fmt(time[sp.first]) << "–" << fmt(time[sp.last]) << " s</title></rect>\n";
+          << "\"><title>" << what << " " << fmt(time[first]) << "–" << fmt(time[last]) << " s</title></rect>\n";
+    };
+    // Bands less than a pixel apart are drawn as one, titled with the whole range: a day's run
+    // has tens of thousands of spans, which would make as many rectangles that no eye can tell
+    // apart (and a plot that grows with the run). A plot has at most one band per pixel.
+    bool open = false;
+    double run_a = 0, run_b = 0;
+    std::size_t run_first = 0, run_last = 0;
+    for (const tick_span& sp : spans) {
+        const double a = f.px(time[sp.first] - half), b = std::max(f.px(time[sp.last] + half), a + 1.0);
+        if (open && a <= run_b + 1.0) {
+            run_b = std::max(run_b, b);
+            run_last = sp.last;
+            continue;
+        }
+        if (open) {
+            draw(run_a, run_b, run_first, run_last);
+        }
+        open = true;
+        run_a = a, run_b = b, run_first = sp.first, run_last = sp.last;
+    }
+    if (open) {
+        draw(run_a, run_b, run_first, run_last);
     }
     return s.str();
 }
