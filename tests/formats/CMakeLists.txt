@@ -33,16 +33,18 @@ add_test(NAME show.monotone_matches_scipy_pchip
 set_tests_properties(show.monotone_matches_scipy_pchip PROPERTIES TIMEOUT 300)
 
 # Loading a show near the 16 MiB limit takes a small multiple of its size (issue 10): at most
-# 20 x without sanitizers, 45 x with them (ASan's shadow and redzones count in RSS).
+# 20 x without sanitizers (it is about 15 x), 40 x with them (about 30 x: ASan's shadow and
+# redzones count in RSS; its quarantine, which would hold every freed block too, is turned off).
 if(KR_SANITIZE)
-    set(kr_loader_ratio 45)
+    set(kr_loader_ratio 40)
 else()
     set(kr_loader_ratio 20)
 endif()
 add_test(NAME show.loader_memory_in_proportion
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/loader_memory_test.py $<TARGET_FILE:keyrig>
                  ${kr_loader_ratio})
-set_tests_properties(show.loader_memory_in_proportion PROPERTIES TIMEOUT 300)
+set_tests_properties(show.loader_memory_in_proportion PROPERTIES TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=quarantine_size_mb=0")
 
 # Every show the loader accepts samples in fixed point as in double (a sweep of every
 # interpolation and ease near the value bound); the others are refused at their key.
