@@ -30,6 +30,16 @@ if(KEYRIG_MODBUS)
         set_tests_properties(player.play_modbus_faults_e2e.${link} PROPERTIES FIXTURES_REQUIRED modbus_slave
                              TIMEOUT 180 RUN_SERIAL TRUE LABELS timing)
     endforeach()
+    # The real-time soak: the example rig at 1 kHz for 10 minutes, both slaves killed every 30 s.
+    # Off by default (label soak; docs/testing.md): cmake -DKR_SOAK_TESTS=ON, ctest -L soak.
+    option(KR_SOAK_TESTS "Add the 10-minute real-time soak (ctest label soak)" OFF)
+    if(KR_SOAK_TESTS)
+        add_test(NAME player.play_soak_10min
+                 COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/play_soak_e2e.py $<TARGET_FILE:keyrig>
+                         ${kr_modbus_slave} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/e2e-soak 10)
+        set_tests_properties(player.play_soak_10min PROPERTIES FIXTURES_REQUIRED modbus_slave TIMEOUT 1200
+                             RUN_SERIAL TRUE LABELS "soak;timing")
+    endif()
     # keyrig sim's simulated slave receives, tick for tick, what pymodbus logs from keyrig play.
     add_test(NAME sim.matches_pymodbus_e2e
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_matches_modbus_e2e.py $<TARGET_FILE:keyrig>

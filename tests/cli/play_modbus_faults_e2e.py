@@ -27,21 +27,16 @@ The expected values come from the show's definition, not from keyrig.
 """
 import json
 import os
-import pty
 import random
-import select
-import signal
-import socket
-import struct
 import subprocess
 import sys
-import termios
 import threading
 import time
-import tty
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import Checks, free_port, tcp_open, wait, write_case  # noqa: E402
+from fault_links import (FaultClock, SlaveProcess, listening_socket, raw_pty, rtu_relay, saboteur,  # noqa: E402
+                         tcp_proxy)
 
 keyrig, slave_script, workdir, case = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
@@ -64,176 +59,8 @@ else:
 HEALTHY_AFTER = 1.4  # each fault is followed by at least this long of a healthy link
 
 
-class Clock:
-    """The link's time: seconds since its first request."""
-    def __init__(self):
-        self.t0 = None
-
-    def now(self):
-        if self.t0 is None:
-            return -1.0
-        return time.time() - self.t0
-
-    def started(self):
-        if self.t0 is None:
-            self.t0 = time.time()
-
-    def fault(self):
-        t = self.now()
-        for a, b, kind in SCHEDULE:
-            if a <= t < b:
-                return kind
-        return None
-
-
-clock = Clock()
-injected = {}  # fault kind → how many replies it changed
-
-
-def count(kind):
-    injected[kind] = injected.get(kind, 0) + 1
-
-
-class SlaveProcess:
-    """The pymodbus slave, killed and restarted when the schedule says. `make_args` gives its
-    command line for each start: over TCP a fresh port each time (the proxy, whose address
-    keyrig knows, follows it), so that a restart never waits on the old port's closing sockets."""
-    def __init__(self, make_args):
-        self.make_args = make_args
-        self.proc = None
-
-    def start(self):
-        self.proc = subprocess.Popen(self.make_args(), stderr=subprocess.DEVNULL)
-
-    def kill(self):
-        if self.proc:
-            self.proc.kill()
-            self.proc.wait()
-            self.proc = None
-
-    def alive(self):
-        return self.proc is not None
-
-
-def recv_exact(sock, n):
-    data = b""
-    while len(data) < n:
-        chunk = sock.recv(n - len(data))
-        if not chunk:
-            return None
-        data += chunk
-    return data
-
-
-def tcp_proxy(listen, slave_at, stop):
-    """Modbus TCP from keyrig to the slave, one request and reply at a time, broken on schedule."""
-    def serve(client):
-        upstream = None
-        try:
-            if clock.fault() == "half_open":
-                count("half_open")
-                while not stop.is_set():  # accepted, then never answered nor closed
-                    time.sleep(0.1)
-                return
-            try:
-                upstream = socket.create_connection(("127.0.0.1", slave_at["port"]), timeout=2)
-            except OSError:
-                count("refused")
-                return  # the slave is down: close at once, as a host with no server would
-            while not stop.is_set():
-                header = recv_exact(client, 7)
-                if header is None:
-                    return
-                clock.started()
-                tid, _, length, unit = struct.unpack(">HHHB", header)
-                body = recv_exact(client, length - 1)
-                if body is None:
-                    return
-                fault = clock.fault()
-                if fault == "half_open":
-                    count("half_open")
-                    while not stop.is_set():
-                        time.sleep(0.1)
-                    return
-                if fault == "exception":
-                    count("exception")
-                    client.sendall(struct.pack(">HHHBBB", tid, 0, 3, unit, body[0] | 0x80, 2))
-                    continue
-                upstream.sendall(header + body)
-                reply_header = recv_exact(upstream, 7)
-                if reply_header is None:
-                    return  # the slave died: so does the connection
-                reply = reply_header + (recv_exact(upstream, struct.unpack(">H", reply_header[4:6])[0] - 1) or b"")
-                if fault == "late":
-                    count("late")
-                    time.sleep(0.5)
-                elif fault == "garbage":
-                    count("garbage")
-                    reply = bytes(random.getrandbits(8) for _ in reply)
-                client.sendall(reply)
-        except OSError:
-            pass
-        finally:
-            client.close()
-            if upstream:
-                upstream.close()
-
-    listen.settimeout(0.2)
-    while not stop.is_set():
-        try:
-            client, _ = listen.accept()
-        except socket.timeout:
-            continue
-        threading.Thread(target=serve, args=(client,), daemon=True).start()
-
-
-def crc16(data):
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b
-        for _ in range(8):
-            crc = (crc >> 1) ^ 0xA001 if crc & 1 else crc >> 1
-    return struct.pack("<H", crc)
-
-
-def rtu_relay(keyrig_master, slave_master, stop):
-    """Bytes between the two ptys; replies broken on schedule. A request is taken as what one
-    read returns (libmodbus writes a frame at once), a reply as what the slave writes at once."""
-    last_request = b""
-    while not stop.is_set():
-        ready, _, _ = select.select([keyrig_master, slave_master], [], [], 0.1)
-        if keyrig_master in ready:
-            try:
-                data = os.read(keyrig_master, 4096)
-            except OSError:
-                data = b""
-            if data:
-                clock.started()
-                last_request = data
-                if clock.fault() == "exception" and len(data) >= 2:
-                    count("exception")
-                    reply = bytes([data[0], data[1] | 0x80, 2])
-                    os.write(keyrig_master, reply + crc16(reply))
-                else:
-                    os.write(slave_master, data)
-        if slave_master in ready:
-            try:
-                reply = os.read(slave_master, 4096)
-            except OSError:
-                reply = b""
-            if not reply:
-                continue
-            fault = clock.fault()
-            if fault == "corrupt":
-                count("corrupt")
-                reply = reply[:-1] + bytes([reply[-1] ^ 0x10])
-            elif fault == "garbage":
-                count("garbage")
-                reply = bytes(random.getrandbits(8) for _ in reply)
-            elif fault == "silent":
-                count("silent")
-                continue
-            os.write(keyrig_master, reply)
+clock = FaultClock(SCHEDULE)
+injected = clock.injected  # fault kind → how many replies (or connections, or kills) it changed
 
 
 random.seed(10)
@@ -250,25 +77,17 @@ try:
             slave_at["port"] = free_port()
             return ["/usr/bin/python3", slave_script, "--tcp", str(slave_at["port"]), "--unit", "1", "--log", log_path]
         slave = SlaveProcess(tcp_slave_args)
-        listen = socket.socket()
-        listen.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        listen.bind(("127.0.0.1", proxy_port))
-        listen.listen(8)
         device.update({"type": "modbus-tcp", "host": "127.0.0.1", "port": proxy_port, "unit": 1})
-        link = threading.Thread(target=tcp_proxy, args=(listen, slave_at, stop), daemon=True)
+        link = threading.Thread(target=tcp_proxy, args=(listening_socket(proxy_port), slave_at, clock, stop),
+                                daemon=True)
         ready = lambda: tcp_open(slave_at["port"])  # noqa: E731
     else:
-        keyrig_master, keyrig_side = pty.openpty()
-        slave_master, slave_side = pty.openpty()
-        for fd in (keyrig_side, slave_side):  # raw, no echo, before either peer opens its side
-            tty.setraw(fd)
-            attrs = termios.tcgetattr(fd)
-            attrs[3] &= ~termios.ECHO
-            termios.tcsetattr(fd, termios.TCSANOW, attrs)
-        slave = SlaveProcess(lambda: ["/usr/bin/python3", slave_script, "--rtu", os.ttyname(slave_side), "--unit",
-                                      "3", "--log", log_path])
-        device.update({"type": "modbus-rtu", "port": os.ttyname(keyrig_side), "baud": 115200, "unit": 3})
-        link = threading.Thread(target=rtu_relay, args=(keyrig_master, slave_master, stop), daemon=True)
+        keyrig_master, _keyrig_side, keyrig_tty = raw_pty()
+        slave_master, _slave_side, slave_tty = raw_pty()
+        slave = SlaveProcess(lambda: ["/usr/bin/python3", slave_script, "--rtu", slave_tty, "--unit", "3",
+                                      "--log", log_path])
+        device.update({"type": "modbus-rtu", "port": keyrig_tty, "baud": 115200, "unit": 3})
+        link = threading.Thread(target=rtu_relay, args=(keyrig_master, slave_master, clock, stop), daemon=True)
         ready = lambda: (time.sleep(0.7), True)[1]  # noqa: E731  (the RTU slave has no readiness signal)
     rig = {"keyrig_rig": 1, "rate_hz": RATE, "devices": [device], "outputs": [
         {"channel": "ramp", "device": "board", "register": 10, "map": {"in": [0, 100], "out": [0, 10000]}},
@@ -277,21 +96,7 @@ try:
     slave.start()
     check(wait(ready, 10), "the pymodbus slave is up")
     link.start()
-
-    def saboteur():
-        """Kills the slave at each "killed" window's start and restarts it at its end."""
-        for a, b, kind in SCHEDULE:
-            if kind != "killed":
-                continue
-            while clock.now() < a and not stop.is_set():
-                time.sleep(0.01)
-            slave.kill()
-            count("killed")
-            while clock.now() < b and not stop.is_set():
-                time.sleep(0.01)
-            slave.start()
-    threading.Thread(target=saboteur, daemon=True).start()
-
+    threading.Thread(target=saboteur, args=(clock, [slave], stop), daemon=True).start()
     run = subprocess.run([keyrig, "play", show_path, "--rig", rig_path, "--status", "json"],
                          capture_output=True, text=True, timeout=90)
     print(run.stderr, end="")
