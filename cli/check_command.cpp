@@ -69,16 +69,20 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
                 read << in.rdbuf();
                 const std::string text = read.str(); // json_positions keeps a view of it
                 const formats::json_positions positions(text);
+                std::vector<formats::diagnostic> warnings;
                 for (const show::curve_overshoot& o : swings) {
                     formats::diagnostic d;
                     d.file = *file;
                     d.pointer = "/channels/" + std::to_string(o.channel) + "/keys/" + std::to_string(o.key);
-                    d.where = positions.value(d.pointer);
                     d.message = "warning: Catmull-Rom goes " + formats::number_text(o.beyond) +
                                 " past its keys here (" +
                                 std::to_string(static_cast<int>(100 * o.beyond / o.range + 0.5)) +
                                 " % of the channel's range): unevenly spaced keys make it swing; \"interp\": "
                                 "\"monotone\" or \"bezier\" stays within them";
+                    warnings.push_back(std::move(d));
+                }
+                formats::resolve_positions(positions, warnings); // one walk of the text for all
+                for (const formats::diagnostic& d : warnings) {
                     std::cerr << d.to_string() << "\n";
                 }
             }

@@ -24,10 +24,10 @@ std::vector<formats::diagnostic> fixed_point_diagnostics(const std::vector<playe
         formats::diagnostic d;
         d.file = rig_file;
         d.pointer = p.pointer;
-        d.where = positions.value(p.pointer);
         d.message = p.message;
         out.push_back(d);
     }
+    formats::resolve_positions(positions, out);
     return out;
 }
 

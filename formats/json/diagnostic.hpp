@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "kr/formats/json/json_positions.hpp"
 
@@ -17,5 +18,9 @@ struct diagnostic {
     /// "FILE:LINE:COL: POINTER: message" (or "FILE: message" without a position).
     [[nodiscard]] std::string to_string() const;
 };
+
+/// Fills `where` of every diagnostic from its pointer (the value's position), in one walk of
+/// the text `positions` indexes.
+void resolve_positions(const json_positions& positions, std::vector<diagnostic>& diagnostics);
 
 } // namespace kr::formats

@@ -18,6 +18,15 @@ std::string diagnostic::to_string() const {
            (pointer.empty() ? "/" : pointer) + ": " + message;
 }
 
+void resolve_positions(const json_positions& positions, std::vector<diagnostic>& diagnostics) {
+    std::vector<json_positions::request> requests;
+    requests.reserve(diagnostics.size());
+    for (diagnostic& d : diagnostics) {
+        requests.push_back({d.pointer, false, &d.where});
+    }
+    positions.resolve(requests);
+}
+
 std::optional<json> parse_json_document(std::string_view text, const std::string& file_name,
                                         const json_positions& positions, std::vector<diagnostic>& problems) {
     if (const auto& deep = positions.too_deep()) {
