@@ -126,18 +126,22 @@ private:
             skip_whitespace();
             scan_value();
             m_pointer.resize(parent_length);
-            skip_whitespace();
-            if (m_pos < m_text.size() && m_text[m_pos] == ',') {
-                ++m_pos;
-                continue;
-            }
-            if (m_pos < m_text.size() && m_text[m_pos] == '}') {
-                ++m_pos;
+            if (!next_item('}')) {
                 break;
             }
-            m_failed = true;
         }
         m_pointer.resize(parent_length);
+    }
+
+    // After a member or an element: past a comma, true (another follows); past the closing
+    // bracket, false; anything else is a syntax error (the JSON parser reports it), false.
+    bool next_item(char close) {
+        skip_whitespace();
+        if (m_pos < m_text.size() && (m_text[m_pos] == ',' || m_text[m_pos] == close)) {
+            return m_text[m_pos++] == ',';
+        }
+        m_failed = true;
+        return false;
     }
 
     void scan_array() {
@@ -154,16 +158,9 @@ private:
             m_pointer += std::to_string(index);
             scan_value();
             m_pointer.resize(parent_length);
-            skip_whitespace();
-            if (m_pos < m_text.size() && m_text[m_pos] == ',') {
-                ++m_pos;
-                continue;
-            }
-            if (m_pos < m_text.size() && m_text[m_pos] == ']') {
-                ++m_pos;
+            if (!next_item(']')) {
                 break;
             }
-            m_failed = true;
         }
         m_pointer.resize(parent_length);
     }

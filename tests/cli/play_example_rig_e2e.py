@@ -18,20 +18,16 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port, tcp_open, wait  # noqa: E402
+from checks import Checks, example_rig_on, free_port, tcp_open, wait  # noqa: E402
 
 keyrig, slave_script, examples, workdir = sys.argv[1:5]
 os.makedirs(workdir, exist_ok=True)
 check = Checks()
 
 
-rig = json.load(open(os.path.join(examples, "animatronic-head.rig.json")))
 port = free_port()
 master_tty, slave_tty = os.path.join(workdir, "tty-master"), os.path.join(workdir, "tty-slave")
-rig["devices"][0]["port"] = port
-rig["devices"][1]["port"] = master_tty
-rig["devices"][2] = {"name": "pins", "type": "sim", "on_fault": "continue"}
-del rig["inputs"]
+rig = example_rig_on(examples, port, master_tty)
 rig_path = os.path.join(workdir, "rig.json")
 json.dump(rig, open(rig_path, "w"))
 tcp_log, rtu_log = os.path.join(workdir, "tcp.log"), os.path.join(workdir, "rtu.log")

@@ -21,7 +21,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import Checks, free_port, tcp_open, wait  # noqa: E402
+from checks import Checks, example_rig_on, free_port, tcp_open, wait  # noqa: E402
 from fault_links import FaultClock, SlaveProcess, listening_socket, raw_pty, rtu_relay, saboteur, tcp_proxy  # noqa: E402
 
 keyrig, slave_script, examples, workdir, minutes = sys.argv[1:6]
@@ -36,15 +36,13 @@ plays = math.ceil(seconds / show_length)
 kills = [(t, t + 1.0, "killed") for t in range(30, int(plays * show_length) - 5, 30)]
 clock = FaultClock(kills)
 
-rig = json.load(open(os.path.join(examples, "animatronic-head.rig.json")))
 proxy_port = free_port()
 tcp_at = {"port": free_port()}
 keyrig_master, _keyrig_side, keyrig_tty = raw_pty()
 slave_master, _slave_side, slave_tty = raw_pty()
-rig["devices"][0].update({"port": proxy_port, "fault_after_ms": 5000})
-rig["devices"][1].update({"port": keyrig_tty, "fault_after_ms": 5000})
-rig["devices"][2] = {"name": "pins", "type": "sim", "on_fault": "continue"}
-del rig["inputs"]
+rig = example_rig_on(examples, proxy_port, keyrig_tty)
+for board in rig["devices"][:2]:
+    board["fault_after_ms"] = 5000  # a kill is 1 s, the reconnect up to 1 s more
 rig_path = os.path.join(workdir, "rig.json")
 json.dump(rig, open(rig_path, "w"))
 tcp_log, rtu_log = os.path.join(workdir, "tcp.log"), os.path.join(workdir, "rtu.log")

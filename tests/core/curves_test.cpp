@@ -78,7 +78,7 @@ scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
         d.shapes.push_back(sh);
     }
     const auto n = static_cast<unsigned>(d.keys.size());
-    d.tables.resize(bezier_segment_count(d.keys.data(), n));
+    d.tables.resize(segment_count(d.keys.data(), n, interp::bezier));
     prepare_scalar_keys(d.keys.data(), d.shapes.data(), n, d.tables.data(), static_cast<unsigned>(d.tables.size()));
     return d;
 }

@@ -53,3 +53,16 @@ def write_case(workdir, show, rig):
     if os.path.exists(paths[2]):
         os.remove(paths[2])
     return paths
+
+
+def example_rig_on(examples, tcp_port, rtu_port):
+    """examples/animatronic-head.rig.json with its Modbus TCP board at 127.0.0.1:tcp_port, its
+    RS-485 neck board on the serial device rtu_port, its GPIO pins simulated and its buttons
+    left out (nothing would press them)."""
+    with open(os.path.join(examples, "animatronic-head.rig.json")) as f:
+        rig = json.load(f)
+    rig["devices"][0]["port"] = tcp_port
+    rig["devices"][1]["port"] = rtu_port
+    rig["devices"][2] = {"name": "pins", "type": "sim", "on_fault": "continue"}
+    del rig["inputs"]
+    return rig

@@ -97,12 +97,13 @@ struct scalar_shape {
     bezier_segment<V> bez{};
 };
 
-/// How many of the keys start a Bézier segment (the inverse tables prepare_scalar_keys can use).
-template <typename V>
-[[nodiscard]] constexpr unsigned bezier_segment_count(const scalar_key<V>* keys, unsigned count) noexcept {
+/// How many of the keys start a segment of `mode` (the last key starts none): the Bézier inverse
+/// tables prepare_scalar_keys can use, the Catmull–Rom fits prepare_quat_keys can.
+template <typename Key>
+[[nodiscard]] constexpr unsigned segment_count(const Key* keys, unsigned count, interp mode) noexcept {
     unsigned n = 0;
     for (unsigned i = 0; i + 1 < count; ++i) {
-        n += keys[i].mode == interp::bezier ? 1u : 0u;
+        n += keys[i].mode == mode ? 1u : 0u;
     }
     return n;
 }
@@ -177,16 +178,6 @@ struct quat_key {
     slerp_arc<U> arc{};
     const quat_fit<U>* fit = nullptr;
 };
-
-/// How many of the keys start a Catmull–Rom segment (the fits prepare_quat_keys can use).
-template <typename U>
-[[nodiscard]] constexpr unsigned catmull_rom_segment_count(const quat_key<U>* keys, unsigned count) noexcept {
-    unsigned n = 0;
-    for (unsigned i = 0; i + 1 < count; ++i) {
-        n += keys[i].mode == interp::catmull_rom ? 1u : 0u;
-    }
-    return n;
-}
 
 /// Fills every key's arc (to its successor) and, for a Catmull–Rom segment, its fit — with the
 /// neighbours the sampler takes (clip.cpp: a phantom key mirrored beyond an end key) — into the
