@@ -97,7 +97,7 @@ try:
     check(wait(ready, 10), "the pymodbus slave is up")
     link.start()
     threading.Thread(target=saboteur, args=(clock, [slave], stop), daemon=True).start()
-    run = subprocess.run([keyrig, "play", show_path, "--rig", rig_path, "--status", "json"],
+    run = subprocess.run([keyrig, "play", show_path, "--rig", rig_path, "--status", "json", "--realtime"],
                          capture_output=True, text=True, timeout=90)
     print(run.stderr, end="")
 finally:

@@ -70,7 +70,7 @@ try:
     threading.Thread(target=saboteur, args=(clock, slaves, stop), daemon=True).start()
     started = time.time()
     run = subprocess.run([keyrig, "play", show_path, "--rig", rig_path, "--rate", str(RATE), "--loop=" + str(plays),
-                          "--status", "json"], capture_output=True, text=True, timeout=seconds + 300)
+                          "--status", "json", "--realtime"], capture_output=True, text=True, timeout=seconds + 300)
     print(run.stderr[-3000:], end="")
 finally:
     stop.set()
