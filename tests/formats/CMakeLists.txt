@@ -33,7 +33,7 @@ add_test(NAME show.monotone_matches_scipy_pchip
 set_tests_properties(show.monotone_matches_scipy_pchip PROPERTIES TIMEOUT 300)
 
 # Loading a show near the 16 MiB limit takes a small multiple of its size (issue 10): at most
-# 20 x without sanitizers (it is about 15 x), 40 x with them (about 30 x: ASan's shadow and
+# 20 x without sanitizers (it is about 15 x), 40 x with them (20-30 x: ASan's shadow and
 # redzones count in RSS; its quarantine, which would hold every freed block too, is turned off).
 if(KR_SANITIZE)
     set(kr_loader_ratio 40)
