@@ -9,6 +9,7 @@ add_library(kr_core STATIC
     src/curves/bezier.cpp
     src/curves/slerp.cpp
     src/curves/quat_fit.cpp
+    src/curves/scalar_fit.cpp
     src/tracks/clip.cpp
 )
 add_library(kr::core ALIAS kr_core)

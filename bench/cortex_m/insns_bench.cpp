@@ -104,7 +104,29 @@ struct bench_clip {
     scalar_shape<V> shapes[key_count]{};
     vec3_key<V> vec3s[key_count]{};
     quat_key<U> quats[key_count]{};
-    quat_fit<U> fits[key_count]{}; ///< the Catmull–Rom segments' (the keys point here)
+    scalar_fit<V> scalar_fits[key_count]{}; ///< the fitted scalar segments' (scalar_fit.hpp)
+    // The quaternion Catmull–Rom fits (the rotation keys point here) and the scalar fits'
+    // pieces share their memory: the M0's 16 KiB hold the stack the deepest path needs only so,
+    // and no variant uses both.
+    static constexpr unsigned piece_room = 88;
+    static constexpr std::size_t arena_bytes = sizeof(quat_fit<U>) * key_count > sizeof(scalar_fit_piece) * piece_room
+                                                   ? sizeof(quat_fit<U>) * key_count
+                                                   : sizeof(scalar_fit_piece) * piece_room;
+    alignas(8) unsigned char arena[arena_bytes];
+    quat_fit<U>* fits() {
+        auto* f = reinterpret_cast<quat_fit<U>*>(arena);
+        for (unsigned i = 0; i < key_count; ++i) {
+            new (f + i) quat_fit<U>{};
+        }
+        return f;
+    }
+    scalar_fit_piece* fit_pieces() {
+        auto* p = reinterpret_cast<scalar_fit_piece*>(arena);
+        for (unsigned i = 0; i < piece_room; ++i) {
+            new (p + i) scalar_fit_piece{};
+        }
+        return p;
+    }
     track_desc tracks[tracks_per_clip]{};
     track_cursor cursors[tracks_per_clip]{};
     channel_sample<V> out[tracks_per_clip]{};
@@ -150,6 +172,19 @@ struct bench_clip {
         text_line& line = new_line();
         line.put("variant ").put(kind).put(" ").put(numeric).put(" ").put(target_name).put(" ").put(name);
         line.put(" ").put(static_cast<long long>(n)).put(" stack_bytes ").put(static_cast<long long>(stack_used()));
+        if constexpr (scalar_fit_traits<V>::enabled) {
+            if (pool.fits_used > 0) {
+                unsigned exact = 0;
+                for (unsigned f = 0; f < pool.fits_used; ++f) {
+                    for (const std::uint8_t c : pool.fits[f].cell_piece) {
+                        exact += c == scalar_fit<V>::exact_cell ? 1u : 0u;
+                    }
+                }
+                line.put(" fitted_segments ").put(static_cast<long long>(pool.fits_used));
+                line.put(" pieces ").put(static_cast<long long>(pool.pieces_used));
+                line.put(" exact_cells ").put(static_cast<long long>(exact));
+            }
+        }
         write(line);
     }
 
@@ -169,8 +204,17 @@ struct bench_clip {
             scalars[i].mode = mode;
             shapes[i] = {};
         }
+        pool = {};
     }
-    void prepare_scalars() { prepare_scalar_keys(scalars, shapes, key_count); }
+    // Prepared as a loader does: then the Bézier, ease and Catmull–Rom segments fitted. Each
+    // variant prints how many pieces its fits took and how many of those are not certified
+    // (their samples take the exact path, and count in the figure).
+    scalar_fit_pool<V> pool{};
+    void prepare_scalars() {
+        prepare_scalar_keys(scalars, shapes, key_count);
+        pool = {scalar_fits, key_count, fit_pieces(), piece_room};
+        fit_scalar_keys(scalars, shapes, key_count, pool);
+    }
 
     void vec3_keys(interp mode) {
         for (unsigned i = 0; i < key_count; ++i) {
@@ -195,7 +239,7 @@ struct bench_clip {
                                             from_double<U>(turns[i][2]), from_double<U>(turns[i][3])});
             quats[i].mode = mode;
         }
-        prepare_quat_keys(quats, key_count, fits, key_count);
+        prepare_quat_keys(quats, key_count, fits(), key_count);
         unsigned fitted = 0;
         for (unsigned i = 0; i + 1 < key_count; ++i) {
             fitted += quats[i].fit != nullptr ? 1u : 0u;

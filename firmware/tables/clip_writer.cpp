@@ -89,7 +89,7 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
     for (const auto& k : clip.scalar_keys) {
         o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
-          << mode(k.mode) << ", " << static_cast<int>(k.slope_shift) << "},\n";
+          << mode(k.mode) << ", " << static_cast<int>(k.slope_shift) << ", {}},\n"; // no scalar fits (yet)
     }
     if (clip.scalar_keys.empty()) {
         o << "    {},\n";

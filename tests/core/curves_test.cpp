@@ -50,10 +50,16 @@ struct scalar_track_data {
     std::vector<scalar_key<V>> keys;
     std::vector<scalar_shape<V>> shapes;
     std::vector<bezier_inverse_table<unit_t<V>>> tables; ///< the Bézier segments' (they point here)
+    std::vector<scalar_fit<V>> fits;                     ///< fixed point's fitted segments' (likewise)
+    std::vector<scalar_fit_piece> pieces;
+    unsigned fitted = 0;
     const scalar_key<V>& operator[](std::size_t i) const { return keys[i]; }
     const scalar_key<V>& front() const { return keys.front(); }
     const scalar_key<V>& back() const { return keys.back(); }
 };
+
+bool g_fit_segments = true;
+unsigned g_fitted_segments = 0, g_candidate_segments = 0;
 
 template <typename V>
 scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
@@ -78,9 +84,42 @@ scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
         d.shapes.push_back(sh);
     }
     const auto n = static_cast<unsigned>(d.keys.size());
+    g_candidate_segments += scalar_fit_candidates(d.keys.data(), n);
     d.tables.resize(segment_count(d.keys.data(), n, interp::bezier));
     prepare_scalar_keys(d.keys.data(), d.shapes.data(), n, d.tables.data(), static_cast<unsigned>(d.tables.size()));
+    if (g_fit_segments) {
+        d.fits.resize(n);
+        d.pieces.resize(n * scalar_fit_max_pieces);
+        scalar_fit_pool<V> pool{d.fits.data(), n, d.pieces.data(), n * scalar_fit_max_pieces};
+        fit_scalar_keys(d.keys.data(), d.shapes.data(), n, pool);
+        d.fitted = pool.fits_used;
+        g_fitted_segments += pool.fits_used;
+    }
     return d;
+}
+
+// Fixed point runs every accuracy test twice: with its segments fitted (scalar_fit.hpp), as
+// the sampler on a microcontroller has them, and without (the exact path, which also samples
+// the cells a fit leaves). The fitted runs must have fitted most of their segments.
+template <typename V, typename Test>
+void with_and_without_fits(Test test, double fitted_at_least) {
+    if constexpr (scalar_fit_traits<V>::enabled) {
+        {
+            SCOPED_TRACE("fitted");
+            g_fit_segments = true;
+            g_fitted_segments = 0;
+            g_candidate_segments = 0;
+            test();
+            EXPECT_GE(static_cast<double>(g_fitted_segments), fitted_at_least * g_candidate_segments)
+                << g_fitted_segments << " of " << g_candidate_segments << " segments fitted";
+        }
+        SCOPED_TRACE("exact");
+        g_fit_segments = false;
+        test();
+        g_fit_segments = true;
+    } else {
+        test();
+    }
 }
 
 template <typename V>
@@ -143,7 +182,7 @@ void bezier_matches_reference() {
 
 TEST(Bezier, DoubleMatchesReference) { bezier_matches_reference<double>(); }
 TEST(Bezier, FloatMatchesReference) { bezier_matches_reference<float>(); }
-TEST(Bezier, FixedMatchesReference) { bezier_matches_reference<q16_16>(); }
+TEST(Bezier, FixedMatchesReference) { with_and_without_fits<q16_16>(bezier_matches_reference<q16_16>, 0.9); }
 
 // The solver on its own: u with x(u) = s, judged by x(u) in long double from the Bernstein form
 // (not the power form or the tables the solver uses). Random normalised curves — handles from
@@ -217,7 +256,7 @@ void css_cases() {
 
 TEST(Bezier, CssCasesDouble) { css_cases<double>(); }
 TEST(Bezier, CssCasesFloat) { css_cases<float>(); }
-TEST(Bezier, CssCasesFixed) { css_cases<q16_16>(); }
+TEST(Bezier, CssCasesFixed) { with_and_without_fits<q16_16>(css_cases<q16_16>, 0.6); }
 
 // ---- Catmull-Rom --------------------------------------------------------------------------
 
@@ -260,7 +299,9 @@ void catmull_rom_matches_hermite_reference() {
 
 TEST(CatmullRom, DoubleMatchesHermiteReference) { catmull_rom_matches_hermite_reference<double>(); }
 TEST(CatmullRom, FloatMatchesHermiteReference) { catmull_rom_matches_hermite_reference<float>(); }
-TEST(CatmullRom, FixedMatchesHermiteReference) { catmull_rom_matches_hermite_reference<q16_16>(); }
+TEST(CatmullRom, FixedMatchesHermiteReference) {
+    with_and_without_fits<q16_16>(catmull_rom_matches_hermite_reference<q16_16>, 0.99);
+}
 
 TEST(CatmullRom, TwoKeysGiveTheStraightLine) {
     const auto keys = make_keys<double>({{0, 1, interp::catmull_rom}, {2, 5, interp::catmull_rom}});
@@ -327,7 +368,7 @@ void easing_matches_penner() {
 
 TEST(Easing, DoubleMatchesPenner) { easing_matches_penner<double>(); }
 TEST(Easing, FloatMatchesPenner) { easing_matches_penner<float>(); }
-TEST(Easing, FixedMatchesPenner) { easing_matches_penner<q16_16>(); }
+TEST(Easing, FixedMatchesPenner) { with_and_without_fits<q16_16>(easing_matches_penner<q16_16>, 0.8); }
 
 // ---- step, nearest, linear, holds, exact keys ------------------------------------------------------
 
@@ -370,7 +411,7 @@ void exact_at_keys() {
 
 TEST(Segments, KeyValuesExactAtKeyTimesDouble) { exact_at_keys<double>(); }
 TEST(Segments, KeyValuesExactAtKeyTimesFloat) { exact_at_keys<float>(); }
-TEST(Segments, KeyValuesExactAtKeyTimesFixed) { exact_at_keys<q16_16>(); }
+TEST(Segments, KeyValuesExactAtKeyTimesFixed) { with_and_without_fits<q16_16>(exact_at_keys<q16_16>, 0.5); }
 
 // ---- rotations -----------------------------------------------------------------------------------
 

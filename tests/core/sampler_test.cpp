@@ -85,6 +85,11 @@ struct fast_path_clip {
     std::vector<scalar_shape<V>> shapes;
     std::vector<vec3_key<V>> vec3s;
     std::vector<track_desc> tracks;
+    // Fixed point fits its Bézier, ease and Catmull–Rom segments (scalar_fit.hpp); the fast path
+    // samples them too, and leaves the cells that did not certify to the general path.
+    std::vector<scalar_fit<V>> fits = std::vector<scalar_fit<V>>(64);
+    std::vector<scalar_fit_piece> pieces = std::vector<scalar_fit_piece>(64 * scalar_fit_max_pieces);
+    scalar_fit_pool<V> pool{fits.data(), 64, pieces.data(), 64 * scalar_fit_max_pieces};
 
     fast_path_clip() {
         add({0, 120, 250, 400, 610, 800}, interp::linear, {});
@@ -94,6 +99,8 @@ struct fast_path_clip {
         add({440}, interp::linear, {});
         tracks.push_back({channel_type::scalar, interp::linear, 0, 3}); // keys 0..2 of track 0
         add({50, 300, 520, 640, 880}, interp::bezier_n, {});
+        add({0, 150, 330, 480, 700, 860, 1000}, interp::linear,
+            {interp::nearest, interp::bezier, interp::ease, interp::catmull_rom, interp::ease, interp::linear});
         vec3s.push_back({0, {V(0), V(1), V(2)}, interp::linear, {}});
         vec3s.push_back({500000, {V(4), V(-1), V(2)}, interp::linear, {}});
         tracks.insert(tracks.begin() + 2, {channel_type::vec3, interp::linear, 0, 2}); // a vec3 between them
@@ -113,9 +120,13 @@ struct fast_path_clip {
             sh.in_dv = from_double<V>(3.0);
             sh.out_dt = 60000;
             sh.out_dv = from_double<V>(-5.0);
+            sh.ease.type = i % 2 == 0 ? ease_type::bounce : ease_type::elastic; // both leave cells exact
             shapes.push_back(sh);
         }
         prepare_scalar_keys(keys.data() + first, shapes.data() + first, static_cast<unsigned>(ms.size()));
+        if (channel_mode != interp::bezier_n) {
+            fit_scalar_keys(keys.data() + first, shapes.data() + first, static_cast<unsigned>(ms.size()), pool);
+        }
         tracks.push_back({channel_type::scalar, channel_mode, first, static_cast<std::uint32_t>(ms.size()), extend});
     }
 
@@ -149,6 +160,20 @@ void fast_path_agrees_with_the_general_path() {
 TEST(Sampler, FastPathAgreesWithTheGeneralPathDouble) { fast_path_agrees_with_the_general_path<double>(); }
 TEST(Sampler, FastPathAgreesWithTheGeneralPathFloat) { fast_path_agrees_with_the_general_path<float>(); }
 TEST(Sampler, FastPathAgreesWithTheGeneralPathFixed) { fast_path_agrees_with_the_general_path<q16_16>(); }
+
+// The fixed-point clip above has fits, and cells of them left to the exact path: otherwise the
+// test of the fast path says nothing of them.
+TEST(Sampler, FixedClipHasFitsWithExactCells) {
+    const fast_path_clip<q16_16> clip;
+    EXPECT_EQ(clip.pool.fits_used, 5u); // track 1's Bézier; the last track's Bézier, eases, Catmull–Rom
+    int exact = 0;
+    for (unsigned f = 0; f < clip.pool.fits_used; ++f) {
+        for (const std::uint8_t c : clip.fits[f].cell_piece) {
+            exact += c == scalar_fit<q16_16>::exact_cell ? 1 : 0;
+        }
+    }
+    EXPECT_GT(exact, 0);
+}
 
 // Which tracks the fast path takes: the licence a cursor holds after a sample.
 TEST(Sampler, FastPathOnlyForTracksThatCanTakeIt) {

@@ -1,6 +1,8 @@
 #include "kr/core/curves/quat_fit.hpp"
 
 #include "kr/core/curves/slerp.hpp"
+#include "kr/core/number/q29_multiply.hpp"
+#include "chebyshev.hpp"
 
 namespace kr::core {
 namespace {
@@ -34,29 +36,12 @@ double rotation_angle(dquat a, dquat b) {
     return 2 * atan2(hypot(d.x, d.y, d.z), w);
 }
 
-constexpr double pi = 3.14159265358979323846;
 
 } // namespace
 
-// a·b / 2^29 for raw Q3.29 values: four 16-bit partial products in 32-bit arithmetic (one
-// instruction each on a Cortex-M0, which has no 32 × 32 → 64 multiply), the low × low one
-// only for its top three bits. Within 3 LSB (2^−29 each) below the exact product, and the
-// same on every target: the fit is certified with this very arithmetic. Valid while the
-// product is inside ±4, which the fit's coefficients guarantee (make_quat_fit).
-struct q29_halves {
-    std::int32_t hi; ///< a >> 16 (arithmetic)
-    std::int32_t lo; ///< a & 0xFFFF
-};
-[[gnu::always_inline]] inline q29_halves halves(std::int32_t a) { return {a >> 16, a & 0xFFFF}; }
-[[gnu::always_inline]] inline std::int32_t mul_q29(q29_halves a, q29_halves b) {
-    const auto hh = static_cast<std::uint32_t>(a.hi * b.hi) << 3; // · 2^32 / 2^29
-    const std::int32_t mid = ((a.hi * b.lo) >> 13) + ((a.lo * b.hi) >> 13);
-    const auto ll = (static_cast<std::uint32_t>(a.lo) * static_cast<std::uint32_t>(b.lo)) >> 29;
-    return static_cast<std::int32_t>(hh + static_cast<std::uint32_t>(mid) + ll);
-}
-[[gnu::always_inline]] inline std::int32_t mul_q29(std::int32_t a, std::int32_t b) {
-    return mul_q29(halves(a), halves(b));
-}
+using detail::halves;
+using detail::mul_q29;
+using detail::q29_halves;
 
 template <typename U>
 quat<U> evaluate_quat_fit(const quat_fit<U>& fit, int piece, U u) noexcept {
@@ -146,47 +131,20 @@ quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros
             return dot(start, previous) < 0 ? -start : start;
         }();
         for (int k = 0; k < nodes; ++k) {
-            node[k] = -cos(pi * (k + 0.5) / nodes);
+            node[k] = detail::chebyshev_node(k, nodes);
             dquat v = curve.at(time_of(p, node[k]));
             if (dot(v, previous) < 0) {
                 v = -v;
             }
             value[k] = previous = v;
         }
-        // Chebyshev coefficients of the interpolant, then its monomial coefficients in u
-        // (T_{j+1} = 2u·T_j − T_{j−1}, as coefficient arrays).
         for (int comp = 0; comp < 4; ++comp) {
             auto component = [&](const dquat& q) { return comp == 0 ? q.w : comp == 1 ? q.x : comp == 2 ? q.y : q.z; };
-            double mono[nodes] = {};
-            double t_prev[nodes] = {}, t_cur[nodes] = {};
-            t_cur[0] = 1; // T_0
-            for (int j = 0; j < nodes; ++j) {
-                double cj = 0;
-                for (int k = 0; k < nodes; ++k) {
-                    cj += component(value[k]) * cos(j * pi * (k + 0.5) / nodes);
-                }
-                // cos(j·acos(node)) with node = −cos(π(k + ½)/n): T_j(−x) = (−1)^j T_j(x).
-                cj *= (j % 2 == 0 ? 1.0 : -1.0) * 2.0 / nodes;
-                if (j == 0) {
-                    cj /= 2;
-                }
-                for (int i = 0; i < nodes; ++i) {
-                    mono[i] += cj * t_cur[i];
-                }
-                // Next Chebyshev polynomial.
-                double t_next[nodes] = {};
-                for (int i = 0; i < nodes; ++i) {
-                    if (j == 0) {
-                        t_next[i] = i > 0 ? t_cur[i - 1] : 0; // T_1 = u
-                    } else {
-                        t_next[i] = 2 * (i > 0 ? t_cur[i - 1] : 0) - t_prev[i];
-                    }
-                }
-                for (int i = 0; i < nodes; ++i) {
-                    t_prev[i] = t_cur[i];
-                    t_cur[i] = t_next[i];
-                }
+            double at_nodes[nodes], mono[nodes];
+            for (int k = 0; k < nodes; ++k) {
+                at_nodes[k] = component(value[k]);
             }
+            detail::chebyshev_interpolant(at_nodes, nodes, mono);
             double reach = 0; // Σ|c_i| bounds every Horner partial sum for |u| ≤ 1
             for (int i = 0; i < nodes; ++i) {
                 reach += mono[i] < 0 ? -mono[i] : mono[i];

@@ -157,6 +157,15 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
             }
         }
     }
+    if constexpr (is_scalar && scalar_fit_traits<V>::enabled) {
+        // A fitted segment (Bézier, ease, Catmull–Rom), where its piece is certified: what the
+        // fast path computes, bit for bit.
+        std::int32_t fitted = 0;
+        if (k.slope_shift == fixed_fitted &&
+            sample_scalar_fit(*k.fit.fit, k.v.raw(), static_cast<std::uint32_t>(elapsed), fitted)) {
+            return V::from_raw(fitted);
+        }
+    }
     const micros span = k1.t - k.t;
     switch (k.mode) {
     case interp::step: return k.v;
@@ -286,19 +295,44 @@ template <typename V>
     sample_channel(*g.clip, static_cast<std::size_t>(cursor - g.cursors), g.t, *cursor, g.samples);
 }
 
-// The value elapsed µs into the linear span of key k (t ≥ k.t, elapsed < k.linear_span) — what
-// the general path computes there, bit for bit: v + elapsed·slope (a step's slope is 0) in
-// floating point; the prepared line in fixed point (the exact interpolation toward the next key
-// for a span too long to prepare), and the key's own value in its hold.
+// A fixed-point key's fast path with a marker (keys.hpp): a nearest segment, a fitted one, or
+// a line too long to prepare. False: the general path samples it (a fitted piece that is not
+// certified).
 template <typename V>
-inline V linear_from_key(const scalar_key<V>* k, micros elapsed) {
-    if constexpr (is_fixed_v<V>) {
-        if (k->slope_shift != fixed_line_unprepared) {
-            return V::from_raw(detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, elapsed));
+[[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
+    switch (k->slope_shift) {
+    case fixed_nearest: out = 2 * elapsed >= k->linear_span ? k[1].v : k->v; return true;
+    case fixed_fitted: {
+        if (elapsed == 0) {
+            out = k->v; // exactly the key's value at its time
+            return true;
         }
-        return k->linear_span == INT64_MAX ? k->v : lerp_time(k->v, k[1].v, elapsed, k->linear_span);
+        std::int32_t raw = 0;
+        if (!sample_scalar_fit(*k->fit.fit, k->v.raw(), static_cast<std::uint32_t>(elapsed), raw)) {
+            return false;
+        }
+        out = V::from_raw(raw);
+        return true;
+    }
+    default: out = k->linear_span == INT64_MAX ? k->v : lerp_time(k->v, k[1].v, elapsed, k->linear_span); return true;
+    }
+}
+
+// The value elapsed µs into the fast span of key k (t ≥ k.t, elapsed < k.linear_span) — what
+// the general path computes there, bit for bit: v + elapsed·slope (a step's slope is 0) in
+// floating point; in fixed point the prepared line, or what the key's marker says. False: take
+// the general path.
+template <typename V>
+inline bool fast_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
+    if constexpr (is_fixed_v<V>) {
+        if (k->slope_shift < fixed_marker_first) [[likely]] {
+            out = V::from_raw(detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, elapsed));
+            return true;
+        }
+        return marked_from_key(k, elapsed, out);
     } else {
-        return k->v + static_cast<V>(elapsed) * k->slope;
+        out = k->v + static_cast<V>(elapsed) * k->slope;
+        return true;
     }
 }
 
@@ -327,7 +361,10 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
             const auto* k = reinterpret_cast<const scalar_key<V>*>(key_bytes + offset);
             std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
             if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
-                sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
+                if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+                    continue;
+                }
+                sample_channel_at(general, cursor);
                 continue;
             }
             // Not its track's last key (INT64_MAX), so the next key belongs to the same
@@ -339,8 +376,9 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                 if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
                     cursor->fast_offset = offset + key_size;
                     ++cursor->segment;
-                    sample->scalar = linear_from_key(k, static_cast<micros>(elapsed));
-                    continue;
+                    if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+                        continue;
+                    }
                 }
             }
         }

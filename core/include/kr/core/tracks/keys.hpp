@@ -9,6 +9,7 @@
 #include "kr/core/curves/easing.hpp"
 #include "kr/core/curves/interp.hpp"
 #include "kr/core/curves/quat_fit.hpp"
+#include "kr/core/curves/scalar_fit.hpp"
 #include "kr/core/curves/slerp.hpp"
 #include "kr/core/geometry/quat.hpp"
 #include "kr/core/number/numeric.hpp"
@@ -32,13 +33,20 @@ struct scalar_key {
     /// with one 32 × 32-bit product, not a 64-bit division (see fixed_line_slope).
     V slope{};
     interp mode = interp::linear;
-    /// Fixed point: slope's scale (above); fixed_line_unprepared for a span beyond 2^31 µs,
-    /// which interpolates exactly per sample instead.
+    /// Fixed point: slope's scale (above), or one of the markers below (≥ fixed_marker_first).
     std::uint8_t slope_shift = 0;
+    /// Fixed point: the segment's certified fit (scalar_fit.hpp), if it has one.
+    [[no_unique_address]] scalar_fit_link<V> fit{};
 };
 
-/// slope_shift of a fixed-point segment too long for a prepared slope.
+/// slope_shift markers of fixed-point keys, for the fast path (its span is linear_span):
+/// A line too long for a prepared slope (a span beyond 2^31 µs): interpolated exactly per sample.
 inline constexpr std::uint8_t fixed_line_unprepared = 255;
+/// A nearest segment: the key's value, then the next key's from half the span on.
+inline constexpr std::uint8_t fixed_nearest = 254;
+/// A fitted segment (Bézier, ease or Catmull–Rom): its fit, where the piece is certified.
+inline constexpr std::uint8_t fixed_fitted = 253;
+inline constexpr std::uint8_t fixed_marker_first = 253;
 
 namespace detail {
 
@@ -130,6 +138,7 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
         k.linear_span = 0;
         k.slope = V{};
         k.slope_shift = 0;
+        k.fit = {};
         if (k.mode == interp::linear) {
             k.linear_span = span;
             if constexpr (is_fixed_v<V>) {
@@ -145,6 +154,12 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
         if (k.mode == interp::step) {
             k.linear_span = span; // the fast path holds the key's value: slope 0
         }
+        if constexpr (is_fixed_v<V>) {
+            if (k.mode == interp::nearest) {
+                k.linear_span = span;
+                k.slope_shift = fixed_nearest;
+            }
+        }
         if (k.mode == interp::bezier) {
             scalar_shape<V>& sh = shapes[i];
             sh.bez = make_bezier_segment(k.t, k.v, sh.out_dt, sh.out_dv, next.t, next.v, shapes[i + 1].in_dt,
@@ -156,6 +171,21 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
     }
     return tables_used;
 }
+
+/// How many of the keys start a segment that fit_scalar_keys may fit (Bézier, ease, Catmull–Rom).
+template <typename V>
+[[nodiscard]] constexpr unsigned scalar_fit_candidates(const scalar_key<V>* keys, unsigned count) noexcept {
+    return segment_count(keys, count, interp::bezier) + segment_count(keys, count, interp::ease) +
+           segment_count(keys, count, interp::catmull_rom);
+}
+
+/// Fits the track's Bézier, ease and Catmull–Rom segments (scalar_fit.hpp) into `pool`, in
+/// order, while it lasts; a no-op where V has no fits. Call after prepare_scalar_keys, once the
+/// shapes are final (a loader may still adjust the Bézier control points after preparing); the
+/// pool must outlive the keys. A segment the fit does not take samples exactly, as before.
+template <typename V>
+void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count,
+                     scalar_fit_pool<V>& pool) noexcept;
 
 /// A vec3 key (componentwise curves; no Bézier handles).
 template <typename V>
