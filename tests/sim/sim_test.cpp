@@ -531,6 +531,15 @@ void random_player_property(bool fixed, std::uint64_t seed, int shows) {
 
 TEST(PlayerLookahead, RandomShowsKeepTheLimitsAndNeverOvershootInDouble) { random_player_property(false, 11, 1000); }
 TEST(PlayerLookahead, RandomShowsKeepTheLimitsAndNeverOvershootInQ16) { random_player_property(true, 12, 1000); }
+// Seeds whose shows broke the Q16 envelope before its braking curve kept a margin
+// (motion_limiter.hpp, braking_speed): a long braking at the full limit, a hair above the
+// curve, landed beyond the acceleration limit (19, 22) or overshot its target (18).
+TEST(PlayerLookahead, RandomShowsKeepTheLimitsInQ16WhereTheyBrakeLong) {
+    for (const std::uint64_t seed : {18u, 19u, 22u}) {
+        SCOPED_TRACE(seed);
+        random_player_property(true, seed, 1000);
+    }
+}
 
 // Issue 16's jaw: 0 → 30° in 0.3 s, held, with only max_acceleration 500: at most 30.05°.
 TEST(SimLookahead, TheJawThatOvershotByHalfNowStopsAtTheShowsPeak) {

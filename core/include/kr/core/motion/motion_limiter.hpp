@@ -292,6 +292,15 @@ private:
 
     static T braking_speed(T d, T adt, T dt) noexcept {
         const T half = from_double<T>(0.5);
+        if constexpr (is_fixed_v<T>) {
+            // Fixed point rounds every tick's v·dt, so the output rides the braking curve only
+            // to within a step, and a braking at the full limit cannot make up for being a hair
+            // above it: the excess grows by 1/(m + 1) a tick (the curve falls faster than a·dt
+            // where it was passed) and ends as a landing beyond the limit, or an overshoot. The
+            // curve is planned for 1/64 less than the limit: a·dt is then always enough to get
+            // back on it.
+            adt = adt - T::from_raw(adt.raw() >> 6);
+        }
         int m = braking_ticks(d, adt, dt);
         for (int attempt = 0; attempt < 3; ++attempt) {
             const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
