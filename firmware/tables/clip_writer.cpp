@@ -86,10 +86,55 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     }
     o << "};\ninline constexpr unsigned track_count = " << clip.tracks.size() << ";\n\n";
     // Arrays never empty (C++ has no zero-length arrays): a placeholder entry no track refers to.
-    o << "inline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
+    // The fitted scalar segments' pieces and fits (the clip keeps both in key order).
+    std::size_t scalar_fits = 0, pieces = 0;
+    for (const auto& k : clip.scalar_keys) {
+        if (k.fit.fit != nullptr) {
+            const auto f = static_cast<std::size_t>(k.fit.fit - clip.scalar_fits.data());
+            scalar_fits = std::max(scalar_fits, f + 1);
+        }
+    }
+    for (std::size_t f = 0; f < scalar_fits; ++f) {
+        std::size_t end = 0;
+        for (const std::uint8_t c : clip.scalar_fits[f].cell_piece) {
+            end = c == core::scalar_fit<q16_16>::exact_cell ? end : std::max<std::size_t>(end, c + 1u);
+        }
+        pieces = std::max(pieces,
+                          static_cast<std::size_t>(clip.scalar_fits[f].pieces - clip.scalar_fit_pieces.data()) + end);
+    }
+    o << "inline constexpr ::kr::core::scalar_fit_piece scalar_fit_pieces[] = {\n";
+    for (std::size_t i = 0; i < pieces; ++i) {
+        const auto& p = clip.scalar_fit_pieces[i];
+        o << "    {{";
+        for (const std::int32_t c : p.c) {
+            o << c << ", ";
+        }
+        o << "}, " << static_cast<int>(p.level) << "},\n";
+    }
+    if (pieces == 0) {
+        o << "    {},\n";
+    }
+    o << "};\ninline constexpr ::kr::core::scalar_fit<V> scalar_fits[] = {\n";
+    for (std::size_t f = 0; f < scalar_fits; ++f) {
+        const auto& fit = clip.scalar_fits[f];
+        o << "    {&scalar_fit_pieces[" << (fit.pieces - clip.scalar_fit_pieces.data()) << "], " << fit.ratio_scale
+          << "u, " << static_cast<int>(fit.ratio_shift) << ", " << static_cast<int>(fit.reach_shift) << ", {";
+        for (const std::uint8_t c : fit.cell_piece) {
+            o << static_cast<int>(c) << ", ";
+        }
+        o << "}},\n";
+    }
+    if (scalar_fits == 0) {
+        o << "    {},\n";
+    }
+    o << "};\ninline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
     for (const auto& k : clip.scalar_keys) {
         o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
-          << mode(k.mode) << ", " << static_cast<int>(k.slope_shift) << ", {}},\n"; // no scalar fits (yet)
+          << mode(k.mode) << ", " << static_cast<int>(k.slope_shift) << ", {";
+        if (k.fit.fit != nullptr) {
+            o << "&scalar_fits[" << (k.fit.fit - clip.scalar_fits.data()) << "]";
+        }
+        o << "}},\n";
     }
     if (clip.scalar_keys.empty()) {
         o << "    {},\n";

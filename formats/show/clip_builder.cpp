@@ -110,13 +110,18 @@ clip_storage<V> build_clip(const show_model& show) {
     clip_storage<V> clip;
     // Every array sized once: no growth (a copy at twice the size) while a large show loads.
     std::size_t counts[3] = {};
-    std::size_t bezier_segments = 0, catmull_rom_segments = 0;
+    std::size_t bezier_segments = 0, catmull_rom_segments = 0, fit_candidates = 0;
     for (const channel_model& ch : show.channels) {
         counts[static_cast<std::size_t>(ch.type)] += ch.keys.size();
         for (std::size_t i = 0; i + 1 < ch.keys.size(); ++i) {
             const core::interp m = ch.keys[i].mode;
             bezier_segments += ch.type == core::channel_type::scalar && m == core::interp::bezier ? 1 : 0;
             catmull_rom_segments += ch.type == core::channel_type::quat && m == core::interp::catmull_rom ? 1 : 0;
+            fit_candidates +=
+                ch.type == core::channel_type::scalar && ch.mode != core::interp::bezier_n &&
+                        (m == core::interp::bezier || m == core::interp::ease || m == core::interp::catmull_rom)
+                    ? 1
+                    : 0;
         }
     }
     clip.tracks.reserve(show.channels.size());
@@ -129,6 +134,13 @@ clip_storage<V> build_clip(const show_model& show) {
     }
     if constexpr (core::quat_fit_traits<U>::enabled) {
         clip.quat_fits.resize(std::min(catmull_rom_segments, max_quat_fits));
+    }
+    core::scalar_fit_pool<V> scalar_pool;
+    if constexpr (core::scalar_fit_traits<V>::enabled) {
+        clip.scalar_fits.resize(std::min(fit_candidates, max_scalar_fits));
+        clip.scalar_fit_pieces.resize(clip.scalar_fits.size() * core::scalar_fit_max_pieces);
+        scalar_pool = {clip.scalar_fits.data(), static_cast<unsigned>(clip.scalar_fits.size()),
+                       clip.scalar_fit_pieces.data(), static_cast<unsigned>(clip.scalar_fit_pieces.size())};
     }
     std::size_t tables_used = 0, fits_used = 0;
     for (const channel_model& ch : show.channels) {
@@ -153,15 +165,20 @@ clip_storage<V> build_clip(const show_model& show) {
                 clip.scalar_keys.push_back(key);
                 clip.scalar_shapes.push_back(shape);
             }
-            tables_used += core::prepare_scalar_keys(
-                clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key, d.key_count,
-                clip.bezier_tables.data() + tables_used, static_cast<unsigned>(clip.bezier_tables.size() - tables_used));
+            tables_used += core::prepare_scalar_keys(clip.scalar_keys.data() + d.first_key,
+                                                     clip.scalar_shapes.data() + d.first_key, d.key_count,
+                                                     clip.bezier_tables.data() + tables_used,
+                                                     static_cast<unsigned>(clip.bezier_tables.size() - tables_used));
             if constexpr (core::is_fixed_v<V>) {
                 control_points_beyond_handles(ch, clip.scalar_shapes.data() + d.first_key);
             }
             d.extend = ch.extend;
             if (ch.extend == core::extrapolation::linear) {
                 prepare_extrapolation(ch, clip.scalar_shapes.data() + d.first_key);
+            }
+            if (ch.mode != core::interp::bezier_n) { // a bezier_n channel is one curve, not segments
+                core::fit_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
+                                      d.key_count, scalar_pool);
             }
             break;
         case core::channel_type::vec3:

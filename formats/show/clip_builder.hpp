@@ -19,8 +19,13 @@ inline constexpr std::size_t max_bezier_tables = 4096;
 /// show's load time); segments past it are sampled through the exact pyramid, slower.
 inline constexpr std::size_t max_quat_fits = 8192;
 
+/// The scalar segments of a fixed-point show (Bézier, ease, Catmull–Rom) that get a certified
+/// fit (core/curves/scalar_fit.hpp: 56 bytes and up to 32 pieces of 28 bytes each); segments
+/// past it are sampled exactly, slower.
+inline constexpr std::size_t max_scalar_fits = 4096;
+
 /// Move-only: the Bézier segments in scalar_shapes point into bezier_tables, the quaternion keys
-/// into quat_fits.
+/// into quat_fits, the fitted scalar keys into scalar_fits and those into scalar_fit_pieces.
 template <typename V>
 struct clip_storage {
     clip_storage() = default;
@@ -37,6 +42,8 @@ struct clip_storage {
     std::vector<core::quat_key<core::unit_t<V>>> quat_keys;
     std::vector<core::bezier_inverse_table<core::unit_t<V>>> bezier_tables; ///< sized once, never grown
     std::vector<core::quat_fit<core::unit_t<V>>> quat_fits;                 ///< sized once, never grown
+    std::vector<core::scalar_fit<V>> scalar_fits;                           ///< sized once, never grown
+    std::vector<core::scalar_fit_piece> scalar_fit_pieces;                  ///< sized once, never grown
 
     [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys}; }
 };
