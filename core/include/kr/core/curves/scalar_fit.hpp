@@ -126,7 +126,8 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << 5;
     // reach = 2^(29 − reach_shift): the value is v + p / 2^reach_shift, rounded.
     const int shift = fit.reach_shift;
     if (shift > 0) {
-        out = detail::add_wide(v_raw, (p + (std::int32_t{1} << (shift - 1))) >> shift);
+        // |p| < 2^31 − 2^28 (Horner stays within ±3.5): the rounding term cannot overflow.
+        out = detail::add_saturated(v_raw, (p + (std::int32_t{1} << (shift - 1))) >> shift);
     } else {
         out = detail::add_wide(v_raw, static_cast<std::int64_t>(p) << -shift);
     }

@@ -82,6 +82,16 @@ constexpr std::int32_t muldiv_round(std::int32_t x, std::int64_t num, std::int64
 /// 33 bits even when the sum fits 32.
 constexpr std::int32_t add_wide(std::int32_t a, std::int64_t d) noexcept { return saturate32(a + d); }
 
+/// a + d for raw values, saturated: the 32-bit sum and its overflow flag (no 64-bit
+/// arithmetic, which a Cortex-M0 does in several instructions).
+[[gnu::always_inline]] constexpr std::int32_t add_saturated(std::int32_t a, std::int32_t d) noexcept {
+    std::int32_t sum = 0;
+    if (__builtin_add_overflow(a, d, &sum)) {
+        return d > 0 ? INT32_MAX : INT32_MIN;
+    }
+    return sum;
+}
+
 /// b − a of two raw values, exactly (33 bits).
 constexpr std::int64_t wide_difference(std::int32_t b, std::int32_t a) noexcept {
     return static_cast<std::int64_t>(b) - a;

@@ -13,7 +13,7 @@ namespace kr::core::detail {
 /// a·b, 32 × 32 → 64 bits unsigned. ARMv6-M multiplies 32 × 32 → 32 only, and the compiler's
 /// 64-bit product is a call to __aeabi_lmul (a full 64 × 64 product): four 16-bit partial
 /// products instead, exact, with no call.
-constexpr std::uint64_t umul32x32(std::uint32_t a, std::uint32_t b) noexcept {
+[[gnu::always_inline]] constexpr std::uint64_t umul32x32(std::uint32_t a, std::uint32_t b) noexcept {
 #if defined(__ARM_ARCH_6M__)
     const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
     const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;

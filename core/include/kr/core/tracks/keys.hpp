@@ -28,9 +28,9 @@ struct scalar_key {
     micros linear_span = 0;
     V v{};
     /// (v_next − v)/(t_next − t) per µs for a linear segment, filled by prepare_scalar_keys: one
-    /// key read, no division. Fixed point keeps it scaled, as the raw dv·2^slope_shift/span, and
-    /// samples v + round(elapsed·slope / 2^slope_shift) — within 1.5 LSB of the exact line —
-    /// with one 32 × 32-bit product, not a 64-bit division (see fixed_line_slope).
+    /// key read, no division. Fixed point keeps it scaled, as the raw dv·2^32/(span·2^slope_shift),
+    /// and samples v + the high word of (elapsed << slope_shift)·slope — within 1 LSB of the exact
+    /// line — with one 32 × 32-bit product, not a 64-bit division (see fixed_line_slope).
     V slope{};
     interp mode = interp::linear;
     /// Fixed point: slope's scale (above), or one of the markers below (≥ fixed_marker_first).
@@ -50,43 +50,45 @@ inline constexpr std::uint8_t fixed_marker_first = 253;
 
 namespace detail {
 
-/// The prepared slope of a fixed-point line rising dv (raw, 33 bits) over span µs: the largest
-/// shift whose round(|dv|·2^shift/span) fits 31 bits, and that value with dv's sign. Uses
-/// udiv64_32 only (no 64-bit division on the M0).
+/// The prepared slope of a fixed-point line rising dv (raw) over span µs, for fixed_line_at:
+/// the shift that brings span into [2^31, 2^32) and round(dv·2^32 / (span·2^shift)), which fits
+/// 31 bits when |dv| < 2^30 (a change of up to 16384 in Q16.16; beyond, or for a span of 2^31 µs
+/// or more, the line is not prepared and interpolates exactly). Uses udiv64_32 only (no 64-bit
+/// division on the M0).
 struct fixed_slope {
     std::int32_t slope;
     std::uint8_t shift;
 };
 constexpr fixed_slope fixed_line_slope(std::int64_t dv, micros span) noexcept {
-    if (span <= 0 || span >= (micros{1} << 31)) {
+    if (span <= 0 || span >= (micros{1} << 31) || dv >= (std::int64_t{1} << 30) || dv <= -(std::int64_t{1} << 30)) {
         return {0, fixed_line_unprepared};
     }
+    std::uint8_t shift = 0;
+    while ((static_cast<std::uint64_t>(span) << (shift + 1)) < (std::uint64_t{1} << 32)) {
+        ++shift;
+    }
     if (dv == 0) {
-        return {0, 0};
+        return {0, shift};
     }
     const std::uint64_t mag = dv < 0 ? static_cast<std::uint64_t>(-dv) : static_cast<std::uint64_t>(dv);
-    const auto den = static_cast<std::uint32_t>(span);
-    fixed_slope best{0, fixed_line_unprepared};
-    for (int shift = 0; shift <= 62 && (mag >> (62 - shift)) == 0; ++shift) {
-        const udiv_result q = udiv64_32((mag << shift) + den / 2, den);
-        if (q.overflow || q.quotient > static_cast<std::uint32_t>(INT32_MAX)) {
-            break;
-        }
-        best = {dv < 0 ? -static_cast<std::int32_t>(q.quotient) : static_cast<std::int32_t>(q.quotient),
-                static_cast<std::uint8_t>(shift)};
-    }
-    return best;
+    const auto den = static_cast<std::uint32_t>(static_cast<std::uint64_t>(span) << shift);
+    const udiv_result q = udiv64_32((mag << 32) + den / 2, den);
+    const auto m = static_cast<std::int32_t>(q.quotient); // < 2·|dv| < 2^31
+    return {dv < 0 ? -m : m, shift};
 }
 
-/// v + round(elapsed·slope / 2^shift), saturated: a prepared fixed-point line (0 ≤ elapsed <
-/// 2^31).
-constexpr std::int32_t fixed_line_at(std::int32_t v, std::int32_t slope, std::uint8_t shift, micros elapsed) noexcept {
+/// v + round(elapsed·dv/span) for a prepared line (0 ≤ elapsed < span), saturated: the high word
+/// of (elapsed << shift)·|slope|, rounded — one 32 × 32 → 64-bit product (four 16-bit ones on the
+/// M0), within 1 LSB of the exact line.
+[[gnu::always_inline]] constexpr std::int32_t fixed_line_at(std::int32_t v, std::int32_t slope, std::uint8_t shift,
+                                                            micros elapsed) noexcept {
     if (slope == 0) {
         return v; // a hold (a step, or a line that does not change): no product
     }
-    const std::int64_t p = mul32x32(static_cast<std::int32_t>(elapsed), slope);
-    const std::int64_t half = shift > 0 ? std::int64_t{1} << (shift - 1) : 0;
-    return add_wide(v, (p + half) >> shift);
+    const std::uint32_t mag = slope < 0 ? 0u - static_cast<std::uint32_t>(slope) : static_cast<std::uint32_t>(slope);
+    const std::uint64_t p = umul32x32(static_cast<std::uint32_t>(elapsed) << shift, mag) + (std::uint64_t{1} << 31);
+    const auto delta = static_cast<std::int32_t>(static_cast<std::uint32_t>(p >> 32)); // < 2^30
+    return add_saturated(v, slope < 0 ? -delta : delta);
 }
 
 } // namespace detail
