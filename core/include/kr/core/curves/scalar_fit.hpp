@@ -129,7 +129,7 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << 5;
         // |p| < 2^31 − 2^28 (Horner stays within ±3.5): the rounding term cannot overflow.
         out = detail::add_saturated(v_raw, (p + (std::int32_t{1} << (shift - 1))) >> shift);
     } else {
-        out = detail::add_wide(v_raw, static_cast<std::int64_t>(p) << -shift);
+        out = detail::add_wide(v_raw, static_cast<std::int64_t>(p) * (std::int64_t{1} << -shift)); // p may be < 0
     }
     return true;
 }
