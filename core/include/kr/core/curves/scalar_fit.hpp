@@ -92,7 +92,7 @@ struct scalar_fit_pool {
 };
 
 /// The most pieces one segment's fit can take from a pool.
-inline constexpr unsigned scalar_fit_max_pieces = 1u << 5;
+inline constexpr unsigned scalar_fit_max_pieces = 1u << scalar_fit_traits<q16_16>::max_piece_bits;
 
 /// elapsed/span in Q31 (below 2^31 for elapsed < span): the cell is its top cell_bits bits.
 /// The high word of the 64-bit product from three 16-bit partial products (the low × low one
