@@ -334,7 +334,7 @@ int serve(serve_options o) {
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
     sigaction(SIGHUP, &action, nullptr); // the terminal closed: the same safe stop
-    std::signal(SIGPIPE, SIG_IGN); // a broker gone mid-write is an error code, not a signal
+    std::signal(SIGPIPE, SIG_IGN);       // a broker gone mid-write is an error code, not a signal
     auto mailbox = std::make_unique<hal::newest_frame_mailbox<status_snapshot>>();
     auto positions = std::make_unique<hal::newest_frame_mailbox<player::play_position>>();
     auto first_frames = std::make_unique<hal::newest_frame_mailbox<first_frame_note>>();
@@ -420,14 +420,12 @@ int serve(serve_options o) {
             session.publish_position(positions->front());
         }
         if (first_frames->take()) {
-            // When the loop woke for it, on CLOCK_REALTIME (the two clocks read back to back):
-            // what players that start together compare — not the deadline, which is exact by
-            // construction.
+            // When the loop woke for it, on CLOCK_REALTIME: what players that start together
+            // compare — not the deadline, which is exact by construction.
             const first_frame_note& f = first_frames->front();
-            const double now_rt = io.realtime_s();
-            const core::micros now_mono = clock.now();
-            const double woke = now_rt - static_cast<double>(now_mono - f.woke) / 1e6;
-            const double due = now_rt - static_cast<double>(now_mono - f.due) / 1e6;
+            const double offset_us = player::realtime_minus_loop_us(io);
+            const double woke = (static_cast<double>(f.woke) + offset_us) / 1e6;
+            const double due = (static_cast<double>(f.due) + offset_us) / 1e6;
             char line[160];
             std::snprintf(line, sizeof line, "first frame at %.6f (due %.6f, woke %+lld us)", woke, due,
                           static_cast<long long>(f.woke - f.due));

@@ -110,6 +110,21 @@ void serve_session::look_at(const std::string& topic, const std::string& payload
     ++m_look_at_points;
 }
 
+double realtime_minus_loop_us(const serve_session_io& io) {
+    double offset = 0;
+    core::micros best = INT64_MAX;
+    for (int attempt = 0; attempt < 8 && best > 2; ++attempt) {
+        const core::micros before = io.loop_clock_us();
+        const double realtime_us = io.realtime_s() * 1e6;
+        const core::micros after = io.loop_clock_us();
+        if (after - before < best) {
+            best = after - before;
+            offset = realtime_us - (static_cast<double>(before) + static_cast<double>(after)) / 2;
+        }
+    }
+    return offset;
+}
+
 play_position position_of(const player& p, std::uint32_t play, core::micros tick_at) noexcept {
     play_position pos{play, tick_at, p.play_time_us(), p.show_time()};
     pos.audio = p.audio() != nullptr;
@@ -123,8 +138,8 @@ void serve_session::publish_position(const play_position& p) {
     if (p.play != m_taken || m_current_show.empty() || !p.settled) {
         return;
     }
-    // The tick's deadline on CLOCK_REALTIME: the two clocks read back to back, here.
-    const double at = m_io.realtime_s() - static_cast<double>(m_io.loop_clock_us() - p.tick_at) / 1e6;
+    // The tick's deadline on CLOCK_REALTIME.
+    const double at = (static_cast<double>(p.tick_at) + realtime_minus_loop_us(m_io)) / 1e6;
     nlohmann::ordered_json j;
     j["player"] = m_options.name;
     j["show"] = m_current_show;
@@ -156,11 +171,11 @@ void serve_session::take_position(const std::string& payload) {
     if (!std::isfinite(at_s) || !std::isfinite(play_time_s)) {
         return;
     }
-    // Onto the loop's clock: the two clocks read back to back now.
-    const double ago_us = (m_io.realtime_s() - at_s) * 1e6;
+    // Onto the loop's clock.
+    const double at_us = at_s * 1e6 - realtime_minus_loop_us(m_io);
     group_position& box = m_positions->back();
     box.show_key = show_key(j["show"].get<std::string>());
-    box.at = m_io.loop_clock_us() - static_cast<core::micros>(std::llround(ago_us));
+    box.at = static_cast<core::micros>(std::llround(at_us));
     box.play_time_us = static_cast<core::micros>(std::llround(play_time_s * 1e6));
     m_positions->publish();
     ++m_positions_in;
@@ -310,13 +325,16 @@ void serve_session::poll() {
     // where it would be by now). Late by less, it starts now from its start, uncued.
     std::optional<core::micros> cue;
     if (c.at) {
-        const double ahead_us = (*c.at - m_io.realtime_s()) * 1e6;
+        const double offset_us = realtime_minus_loop_us(m_io);
+        const core::micros now = m_io.loop_clock_us();
+        const double ahead_us = *c.at * 1e6 - offset_us - static_cast<double>(now);
         if (ahead_us >= 0 || ahead_us < -static_cast<double>(m_options.late_start_us)) {
-            cue = m_io.loop_clock_us() + static_cast<core::micros>(std::llround(ahead_us));
+            cue = now + static_cast<core::micros>(std::llround(ahead_us));
         } else if (m_io.note) {
             char line[160];
-            std::snprintf(line, sizeof line, "play of \"%s\" taken %.1f ms after its cue: it starts now, from its start",
-                          c.show.c_str(), -ahead_us / 1000);
+            std::snprintf(line, sizeof line,
+                          "play of \"%s\" taken %.1f ms after its cue: it starts now, from its start", c.show.c_str(),
+                          -ahead_us / 1000);
             m_io.note(line);
         }
     }

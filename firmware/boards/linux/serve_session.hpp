@@ -96,6 +96,12 @@ struct serve_session_io {
     std::function<void(const std::string& line)> note;
 };
 
+/// CLOCK_REALTIME minus the loop's clock, in µs: CLOCK_REALTIME read between two reads of the
+/// loop's clock, the tightest of up to 8 tries. Two clocks read back to back are apart by
+/// whatever preempts the thread between the reads — on a busy machine tens of µs, in every
+/// conversion between them (a cue's tick, a position's time).
+[[nodiscard]] double realtime_minus_loop_us(const serve_session_io& io);
+
 class serve_session {
 public:
     serve_session(const rig::rig_model& rig, rig::show_library library, std::vector<output_sink*> sinks,
