@@ -2,6 +2,7 @@
 add_library(kr_core STATIC
     src/assert.cpp
     src/number/fixed_math.cpp
+    src/number/wide_int.cpp
     src/geometry/rotation_matrix.cpp
     src/geometry/axis_angle.cpp
     src/geometry/euler.cpp

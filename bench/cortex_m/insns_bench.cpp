@@ -135,6 +135,7 @@ struct bench_clip {
     clip_view<V> view(unsigned track_count) const { return {{tracks, track_count}, scalars, shapes, vec3s, quats}; }
 
     void use(channel_type type, interp channel_mode) {
+        pool = {}; // the scalar fits of the kind before (a variant line reports the pool)
         for (auto& t : tracks) {
             t = {type, channel_mode, 0, key_count};
         }
@@ -224,6 +225,16 @@ struct bench_clip {
                           from_double<V>(key_values[(i + 3) % key_count] * 0.01)};
             vec3s[i].mode = mode;
         }
+        // Three fits a segment: they and their pieces share the arena too.
+        constexpr unsigned vec3_pieces = 32, vec3_fits = 3 * key_count;
+        static_assert(sizeof(scalar_fit_piece) * vec3_pieces + sizeof(scalar_fit<V>) * vec3_fits <= arena_bytes);
+        scalar_fit_piece* pieces = fit_pieces();
+        auto* fits = reinterpret_cast<scalar_fit<V>*>(arena + sizeof(scalar_fit_piece) * vec3_pieces);
+        for (unsigned i = 0; i < vec3_fits; ++i) {
+            new (fits + i) scalar_fit<V>{};
+        }
+        pool = {fits, vec3_fits, pieces, vec3_pieces};
+        fit_vec3_keys(vec3s, key_count, pool);
     }
 
     // A head looking around: each key turned up to ~50° from the previous one.
@@ -374,33 +385,133 @@ void bench_tick() {
     constexpr kr::player::rig_tables<q16_16> rig = tables::rig();
     kr::player::player_core<q16_16> player = kr::baremetal::show_player::make(rig);
     const std::int64_t max_ticks = (tables::show_end / 1'000'000 + 120) * rig.rate_hz;
-    std::uint64_t worst = 0, total = 0, playing = 0;
-    std::int64_t worst_tick = -1;
+    // Per state the player was in when the tick began: ticks, total, worst and where.
+    constexpr int states = 7;
+    std::uint64_t count[states]{}, total[states]{}, worst[states]{};
+    std::int64_t worst_at[states]{};
     const std::uint64_t empty = instruction_counter::measure([] {});
     for (std::int64_t k = 0; k < max_ticks && !player.finished(); ++k) {
-        const bool was_playing = player.state() == kr::player::player_state::playing;
-        const std::uint64_t n = instruction_counter::measure([&] { player.tick(k, tick_time(k, rig.rate_hz)); });
+        const auto state = static_cast<int>(player.state());
+        const micros now = tick_time(k, rig.rate_hz); // the board's clock, not the tick's work
+        const std::uint64_t n = instruction_counter::measure([&] { player.tick(k, now); });
         const std::uint64_t work = n > empty ? n - empty : 0;
-        if (was_playing && player.state() == kr::player::player_state::playing) {
-            if (work > worst) {
-                worst = work;
-                worst_tick = k;
-            }
-            total += work;
-            ++playing;
+        ++count[state];
+        total[state] += work;
+        if (work > worst[state]) {
+            worst[state] = work;
+            worst_at[state] = k;
         }
     }
-    text_line& mean = new_line();
-    mean.put("variant tick q16_16 ").put(target_name).put(" mean_of_");
-    mean.put(static_cast<long long>(playing)).put("_playing_ticks ");
-    mean.put(static_cast<long long>(playing > 0 ? total / playing : 0));
-    write(mean);
-    text_line& at = new_line();
-    at.put("variant tick q16_16 ").put(target_name).put(" worst_at_tick_").put(static_cast<long long>(worst_tick));
-    at.put(" ").put(static_cast<long long>(worst));
-    write(at);
+    // The figure is the worst tick of the whole run, whatever the state: a tick that primes the
+    // look-ahead or starts homing is as late on the device as any playing tick.
+    std::uint64_t overall = 0;
+    for (int s = 0; s < states; ++s) {
+        if (count[s] == 0) {
+            continue;
+        }
+        const char* name = kr::player::to_string(static_cast<kr::player::player_state>(s));
+        text_line& mean = new_line();
+        mean.put("variant tick q16_16 ").put(target_name).put(" ").put(name).put("_mean_of_");
+        mean.put(static_cast<long long>(count[s])).put("_ticks ").put(static_cast<long long>(total[s] / count[s]));
+        write(mean);
+        text_line& at = new_line();
+        at.put("variant tick q16_16 ").put(target_name).put(" ").put(name).put("_worst_at_tick_");
+        at.put(static_cast<long long>(worst_at[s])).put(" ").put(static_cast<long long>(worst[s]));
+        write(at);
+        overall = worst[s] > overall ? worst[s] : overall;
+    }
     text_line& line = new_line();
-    line.put("insns tick q16_16 ").put(target_name).put(" ").put(static_cast<long long>(worst));
+    line.put("insns tick q16_16 ").put(target_name).put(" ").put(static_cast<long long>(overall));
+    write(line);
+}
+
+// What the example show's tick is made of: each track's sample alone (mean over the play, one
+// sample a tick, as the look-ahead takes them), printed as `part sample TRACK N`.
+void bench_tick_parts() {
+    const clip_view<q16_16> clip = tables::view();
+    const std::int64_t ticks = tables::show_end * tables::rig().rate_hz / 1'000'000;
+    static track_cursor cursor[1];
+    static channel_sample<q16_16> out[1];
+    for (std::size_t i = 0; i < clip.tracks.size(); ++i) {
+        clip_view<q16_16> one = clip;
+        one.tracks = clip.tracks.subspan(i, 1);
+        cursor[0] = track_cursor{};
+        std::uint64_t total = 0, worst = 0;
+        for (std::int64_t k = 0; k < ticks; ++k) {
+            const micros t = tick_time(k, tables::rig().rate_hz);
+            const std::uint64_t n = instruction_counter::measure([&] { sample_clip<q16_16>(one, t, cursor, out); });
+            total += n;
+            worst = n > worst ? n : worst;
+        }
+        text_line& line = new_line();
+        line.put("part sample track_").put(static_cast<long long>(i)).put(" mean ");
+        line.put(static_cast<long long>(total / static_cast<std::uint64_t>(ticks)))
+            .put(" worst ")
+            .put(static_cast<long long>(worst));
+        write(line);
+    }
+    // The envelope of each axis, its target following track 0 (the jaw) scaled into its range.
+    constexpr kr::player::rig_tables<q16_16> rig = tables::rig();
+    const q16_16 dt = from_double<q16_16>(1.0 / rig.rate_hz);
+    for (std::size_t i = 0; i < rig.axes.size(); ++i) {
+        const auto& a = rig.axes[i];
+        motion_limiter<q16_16> limiter(a.limits, a.limits.min);
+        clip_view<q16_16> one = clip;
+        one.tracks = clip.tracks.subspan(0, 1);
+        cursor[0] = track_cursor{};
+        std::uint64_t total = 0, worst = 0, map_total = 0;
+        for (std::int64_t k = 0; k < ticks; ++k) {
+            sample_clip<q16_16>(one, tick_time(k, rig.rate_hz), cursor, out);
+            const q16_16 target = a.limits.min + (a.limits.max - a.limits.min) * (out[0].scalar / q16_16(40));
+            const q16_16 floor = target - q16_16(3), ceiling = target + q16_16(3);
+            const std::uint64_t n =
+                instruction_counter::measure([&] { (void)limiter.step(target, dt, floor, ceiling); });
+            total += n;
+            worst = n > worst ? n : worst;
+            kr::player::mapped_register<q16_16> m{};
+            map_total += instruction_counter::measure([&] { m = kr::player::map_register(a, limiter.position()); });
+            asm volatile("" : : "r"(&m) : "memory");
+        }
+        text_line& line = new_line();
+        line.put("part envelope axis_").put(static_cast<long long>(i)).put(" mean ");
+        line.put(static_cast<long long>(total / static_cast<std::uint64_t>(ticks)))
+            .put(" worst ")
+            .put(static_cast<long long>(worst));
+        line.put(" map mean ").put(static_cast<long long>(map_total / static_cast<std::uint64_t>(ticks)));
+        write(line);
+    }
+    {
+        clip_view<q16_16> one = clip;
+        one.tracks = clip.tracks.subspan(3, 1);
+        cursor[0] = track_cursor{};
+        std::uint64_t total = 0;
+        q16_16 pan(0);
+        for (std::int64_t k = 0; k < ticks; ++k) {
+            sample_clip<q16_16>(one, tick_time(k, rig.rate_hz), cursor, out);
+            kr::player::pan_tilt_degrees<q16_16> d{};
+            total += instruction_counter::measure(
+                [&] { d = kr::player::pan_tilt_targets(rig.outputs[3], out[0].rot, pan); });
+            pan = d.pan;
+        }
+        text_line& line = new_line();
+        line.put("part pan_tilt_targets mean ").put(static_cast<long long>(total / static_cast<std::uint64_t>(ticks)));
+        write(line);
+    }
+    {
+        std::uint64_t total = 0;
+        const auto& o = rig.outputs[2];
+        for (int i = 0; i < 256; ++i) {
+            q16_16 l{};
+            total += instruction_counter::measure([&] { l = kr::player::led_level(o, q16_16::from_raw(i * 256)); });
+            asm volatile("" : : "r"(&l) : "memory");
+        }
+        text_line& line = new_line();
+        line.put("part led_level mean ").put(static_cast<long long>(total / 256));
+        write(line);
+    }
+    const std::uint64_t empty = instruction_counter::measure([] {});
+    text_line& line = new_line();
+    line.put("part empty_measure ").put(static_cast<long long>(empty));
     write(line);
 }
 
@@ -433,6 +544,7 @@ int main() {
 #if defined(__ARM_FP)
     bench_kinds(g_float);
 #endif
+    bench_tick_parts();
     bench_tick();
     check_stack();
     return 0;

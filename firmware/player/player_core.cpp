@@ -35,7 +35,8 @@ player_core<T>::player_core(core::clip_view<T> clip, core::micros show_end, cons
                             const player_options& options) noexcept
     : m_clip(clip), m_rig(rig), m_memory(memory), m_sinks(sinks), m_inputs(inputs), m_options(options),
       m_rate_hz(rig.rate_hz > 0 ? rig.rate_hz : core::default_rate_hz),
-      m_dt(core::from_double<T>(1.0 / static_cast<double>(m_rate_hz))), m_end_us(show_end) {
+      m_dt(core::from_double<T>(1.0 / static_cast<double>(m_rate_hz))),
+      m_whole_us_per_tick(1'000'000 % m_rate_hz == 0 ? 1'000'000 / m_rate_hz : 0), m_end_us(show_end) {
     const core::micros from = core::micros_from_seconds(options.from_s);
     m_from_us = from < 0 ? 0 : (from > m_end_us ? m_end_us : from);
     m_options.speed = options.speed > 0 ? options.speed : 1.0;
@@ -72,7 +73,11 @@ typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j
     if (m_timebase != nullptr) {
         e = m_timebase->elapsed(j - m_play_k0);
     } else {
-        const core::micros offset = core::tick_time(j - m_play_k0, m_rate_hz);
+        // A rate that divides a second (100 Hz, 1 kHz) needs no 64-bit division (a call of
+        // hundreds of instructions on a Cortex-M0): the same microseconds, by a product.
+        const std::int64_t ticks = j - m_play_k0;
+        const core::micros offset =
+            m_whole_us_per_tick > 0 ? ticks * m_whole_us_per_tick : core::tick_time(ticks, m_rate_hz);
         // Speed 1 stays in integers (no floating point on a microcontroller's tick).
         e = m_options.speed == 1.0
                 ? offset
@@ -81,6 +86,9 @@ typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j
     const core::micros length = m_end_us - m_from_us;
     if (length <= 0) {
         return {m_from_us, e, true, 1};
+    }
+    if (e >= 0 && e < length) { // the first play: no division
+        return {m_from_us + e, e, false, 0};
     }
     const core::micros play = e / length;
     if (m_options.loops != 0 && play >= m_options.loops) {

@@ -222,6 +222,7 @@ private:
     player_options m_options;
     std::int64_t m_rate_hz;
     T m_dt;
+    std::int64_t m_whole_us_per_tick; ///< 10^6 / rate when that is whole, else 0
     core::micros m_from_us = 0;
     core::micros m_end_us = 0;
 

@@ -94,6 +94,12 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
             scalar_fits = std::max(scalar_fits, f + 1);
         }
     }
+    for (const auto& k : clip.vec3_keys) {
+        if (k.fit.fit != nullptr) { // x, y and z, one after another
+            const auto f = static_cast<std::size_t>(k.fit.fit - clip.scalar_fits.data());
+            scalar_fits = std::max(scalar_fits, f + 3);
+        }
+    }
     for (std::size_t f = 0; f < scalar_fits; ++f) {
         std::size_t end = 0;
         for (const std::uint8_t c : clip.scalar_fits[f].cell_piece) {
@@ -152,7 +158,11 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     o << "};\ninline constexpr ::kr::core::vec3_key<V> vec3_keys[] = {\n";
     for (const auto& k : clip.vec3_keys) {
         o << "    {" << us(k.t) << ", {" << v16(k.v.x) << ", " << v16(k.v.y) << ", " << v16(k.v.z) << "}, "
-          << mode(k.mode) << ", " << ease(k.ease) << "},\n";
+          << mode(k.mode) << ", " << ease(k.ease) << ", {";
+        if (k.fit.fit != nullptr) {
+            o << "&scalar_fits[" << (k.fit.fit - clip.scalar_fits.data()) << "]";
+        }
+        o << "}},\n";
     }
     if (clip.vec3_keys.empty()) {
         o << "    {},\n";

@@ -116,12 +116,19 @@ clip_storage<V> build_clip(const show_model& show) {
         for (std::size_t i = 0; i + 1 < ch.keys.size(); ++i) {
             const core::interp m = ch.keys[i].mode;
             bezier_segments += ch.type == core::channel_type::scalar && m == core::interp::bezier ? 1 : 0;
-            catmull_rom_segments += ch.type == core::channel_type::quat && m == core::interp::catmull_rom ? 1 : 0;
-            fit_candidates +=
-                ch.type == core::channel_type::scalar && ch.mode != core::interp::bezier_n &&
-                        (m == core::interp::bezier || m == core::interp::ease || m == core::interp::catmull_rom)
+            // Rotation segments with fits: Catmull–Rom ones, and slerp ones in fixed point.
+            catmull_rom_segments +=
+                ch.type == core::channel_type::quat &&
+                        (m == core::interp::catmull_rom || (core::is_fixed_v<V> && m == core::interp::slerp))
                     ? 1
                     : 0;
+            const bool curved =
+                m == core::interp::ease || m == core::interp::catmull_rom || m == core::interp::monotone;
+            if (ch.type == core::channel_type::scalar && ch.mode != core::interp::bezier_n) {
+                fit_candidates += curved || m == core::interp::bezier ? 1 : 0;
+            } else if (ch.type == core::channel_type::vec3) {
+                fit_candidates += curved ? 3 : 0; // one fit per component
+            }
         }
     }
     clip.tracks.reserve(show.channels.size());
@@ -191,6 +198,7 @@ clip_storage<V> build_clip(const show_model& show) {
                 key.ease = to_spec<U>(k.ease);
                 clip.vec3_keys.push_back(key);
             }
+            core::fit_vec3_keys(clip.vec3_keys.data() + d.first_key, d.key_count, scalar_pool);
             break;
         case core::channel_type::quat: {
             if (ch.mode == core::interp::components) {

@@ -464,6 +464,51 @@ TEST(Slerp, TakesTheShortestPath) {
     EXPECT_NEAR(std::abs(h2.w * e.w() + h2.z * e.z()), 1.0, 1e-15);
 }
 
+// Fixed-point slerp segments are fitted (prepare_quat_keys, quat_fit.hpp): sampled between the
+// points each fit was certified at, within the fixed-point bound (1e-4 rad) of Eigen's slerp,
+// for turns up to 170° between keys and spans from 20 ms to 5 s; and nearly all fitted.
+TEST(Slerp, FixedFitsMatchEigen) {
+    test_rng rng(717);
+    int segments = 0, fitted = 0;
+    for (int n = 0; n < 200; ++n) {
+        const quat<double> a = random_unit(rng);
+        const double angle = rng.uniform(0, 2.967); // up to 170°
+        vec3<double> axis{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+        axis = axis * (1 / std::sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z));
+        quat<double> b = normalized(a * quat<double>{std::cos(angle / 2), std::sin(angle / 2) * axis.x,
+                                                     std::sin(angle / 2) * axis.y, std::sin(angle / 2) * axis.z});
+        if (n % 2 == 1) {
+            b = -b; // the same rotation: the short arc either way
+        }
+        auto fx = [](double v) { return q3_29::from_double(v); };
+        std::vector<quat_key<q3_29>> keys(2);
+        keys[0].t = 0;
+        keys[1].t = static_cast<micros>(rng.uniform(20e3, 5e6));
+        keys[0].q = normalized(quat<q3_29>{fx(a.w), fx(a.x), fx(a.y), fx(a.z)});
+        keys[1].q = normalized(quat<q3_29>{fx(b.w), fx(b.x), fx(b.y), fx(b.z)});
+        keys[0].mode = keys[1].mode = interp::slerp;
+        std::vector<quat_fit<q3_29>> fits(1);
+        const unsigned used = prepare_quat_keys(keys.data(), 2, fits.data(), 1);
+        EXPECT_EQ(used, keys[0].fit != nullptr ? 1u : 0u);
+        ++segments;
+        fitted += keys[0].fit != nullptr ? 1 : 0;
+        const Eigen::Quaterniond ea(to_double(keys[0].q.w), to_double(keys[0].q.x), to_double(keys[0].q.y),
+                                    to_double(keys[0].q.z));
+        const Eigen::Quaterniond eb(to_double(keys[1].q.w), to_double(keys[1].q.x), to_double(keys[1].q.y),
+                                    to_double(keys[1].q.z));
+        for (int i = 1; i < 157; ++i) { // 157: prime, so never on the certification grid
+            const micros tt = keys[1].t * i / 157;
+            const Eigen::Quaterniond e = ea.slerp(static_cast<double>(tt) / static_cast<double>(keys[1].t), eb);
+            track_cursor cursor;
+            const quat<q3_29> got = sample_quat_track<q3_29>(keys, tt, cursor);
+            ASSERT_LE(static_cast<double>(ref::angle_between(to_l(got), {e.w(), e.x(), e.y(), e.z()})), 1e-4)
+                << "case " << n << " step " << i << " fitted " << (keys[0].fit != nullptr);
+        }
+    }
+    EXPECT_GE(fitted, segments * 95 / 100) << fitted << " of " << segments << " slerp segments fitted";
+    std::printf("slerp fits: %d of %d segments certified\n", fitted, segments);
+}
+
 // A Catmull–Rom rotation key at t seconds, q in U (normalised there).
 template <typename U>
 quat_key<U> catmull_rom_key(double t, quat<double> q) {

@@ -2,7 +2,9 @@
 // search; ends hold; outputs are finite; and sampling allocates nothing (counted).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -173,6 +175,100 @@ TEST(Sampler, FixedClipHasFitsWithExactCells) {
         }
     }
     EXPECT_GT(exact, 0);
+}
+
+// Fitted vec3 segments (fit_vec3_keys: three component fits) against the same curves in
+// double: within the tolerance the fit is certified to (scalar_fit.hpp: 1e-5 of the curve's
+// extent, at least 1e-5) plus two steps, at every sample — no worse than the exact fixed-point
+// path, which the fits replace — and most segments fitted: ease, Catmull–Rom and monotone,
+// uneven times.
+TEST(Sampler, Vec3FitsMatchTheCurvesInDouble) {
+    kr::test::test_rng rng(83);
+    const interp modes[] = {interp::catmull_rom, interp::monotone, interp::ease};
+    const ease_type eases[] = {ease_type::sine, ease_type::cubic, ease_type::back, ease_type::expo};
+    unsigned segments = 0, fitted = 0;
+    long samples = 0, fitted_samples = 0;
+    double worst_fit = 0; // of the bound, where the fit is taken
+    for (int trial = 0; trial < 60; ++trial) {
+        const interp mode = modes[trial % 3];
+        const auto n = static_cast<unsigned>(2 + rng.below(7));
+        std::vector<vec3_key<q16_16>> keys(n);
+        std::vector<vec3_key<double>> reference(n);
+        micros t = 0;
+        for (unsigned i = 0; i < n; ++i) {
+            vec3_key<q16_16>& k = keys[i];
+            k.t = t;
+            t += rng.below(2) == 0 ? static_cast<micros>(rng.uniform(10e3, 60e3))
+                                   : static_cast<micros>(rng.uniform(0.2e6, 3e6));
+            k.v = {from_double<q16_16>(rng.uniform(-200, 200)), from_double<q16_16>(rng.uniform(0, 1)),
+                   from_double<q16_16>(rng.uniform(-1000, 1000))};
+            k.mode = mode;
+            k.ease.type = eases[rng.below(4)];
+            reference[i] = {k.t, {to_double(k.v.x), to_double(k.v.y), to_double(k.v.z)}, mode, {}};
+            reference[i].ease.type = k.ease.type;
+        }
+        const std::vector<vec3_key<q16_16>> exact = keys; // no fits
+        std::vector<scalar_fit<q16_16>> fits(3 * n);
+        std::vector<scalar_fit_piece> pieces(3 * n * scalar_fit_max_pieces);
+        scalar_fit_pool<q16_16> pool{fits.data(), 3 * n, pieces.data(), static_cast<unsigned>(pieces.size())};
+        ASSERT_EQ(vec3_fit_candidates(keys.data(), n), 3 * (n - 1));
+        fit_vec3_keys(keys.data(), n, pool);
+        for (unsigned i = 0; i + 1 < n; ++i) {
+            ++segments;
+            fitted += keys[i].fit.fit != nullptr ? 1u : 0u;
+        }
+        // The curve's extent per component, from the reference itself.
+        track_cursor c0{};
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+        for (micros at = 0; at <= t; at += 1009) {
+            const vec3<double> r = sample_vec3_track<double>(reference, mode, at, c0);
+            const double v[3] = {r.x, r.y, r.z};
+            for (int j = 0; j < 3; ++j) {
+                lo[j] = std::min(lo[j], v[j]);
+                hi[j] = std::max(hi[j], v[j]);
+            }
+        }
+        track_cursor fast{}, slow{}, ref{};
+        for (micros at = -1000; at <= t; at += 1009) {
+            const vec3<q16_16> a = sample_vec3_track<q16_16>(keys, mode, at, fast);
+            const vec3<q16_16> b = sample_vec3_track<q16_16>(exact, mode, at, slow); // the exact path
+            const vec3<double> r = sample_vec3_track<double>(reference, mode, at, ref);
+            const q16_16 got[3] = {a.x, a.y, a.z}, old[3] = {b.x, b.y, b.z};
+            const double want[3] = {r.x, r.y, r.z};
+            // Whether this sample takes the fit: its segment has one and no component's cell
+            // there is left to the exact path — which it then takes, bit for bit.
+            bool takes_fit = false;
+            for (unsigned i = 0; i + 1 < n; ++i) {
+                if (keys[i].t < at && at < keys[i + 1].t && keys[i].fit.fit != nullptr) {
+                    const scalar_fit<q16_16>* f = keys[i].fit.fit;
+                    const std::uint32_t cell = scalar_fit_ratio(f[0], static_cast<std::uint32_t>(at - keys[i].t)) >>
+                                               (31 - scalar_fit<q16_16>::cell_bits);
+                    takes_fit = f[0].cell_piece[cell] != scalar_fit<q16_16>::exact_cell &&
+                                f[1].cell_piece[cell] != scalar_fit<q16_16>::exact_cell &&
+                                f[2].cell_piece[cell] != scalar_fit<q16_16>::exact_cell;
+                }
+            }
+            for (int j = 0; j < 3; ++j) {
+                if (!takes_fit) {
+                    ASSERT_EQ(got[j], old[j]) << "trial " << trial << " at " << at << " µs";
+                    continue;
+                }
+                const double bound = 1e-5 * std::max(hi[j] - lo[j], 1.0) + 2.0 / 65536;
+                const double error = std::abs(to_double(got[j]) - want[j]);
+                ASSERT_LE(error, bound) << "trial " << trial << " component " << j << " at " << at << " µs";
+                worst_fit = std::max(worst_fit, error / bound);
+            }
+            fitted_samples += takes_fit ? 1 : 0;
+            ++samples;
+        }
+    }
+    std::printf("vec3 fits: %u of %u segments fitted, %ld of %ld samples took a fit; worst error there %.2f of the "
+                "bound\n",
+                fitted, segments, fitted_samples, samples, worst_fit);
+    EXPECT_GE(fitted * 10, segments * 9);
+    // Catmull–Rom over 1:300 intervals overshoots its keys a hundredfold: cells of those curves
+    // stay exact (the tolerance is of the keys' change), the rest take the fit.
+    EXPECT_GE(fitted_samples * 10, samples * 7);
 }
 
 // Which tracks the fast path takes: the licence a cursor holds after a sample.

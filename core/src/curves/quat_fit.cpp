@@ -1,8 +1,8 @@
 #include "kr/core/curves/quat_fit.hpp"
 
+#include "chebyshev.hpp"
 #include "kr/core/curves/slerp.hpp"
 #include "kr/core/number/q29_multiply.hpp"
-#include "chebyshev.hpp"
 
 namespace kr::core {
 namespace {
@@ -30,12 +30,19 @@ struct pyramid {
     }
 };
 
+// The exact slerp in double between two keys at times t1, t2 (the short arc, as the sampler's).
+struct arc {
+    dquat a, b;
+    double t1, t2;
+
+    dquat at(double time) const { return slerp(a, b, (time - t1) / (t2 - t1)); }
+};
+
 double rotation_angle(dquat a, dquat b) {
     const dquat d = conjugate(a) * b;
     const double w = d.w < 0 ? -d.w : d.w;
     return 2 * atan2(hypot(d.x, d.y, d.z), w);
 }
-
 
 } // namespace
 
@@ -103,9 +110,12 @@ quat<U> sample_quat_fit(const quat_fit<U>& fit, micros elapsed, micros span) noe
     }
 }
 
-template <typename U>
-quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
-                          micros t3) noexcept {
+namespace {
+
+// Fits `curve` (at(time) in double, µs) on [t1, t2], starting at q1, and certifies the fit in U
+// (quat_fit.hpp); not valid if it does not certify.
+template <typename U, typename Curve>
+quat_fit<U> fit_quat_curve(const Curve& curve, quat<U> q1, micros t1, micros t2) noexcept {
     if constexpr (!quat_fit_traits<U>::enabled) {
         return {};
     }
@@ -113,9 +123,6 @@ quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros
     constexpr int pieces = quat_fit<U>::pieces;
     constexpr int nodes = d + 1;
     constexpr int checks = 8 * nodes + 1;
-    const pyramid curve{
-        {to_dquat(q0), to_dquat(q1), to_dquat(q2), to_dquat(q3)},
-        {static_cast<double>(t0), static_cast<double>(t1), static_cast<double>(t2), static_cast<double>(t3)}};
     const double span = static_cast<double>(t2 - t1);
     auto time_of = [&](int piece, double u) { return static_cast<double>(t1) + span * (piece + (u + 1) / 2) / pieces; };
 
@@ -191,8 +198,26 @@ quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros
     return fit;
 }
 
+} // namespace
+
+template <typename U>
+quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
+                          micros t3) noexcept {
+    const pyramid curve{
+        {to_dquat(q0), to_dquat(q1), to_dquat(q2), to_dquat(q3)},
+        {static_cast<double>(t0), static_cast<double>(t1), static_cast<double>(t2), static_cast<double>(t3)}};
+    return fit_quat_curve(curve, q1, t1, t2);
+}
+
+template <typename U>
+quat_fit<U> make_slerp_fit(quat<U> q1, quat<U> q2, micros t1, micros t2) noexcept {
+    const arc curve{to_dquat(q1), to_dquat(q2), static_cast<double>(t1), static_cast<double>(t2)};
+    return fit_quat_curve(curve, q1, t1, t2);
+}
+
 #define KR_INSTANTIATE(U)                                                                                              \
     template quat_fit<U> make_quat_fit(quat<U>, quat<U>, quat<U>, quat<U>, micros, micros, micros, micros) noexcept;   \
+    template quat_fit<U> make_slerp_fit(quat<U>, quat<U>, micros, micros) noexcept;                                    \
     template quat<U> sample_quat_fit(const quat_fit<U>&, micros, micros) noexcept;                                     \
     template quat<U> evaluate_quat_fit(const quat_fit<U>&, int, U) noexcept;
 KR_INSTANTIATE(float)

@@ -4,6 +4,7 @@
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/catmull_rom.hpp"
 #include "kr/core/curves/easing.hpp"
+#include "kr/core/curves/monotone.hpp"
 #include "kr/core/tracks/keys.hpp"
 
 #include "chebyshev.hpp"
@@ -16,40 +17,46 @@ namespace {
 constexpr double time_scale = 1048576.0;
 micros scaled(double us) { return static_cast<micros>(us * time_scale + (us < 0 ? -0.5 : 0.5)); }
 
-// The exact curve of segment i, value at `e` µs (real) after its key.
-template <typename V>
+// The exact curve of one segment (a scalar one, or one component of a vec3 one), value at `e`
+// µs (real) after its key.
 struct exact_segment {
-    interp mode;
+    interp mode = interp::linear;
     double v0 = 0, v1 = 0;
     micros span = 0;
     bezier_segment<double> bez{};
     ease_spec<double> ease{};
     bool falling = false;
-    double p0 = 0, p3 = 0; // Catmull–Rom neighbours (phantoms at the ends)
+    double p0 = 0, p3 = 0; // the neighbours (Catmull–Rom: phantoms at the ends)
     double t0 = 0, t3 = 0; // their times, µs relative to the key
+    bool has_before = false, has_after = false;
+    double tangent1 = 0, tangent2 = 0; // monotone: the Hermite tangents (as changes over the span)
 
-    exact_segment(const scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count, unsigned i)
-        : mode(keys[i].mode), v0(to_double(keys[i].v)), v1(to_double(keys[i + 1].v)), span(keys[i + 1].t - keys[i].t) {
+    // The neighbours of segment i of `count` keys, `value(j)` key j's value: as clip.cpp's
+    // Catmull–Rom (phantom keys mirrored beyond the ends) and monotone segments take them.
+    template <typename Key, typename Value>
+    void neighbours(const Key* keys, unsigned count, unsigned i, Value value) {
         const auto sp = static_cast<double>(span);
-        if (mode == interp::bezier) {
-            // The prepared segment (normalised: x0 = 0, x3 = 1) on a virtual span of 2^40 µs.
-            const bezier_segment<V>& b = shapes[i].bez;
-            constexpr micros whole = micros{1} << 40;
-            const double x1 = to_double(b.x1), x2 = to_double(b.x2);
-            const double y0 = to_double(b.y0), y1 = to_double(b.y1), y2 = to_double(b.y2), y3 = to_double(b.y3);
-            bez = make_bezier_segment<double>(
-                0, y0, static_cast<micros>(x1 * static_cast<double>(whole) + 0.5), y1 - y0, whole, y3,
-                static_cast<micros>((x2 - 1) * static_cast<double>(whole) - 0.5), y2 - y3);
-        } else if (mode == interp::ease) {
-            const ease_spec<unit_t<V>>& e = shapes[i].ease;
-            ease = {e.type, e.mode, to_double(e.back), to_double(e.amplitude), to_double(e.period), e.style};
-            falling = keys[i + 1].v < keys[i].v;
-        } else { // Catmull–Rom, with clip.cpp's phantom keys mirrored beyond the ends
-            const bool before = i > 0, after = i + 2 < count;
-            p0 = before ? to_double(keys[i - 1].v) : v0 + (v0 - v1);
-            t0 = before ? static_cast<double>(keys[i - 1].t - keys[i].t) : -sp;
-            p3 = after ? to_double(keys[i + 2].v) : v1 + (v1 - v0);
-            t3 = after ? static_cast<double>(keys[i + 2].t - keys[i].t) : 2 * sp;
+        has_before = i > 0;
+        has_after = i + 2 < count;
+        const bool phantoms = mode == interp::catmull_rom;
+        p0 = has_before ? value(i - 1) : (phantoms ? v0 + (v0 - v1) : v0);
+        t0 = has_before ? static_cast<double>(keys[i - 1].t - keys[i].t) : (phantoms ? -sp : -1.0);
+        p3 = has_after ? value(i + 2) : (phantoms ? v1 + (v1 - v0) : v1);
+        t3 = has_after ? static_cast<double>(keys[i + 2].t - keys[i].t) : (phantoms ? 2 * sp : sp + 1);
+        if (mode == interp::monotone) {
+            // monotone_cubic's tangents, from the whole-µs key times as the sampler has them
+            // (scaled times would overflow its products of spans).
+            const double delta = v1 - v0, before = v0 - p0, after = p3 - v1;
+            tangent1 = tangent2 = delta;
+            if (has_before || has_after) {
+                const micros h = span;
+                const micros g = has_before ? keys[i].t - keys[i - 1].t : 1,
+                             f = has_after ? keys[i + 2].t - keys[i + 1].t : 1;
+                tangent1 =
+                    has_before ? detail::pchip_inner(before, g, delta, h, h) : detail::pchip_end(delta, after, h, f);
+                tangent2 =
+                    has_after ? detail::pchip_inner(delta, h, after, f, h) : detail::pchip_end(delta, before, h, g);
+            }
         }
     }
 
@@ -58,10 +65,67 @@ struct exact_segment {
         switch (mode) {
         case interp::bezier: return sample_bezier(bez, e / sp);
         case interp::ease: return v0 + (v1 - v0) * ease_progress<double>(ease, scaled(e), scaled(sp), falling);
+        case interp::monotone: { // monotone_cubic's Hermite form, at a real time
+            const double u = e / sp, u2 = u * u, u3 = u2 * u;
+            return v0 + (v1 - v0) * (3 * u2 - 2 * u3) + tangent1 * (u3 - 2 * u2 + u) + tangent2 * (u3 - u2);
+        }
         default: return catmull_rom_time<double>(p0, v0, v1, p3, scaled(t0), 0, scaled(sp), scaled(t3), scaled(e));
         }
     }
 };
+
+template <typename U>
+ease_spec<double> ease_in_double(const ease_spec<U>& e) {
+    return {e.type, e.mode, to_double(e.back), to_double(e.amplitude), to_double(e.period), e.style};
+}
+
+// Segment i of a scalar track: the same segment the exact fixed-point path samples.
+template <typename V>
+exact_segment scalar_segment(const scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count, unsigned i) {
+    exact_segment c;
+    c.mode = keys[i].mode;
+    c.v0 = to_double(keys[i].v);
+    c.v1 = to_double(keys[i + 1].v);
+    c.span = keys[i + 1].t - keys[i].t;
+    if (c.mode == interp::bezier) {
+        // The prepared segment (normalised: x0 = 0, x3 = 1) on a virtual span of 2^40 µs.
+        const bezier_segment<V>& b = shapes[i].bez;
+        constexpr micros whole = micros{1} << 40;
+        const double x1 = to_double(b.x1), x2 = to_double(b.x2);
+        const double y0 = to_double(b.y0), y1 = to_double(b.y1), y2 = to_double(b.y2), y3 = to_double(b.y3);
+        c.bez = make_bezier_segment<double>(0, y0, static_cast<micros>(x1 * static_cast<double>(whole) + 0.5), y1 - y0,
+                                            whole, y3, static_cast<micros>((x2 - 1) * static_cast<double>(whole) - 0.5),
+                                            y2 - y3);
+    } else if (c.mode == interp::ease) {
+        c.ease = ease_in_double(shapes[i].ease);
+        c.falling = keys[i + 1].v < keys[i].v;
+    } else {
+        c.neighbours(keys, count, i, [&](unsigned j) { return to_double(keys[j].v); });
+    }
+    return c;
+}
+
+template <typename V>
+V component(const vec3<V>& v, int c) {
+    return c == 0 ? v.x : (c == 1 ? v.y : v.z);
+}
+
+// Component c of segment i of a vec3 track (an ease's progress does not depend on the
+// direction of a vec3's change: clip.cpp gives it no `falling`).
+template <typename V>
+exact_segment vec3_segment(const vec3_key<V>* keys, unsigned count, unsigned i, int c) {
+    exact_segment s;
+    s.mode = keys[i].mode;
+    s.v0 = to_double(component(keys[i].v, c));
+    s.v1 = to_double(component(keys[i + 1].v, c));
+    s.span = keys[i + 1].t - keys[i].t;
+    if (s.mode == interp::ease) {
+        s.ease = ease_in_double(keys[i].ease);
+    } else {
+        s.neighbours(keys, count, i, [&](unsigned j) { return to_double(component(keys[j].v, c)); });
+    }
+    return s;
+}
 
 constexpr int cell_bits = scalar_fit<q16_16>::cell_bits;
 constexpr int cells = 1 << cell_bits;
@@ -221,7 +285,8 @@ void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigne
     if constexpr (scalar_fit_traits<V>::enabled) {
         for (unsigned i = 0; i + 1 < count; ++i) {
             scalar_key<V>& k = keys[i];
-            if (k.mode != interp::bezier && k.mode != interp::ease && k.mode != interp::catmull_rom) {
+            if (k.mode != interp::bezier && k.mode != interp::ease && k.mode != interp::catmull_rom &&
+                k.mode != interp::monotone) {
                 continue;
             }
             if (pool.fits_used >= pool.fit_capacity) {
@@ -229,7 +294,7 @@ void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigne
             }
             scalar_fit<V>& fit = pool.fits[pool.fits_used];
             fit = {};
-            const exact_segment<V> curve(keys, shapes, count, i);
+            const exact_segment curve = scalar_segment(keys, shapes, count, i);
             const unsigned used = fit_segment(curve, k.v.raw(), curve.span, fit, pool.pieces + pool.pieces_used,
                                               pool.piece_capacity - pool.pieces_used);
             if (used > 0) {
@@ -244,6 +309,47 @@ void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigne
         (void)keys, (void)shapes, (void)count, (void)pool;
     }
 }
+
+template <typename V>
+void fit_vec3_keys(vec3_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) noexcept {
+    if constexpr (scalar_fit_traits<V>::enabled) {
+        for (unsigned i = 0; i + 1 < count; ++i) {
+            vec3_key<V>& k = keys[i];
+            if (k.mode != interp::ease && k.mode != interp::catmull_rom && k.mode != interp::monotone) {
+                continue;
+            }
+            if (pool.fits_used + 3 > pool.fit_capacity) {
+                return;
+            }
+            // All three components or none: the sampler takes the segment whole.
+            const unsigned fits_before = pool.fits_used, pieces_before = pool.pieces_used;
+            for (int c = 0; c < 3; ++c) {
+                scalar_fit<V>& fit = pool.fits[pool.fits_used];
+                fit = {};
+                const exact_segment curve = vec3_segment(keys, count, i, c);
+                const unsigned used =
+                    fit_segment(curve, component(k.v, c).raw(), curve.span, fit, pool.pieces + pool.pieces_used,
+                                pool.piece_capacity - pool.pieces_used);
+                if (used == 0) {
+                    pool.fits_used = fits_before;
+                    pool.pieces_used = pieces_before;
+                    break;
+                }
+                pool.pieces_used += used;
+                ++pool.fits_used;
+            }
+            if (pool.fits_used == fits_before + 3) {
+                k.fit.fit = &pool.fits[fits_before];
+            }
+        }
+    } else {
+        (void)keys, (void)count, (void)pool;
+    }
+}
+
+template void fit_vec3_keys(vec3_key<float>*, unsigned, scalar_fit_pool<float>&) noexcept;
+template void fit_vec3_keys(vec3_key<double>*, unsigned, scalar_fit_pool<double>&) noexcept;
+template void fit_vec3_keys(vec3_key<q16_16>*, unsigned, scalar_fit_pool<q16_16>&) noexcept;
 
 template void fit_scalar_keys(scalar_key<float>*, const scalar_shape<float>*, unsigned,
                               scalar_fit_pool<float>&) noexcept;

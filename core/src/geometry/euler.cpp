@@ -92,7 +92,7 @@ quat<T> from_euler(euler_order order, vec3<T> angles) noexcept {
 }
 
 template <typename T>
-vec3<T> to_euler(const mat3<T>& r, euler_order order) noexcept {
+euler_leading<T> leading_euler_angles(const mat3<T>& r, euler_order order) noexcept {
     const euler_axes ax = axes_of(order);
     const int i = ax.first;
     const int j = ax.second;
@@ -114,6 +114,20 @@ vec3<T> to_euler(const mat3<T>& r, euler_order order) noexcept {
         a = sin_b > threshold ? atan2(m[j][i], signed_by(-s, m[k][i]))
                               : atan2(signed_by(s, m[k][j]), m[j][j]); // lock: put all into a
     }
+    return {a, b};
+}
+
+template <typename T>
+vec3<T> to_euler(const mat3<T>& r, euler_order order) noexcept {
+    const euler_axes ax = axes_of(order);
+    const int i = ax.first;
+    const int j = ax.second;
+    const int k = 3 - i - j;
+    const int s = (j == (i + 1) % 3) ? 1 : -1;
+    const auto& m = r.m;
+    const euler_leading<T> ab = leading_euler_angles(r, order);
+    const T a = ab.a1;
+    const T b = ab.a2;
     const T ca = cos(a);
     const T sa = sin(a);
     // Row j of M = R_i(a)ᵀ R gives c (see the derivation at the top of the file).
@@ -137,6 +151,7 @@ vec3<T> to_euler(quat<T> q, euler_order order) noexcept {
 #define KR_INSTANTIATE(T)                                                                                              \
     template quat<T> from_euler(euler_order, vec3<T>) noexcept;                                                        \
     template vec3<T> to_euler(const mat3<T>&, euler_order) noexcept;                                                   \
+    template euler_leading<T> leading_euler_angles(const mat3<T>&, euler_order) noexcept;                              \
     template vec3<T> to_euler(quat<T>, euler_order) noexcept;
 KR_FOR_EACH_GEOMETRY_SCALAR(KR_INSTANTIATE)
 #undef KR_INSTANTIATE

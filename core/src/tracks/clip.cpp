@@ -166,6 +166,18 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
             return V::from_raw(fitted);
         }
     }
+    if constexpr (!is_scalar && scalar_fit_traits<V>::enabled) {
+        // A fitted vec3 segment: its three components share the time ratio (one span).
+        if (k.fit.fit != nullptr) {
+            const scalar_fit<V>* f = k.fit.fit;
+            const std::uint32_t x = scalar_fit_ratio(f[0], static_cast<std::uint32_t>(elapsed));
+            std::int32_t a = 0, b = 0, c = 0;
+            if (sample_scalar_fit_at(f[0], k.v.x.raw(), x, a) && sample_scalar_fit_at(f[1], k.v.y.raw(), x, b) &&
+                sample_scalar_fit_at(f[2], k.v.z.raw(), x, c)) {
+                return P{V::from_raw(a), V::from_raw(b), V::from_raw(c)};
+            }
+        }
+    }
     const micros span = k1.t - k.t;
     switch (k.mode) {
     case interp::step: return k.v;
@@ -230,7 +242,11 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
         return catmull_rom_segment<quat<U>>(
             keys, i, t, [](const quat_key<U>& key) { return key.q; },
             [](quat<U> a, quat<U> b) { return mirror_rotation(a, b); });
-    default: return slerp(k.q, k1.q, k.arc, unit_ratio<U>(elapsed, span));
+    default:
+        if (k.fit != nullptr) { // fixed point: a fitted slerp segment
+            return sample_quat_fit(*k.fit, elapsed, span);
+        }
+        return slerp(k.q, k1.q, k.arc, unit_ratio<U>(elapsed, span));
     }
 }
 

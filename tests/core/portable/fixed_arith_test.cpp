@@ -1,7 +1,10 @@
 // Fixed-point arithmetic rules (fixed.hpp), checked on every target: the same raw results are
 // required everywhere, so host and Cortex-M playback agree bit for bit.
+#include <initializer_list>
+
 #include "kr/core/number/fixed.hpp"
 #include "kr_test.hpp"
+
 #include "support/test_rng.hpp"
 
 using kr::core::q16_16;
@@ -102,5 +105,53 @@ KR_TEST(wide_products_match_the_compilers) {
         KR_CHECK(mul32x32(a, b) == static_cast<std::int64_t>(a) * b);
         const auto ua = static_cast<std::uint32_t>(rng.next_u64()), ub = static_cast<std::uint32_t>(rng.next_u64());
         KR_CHECK(umul32x32(ua, ub) == static_cast<std::uint64_t>(ua) * ub);
+    }
+}
+
+KR_TEST(wide_division_and_root_match_the_compilers) {
+    // detail::udiv64_32 (Thumb assembly on Cortex-M) against the compiler's own 64-bit division
+    // (__aeabi_uldivmod there), and isqrt64 (a 32-bit loop below 2^32) against the definition,
+    // over random operands of every magnitude and the corners.
+    using kr::core::detail::isqrt64;
+    using kr::core::detail::udiv64_32;
+    kr::test::test_rng rng(47);
+    auto check_division = [](std::uint64_t n, std::uint32_t d) {
+        const auto r = udiv64_32(n, d);
+        if (d == 0 || (n >> 32) >= d) {
+            KR_CHECK(r.overflow);
+            return;
+        }
+        KR_CHECK(!r.overflow);
+        KR_CHECK(r.quotient == n / d);
+        KR_CHECK(r.remainder == n % d);
+    };
+    const std::uint32_t corner_divisors[] = {1, 2, 3, 655, 0xFFFF, 0x10000, 0x7FFFFFFF, 0x80000000u, 0xFFFFFFFFu};
+    for (const std::uint32_t d : corner_divisors) {
+        const std::uint64_t most = (std::uint64_t{d} << 32) - 1; // the largest n with a 32-bit quotient
+        for (const std::uint64_t n : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{d} - 1, std::uint64_t{d}, most,
+                                      most - 1, most + 1, ~std::uint64_t{0}}) {
+            check_division(n, d);
+        }
+    }
+    for (int i = 0; i < 4000; ++i) {
+        const auto d = static_cast<std::uint32_t>(rng.next_u64() >> (rng.next_u64() & 31u));
+        const std::uint64_t n = rng.next_u64() >> (rng.next_u64() & 63u);
+        check_division(n, d);
+        check_division(n % (std::uint64_t{d == 0 ? 1u : d} << 32), d);
+    }
+    auto check_root = [](std::uint64_t n) {
+        const auto r = isqrt64(n);
+        const std::uint64_t root = r.root;
+        KR_CHECK(root * root <= n);
+        KR_CHECK(root == 0xFFFFFFFFu || (root + 1) * (root + 1) > n);
+        KR_CHECK(r.remainder == n - root * root);
+    };
+    for (const std::uint64_t n :
+         {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{3}, std::uint64_t{0xFFFFFFFFu},
+          std::uint64_t{0x100000000u}, std::uint64_t{0xFFFE0001u}, ~std::uint64_t{0}}) {
+        check_root(n);
+    }
+    for (int i = 0; i < 4000; ++i) {
+        check_root(rng.next_u64() >> (rng.next_u64() & 63u));
     }
 }

@@ -72,6 +72,13 @@ template <typename U>
 [[nodiscard]] quat_fit<U> make_quat_fit(quat<U> q0, quat<U> q1, quat<U> q2, quat<U> q3, micros t0, micros t1, micros t2,
                                         micros t3) noexcept;
 
+/// The fit of the slerp segment from q1 (at t1) to q2 (at t2), the short arc as slerp takes it;
+/// valid only if certified. Fixed point fits slerp segments too (prepare_quat_keys): its exact
+/// slerp takes a sine, a cosine and a division per sample, thousands of instructions on a
+/// Cortex-M0, where a fitted sample is a few dozen multiply-adds.
+template <typename U>
+[[nodiscard]] quat_fit<U> make_slerp_fit(quat<U> q1, quat<U> q2, micros t1, micros t2) noexcept;
+
 /// The fitted curve `elapsed` µs into a segment of `span` µs (0 ≤ elapsed ≤ span), fit.valid.
 template <typename U>
 [[nodiscard]] quat<U> sample_quat_fit(const quat_fit<U>& fit, micros elapsed, micros span) noexcept;

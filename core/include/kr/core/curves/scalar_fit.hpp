@@ -104,11 +104,10 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << scalar_fit_traits<q16_16
     return ah * bh + ((ah * bl) >> 16) + ((al * bh) >> 16);
 }
 
-/// The fitted value `elapsed` µs into the segment (0 < elapsed < span) from the key's value
-/// v_raw, into `out` (raw); false if that piece is not certified (take the exact path).
-[[gnu::always_inline]] inline bool sample_scalar_fit(const scalar_fit<q16_16>& fit, std::int32_t v_raw,
-                                                     std::uint32_t elapsed, std::int32_t& out) noexcept {
-    const std::uint32_t x = scalar_fit_ratio(fit, elapsed);
+/// sample_scalar_fit from the time ratio x = scalar_fit_ratio(fit, elapsed) (the components of
+/// a vec3 segment share their span, so they share x).
+[[gnu::always_inline]] inline bool sample_scalar_fit_at(const scalar_fit<q16_16>& fit, std::int32_t v_raw,
+                                                        std::uint32_t x, std::int32_t& out) noexcept {
     const std::uint8_t index = fit.cell_piece[x >> (31 - scalar_fit<q16_16>::cell_bits)];
     if (index == scalar_fit<q16_16>::exact_cell) {
         return false;
@@ -132,6 +131,13 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << scalar_fit_traits<q16_16
         out = detail::add_wide(v_raw, static_cast<std::int64_t>(p) * (std::int64_t{1} << -shift)); // p may be < 0
     }
     return true;
+}
+
+/// The fitted value `elapsed` µs into the segment (0 < elapsed < span) from the key's value
+/// v_raw, into `out` (raw); false if that piece is not certified (take the exact path).
+[[gnu::always_inline]] inline bool sample_scalar_fit(const scalar_fit<q16_16>& fit, std::int32_t v_raw,
+                                                     std::uint32_t elapsed, std::int32_t& out) noexcept {
+    return sample_scalar_fit_at(fit, v_raw, scalar_fit_ratio(fit, elapsed), out);
 }
 
 } // namespace kr::core

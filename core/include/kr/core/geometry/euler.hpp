@@ -58,6 +58,17 @@ template <typename T>
 template <typename T>
 [[nodiscard]] vec3<T> to_euler(const mat3<T>& r, euler_order order) noexcept;
 
+/// The first two angles of to_euler(r, order), exactly as it gives them, without solving the
+/// third (its sine, cosine and arctangent are most of the work on a microcontroller, and a
+/// pan-tilt head needs only these two).
+template <typename T>
+struct euler_leading {
+    T a1{};
+    T a2{};
+};
+template <typename T>
+[[nodiscard]] euler_leading<T> leading_euler_angles(const mat3<T>& r, euler_order order) noexcept;
+
 /// (a1, a2, a3) of a non-zero quaternion (via its rotation matrix).
 template <typename T>
 [[nodiscard]] vec3<T> to_euler(quat<T> q, euler_order order) noexcept;

@@ -109,7 +109,7 @@ public:
             // Brake with what the target's own acceleration leaves of the limit (at least a
             // quarter of it), so that arriving never needs more than the limit.
             T budget = a - abs(target_acceleration);
-            const T quarter = a / T(4);
+            const T quarter = quarter_of(a);
             budget = budget < quarter ? quarter : budget;
             closing = braking_speed(distance, budget * dt, dt);
         }
@@ -143,8 +143,10 @@ public:
         }
         if (bounded && a > zero && dt > zero) {
             const T adt = a * dt;
-            const T up = ceiling > m_x ? braking_speed(ceiling - m_x, adt, dt) : zero;
-            const T down = m_x > floor ? braking_speed(m_x - floor, adt, dt) : zero;
+            // Only the bound it moves toward can be too close (both braking speeds are >= 0):
+            // the other one's is not computed.
+            const T up = v > zero && ceiling > m_x ? braking_speed(ceiling - m_x, adt, dt) : zero;
+            const T down = v < zero && m_x > floor ? braking_speed(m_x - floor, adt, dt) : zero;
             if (v > up) {
                 const T slowest = m_v - adt; // braking harder than a is not allowed
                 v = up > slowest ? up : slowest;
@@ -251,6 +253,15 @@ private:
         }
     }
 
+    // a / 4 for a > 0, as the division rounds it (half away from zero), without dividing.
+    static T quarter_of(T a) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            return T::from_raw(static_cast<std::int32_t>((static_cast<std::int64_t>(a.raw()) + 2) >> 2));
+        } else {
+            return a / T(4);
+        }
+    }
+
     static int whole_part(T v) noexcept {
         if constexpr (is_fixed_v<T>) {
             return v.raw() >> T::frac_bits;
@@ -304,13 +315,34 @@ private:
         int m = braking_ticks(d, adt, dt);
         for (int attempt = 0; attempt < 3; ++attempt) {
             const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
-            const int fits = whole_part(v / adt); // the m that v really has
-            if (fits == m) {
+            const int fits = compare_ticks(v, adt, m); // the m that v really has, against m
+            if (fits == 0) {
                 return v;
             }
-            m = fits < m ? m - 1 : m + 1;
+            m = fits < 0 ? m - 1 : m + 1;
         }
         return d / (T(m + 1) * dt) + adt * T(m) * half;
+    }
+
+    // The sign of whole_part(v / adt) − m, for v >= 0 and m >= 0. In fixed point without the
+    // division: the quotient q = ⌊v·2^16/adt + 1/2⌋ (as the division rounds it) is below m·2^16
+    // exactly when 2·v·2^16 < (2·m·2^16 − 1)·adt, and at least (m + 1)·2^16 exactly when
+    // 2·v·2^16 >= (2·(m + 1)·2^16 − 1)·adt — also where the division saturates (m < 32767).
+    static int compare_ticks(T v, T adt, int m) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            if (adt.raw() > 0 && v.raw() >= 0 && m >= 0 && m < 32767) {
+                const std::uint64_t twice = static_cast<std::uint64_t>(v.raw()) << (T::frac_bits + 1);
+                const auto den = static_cast<std::uint32_t>(adt.raw());
+                const auto below = (static_cast<std::uint32_t>(m) << (T::frac_bits + 1)) - 1u;
+                const auto above = (static_cast<std::uint32_t>(m + 1) << (T::frac_bits + 1)) - 1u;
+                if (m > 0 && twice < detail::umul32x32(below, den)) {
+                    return -1;
+                }
+                return twice >= detail::umul32x32(above, den) ? 1 : 0;
+            }
+        }
+        const int fits = whole_part(v / adt);
+        return fits < m ? -1 : (fits > m ? 1 : 0);
     }
 
     motion_limits<T> m_limits{};

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "kr/core/geometry/euler.hpp"
+#include "kr/core/geometry/rotation_matrix.hpp"
 
 namespace kr::core {
 
@@ -31,8 +32,8 @@ struct pan_tilt_angles {
 /// Pan and tilt (radians) that aim the head where q aims it.
 template <typename T>
 [[nodiscard]] pan_tilt_angles<T> pan_tilt_from(quat<T> q, int pan_axis, int tilt_axis) noexcept {
-    const vec3<T> e = to_euler(q, pan_tilt_order(pan_axis, tilt_axis));
-    return {e.x, e.y};
+    const euler_leading<T> e = leading_euler_angles(to_matrix(q), pan_tilt_order(pan_axis, tilt_axis));
+    return {e.a1, e.a2};
 }
 
 /// The angle equal to `wrapped` modulo 2π that is nearest `previous`: a continuous pan never

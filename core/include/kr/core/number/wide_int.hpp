@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 namespace kr::core::detail {
 
@@ -48,6 +49,14 @@ struct udiv_result {
     bool overflow; ///< true when the quotient does not fit 32 bits (or the divisor is 0)
 };
 
+#if defined(__thumb__)
+/// The 32 steps of udiv64_32's restoring division for hi < d, in Thumb assembly
+/// (wide_int.cpp): the 64-bit remainder shifts left through the carry flag and the quotient's
+/// bits enter `lo` as the dividend's leave it, about 6 instructions a step against the C loop's
+/// 14 on a Cortex-M0 (which divides nothing in hardware). Same quotient and remainder.
+udiv_result udiv64_32_steps(std::uint32_t hi, std::uint32_t lo, std::uint32_t d) noexcept;
+#endif
+
 /// n / d for n < d·2^32, by restoring division on 32-bit words (32 fixed iterations).
 /// Returns overflow = true, quotient = UINT32_MAX when the quotient needs more than 32 bits.
 constexpr udiv_result udiv64_32(std::uint64_t n, std::uint32_t d) noexcept {
@@ -60,6 +69,11 @@ constexpr udiv_result udiv64_32(std::uint64_t n, std::uint32_t d) noexcept {
     return {static_cast<std::uint32_t>(n / d), static_cast<std::uint32_t>(n % d), false};
 #else
     std::uint32_t lo = static_cast<std::uint32_t>(n);
+#if defined(__thumb__)
+    if (!std::is_constant_evaluated()) {
+        return udiv64_32_steps(hi, lo, d);
+    }
+#endif
     std::uint32_t q = 0;
     for (int i = 0; i < 32; ++i) {
         // Shift the 64-bit partial remainder (hi:lo) left by one; hi < d holds before the shift,
@@ -83,7 +97,31 @@ struct isqrt_result {
     std::uint64_t remainder;
 };
 
+/// isqrt64 for a 32-bit n, in 32-bit registers (a Cortex-M0 pays for every 64-bit shift and
+/// compare of the general loop).
+constexpr isqrt_result isqrt32(std::uint32_t n) noexcept {
+    std::uint32_t rem = n;
+    std::uint32_t root = 0;
+    std::uint32_t bit = std::uint32_t{1} << 30;
+    while (bit > rem) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (rem >= root + bit) {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return {root, rem};
+}
+
 constexpr isqrt_result isqrt64(std::uint64_t n) noexcept {
+    if ((n >> 32) == 0) {
+        return isqrt32(static_cast<std::uint32_t>(n));
+    }
     std::uint64_t rem = n;
     std::uint64_t root = 0;
     std::uint64_t bit = std::uint64_t{1} << 62;

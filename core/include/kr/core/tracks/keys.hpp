@@ -174,29 +174,48 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
     return tables_used;
 }
 
-/// How many of the keys start a segment that fit_scalar_keys may fit (Bézier, ease, Catmull–Rom).
+/// How many of the keys start a segment that fit_scalar_keys may fit (Bézier, ease, Catmull–Rom,
+/// monotone).
 template <typename V>
 [[nodiscard]] constexpr unsigned scalar_fit_candidates(const scalar_key<V>* keys, unsigned count) noexcept {
     return segment_count(keys, count, interp::bezier) + segment_count(keys, count, interp::ease) +
-           segment_count(keys, count, interp::catmull_rom);
+           segment_count(keys, count, interp::catmull_rom) + segment_count(keys, count, interp::monotone);
 }
 
-/// Fits the track's Bézier, ease and Catmull–Rom segments (scalar_fit.hpp) into `pool`, in
-/// order, while it lasts; a no-op where V has no fits. Call after prepare_scalar_keys, once the
-/// shapes are final (a loader may still adjust the Bézier control points after preparing); the
-/// pool must outlive the keys. A segment the fit does not take samples exactly, as before.
+/// Fits the track's Bézier, ease, Catmull–Rom and monotone segments (scalar_fit.hpp) into
+/// `pool`, in order, while it lasts; a no-op where V has no fits. Call after prepare_scalar_keys,
+/// once the shapes are final (a loader may still adjust the Bézier control points after
+/// preparing); the pool must outlive the keys. A segment the fit does not take samples exactly,
+/// as before.
 template <typename V>
 void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count,
                      scalar_fit_pool<V>& pool) noexcept;
 
-/// A vec3 key (componentwise curves; no Bézier handles).
+/// A vec3 key (componentwise curves; no Bézier handles). Where V has fits, `fit` points at the
+/// first of its segment's three component fits (x, y, z, one after another in a pool), made by
+/// fit_vec3_keys; none: the segment samples exactly.
 template <typename V>
 struct vec3_key {
     micros t = 0;
     vec3<V> v{};
     interp mode = interp::linear;
     ease_spec<unit_t<V>> ease{};
+    [[no_unique_address]] scalar_fit_link<V> fit{};
 };
+
+/// How many scalar fits fit_vec3_keys may take for these keys: three for each ease, Catmull–Rom
+/// and monotone segment.
+template <typename V>
+[[nodiscard]] constexpr unsigned vec3_fit_candidates(const vec3_key<V>* keys, unsigned count) noexcept {
+    return 3 * (segment_count(keys, count, interp::ease) + segment_count(keys, count, interp::catmull_rom) +
+                segment_count(keys, count, interp::monotone));
+}
+
+/// Fits the track's ease, Catmull–Rom and monotone segments, each component as fit_scalar_keys
+/// fits a scalar segment, into `pool` while it lasts (a segment gets its three fits or none); a
+/// no-op where V has no fits. The pool must outlive the keys.
+template <typename V>
+void fit_vec3_keys(vec3_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) noexcept;
 
 /// A rotation key: unit quaternion in the unit type U. `arc` caches the slerp arc to the next
 /// key, `fit` points at the certified fit of a Catmull–Rom segment (quat_fit.hpp; none: the
@@ -211,11 +230,11 @@ struct quat_key {
     const quat_fit<U>* fit = nullptr;
 };
 
-/// Fills every key's arc (to its successor) and, for a Catmull–Rom segment, its fit — with the
-/// neighbours the sampler takes (clip.cpp: a phantom key mirrored beyond an end key) — into the
-/// `fit_count` fits at `fits`, in order, while they last; returns how many were used (a segment
-/// whose fit does not certify uses none). The fits must outlive the keys. Call once after the
-/// keys are final.
+/// Fills every key's arc (to its successor) and, for a Catmull–Rom segment (and in fixed point a
+/// slerp one), its fit — with the neighbours the sampler takes (clip.cpp: a phantom key mirrored
+/// beyond an end key) — into the `fit_count` fits at `fits`, in order, while they last; returns
+/// how many were used (a segment whose fit does not certify uses none). The fits must outlive
+/// the keys. Call once after the keys are final.
 template <typename U>
 unsigned prepare_quat_keys(quat_key<U>* keys, unsigned count, quat_fit<U>* fits = nullptr,
                            unsigned fit_count = 0) noexcept {
@@ -225,6 +244,14 @@ unsigned prepare_quat_keys(quat_key<U>* keys, unsigned count, quat_fit<U>* fits 
         const quat_key<U>& k2 = keys[i + 1];
         k1.arc = make_slerp_arc(k1.q, k2.q);
         k1.fit = nullptr;
+        if constexpr (is_fixed_v<U>) {
+            if (k1.mode == interp::slerp && fits_used < fit_count) {
+                fits[fits_used] = make_slerp_fit(k1.q, k2.q, k1.t, k2.t);
+                if (fits[fits_used].valid) {
+                    k1.fit = &fits[fits_used++];
+                }
+            }
+        }
         if (k1.mode == interp::catmull_rom && fits_used < fit_count) {
             const bool before = i > 0, after = i + 2 < count;
             const quat<U> q0 = before ? keys[i - 1].q : mirror_rotation(k1.q, k2.q);
