@@ -15,6 +15,8 @@
 #include <new>
 
 #include "instruction_counter.hpp"
+#include "kr/core/geometry/euler.hpp"
+#include "kr/core/geometry/rotation_matrix.hpp"
 #include "kr/core/tracks/clip.hpp"
 #include "kr/firmware/boards/cortex_m/player/show_player.hpp"
 #include "kr/firmware/boards/cortex_m/player/text_line.hpp"
@@ -217,6 +219,13 @@ struct bench_clip {
         fit_scalar_keys(scalars, shapes, key_count, pool);
     }
 
+    // A bezier_n channel of the first `count` keys, prepared and fitted as the loader does.
+    void prepare_bezier_n(unsigned count) {
+        prepare_scalar_keys(scalars, shapes, count);
+        pool = {scalar_fits, key_count, fit_pieces(), piece_room};
+        fit_bezier_n_keys(scalars, count, pool);
+    }
+
     void vec3_keys(interp mode) {
         for (unsigned i = 0; i < key_count; ++i) {
             vec3s[i] = {};
@@ -367,13 +376,16 @@ void bench_kinds(bench_clip<V>& b) {
     }
 
     // One degree-(n − 1) Bézier through a run of n keys: runs of 4 and of all 8.
+    // Each segment of the curve fitted, as the loader fits a bezier_n channel.
     b.use(channel_type::scalar, interp::bezier_n);
     b.scalar_keys(interp::linear);
-    b.prepare_scalars();
+    b.prepare_bezier_n(key_count);
     b.variant("bezier_n", values, "8_keys");
     for (auto& t : b.tracks) {
         t.key_count = 4;
     }
+    b.scalar_keys(interp::linear);
+    b.prepare_bezier_n(4);
     b.variant("bezier_n", values, "4_keys");
     b.report("bezier_n", values);
 }
@@ -496,6 +508,23 @@ void bench_tick_parts() {
         text_line& line = new_line();
         line.put("part pan_tilt_targets mean ").put(static_cast<long long>(total / static_cast<std::uint64_t>(ticks)));
         write(line);
+        // Its parts, on the last orientation.
+        const quat<q3_29> q = out[0].rot;
+        mat3<q3_29> m{};
+        const std::uint64_t matrix = instruction_counter::measure([&] { m = to_matrix(q); });
+        euler_leading<q3_29> e{};
+        const std::uint64_t angles =
+            instruction_counter::measure([&] { e = leading_euler_angles(m, euler_order::zyx); });
+        q3_29 h{};
+        const std::uint64_t hyp = instruction_counter::measure([&] { h = hypot(m.m[0][0], m.m[0][1]); });
+        q3_29 a{};
+        const std::uint64_t at2 = instruction_counter::measure([&] { a = atan2(m.m[1][2], m.m[2][2]); });
+        asm volatile("" : : "r"(&m), "r"(&e), "r"(&h), "r"(&a) : "memory");
+        text_line& parts = new_line();
+        parts.put("part pan_tilt: to_matrix ").put(static_cast<long long>(matrix)).put(" leading_angles ");
+        parts.put(static_cast<long long>(angles)).put(" (hypot ").put(static_cast<long long>(hyp)).put(", atan2 ");
+        parts.put(static_cast<long long>(at2)).put(")");
+        write(parts);
     }
     {
         std::uint64_t total = 0;

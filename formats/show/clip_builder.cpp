@@ -124,7 +124,9 @@ clip_storage<V> build_clip(const show_model& show) {
                     : 0;
             const bool curved =
                 m == core::interp::ease || m == core::interp::catmull_rom || m == core::interp::monotone;
-            if (ch.type == core::channel_type::scalar && ch.mode != core::interp::bezier_n) {
+            if (ch.type == core::channel_type::scalar && ch.mode == core::interp::bezier_n) {
+                fit_candidates += 1; // every segment of the one curve
+            } else if (ch.type == core::channel_type::scalar) {
                 fit_candidates += curved || m == core::interp::bezier ? 1 : 0;
             } else if (ch.type == core::channel_type::vec3) {
                 fit_candidates += curved ? 3 : 0; // one fit per component
@@ -183,9 +185,11 @@ clip_storage<V> build_clip(const show_model& show) {
             if (ch.extend == core::extrapolation::linear) {
                 prepare_extrapolation(ch, clip.scalar_shapes.data() + d.first_key);
             }
-            if (ch.mode != core::interp::bezier_n) { // a bezier_n channel is one curve, not segments
+            if (ch.mode != core::interp::bezier_n) {
                 core::fit_scalar_keys(clip.scalar_keys.data() + d.first_key, clip.scalar_shapes.data() + d.first_key,
                                       d.key_count, scalar_pool);
+            } else { // one curve of all the keys, fitted segment by segment
+                core::fit_bezier_n_keys(clip.scalar_keys.data() + d.first_key, d.key_count, scalar_pool);
             }
             break;
         case core::channel_type::vec3:

@@ -323,7 +323,20 @@ void bezier_n_matches_bernstein() {
             specs.push_back({0.1 * k + 0.5, v});
             points.push_back(v);
         }
-        const auto keys = make_keys<V>(specs);
+        auto data = make_keys<V>(specs);
+        if constexpr (scalar_fit_traits<V>::enabled) {
+            // Fitted segment by segment where fits are on (fit_bezier_n_keys), as the loader does.
+            const auto n = static_cast<unsigned>(data.keys.size());
+            g_candidate_segments += n - 1;
+            if (g_fit_segments) {
+                data.fits.assign(n, {});
+                data.pieces.assign(n * scalar_fit_max_pieces, {});
+                scalar_fit_pool<V> pool{data.fits.data(), n, data.pieces.data(), n * scalar_fit_max_pieces};
+                fit_bezier_n_keys(data.keys.data(), n, pool);
+                g_fitted_segments += pool.fits_used;
+            }
+        }
+        const auto& keys = data;
         for (int i = 0; i <= 100; ++i) {
             const micros t = keys.front().t + (keys.back().t - keys.front().t) * i / 100;
             const ref::real s = ref::real(t - keys.front().t) / ref::real(keys.back().t - keys.front().t);
@@ -336,7 +349,7 @@ void bezier_n_matches_bernstein() {
 
 TEST(BezierN, DoubleMatchesBernsteinSum) { bezier_n_matches_bernstein<double>(); }
 TEST(BezierN, FloatMatchesBernsteinSum) { bezier_n_matches_bernstein<float>(); }
-TEST(BezierN, FixedMatchesBernsteinSum) { bezier_n_matches_bernstein<q16_16>(); }
+TEST(BezierN, FixedMatchesBernsteinSum) { with_and_without_fits<q16_16>(bezier_n_matches_bernstein<q16_16>, 0.9); }
 
 // ---- easing ----------------------------------------------------------------------------------
 

@@ -105,6 +105,22 @@ exact_segment scalar_segment(const scalar_key<V>* keys, const scalar_shape<V>* s
     return c;
 }
 
+// Segment i of a bezier_n channel: the channel's one Bézier of all its keys (control points),
+// on the segment's own time — as clip.cpp samples it, s = (t − t_first)/(t_last − t_first).
+template <typename V>
+struct bezier_n_segment {
+    const scalar_key<V>* keys = nullptr;
+    unsigned count = 0;
+    double offset = 0, whole = 1; // the segment's start and the curve's span, µs from the first key
+    micros span = 0;
+    double v1 = 0; // the curve at the segment's end (fit_segment's scale of change)
+
+    double at(double e) const {
+        const double s = (offset + e) / whole;
+        return de_casteljau<double>(static_cast<int>(count), s, [&](int j) { return to_double(keys[j].v); });
+    }
+};
+
 template <typename V>
 V component(const vec3<V>& v, int c) {
     return c == 0 ? v.x : (c == 1 ? v.y : v.z);
@@ -346,6 +362,42 @@ void fit_vec3_keys(vec3_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) 
         (void)keys, (void)count, (void)pool;
     }
 }
+
+template <typename V>
+void fit_bezier_n_keys(scalar_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) noexcept {
+    if constexpr (scalar_fit_traits<V>::enabled) {
+        if (count < 2) {
+            return;
+        }
+        for (unsigned i = 0; i + 1 < count; ++i) {
+            if (pool.fits_used >= pool.fit_capacity) {
+                return;
+            }
+            bezier_n_segment<V> curve;
+            curve.keys = keys;
+            curve.count = count;
+            curve.offset = static_cast<double>(keys[i].t - keys[0].t);
+            curve.whole = static_cast<double>(keys[count - 1].t - keys[0].t);
+            curve.span = keys[i + 1].t - keys[i].t;
+            curve.v1 = curve.at(static_cast<double>(curve.span));
+            scalar_fit<V>& fit = pool.fits[pool.fits_used];
+            fit = {};
+            const unsigned used = fit_segment(curve, keys[i].v.raw(), curve.span, fit, pool.pieces + pool.pieces_used,
+                                              pool.piece_capacity - pool.pieces_used);
+            if (used > 0) {
+                pool.pieces_used += used;
+                ++pool.fits_used;
+                keys[i].fit.fit = &fit; // sampled from the key's value: v = v_key + 2^r·p
+            }
+        }
+    } else {
+        (void)keys, (void)count, (void)pool;
+    }
+}
+
+template void fit_bezier_n_keys(scalar_key<float>*, unsigned, scalar_fit_pool<float>&) noexcept;
+template void fit_bezier_n_keys(scalar_key<double>*, unsigned, scalar_fit_pool<double>&) noexcept;
+template void fit_bezier_n_keys(scalar_key<q16_16>*, unsigned, scalar_fit_pool<q16_16>&) noexcept;
 
 template void fit_vec3_keys(vec3_key<float>*, unsigned, scalar_fit_pool<float>&) noexcept;
 template void fit_vec3_keys(vec3_key<double>*, unsigned, scalar_fit_pool<double>&) noexcept;

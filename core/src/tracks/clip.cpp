@@ -121,6 +121,16 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
         if (t >= keys[n - 1].t) {
             return keys[n - 1].v;
         }
+        if constexpr (std::is_same_v<P, V> && scalar_fit_traits<V>::enabled) {
+            // A fitted segment (fit_bezier_n_keys) where its piece is certified.
+            const std::uint32_t i = find_segment(n, t, cursor, [&](std::uint32_t j) { return keys[j].t; });
+            const Key& k = keys[i];
+            std::int32_t fitted = 0;
+            if (k.fit.fit != nullptr && t > k.t && i + 1 < n &&
+                sample_scalar_fit(*k.fit.fit, k.v.raw(), static_cast<std::uint32_t>(t - k.t), fitted)) {
+                return V::from_raw(fitted);
+            }
+        }
         const unit_t<V> s = time_ratio<V>(t - keys[0].t, keys[n - 1].t - keys[0].t);
         return de_casteljau<P>(static_cast<int>(n), s, [&](int i) { return keys[static_cast<std::uint32_t>(i)].v; });
     }

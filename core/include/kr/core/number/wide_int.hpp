@@ -122,22 +122,26 @@ constexpr isqrt_result isqrt64(std::uint64_t n) noexcept {
     if ((n >> 32) == 0) {
         return isqrt32(static_cast<std::uint32_t>(n));
     }
-    std::uint64_t rem = n;
-    std::uint64_t root = 0;
-    std::uint64_t bit = std::uint64_t{1} << 62;
-    while (bit > rem) {
-        bit >>= 2;
+    // Above 2^32 the digit loop takes 32 steps of 64-bit shifts and compares (over a thousand
+    // instructions on a Cortex-M0). Instead: n·4^k with bit 62 or 63 set gives a 16-bit root
+    // of its top word, and from there (x ≥ √n, within 2^−15 of it) one integer Newton step,
+    // ⌊(x + ⌊n/x⌋)/2⌋, lands at most a few above ⌊√n⌋ — it never goes below it from above —
+    // and a few products step it down to the exact root.
+    int k = 0;
+    std::uint64_t m = n;
+    while ((m >> 62) == 0) { // k ≤ 15: n ≥ 2^32
+        m <<= 2;
+        ++k;
     }
-    while (bit != 0) {
-        if (rem >= root + bit) {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
+    const std::uint32_t top = isqrt32(static_cast<std::uint32_t>(m >> 32)).root; // in [2^15, 2^16)
+    std::uint64_t x = (std::uint64_t{top} + 1) << (16 - k);                      // ≥ √n
+    x = x > 0xFFFFFFFFu ? 0xFFFFFFFFu : x;
+    const udiv_result q = udiv64_32(n, static_cast<std::uint32_t>(x)); // n/x ≤ √n < 2^32: no overflow
+    auto root = static_cast<std::uint32_t>((x + q.quotient) >> 1);
+    while (umul32x32(root, root) > n) {
+        --root;
     }
-    return {static_cast<std::uint32_t>(root), rem};
+    return {root, n - umul32x32(root, root)};
 }
 
 /// sqrt(n) rounded to the nearest integer (exact: a tie is impossible for integer n).

@@ -191,6 +191,13 @@ template <typename V>
 void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count,
                      scalar_fit_pool<V>& pool) noexcept;
 
+/// Fits each segment of a scalar bezier_n channel (its keys are the control points of one
+/// Bézier; each segment between two keys' times is fitted on its own, as fit_scalar_keys fits a
+/// segment) into `pool` while it lasts; a no-op where V has no fits. The pool must outlive the
+/// keys.
+template <typename V>
+void fit_bezier_n_keys(scalar_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) noexcept;
+
 /// A vec3 key (componentwise curves; no Bézier handles). Where V has fits, `fit` points at the
 /// first of its segment's three component fits (x, y, z, one after another in a pool), made by
 /// fit_vec3_keys; none: the segment samples exactly.
