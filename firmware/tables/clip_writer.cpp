@@ -128,7 +128,7 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
         for (const std::uint8_t c : fit.cell_piece) {
             o << static_cast<int>(c) << ", ";
         }
-        o << "}},\n";
+        o << "}, " << static_cast<int>(fit.degree) << "},\n";
     }
     if (scalar_fits == 0) {
         o << "    {},\n";

@@ -175,13 +175,15 @@ bool within(const Curve& curve, const scalar_fit<q16_16>& fit, std::int32_t v0_r
 }
 
 // Fits one segment of `span` µs starting at value v0 (raw) into `fit` and `pieces` (room for
-// `room`), as described in scalar_fit.hpp; returns how many pieces it used, 0 for no fit.
+// `room`) by pieces of `degree` (3 or 5), as described in scalar_fit.hpp; returns how many
+// pieces it used, 0 for no fit.
 template <typename Curve>
-unsigned fit_segment(const Curve& curve, std::int32_t v0_raw, micros span, scalar_fit<q16_16>& fit,
-                     scalar_fit_piece* pieces, unsigned room) {
+unsigned fit_segment_of_degree(const Curve& curve, std::int32_t v0_raw, micros span, scalar_fit<q16_16>& fit,
+                               scalar_fit_piece* pieces, unsigned room, int degree) {
     using traits = scalar_fit_traits<q16_16>;
-    constexpr int nodes = traits::degree + 1;
-    constexpr int checks = 8 * nodes + 1;
+    const int nodes = degree + 1;
+    const int checks = 8 * nodes + 1;
+    fit.degree = static_cast<std::uint8_t>(degree);
     if (span < 2 || span >= (micros{1} << 31)) {
         return 0;
     }
@@ -243,7 +245,7 @@ unsigned fit_segment(const Curve& curve, std::int32_t v0_raw, micros span, scala
         }
         scalar_fit_piece& piece = pieces[used];
         piece.level = static_cast<std::uint8_t>(at.level);
-        double at_nodes[nodes], mono[nodes];
+        double at_nodes[traits::degree + 1], mono[traits::degree + 1];
         for (int k = 0; k < nodes; ++k) {
             const double u = detail::chebyshev_node(k, nodes);
             at_nodes[k] = (curve.at(sp * (first + width * (u + 1) / 2) / cells) - v0) / unit;
@@ -254,8 +256,9 @@ unsigned fit_segment(const Curve& curve, std::int32_t v0_raw, micros span, scala
             sum += mono[k] < 0 ? -mono[k] : mono[k];
         }
         bool passed = sum < 3.5; // Q3.29 holds ±4
-        for (int k = 0; k < nodes; ++k) {
-            piece.c[k] = passed ? static_cast<std::int32_t>(mono[k] * 536870912.0 + (mono[k] < 0 ? -0.5 : 0.5)) : 0;
+        for (int k = 0; k <= traits::degree; ++k) {
+            piece.c[k] =
+                passed && k < nodes ? static_cast<std::int32_t>(mono[k] * 536870912.0 + (mono[k] < 0 ? -0.5 : 0.5)) : 0;
         }
         for (int c = first; c < last; ++c) {
             fit.cell_piece[c] = passed ? static_cast<std::uint8_t>(used) : scalar_fit<q16_16>::exact_cell;
@@ -291,6 +294,24 @@ unsigned fit_segment(const Curve& curve, std::int32_t v0_raw, micros span, scala
     }
     // A fit that leaves most of the segment to the exact path is not worth its memory.
     return exact * 4 <= cells ? used : 0;
+}
+
+// A segment's fit: one cubic for the whole segment where that certifies everywhere (the curve
+// is a cubic in time — Catmull–Rom, monotone, a Bézier with its handles at the thirds — and a
+// sample then takes two multiply-adds fewer), else quintic pieces.
+template <typename Curve>
+unsigned fit_segment(const Curve& curve, std::int32_t v0_raw, micros span, scalar_fit<q16_16>& fit,
+                     scalar_fit_piece* pieces, unsigned room) {
+    const unsigned cubic = fit_segment_of_degree(curve, v0_raw, span, fit, pieces, room, 3);
+    bool whole = cubic == 1;
+    for (const std::uint8_t c : fit.cell_piece) {
+        whole = whole && c != scalar_fit<q16_16>::exact_cell;
+    }
+    if (whole) {
+        return cubic;
+    }
+    fit = {};
+    return fit_segment_of_degree(curve, v0_raw, span, fit, pieces, room, scalar_fit_traits<q16_16>::degree);
 }
 
 } // namespace

@@ -2,7 +2,8 @@
 // fixed-point Bézier segment solves x(u) = t per sample, an easing evaluates its curve (sine,
 // powers, square roots, 2^x) and a Catmull–Rom segment runs the Barry–Goldman pyramid: each
 // costs thousands of instructions on a Cortex-M0. Instead, each such segment is fitted once,
-// when the keys are prepared (fit_scalar_keys in keys.hpp), by quintics in time on pieces —
+// when the keys are prepared (fit_scalar_keys in keys.hpp), by one cubic where that certifies
+// (the curve is a cubic in time), else by quintics in time on pieces —
 // interpolating the exact curve, computed in double, at Chebyshev nodes — and each piece is
 // CERTIFIED: evaluated exactly as the sampler will, in its integer arithmetic, at 8·(degree +
 // 1) + 1 evenly spaced microseconds and compared with the exact curve. A piece that fails is
@@ -69,6 +70,9 @@ struct scalar_fit {
     std::int8_t reach_shift = 0;
     /// The piece of each cell (an index into pieces), or exact_cell.
     std::uint8_t cell_piece[1 << cell_bits]{};
+    /// The pieces' degree: 5, or 3 (their higher coefficients 0) where one cubic covers the
+    /// segment — the curve is a cubic in time — and a sample takes two Horner steps fewer.
+    std::uint8_t degree = scalar_fit_piece::degree;
 };
 
 /// A key's link to its segment's fit: a pointer where V has fits, nothing otherwise (so a
@@ -117,10 +121,19 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << scalar_fit_traits<q16_16
     const std::int32_t u = static_cast<std::int32_t>(((x << piece.level) & 0x7FFFFFFFu) >> 1) - (1 << 29);
     const std::int32_t* c = piece.c;
     const detail::q29_halves uh = detail::halves(u);
-    std::int32_t p = c[scalar_fit_piece::degree];
+    std::int32_t p = 0;
+    if (fit.degree == 3) {
+        p = c[3];
+#pragma GCC unroll 4
+        for (int k = 2; k >= 0; --k) {
+            p = detail::mul_q29(detail::halves(p), uh) + c[k];
+        }
+    } else {
+        p = c[scalar_fit_piece::degree];
 #pragma GCC unroll 8
-    for (int k = scalar_fit_piece::degree - 1; k >= 0; --k) {
-        p = detail::mul_q29(detail::halves(p), uh) + c[k];
+        for (int k = scalar_fit_piece::degree - 1; k >= 0; --k) {
+            p = detail::mul_q29(detail::halves(p), uh) + c[k];
+        }
     }
     // reach = 2^(29 − reach_shift): the value is v + p / 2^reach_shift, rounded.
     const int shift = fit.reach_shift;
