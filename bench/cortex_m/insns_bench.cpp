@@ -9,8 +9,9 @@
 // average over one forward sweep of 61 sample times through its keys, taken on 8 tracks at once
 // through sample_clip as the player does (the call's own overhead, measured on an empty clip,
 // taken off). `tick` is the example show's whole player tick (sample, envelope, map and device
-// images for every output), its worst tick while playing. Each variant's own figure is printed
-// too, as `variant KIND NUMERIC TARGET NAME N`.
+// images for every output), its worst tick in any state (each state's mean and worst are printed
+// as variants). Each variant's own figure is printed too, as `variant KIND NUMERIC TARGET NAME
+// N`, and `part ...` lines say what a tick is made of (informative: no budget holds them).
 #include <cstdint>
 #include <new>
 
