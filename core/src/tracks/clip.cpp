@@ -405,8 +405,27 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                     if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
                         continue;
                     }
+                    sample_channel_at(general, cursor);
+                    continue;
                 }
             }
+#if !(defined(KR_CORE_COMPACT) && KR_CORE_COMPACT)
+            // A seek (t left the segment by more than one): found among the track's own keys
+            // here, with the licence kept, rather than through the general path's dispatch
+            // (half the time of a random seek on a PC; not on small microcontrollers, where the
+            // larger loop costs every forward sample a few instructions and seeks are rare).
+            const track_desc& d = clip.tracks[static_cast<std::size_t>(cursor - cursors.data())];
+            const scalar_key<V>* keys = clip.scalar_keys.data() + d.first_key;
+            const std::uint32_t i = find_segment(d.key_count, t, *cursor, [&](std::uint32_t j) { return keys[j].t; });
+            k = keys + i;
+            elapsed = now - static_cast<std::uint64_t>(k->t);
+            if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                cursor->fast_offset = static_cast<std::uint32_t>((d.first_key + i) * key_size);
+                if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+                    continue;
+                }
+            }
+#endif
         }
         sample_channel_at(general, cursor);
     }
