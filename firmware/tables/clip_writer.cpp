@@ -66,7 +66,8 @@ std::string ease(const core::ease_spec<q3_29>& e) {
     return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
            ", ::kr::core::ease_mode::" + ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " +
            u29(e.period) +
-           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + "}";
+           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + ", " +
+           std::to_string(e.scale_log2) + ", " + std::to_string(e.period_log2) + "}";
 }
 
 } // namespace

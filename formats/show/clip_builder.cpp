@@ -13,14 +13,7 @@ namespace {
 
 template <typename U>
 core::ease_spec<U> to_spec(const ease_model& e) {
-    core::ease_spec<U> s;
-    s.type = e.type;
-    s.mode = e.mode;
-    s.back = core::from_double<U>(e.back);
-    s.amplitude = core::from_double<U>(e.amplitude);
-    s.period = core::from_double<U>(e.period);
-    s.style = e.style;
-    return s;
+    return core::make_ease_spec<U>(e.type, e.mode, e.back, e.amplitude, e.period, e.style);
 }
 
 // Linear extrapolation goes on along a direction (dt, dv) kept in the first key's in handle and

@@ -27,6 +27,10 @@ using formats::type_name;
 using nlohmann::json;
 
 constexpr double deg = 3.14159265358979323846 / 180.0;
+// An ease's back, amplitude and |period| at most (fixed point scales them by up to 2^24), and
+// |period| at least: 2π/period must fit Q16.16.
+constexpr double ease_parameter_limit = 1e6;
+constexpr double min_ease_period = 2e-4;
 
 const std::map<std::string_view, core::interp> interp_names = {
     {"step", core::interp::step},         {"nearest", core::interp::nearest},
@@ -302,9 +306,18 @@ private:
                 }
             }
         };
-        param("back", e.back, 0, 3);
-        param("amplitude", e.amplitude, 0, 3);
-        param("period", e.period, 0.01, 3);
+        // Blender allows any overshoot, amplitude and period; these bounds only keep keyrig's
+        // fixed-point scaling (easing.hpp) finite. The curve itself must still stay within the
+        // value range, which the range check says.
+        param("back", e.back, -ease_parameter_limit, ease_parameter_limit);
+        param("amplitude", e.amplitude, 0, ease_parameter_limit);
+        param("period", e.period, -ease_parameter_limit, ease_parameter_limit);
+        if (j.contains("period") && good && std::abs(e.period) < min_ease_period) {
+            error(ptr + "/period", "\"period\" " + formats::exact_number_text(e.period) + " is too short: at least " +
+                                       number_text(min_ease_period) +
+                                       " of the segment either way (keyrig's fixed point forms 2π/period)");
+            good = false;
+        }
         if (j.contains("style")) {
             static const std::map<std::string_view, core::elastic_style> styles = {
                 {"penner", core::elastic_style::penner}, {"blender", core::elastic_style::blender}};

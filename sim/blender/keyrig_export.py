@@ -37,6 +37,10 @@ bl_info = {
 EASINGS = {"SINE": "sine", "QUAD": "quad", "CUBIC": "cubic", "QUART": "quart", "QUINT": "quint", "EXPO": "expo",
            "CIRC": "circ", "BACK": "back", "BOUNCE": "bounce", "ELASTIC": "elastic"}
 AXES = "xyz"
+# keyrig's bounds on an ease's back, amplitude (× the change) and |period| (× the segment), and
+# the shortest |period| (formats/show/show_loader.cpp).
+EASE_PARAMETER_LIMIT = 1e6
+MIN_EASE_PERIOD = 2e-4
 QUAT_AXES = "wxyz"
 
 
@@ -85,7 +89,10 @@ def export_fcurve(fcurve, fps, origin):
         else:
             key["interp"] = "ease"
             ease = {"type": EASINGS[kp.interpolation], "mode": easing_mode(kp)}
+            where = f"{channel_name(fcurve)}: the {kp.interpolation} key at frame {kp.co[0]:g}"
             if kp.interpolation == "BACK":
+                if abs(kp.back) > EASE_PARAMETER_LIMIT:
+                    raise ExportError(f"{where}: its back {kp.back:g} is beyond keyrig's ±{EASE_PARAMETER_LIMIT:g}")
                 ease["back"] = kp.back
             if kp.interpolation == "ELASTIC":
                 # Blender's amplitude is in value units and its period in frames: keyrig's are
@@ -95,17 +102,19 @@ def export_fcurve(fcurve, fps, origin):
                     nxt = points[index + 1]
                     change = nxt.co[1] - value
                     length = nxt.co[0] - frame
-                    where = f"{channel_name(fcurve)}: the ELASTIC key at frame {frame:g}"
                     if change == 0 and kp.amplitude > 0:
                         raise ExportError(f"{where} swings on a segment without change; keyrig cannot express that")
                     relative = kp.amplitude / abs(change) if change else 0.0
-                    if relative > 3:
-                        raise ExportError(f"{where}: its amplitude is {relative:.3g}× the change (keyrig allows up to 3×)")
+                    if relative > EASE_PARAMETER_LIMIT:
+                        raise ExportError(f"{where}: its amplitude is {relative:.3g}× the change "
+                                          f"(keyrig allows up to {EASE_PARAMETER_LIMIT:g}×)")
                     # Blender's default for a zero period: 0.3 of the segment (0.45 for in_out).
+                    # Any other period, negative too, is used as it is.
                     default = 0.45 if ease["mode"] == "in_out" else 0.3
-                    period = (kp.period if kp.period > 0 else default * length) / length
-                    if not 0.01 <= period <= 3:
-                        raise ExportError(f"{where}: its period is {period:.3g} of the segment (keyrig allows 0.01 … 3)")
+                    period = (kp.period if kp.period != 0 else default * length) / length
+                    if not MIN_EASE_PERIOD <= abs(period) <= EASE_PARAMETER_LIMIT:
+                        raise ExportError(f"{where}: its period is {period:.3g} of the segment (keyrig allows "
+                                          f"{MIN_EASE_PERIOD:g} … {EASE_PARAMETER_LIMIT:g} either way)")
                     ease.update({"style": "blender", "amplitude": relative, "period": period})
             key["ease"] = ease
         keys.append(key)

@@ -138,6 +138,56 @@ inline real ease_progress(ease e, int mode, real s, real back = 1.70158L, real a
     return s < 0.5L ? ease_in(e, 2 * s, b, amplitude, period) / 2 : 1 - ease_in(e, 2 - 2 * s, b, amplitude, period) / 2;
 }
 
+// Blender's elastic easing (blenlib's BLI_easing_elastic_ease_{in,out,in_out}) in long double,
+// in Blender's own absolute terms: begin and change in value units, time and duration in
+// frames, amplitude in value units, period in frames (0: Blender's default). mode: 0 in,
+// 1 out, 2 in_out.
+inline real blender_elastic_blend(real time, real change, real duration, real amplitude, real s, real f) {
+    if (change != 0) {
+        const real t = std::fabs(s);
+        f = amplitude != 0 ? f * amplitude / std::fabs(change) : 0;
+        if (std::fabs(time * duration) < t) {
+            const real l = std::fabs(time * duration) / t;
+            f = f * l + (1 - l);
+        }
+    }
+    return f;
+}
+inline real blender_elastic(int mode, real time, real begin, real change, real duration, real amplitude, real period) {
+    real s, f = 1;
+    if (time == 0) {
+        return begin;
+    }
+    const bool in_out = mode == 2;
+    if ((time /= in_out ? duration / 2 : duration) == (in_out ? 2 : 1)) {
+        return begin + change;
+    }
+    time = mode == 0 ? time - 1 : (mode == 1 ? -time : time - 1);
+    if (period == 0) {
+        period = duration * (in_out ? 0.45L : 0.3L);
+    }
+    if (amplitude == 0 || amplitude < std::fabs(change)) {
+        s = period / 4;
+        f = blender_elastic_blend(time, change, duration, amplitude, s, f);
+        amplitude = change;
+    } else {
+        s = period / (2 * pi) * std::asin(change / amplitude);
+    }
+    auto swing = [&](real x) {
+        return amplitude * std::pow(2.0L, 10 * x) * std::sin((x * duration - s) * 2 * pi / period);
+    };
+    if (mode == 0) {
+        return -f * swing(time) + begin;
+    }
+    if (mode == 1) {
+        return f * swing(time) + change + begin;
+    }
+    if (time < 0) {
+        return -0.5L * f * swing(time) + begin;
+    }
+    return 0.5L * f * swing(-time) + change + begin;
+}
+
 // Quaternions in long double: [w, x, y, z].
 struct lquat {
     real w, x, y, z;

@@ -42,6 +42,7 @@ struct key_spec {
     ease_type ease = ease_type::sine;
     ease_mode mode_e = ease_mode::in_out;
     double back = 1.70158, amplitude = 1, period = 0.3;
+    elastic_style style = elastic_style::penner;
 };
 
 // Keys and their parallel shapes, as a track stores them.
@@ -75,11 +76,7 @@ scalar_track_data<V> make_keys(const std::vector<key_spec>& specs) {
         sh.in_dv = from_double<V>(s.in_dv);
         sh.out_dt = us(s.out_dt);
         sh.out_dv = from_double<V>(s.out_dv);
-        sh.ease.type = s.ease;
-        sh.ease.mode = s.mode_e;
-        sh.ease.back = from_double<U>(s.back);
-        sh.ease.amplitude = from_double<U>(s.amplitude);
-        sh.ease.period = from_double<U>(s.period);
+        sh.ease = make_ease_spec<U>(s.ease, s.mode_e, s.back, s.amplitude, s.period, s.style);
         d.keys.push_back(k);
         d.shapes.push_back(sh);
     }
@@ -359,7 +356,10 @@ void easing_matches_penner() {
                                ease_type::quint,  ease_type::expo,   ease_type::circ,  ease_type::back,
                                ease_type::bounce, ease_type::elastic};
     const ease_mode modes[] = {ease_mode::in, ease_mode::out, ease_mode::in_out};
-    const double params[][3] = {{1.70158, 1, 0.3}, {2.5, 1.4, 0.45}, {0.5, 0.5, 0.15}};
+    // The usual ranges, then what Blender also allows: overshoots beyond 3 and negative,
+    // amplitudes many times the change, negative and long periods (fixed point scales them).
+    const double params[][3] = {{1.70158, 1, 0.3}, {2.5, 1.4, 0.45},  {0.5, 0.5, 0.15},
+                                {5.0, 12.0, -0.4}, {-2.5, 40.0, 7.0}, {40.0, 0.5, -5.0}};
     for (int ti = 0; ti < 10; ++ti) {
         for (int mi = 0; mi < 3; ++mi) {
             for (const auto& p : params) {
@@ -371,7 +371,9 @@ void easing_matches_penner() {
                     const ref::real s = ref::real(t - us(1)) / ref::real(us(2));
                     const ref::real f = ref::ease_progress(static_cast<ref::ease>(ti), mi, s, p[0], p[1], p[2]);
                     const double expected = static_cast<double>(-20 + 60 * f);
-                    ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * 60)
+                    // The bound is of the curve's own reach: the change times its largest progress.
+                    const double reach = std::max({1.0, p[1], std::abs(p[0]) * 1.525 * 4 / 27});
+                    ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * 60 * reach)
                         << "type " << ti << " mode " << mi << " back " << p[0] << " step " << i;
                 }
             }
@@ -382,6 +384,50 @@ void easing_matches_penner() {
 TEST(Easing, DoubleMatchesPenner) { easing_matches_penner<double>(); }
 TEST(Easing, FloatMatchesPenner) { easing_matches_penner<float>(); }
 TEST(Easing, FixedMatchesPenner) { with_and_without_fits<q16_16>(easing_matches_penner<q16_16>, 0.8); }
+
+// Blender's own elastic (style "blender"), against its C code transcribed in long double
+// (curve_reference.hpp): amplitudes below the change (blended), at it and many times it, on
+// rising and falling segments; periods short, long and negative.
+template <typename V>
+void blender_elastic_matches_blender() {
+    const double amplitudes[] = {0, 0.5, 1, 2, 12, 40};
+    const double periods[] = {0.3, -0.4, 0.05, 5, -20, 0.004};
+    const double changes[] = {60, -45};
+    for (const double change : changes) {
+        for (int mode = 0; mode < 3; ++mode) {
+            for (const double a : amplitudes) {
+                for (const double p : periods) {
+                    key_spec k0{1, -20, interp::ease};
+                    k0.ease = ease_type::elastic, k0.mode_e = static_cast<ease_mode>(mode);
+                    k0.amplitude = a, k0.period = p, k0.style = elastic_style::blender;
+                    const auto keys = make_keys<V>({k0, {3, -20 + change}});
+                    // Blender's units: a segment of 50 frames, the amplitude and period absolute.
+                    constexpr ref::real frames = 50;
+                    // The bound is of the curve's reach, and for short periods of its rate: an
+                    // error in the phase moves the value by the rate times it. float's phase is
+                    // off by its rounding (6e-8) of the period times the angle, up to 2π/|p|.
+                    const double short_period = std::is_same_v<V, float> ? 0.4 : 0.01;
+                    const double reach = std::max(1.0, a) * std::max(1.0, short_period / std::abs(p));
+                    for (int i = 0; i <= 400; ++i) {
+                        const micros t = us(1) + us(2) * i / 400;
+                        const ref::real time = ref::real(t - us(1)) / ref::real(us(2)) * frames;
+                        const double expected = static_cast<double>(
+                            ref::blender_elastic(mode, time, -20, change, frames, a * std::abs(change), p * frames));
+                        ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * 60 * reach)
+                            << "mode " << mode << " change " << change << " amplitude " << a << " period " << p
+                            << " step " << i;
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(Easing, BlenderElasticDoubleMatchesBlender) { blender_elastic_matches_blender<double>(); }
+TEST(Easing, BlenderElasticFloatMatchesBlender) { blender_elastic_matches_blender<float>(); }
+TEST(Easing, BlenderElasticFixedMatchesBlender) {
+    with_and_without_fits<q16_16>(blender_elastic_matches_blender<q16_16>, 0.5);
+}
 
 // ---- step, nearest, linear, holds, exact keys ------------------------------------------------------
 

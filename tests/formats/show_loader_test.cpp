@@ -150,6 +150,34 @@ TEST(ShowFiles, UnknownInterpAndEaseNames) {
                    "/channels/0/keys/0", "needs an \"ease\" object");
 }
 
+// Blender allows any overshoot and period and amplitudes many times the change; keyrig takes
+// them (fixed point scales them, easing.hpp) within ±1e6, and a period no shorter than 2e-4.
+TEST(ShowFiles, EaseParametersAsWideAsBlenders) {
+    const auto wide = load(show_with(R"("type": "scalar", "interp": "ease")",
+                                     R"([{"t": 0, "v": 0, "ease": {"type": "back", "back": 3.5}},
+                                         {"t": 1, "v": 10, "ease": {"type": "back", "mode": "in", "back": -2}},
+                                         {"t": 2, "v": 0, "ease": {"type": "elastic", "amplitude": 40, "period": -0.4,
+                                                                   "style": "blender"}},
+                                         {"t": 3, "v": 1, "ease": {"type": "elastic", "amplitude": 5, "period": 60}},
+                                         {"t": 4, "v": 2, "interp": "step"}])"));
+    EXPECT_TRUE(wide.show.has_value()) << (wide.problems.empty() ? "" : wide.problems[0].to_string());
+    expect_problem(
+        load(show_with(
+            R"("type": "scalar", "interp": "ease")",
+            R"([{"t": 0, "v": 0, "ease": {"type": "elastic", "period": -0.0001}}, {"t": 1, "v": 1, "interp": "step"}])")),
+        "/channels/0/keys/0/ease/period", "\"period\" -1e-04 is too short: at least 0.0002 of the segment");
+    expect_problem(
+        load(show_with(
+            R"("type": "scalar", "interp": "ease")",
+            R"([{"t": 0, "v": 0, "ease": {"type": "back", "back": 2e6}}, {"t": 1, "v": 1, "interp": "step"}])")),
+        "/channels/0/keys/0/ease/back", "\"back\" 2e+06 is out of range [-1000000, 1000000]");
+    expect_problem(
+        load(show_with(
+            R"("type": "scalar", "interp": "ease")",
+            R"([{"t": 0, "v": 0, "ease": {"type": "elastic", "amplitude": -1}}, {"t": 1, "v": 1, "interp": "step"}])")),
+        "/channels/0/keys/0/ease/amplitude", "out of range");
+}
+
 TEST(ShowFiles, BezierHandlesOnAQuatChannel) {
     expect_problem(load(show_with(R"("type": "quat")", R"([{"t": 0, "q": [1, 0, 0, 0], "out": [0.2, 0]}])")),
                    "/channels/0/keys/0/out", "belong to scalar channels");

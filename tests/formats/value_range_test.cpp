@@ -84,8 +84,16 @@ comparison compare_fixed_with_double(const kr::show::show_model& show, int per_s
         for (std::size_t k = 0; k + 1 < ch.keys.size(); ++k) {
             elastic = elastic || (ch.keys[k].mode == kr::core::interp::ease &&
                                   ch.keys[k].ease.type == kr::core::ease_type::elastic);
+            // An overshooting ease reaches its change times its largest progress: back's dip is
+            // 1.525·4/27 of its overshoot at most, elastic's swing its amplitude.
+            double reach = 1;
+            if (ch.keys[k].mode == kr::core::interp::ease) {
+                const auto& e = ch.keys[k].ease;
+                reach = std::max({1.0, e.type == kr::core::ease_type::back ? std::abs(e.back) * 1.525 * 4 / 27 : 0.0,
+                                  e.type == kr::core::ease_type::elastic ? e.amplitude : 0.0});
+            }
             for (std::size_t j = 0; j < 3; ++j) {
-                change = std::max(change, std::abs(ch.keys[k + 1].v[j] - ch.keys[k].v[j]));
+                change = std::max(change, reach * std::abs(ch.keys[k + 1].v[j] - ch.keys[k].v[j]));
             }
         }
         allowed.push_back(absolute_tolerance + (elastic ? elastic_relative_tolerance : relative_tolerance) * change);
@@ -138,12 +146,17 @@ json random_ease(kr::test::test_rng& r, bool vec3) {
                                   "expo", "circ", "back",  "bounce", "elastic"};
     static const char* modes[] = {"in", "out", "in_out"};
     json e = {{"type", types[r.below(10)]}, {"mode", modes[r.below(3)]}};
+    // One in four beyond ±3, where fixed point scales the ease (easing.hpp): overshoots of either
+    // sign, amplitudes many times the change, periods long, short or negative.
+    const bool wide = r.below(4) == 0;
     if (e["type"] == "back") {
-        e["back"] = r.below(2) == 0 ? 3.0 : r.uniform(0, 3);
+        e["back"] = wide ? r.uniform(-40, 40) : r.below(2) == 0 ? 3.0 : r.uniform(0, 3);
     }
     if (e["type"] == "elastic") {
-        e["amplitude"] = r.below(2) == 0 ? 3.0 : r.uniform(0, 3);
-        e["period"] = r.below(3) == 0 ? 0.01 : r.uniform(0.01, 3);
+        e["amplitude"] = wide ? r.uniform(3, 40) : r.below(2) == 0 ? 3.0 : r.uniform(0, 3);
+        const double period = wide ? (r.below(2) == 0 ? r.uniform(3, 60) : r.uniform(2e-4, 0.01))
+                                   : (r.below(3) == 0 ? 0.01 : r.uniform(0.01, 3));
+        e["period"] = r.below(wide ? 2 : 4) == 0 ? -period : period;
         e["style"] = vec3 || r.below(2) == 0 ? "penner" : "blender"; // Blender's is scalar only
     }
     return e;

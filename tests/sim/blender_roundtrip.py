@@ -75,6 +75,27 @@ for name, blender_values in expected["curves"].items():
     failures += not ok
     print(f"{'ok  ' if ok else 'FAIL'} {name:22} worst {worst / span:.2e} of its range {span:.4g}"
           + ("" if ok else f" at frame {expected['frames'][worst_at]}: Blender {blender_values[worst_at]:.6f}, keyrig {ours[worst_at]:.6f}"))
+# The same show in keyrig's fixed point (Q16.16 values, as a microcontroller runs it): within
+# 5e-5 of each curve's range (3e-5, the loader's sweep bound, plus Q16.16's rounding).
+run = subprocess.run([keyrig, "sample", os.path.join(workdir, "show.json"), "--at", at, "--numeric", "fixed"],
+                     capture_output=True, text=True)
+if run.returncode != 0:
+    print(run.stderr)
+    print("FAIL: keyrig sample --numeric fixed refused the exported show")
+    sys.exit(1)
+fixed_rows = [l.split(",") for l in run.stdout.splitlines()]
+fixed_worst = (0.0, "")
+for name, blender_values in expected["curves"].items():
+    if name not in fixed_rows[0] or name.startswith("rotation_quaternion"):
+        continue  # keyrig's own-handle copies are in auto.json; quaternions are checked normalised below
+    column = fixed_rows[0].index(name)
+    span = max(blender_values) - min(blender_values) or 1.0
+    worst = max(abs(b - float(r[column])) for b, r in zip(blender_values, fixed_rows[1:])) / span
+    fixed_worst = max(fixed_worst, (worst, name))
+ok = fixed_worst[0] <= 5e-5
+failures += not ok
+print(f"{'ok  ' if ok else 'FAIL'} fixed point (--numeric fixed): worst {fixed_worst[0]:.2e} of its range, "
+      f"in {fixed_worst[1]}")
 # The orientation channel: Blender's four component curves, normalised (what Blender shows).
 components = [expected["curves"][f"rotation_quaternion.{a}"] for a in "wxyz"]
 columns = [header.index(f"orientation.{a}") for a in "wxyz"]

@@ -63,6 +63,55 @@ unit_t<V> sin_unit(V x) {
     }
 }
 
+// 2^−k in U (1 when k = 0): the scaled progress's "1".
+template <typename U>
+U one_over_2_to(int k) {
+    if constexpr (is_fixed_v<U>) {
+        return U::from_raw(U::one_raw >> k);
+    } else {
+        return U(1) / static_cast<U>(std::int64_t{1} << k);
+    }
+}
+
+// u ÷ 2^k, rounded once (u itself when k = 0).
+template <typename U>
+U shrink(U u, int k) {
+    if constexpr (is_fixed_v<U>) {
+        return k == 0 ? u : U::from_raw(static_cast<std::int32_t>(detail::shift_round(u.raw(), k)));
+    } else {
+        return u / static_cast<U>(std::int64_t{1} << k);
+    }
+}
+
+// u · 2^k for a u whose product stays in range.
+template <typename U>
+U grow(U u, int k) {
+    if constexpr (is_fixed_v<U>) {
+        return U::from_raw(static_cast<std::int32_t>(static_cast<std::uint32_t>(u.raw()) << k));
+    } else {
+        return u * static_cast<U>(std::int64_t{1} << k);
+    }
+}
+
+// The elastic's angular rate ω = 2π/period (period relative, signed) in the value format: the
+// angle at phase τ is ω·τ − φ, where φ = ω·shift is π/2 or asin(1/a) whatever the period's
+// size and sign, so no shift of the period's size is ever formed (a long period's would leave
+// Q3.29).
+template <typename V>
+V elastic_rate(const ease_spec<unit_t<V>>& spec) {
+    using U = unit_t<V>;
+    const bool negative = spec.period < U(0);
+    const V w = value_over_unit<V>(from_double<V>(6.283185307179586), negative ? -spec.period : spec.period);
+    const V scaled = [&] {
+        if constexpr (is_fixed_v<V>) {
+            return V::from_raw(static_cast<std::int32_t>(detail::shift_round(w.raw(), spec.period_log2)));
+        } else {
+            return w;
+        }
+    }();
+    return negative ? -scaled : scaled;
+}
+
 template <typename V>
 unit_t<V> bounce_out(unit_t<V> s) {
     using U = unit_t<V>;
@@ -84,9 +133,10 @@ unit_t<V> bounce_out(unit_t<V> s) {
     return piece(from_double<U>(2.625 / 2.75), from_double<U>(0.984375));
 }
 
-// The "in" curve at x, given also x − 1 (accurate even where x ≈ 1).
+// The "in" curve at x, given also x − 1 (accurate even where x ≈ 1), ÷ 2^k (k is 0 but for
+// back and elastic specs that need it).
 template <typename V>
-unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_minus_1, bool in_out) {
+unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_minus_1, bool in_out, int k) {
     using U = unit_t<V>;
     const U one(1);
     switch (spec.type) {
@@ -106,7 +156,16 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_min
     }
     case ease_type::circ: return one - sqrt(x_minus_1 * -(x + one)); // 1 − √((1 − x)(1 + x))
     case ease_type::back: {
-        // x²((c + 1)x − c) = x³ + c·x²(x − 1); c (up to 4.6 for in_out) is a value, not a unit.
+        // x²((c + 1)x − c) = x³ + c·x²(x − 1), c × 1.525 for in_out.
+        if (k > 0) {
+            // c stored ÷ 2^k is within ±2, so ±3.05 with in_out's factor: a unit, at full precision.
+            U c = spec.back;
+            if (in_out) {
+                c = c * from_double<U>(1.525);
+            }
+            return shrink(x * x * x, k) + c * (x * x * x_minus_1);
+        }
+        // Unscaled, c (up to 4.6 for in_out) is a value, not a unit.
         V c = widen<V>(spec.back);
         if (in_out) {
             c = c * from_double<V>(1.525);
@@ -119,21 +178,19 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_min
             return U(0);
         }
         if (!(x_minus_1 < U(0))) {
-            return one;
+            return one_over_2_to<U>(k);
         }
+        // −a·2^(10(x − 1))·sin(ω(x − 1) − φ): a at least 1 (stored ÷ 2^k), φ = ω·shift.
+        const U unit_k = one_over_2_to<U>(k);
         U a = spec.amplitude;
-        const U p = spec.period;
-        // 2π/p and the angle reach beyond Q3.29's ±4 for short periods: both are values.
-        const V two_pi_over_p = value_over_unit<V>(from_double<V>(6.283185307179586), p);
-        U shift;
-        if (a <= one) {
-            a = one;
-            shift = p * from_double<U>(0.25);
+        U phi = from_double<U>(1.5707963267948966); // shift p/4
+        if (a <= unit_k) {
+            a = unit_k;
         } else {
-            shift = p * from_double<U>(1 / 6.283185307179586) * asin(one / a);
+            phi = asin(unit_k / a); // shift p/(2π)·asin(1/a)
         }
         const U decay = exp2_unit<V>(times_int<V>(x_minus_1, 10));
-        const V angle = scale(two_pi_over_p, x_minus_1 - shift);
+        const V angle = scale(elastic_rate<V>(spec), x_minus_1) - widen<V>(phi);
         return -(a * decay * sin_unit<V>(angle));
     }
     }
@@ -144,48 +201,54 @@ unit_t<V> ease_in(const ease_spec<unit_t<V>>& spec, unit_t<V> x, unit_t<V> x_min
 // (τ in Blender: s − 1 for in, −s for out, 2s − 1 for in_out), a the amplitude relative to the
 // change, p the period relative to the segment, σ the sign of the change.
 template <typename V>
-unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<V> r, bool falling) {
+unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<V> r, bool falling, int k) {
     using U = unit_t<V>;
     const U one(1), zero(0);
-    const U a = spec.amplitude, p = spec.period;
-    U x = -r; // the phase τ ∈ (−1, 0) (in, out) or (−1, 1) (in_out)
+    const U unit_k = one_over_2_to<U>(k); // the change, in the scaled progress
+    const U a = spec.amplitude;           // ÷ 2^k
+    U x = -r;                             // the phase τ ∈ (−1, 0) (in, out) or (−1, 1) (in_out)
     if (spec.mode == ease_mode::out) {
         x = -s;
     } else if (spec.mode == ease_mode::in_out) {
         x = s - r; // 2s − 1
     }
-    U f = one;   // Blender's f: the swing's scale
-    U shift;     // Blender's s, relative
-    U amp = one; // the amplitude over the change (signed)
-    if (a < one) {
-        shift = p * from_double<U>(0.25);
-        // elastic_blend: the amplitude's share of the change, blended to 1 at the key.
-        f = a;
+    U f = one;                                  // Blender's f: the swing's scale
+    U amp = unit_k;                             // the swing's amplitude over the change (signed), ÷ 2^k
+    U phi = from_double<U>(1.5707963267948966); // the phase lag ω·shift: shift = p/4
+    if (a < unit_k) {
+        // elastic_blend: the amplitude's share of the change, blended to 1 at the key, where
+        // |τ| < |p|/4. The period is p′·2^m (|p′| ≤ 2, and > 1 when m > 0).
+        f = grow(a, k);
         const U ax = abs(x);
-        if (ax < shift) {
-            const U l = ax / shift; // < 1: ax < shift
+        const U p = abs(spec.period);
+        const int m = spec.period_log2;
+        if (m > 2) { // |p|/4 ≥ 2: every phase blends
+            const U l = shrink(ax / p, m - 2);
+            f = f * l + (one - l);
+        } else if (const U quarter = shrink(p, 2 - m); ax < quarter) {
+            const U l = ax / quarter; // < 1
             f = f * l + (one - l);
         }
     } else {
-        shift = p * from_double<U>(1 / 6.283185307179586) * asin(one / a);
+        phi = asin(unit_k / a); // shift = p/(2π)·asin(change/amplitude)
         amp = a;
         if (falling) {
-            shift = -shift;
+            phi = -phi;
             amp = -a;
         }
     }
-    const V two_pi_over_p = value_over_unit<V>(from_double<V>(6.283185307179586), p);
-    auto swing = [&](U phase) { // amp·2^(10τ)·sin((τ − s)·2π/p)
-        return amp * exp2_unit<V>(times_int<V>(phase, 10)) * sin_unit<V>(scale(two_pi_over_p, phase - shift));
+    const V rate = elastic_rate<V>(spec);
+    auto swing = [&](U phase) { // amp·2^(10τ)·sin(ωτ − φ)
+        return amp * exp2_unit<V>(times_int<V>(phase, 10)) * sin_unit<V>(scale(rate, phase) - widen<V>(phi));
     };
     switch (spec.mode) {
     case ease_mode::in: return -(f * swing(x));
-    case ease_mode::out: return one + f * swing(x);
+    case ease_mode::out: return unit_k + f * swing(x);
     case ease_mode::in_out:
         if (x < zero) {
             return -(f * from_double<U>(0.5)) * swing(x);
         }
-        return one + f * from_double<U>(0.5) * swing(-x);
+        return unit_k + f * from_double<U>(0.5) * swing(-x);
     }
     return s;
 }
@@ -193,38 +256,96 @@ unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<
 template <typename V>
 unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span, bool falling) {
     using U = unit_t<V>;
+    const int k = is_fixed_v<U> ? spec.scale_log2 : 0;
     if (elapsed <= 0) {
         return U(0);
     }
+    const U one = one_over_2_to<U>(k);
     if (elapsed >= span) {
-        return U(1);
+        return one;
     }
-    const U one(1);
     const U s = unit_ratio<U>(elapsed, span);
     const U r = unit_ratio<U>(span - elapsed, span); // 1 − s, formed directly
     if (spec.type == ease_type::elastic && spec.style == elastic_style::blender) {
-        return blender_elastic<V>(spec, s, r, falling);
+        return blender_elastic<V>(spec, s, r, falling, k);
     }
     switch (spec.mode) {
-    case ease_mode::in: return ease_in<V>(spec, s, -r, false);
-    case ease_mode::out: return one - ease_in<V>(spec, r, -s, false);
+    case ease_mode::in: return ease_in<V>(spec, s, -r, false, k);
+    case ease_mode::out: return one - ease_in<V>(spec, r, -s, false, k);
     case ease_mode::in_out: {
         const U half = from_double<U>(0.5);
         if (2 * elapsed < span) {
-            return ease_in<V>(spec, s + s, s - r, true) * half;
+            return ease_in<V>(spec, s + s, s - r, true, k) * half;
         }
-        return one - ease_in<V>(spec, r + r, r - s, true) * half;
+        return one - ease_in<V>(spec, r + r, r - s, true, k) * half;
     }
     }
     return s;
 }
 
+// The largest |progress| a spec reaches, bounded from its parameters: back's x²(x − 1) is at
+// most 4/27 deep (and in_out's c is 1.525 times back), elastic's swing at most its amplitude;
+// the "1 −" forms add 1.
+double progress_bound(ease_type type, double back, double amplitude) {
+    if (type == ease_type::back) {
+        return 1 + (back < 0 ? -back : back) * 1.525 * 4 / 27;
+    }
+    if (type == ease_type::elastic) {
+        return 1 + (amplitude > 1 ? amplitude : 1);
+    }
+    return 1;
+}
+
 } // namespace
+
+template <typename U>
+ease_spec<U> make_ease_spec(ease_type type, ease_mode mode, double back, double amplitude, double period,
+                            elastic_style style) noexcept {
+    ease_spec<U> s;
+    s.type = type;
+    s.mode = mode;
+    s.style = style;
+    if constexpr (is_fixed_v<U>) {
+        auto magnitude = [](double v) { return v < 0 ? -v : v; };
+        // Within ±3 Q3.29 holds every number and every progress as they are; beyond, the
+        // smallest power of two that brings them within ±2 (room for the "1 −" forms).
+        auto scale_for = [](double need) {
+            int k = 0;
+            while (need > 2 && k < 24) {
+                need /= 2;
+                ++k;
+            }
+            return static_cast<std::int8_t>(k);
+        };
+        const bool wide = magnitude(back) > 3 || amplitude > 3;
+        if (wide && (type == ease_type::back || type == ease_type::elastic)) {
+            const double need = progress_bound(type, back, amplitude);
+            const double stored = type == ease_type::back ? magnitude(back) : amplitude;
+            s.scale_log2 = scale_for(need > stored ? need : stored);
+        }
+        if (type == ease_type::elastic && magnitude(period) > 3) {
+            s.period_log2 = scale_for(magnitude(period));
+        }
+    }
+    const double k = static_cast<double>(std::int64_t{1} << s.scale_log2);
+    const double m = static_cast<double>(std::int64_t{1} << s.period_log2);
+    s.back = from_double<U>(back / k);
+    s.amplitude = from_double<U>(amplitude / k);
+    s.period = from_double<U>(period / m);
+    return s;
+}
+
+template <typename U>
+ease_spec<double> ease_spec_in_double(const ease_spec<U>& e) noexcept {
+    const double k = static_cast<double>(std::int64_t{1} << e.scale_log2);
+    const double m = static_cast<double>(std::int64_t{1} << e.period_log2);
+    return {e.type, e.mode, to_double(e.back) * k, to_double(e.amplitude) * k, to_double(e.period) * m, e.style};
+}
 
 template <typename V>
 unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span, bool falling) noexcept {
     if constexpr (std::is_same_v<V, float>) {
-        const ease_spec<double> wide{spec.type, spec.mode, spec.back, spec.amplitude, spec.period, spec.style};
+        const ease_spec<double> wide = ease_spec_in_double(spec);
         return static_cast<float>(progress<double>(wide, elapsed, span, falling));
     } else {
         return progress<V>(spec, elapsed, span, falling);
@@ -234,5 +355,11 @@ unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros
 template float ease_progress<float>(const ease_spec<float>&, micros, micros, bool) noexcept;
 template double ease_progress<double>(const ease_spec<double>&, micros, micros, bool) noexcept;
 template q3_29 ease_progress<q16_16>(const ease_spec<q3_29>&, micros, micros, bool) noexcept;
+template ease_spec<float> make_ease_spec<float>(ease_type, ease_mode, double, double, double, elastic_style) noexcept;
+template ease_spec<double> make_ease_spec<double>(ease_type, ease_mode, double, double, double, elastic_style) noexcept;
+template ease_spec<q3_29> make_ease_spec<q3_29>(ease_type, ease_mode, double, double, double, elastic_style) noexcept;
+template ease_spec<double> ease_spec_in_double<float>(const ease_spec<float>&) noexcept;
+template ease_spec<double> ease_spec_in_double<double>(const ease_spec<double>&) noexcept;
+template ease_spec<double> ease_spec_in_double<q3_29>(const ease_spec<q3_29>&) noexcept;
 
 } // namespace kr::core

@@ -74,11 +74,6 @@ struct exact_segment {
     }
 };
 
-template <typename U>
-ease_spec<double> ease_in_double(const ease_spec<U>& e) {
-    return {e.type, e.mode, to_double(e.back), to_double(e.amplitude), to_double(e.period), e.style};
-}
-
 // Segment i of a scalar track: the same segment the exact fixed-point path samples.
 template <typename V>
 exact_segment scalar_segment(const scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigned count, unsigned i) {
@@ -97,7 +92,7 @@ exact_segment scalar_segment(const scalar_key<V>* keys, const scalar_shape<V>* s
                                             whole, y3, static_cast<micros>((x2 - 1) * static_cast<double>(whole) - 0.5),
                                             y2 - y3);
     } else if (c.mode == interp::ease) {
-        c.ease = ease_in_double(shapes[i].ease);
+        c.ease = ease_spec_in_double(shapes[i].ease);
         c.falling = keys[i + 1].v < keys[i].v;
     } else {
         c.neighbours(keys, count, i, [&](unsigned j) { return to_double(keys[j].v); });
@@ -136,7 +131,7 @@ exact_segment vec3_segment(const vec3_key<V>* keys, unsigned count, unsigned i, 
     s.v1 = to_double(component(keys[i + 1].v, c));
     s.span = keys[i + 1].t - keys[i].t;
     if (s.mode == interp::ease) {
-        s.ease = ease_in_double(keys[i].ease);
+        s.ease = ease_spec_in_double(keys[i].ease);
     } else {
         s.neighbours(keys, count, i, [&](unsigned j) { return to_double(component(keys[j].v, c)); });
     }

@@ -200,9 +200,9 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
         }
     case interp::ease:
         if constexpr (is_scalar) {
-            return lerp(k.v, k1.v, ease_progress<V>(shapes[i].ease, elapsed, span, k1.v < k.v));
+            return ease_between(k.v, k1.v, shapes[i].ease, elapsed, span, k1.v < k.v);
         } else {
-            return lerp(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span));
+            return lerp_scaled(k.v, k1.v, ease_progress<V>(k.ease, elapsed, span), k.ease.scale_log2);
         }
     case interp::catmull_rom:
         return catmull_rom_segment<P>(

@@ -25,23 +25,48 @@ enum class ease_type : std::uint8_t { sine, quad, cubic, quart, quint, expo, cir
 enum class ease_mode : std::uint8_t { in, out, in_out };
 enum class elastic_style : std::uint8_t { penner, blender };
 
+/// An ease's parameters in the unit type U. back is any overshoot (negative too), amplitude any
+/// relative amplitude ≥ 0, period any non-zero fraction of the segment (negative too, as
+/// Blender allows). Q3.29 holds ±4 only, so in fixed point a spec whose numbers or progress
+/// reach further is kept scaled (make_ease_spec chooses the scales): back and amplitude are
+/// stored ÷ 2^scale_log2 and so is the progress ease_progress returns (lerp it with
+/// lerp_scaled); the period is stored ÷ 2^period_log2. Floating point keeps both at 0.
 template <typename U>
 struct ease_spec {
     ease_type type = ease_type::sine;
     ease_mode mode = ease_mode::in_out;
-    U back = from_double<U>(1.70158);  ///< back: overshoot (1.70158 ≈ 10 % dip)
-    U amplitude = from_double<U>(1.0); ///< elastic: peak amplitude (≤ 1 means 1)
-    U period = from_double<U>(0.3);    ///< elastic: period as a fraction of the segment
+    U back = from_double<U>(1.70158);  ///< back: overshoot (1.70158 ≈ 10 % dip), ÷ 2^scale_log2
+    U amplitude = from_double<U>(1.0); ///< elastic: peak amplitude over the change (≤ 1 means 1), ÷ 2^scale_log2
+    U period = from_double<U>(0.3);    ///< elastic: period as a fraction of the segment, ÷ 2^period_log2
     elastic_style style = elastic_style::penner;
+    std::int8_t scale_log2 = 0;  ///< the progress (and back, amplitude) are stored ÷ 2^scale_log2
+    std::int8_t period_log2 = 0; ///< the period is stored ÷ 2^period_log2
 };
 
-/// f(s) at s = elapsed/span (span > 0; s is clamped to [0, 1]) for the value family V.
-/// Both s and 1 − s are formed from the times, so expo and elastic, which look at s − 1, keep
-/// full precision near the end of the segment. float is computed in double (elastic's angle
-/// reaches 2π/period and would otherwise lose float's last digits).
-template <typename V>
+/// The spec for these parameters in U, scaled where U's range needs it (fixed point; floating
+/// point is stored as given). Parameters within ±3 are never scaled. At load time only.
+template <typename U>
+[[nodiscard]] ease_spec<U> make_ease_spec(ease_type type, ease_mode mode, double back, double amplitude, double period,
+                                          elastic_style style) noexcept;
+
+/// The same spec in double, unscaled (the fitter's and the checker's exact curve).
+template <typename U>
+[[nodiscard]] ease_spec<double> ease_spec_in_double(const ease_spec<U>& spec) noexcept;
+
+/// f(s) at s = elapsed/span (span > 0; s is clamped to [0, 1]) for the value family V, divided by
+/// 2^spec.scale_log2. Both s and 1 − s are formed from the times, so expo and elastic, which look
+/// at s − 1, keep full precision near the end of the segment. float is computed in double
+/// (elastic's angle reaches 2π/period and would otherwise lose float's last digits).
 /// `falling`: the segment's value decreases (only Blender's elastic looks at it).
+template <typename V>
 [[nodiscard]] unit_t<V> ease_progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span,
                                       bool falling = false) noexcept;
+
+/// The eased value between a and b: lerp by the scaled progress.
+template <typename V>
+[[nodiscard]] V ease_between(V a, V b, const ease_spec<unit_t<V>>& spec, micros elapsed, micros span,
+                             bool falling = false) noexcept {
+    return lerp_scaled(a, b, ease_progress<V>(spec, elapsed, span, falling), spec.scale_log2);
+}
 
 } // namespace kr::core

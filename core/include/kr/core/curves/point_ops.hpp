@@ -17,4 +17,9 @@ template <typename V>
     return {lerp(a.x, b.x, s), lerp(a.y, b.y, s), lerp(a.z, b.z, s)};
 }
 
+template <typename V>
+[[nodiscard]] constexpr vec3<V> lerp_scaled(vec3<V> a, vec3<V> b, unit_t<V> s, int log2) noexcept {
+    return {lerp_scaled(a.x, b.x, s, log2), lerp_scaled(a.y, b.y, s, log2), lerp_scaled(a.z, b.z, s, log2)};
+}
+
 } // namespace kr::core

@@ -143,4 +143,20 @@ template <typename V>
     }
 }
 
+/// a + (b − a)·s·2^log2 for a unit-type parameter s stored ÷ 2^log2 (a scaled ease's progress,
+/// which can leave the unit type's range). Fixed point rounds once, as lerp; floating point's
+/// log2 is 0.
+template <typename V>
+[[nodiscard]] constexpr V lerp_scaled(V a, V b, unit_t<V> s, int log2) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        const std::int64_t p = detail::wide_difference(b.raw(), a.raw()) * s.raw();
+        return V::from_raw(detail::add_wide(a.raw(), detail::shift_round(p, unit_t<V>::frac_bits - log2)));
+    } else {
+        if (log2 == 0) {
+            return (V(1) - s) * a + s * b;
+        }
+        return a + (b - a) * s * static_cast<V>(std::int64_t{1} << log2);
+    }
+}
+
 } // namespace kr::core
