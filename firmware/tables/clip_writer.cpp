@@ -62,11 +62,18 @@ void write_quat_fit(std::ostream& o, const core::quat_fit<q3_29>& fit) {
     o << "}, " << fit.ratio_scale << "u, " << static_cast<int>(fit.ratio_shift) << ", true}";
 }
 std::string mode(core::interp m) { return std::string("::kr::core::interp::") + interp_name(m); }
+const char* elastic_style_name(core::elastic_style s) {
+    switch (s) {
+    case core::elastic_style::penner: return "penner";
+    case core::elastic_style::blender: return "blender";
+    case core::elastic_style::blender_swing: return "blender_swing";
+    }
+    return "penner";
+}
 std::string ease(const core::ease_spec<q3_29>& e) {
     return std::string("{::kr::core::ease_type::") + ease_type_name(e.type) +
            ", ::kr::core::ease_mode::" + ease_mode_name(e.mode) + ", " + u29(e.back) + ", " + u29(e.amplitude) + ", " +
-           u29(e.period) +
-           ", ::kr::core::elastic_style::" + (e.style == core::elastic_style::blender ? "blender" : "penner") + ", " +
+           u29(e.period) + ", ::kr::core::elastic_style::" + elastic_style_name(e.style) + ", " +
            std::to_string(e.scale_log2) + ", " + std::to_string(e.period_log2) + "}";
 }
 

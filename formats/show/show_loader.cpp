@@ -31,6 +31,8 @@ constexpr double deg = 3.14159265358979323846 / 180.0;
 // |period| at least: 2π/period must fit Q16.16.
 constexpr double ease_parameter_limit = 1e6;
 constexpr double min_ease_period = 2e-4;
+// A swing (Blender's elastic amplitude in value units) at most: Q16.16's range.
+constexpr double max_swing = 32767;
 
 const std::map<std::string_view, core::interp> interp_names = {
     {"step", core::interp::step},         {"nearest", core::interp::nearest},
@@ -279,7 +281,7 @@ private:
                   "\"ease\" must be an object like {\"type\": \"back\", \"mode\": \"in_out\"}, found " + type_name(j));
             return std::nullopt;
         }
-        check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period", "style"});
+        check_fields(j, ptr, {"type", "mode", "back", "amplitude", "period", "style", "swing"});
         ease_model e;
         bool good = true;
         if (!j.contains("type")) {
@@ -329,6 +331,19 @@ private:
                 e.style = *st;
             } else {
                 good = false;
+            }
+        }
+        if (j.contains("swing")) {
+            // Blender's own amplitude, in value units: the one form a segment without change
+            // can take (an amplitude relative to the change means nothing there).
+            if (e.style != core::elastic_style::blender) {
+                error(ptr + "/swing", "\"swing\" is for Blender's elastic (\"style\": \"blender\")");
+                good = false;
+            } else if (j.contains("amplitude")) {
+                error(ptr + "/swing", "give \"swing\" (in value units) or \"amplitude\" (× the change), not both");
+                good = false;
+            } else {
+                param("swing", e.swing, 0, max_swing);
             }
         }
         return good ? std::optional(e) : std::nullopt;
@@ -454,8 +469,36 @@ private:
                 }
             }
         }
+        if (ch.type == core::channel_type::scalar) {
+            resolve_swings(ch, ptr);
+        }
         compute_auto_handles(ch);
         return ch;
+    }
+
+    // A "swing" is Blender's amplitude in value units: relative to its segment's change it is
+    // keyrig's amplitude; on a segment without change it makes the curve swing about the key
+    // (style blender_swing, easing.hpp).
+    void resolve_swings(channel_model& ch, const std::string& ptr) {
+        for (std::size_t k = 0; k + 1 < ch.keys.size(); ++k) { // the last key starts no segment
+            ease_model& e = ch.keys[k].ease;
+            if (e.swing < 0 || ch.keys[k].mode != core::interp::ease) {
+                continue;
+            }
+            resolve_swing(e, std::abs(ch.keys[k + 1].v[0] - ch.keys[k].v[0]), ptr + "/keys/" + std::to_string(k));
+        }
+    }
+    void resolve_swing(ease_model& e, double change, const std::string& key_ptr) {
+        if (change == 0) {
+            e.style = core::elastic_style::blender_swing;
+            e.amplitude = e.swing;
+        } else if (e.swing / change > ease_parameter_limit) {
+            error(key_ptr + "/ease/swing",
+                  "\"swing\" " + formats::exact_number_text(e.swing) + " is " + number_text(e.swing / change) +
+                      "× the segment's change (keyrig allows up to " + number_text(ease_parameter_limit) + "×)");
+        } else {
+            e.amplitude = e.swing / change;
+        }
     }
 
     key_model parse_key(const json& j, const std::string& ptr, const channel_model& ch,

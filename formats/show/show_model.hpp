@@ -22,6 +22,10 @@ struct ease_model {
     double amplitude = 1.0;
     double period = 0.3;
     core::elastic_style style = core::elastic_style::penner;
+    /// Blender's elastic amplitude in value units ("swing"), when the show gives it so; < 0 when
+    /// not. The loader resolves it per segment: ÷ |change| into `amplitude`, or on a segment
+    /// without change into style blender_swing with `amplitude` = the swing.
+    double swing = -1;
 };
 
 struct key_model {

@@ -59,8 +59,9 @@ void include_cubic(extent& e, double y0, double y1, double y2, double y3) {
 }
 
 // The progress range of an ease (back and elastic pass 0 and 1), on a grid of 4096 steps of the
-// double ease — the grid's spacing is far finer than any of the curves' turns, and the 0.99998
-// between max_curve_value and Q16.16's end absorbs what it could miss.
+// double ease, or 64 a period for a shorter elastic — the grid's spacing is far finer than any
+// of the curves' turns, and the 0.99998 between max_curve_value and Q16.16's end absorbs what it
+// could miss.
 using ease_key = std::tuple<int, int, double, double, double, int, bool>;
 
 std::pair<double, double> progress_range(const core::ease_spec<double>& spec, bool falling,
@@ -75,8 +76,11 @@ std::pair<double, double> progress_range(const core::ease_spec<double>& spec, bo
     if (const auto it = cache.find(key); it != cache.end()) {
         return it->second;
     }
-    constexpr core::micros steps = 4096;
-    double lo = 0, hi = 1;
+    // At least 64 steps a period of elastic's swing, so that short periods (down to 2e-4 of the
+    // segment) are not sampled between their peaks.
+    const double period = spec.type == core::ease_type::elastic ? std::abs(spec.period) : 1.0;
+    const auto steps = static_cast<core::micros>(std::clamp(64 / period, 4096.0, 1048576.0));
+    double lo = 0, hi = spec.style == core::elastic_style::blender_swing ? 0 : 1; // a swing ends at its key
     for (core::micros i = 0; i <= steps; ++i) {
         const double f = core::ease_progress<double>(spec, i, steps, falling);
         lo = std::min(lo, f);
@@ -149,8 +153,15 @@ std::vector<range_excess> values_beyond_range(const show_model& show) {
                     const auto [lo, hi] = scalar
                                               ? progress_range(view.scalar_shapes[d.first_key + i].ease, b < a, eases)
                                               : progress_range(view.vec3_keys[d.first_key + i].ease, false, eases);
-                    e.include(a + (b - a) * lo);
-                    e.include(a + (b - a) * hi);
+                    const core::ease_spec<double>& spec =
+                        scalar ? view.scalar_shapes[d.first_key + i].ease : view.vec3_keys[d.first_key + i].ease;
+                    if (spec.style == core::elastic_style::blender_swing) { // an offset from the key
+                        e.include(a + lo);
+                        e.include(a + hi);
+                    } else {
+                        e.include(a + (b - a) * lo);
+                        e.include(a + (b - a) * hi);
+                    }
                     cause = "the ease overshoots its keys (back and elastic go past them); keep the keys further "
                             "inside the range or choose a gentler ease";
                     break;

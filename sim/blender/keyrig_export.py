@@ -102,8 +102,6 @@ def export_fcurve(fcurve, fps, origin):
                     nxt = points[index + 1]
                     change = nxt.co[1] - value
                     length = nxt.co[0] - frame
-                    if change == 0 and kp.amplitude > 0:
-                        raise ExportError(f"{where} swings on a segment without change; keyrig cannot express that")
                     relative = kp.amplitude / abs(change) if change else 0.0
                     if relative > EASE_PARAMETER_LIMIT:
                         raise ExportError(f"{where}: its amplitude is {relative:.3g}× the change "
@@ -115,7 +113,12 @@ def export_fcurve(fcurve, fps, origin):
                     if not MIN_EASE_PERIOD <= abs(period) <= EASE_PARAMETER_LIMIT:
                         raise ExportError(f"{where}: its period is {period:.3g} of the segment (keyrig allows "
                                           f"{MIN_EASE_PERIOD:g} … {EASE_PARAMETER_LIMIT:g} either way)")
-                    ease.update({"style": "blender", "amplitude": relative, "period": period})
+                    if change == 0:
+                        # No change to be relative to: Blender's amplitude as it is, in value
+                        # units (the curve swings about the key and comes back to it).
+                        ease.update({"style": "blender", "swing": kp.amplitude, "period": period})
+                    else:
+                        ease.update({"style": "blender", "amplitude": relative, "period": period})
             key["ease"] = ease
         keys.append(key)
     channel = {"name": channel_name(fcurve), "type": "scalar", "interp": keys[0]["interp"], "keys": keys}

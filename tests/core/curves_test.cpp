@@ -392,16 +392,19 @@ template <typename V>
 void blender_elastic_matches_blender() {
     const double amplitudes[] = {0, 0.5, 1, 2, 12, 40};
     const double periods[] = {0.3, -0.4, 0.05, 5, -20, 0.004};
-    const double changes[] = {60, -45};
+    const double changes[] = {60, -45, 0}; // 0: the swing about a held key (style blender_swing)
     for (const double change : changes) {
         for (int mode = 0; mode < 3; ++mode) {
             for (const double a : amplitudes) {
                 for (const double p : periods) {
                     key_spec k0{1, -20, interp::ease};
                     k0.ease = ease_type::elastic, k0.mode_e = static_cast<ease_mode>(mode);
-                    k0.amplitude = a, k0.period = p, k0.style = elastic_style::blender;
-                    const auto keys = make_keys<V>({k0, {3, -20 + change}});
                     // Blender's units: a segment of 50 frames, the amplitude and period absolute.
+                    // Without change, the amplitude is the swing in value units (here a × 7).
+                    const double swing = a * 7;
+                    k0.amplitude = change == 0 ? swing : a, k0.period = p;
+                    k0.style = change == 0 ? elastic_style::blender_swing : elastic_style::blender;
+                    const auto keys = make_keys<V>({k0, {3, -20 + change}});
                     constexpr ref::real frames = 50;
                     // The bound is of the curve's reach, and for short periods of its rate: an
                     // error in the phase moves the value by the rate times it. float's phase is
@@ -411,8 +414,8 @@ void blender_elastic_matches_blender() {
                     for (int i = 0; i <= 400; ++i) {
                         const micros t = us(1) + us(2) * i / 400;
                         const ref::real time = ref::real(t - us(1)) / ref::real(us(2)) * frames;
-                        const double expected = static_cast<double>(
-                            ref::blender_elastic(mode, time, -20, change, frames, a * std::abs(change), p * frames));
+                        const double expected = static_cast<double>(ref::blender_elastic(
+                            mode, time, -20, change, frames, change == 0 ? swing : a * std::abs(change), p * frames));
                         ASSERT_NEAR(sample_at(keys, t), expected, range_tolerance<V>() * 60 * reach)
                             << "mode " << mode << " change " << change << " amplitude " << a << " period " << p
                             << " step " << i;

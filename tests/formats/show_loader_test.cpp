@@ -176,6 +176,28 @@ TEST(ShowFiles, EaseParametersAsWideAsBlenders) {
             R"("type": "scalar", "interp": "ease")",
             R"([{"t": 0, "v": 0, "ease": {"type": "elastic", "amplitude": -1}}, {"t": 1, "v": 1, "interp": "step"}])")),
         "/channels/0/keys/0/ease/amplitude", "out of range");
+    // A swing (Blender's amplitude in value units): Blender's elastic only, not with an amplitude.
+    const auto swings =
+        load(show_with(R"("type": "scalar", "interp": "ease")",
+                       R"([{"t": 0, "v": 2, "ease": {"type": "elastic", "style": "blender", "swing": 3}},
+                                           {"t": 1, "v": 2, "ease": {"type": "elastic", "style": "blender", "swing": 3}},
+                                           {"t": 2, "v": 8, "interp": "step"}])"));
+    ASSERT_TRUE(swings.show.has_value()) << (swings.problems.empty() ? "" : swings.problems[0].to_string());
+    EXPECT_EQ(swings.show->channels[0].keys[0].ease.style, kr::core::elastic_style::blender_swing);
+    EXPECT_EQ(swings.show->channels[0].keys[0].ease.amplitude, 3);
+    EXPECT_EQ(swings.show->channels[0].keys[1].ease.style, kr::core::elastic_style::blender);
+    EXPECT_EQ(swings.show->channels[0].keys[1].ease.amplitude, 0.5); // 3 over the change of 6
+    expect_problem(
+        load(show_with(
+            R"("type": "scalar", "interp": "ease")",
+            R"([{"t": 0, "v": 0, "ease": {"type": "elastic", "swing": 3}}, {"t": 1, "v": 1, "interp": "step"}])")),
+        "/channels/0/keys/0/ease/swing", "is for Blender's elastic");
+    expect_problem(
+        load(
+            show_with(R"("type": "scalar", "interp": "ease")",
+                      R"([{"t": 0, "v": 0, "ease": {"type": "elastic", "style": "blender", "swing": 3, "amplitude": 1}},
+                           {"t": 1, "v": 1, "interp": "step"}])")),
+        "/channels/0/keys/0/ease/swing", "not both");
 }
 
 TEST(ShowFiles, BezierHandlesOnAQuatChannel) {

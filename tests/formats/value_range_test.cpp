@@ -95,6 +95,10 @@ comparison compare_fixed_with_double(const kr::show::show_model& show, int per_s
             for (std::size_t j = 0; j < 3; ++j) {
                 change = std::max(change, reach * std::abs(ch.keys[k + 1].v[j] - ch.keys[k].v[j]));
             }
+            if (ch.keys[k].mode == kr::core::interp::ease &&
+                ch.keys[k].ease.style == kr::core::elastic_style::blender_swing) {
+                change = std::max(change, ch.keys[k].ease.amplitude); // a swing about a held key, in value units
+            }
         }
         allowed.push_back(absolute_tolerance + (elastic ? elastic_relative_tolerance : relative_tolerance) * change);
     }
@@ -158,6 +162,10 @@ json random_ease(kr::test::test_rng& r, bool vec3) {
                                    : (r.below(3) == 0 ? 0.01 : r.uniform(0.01, 3));
         e["period"] = r.below(wide ? 2 : 4) == 0 ? -period : period;
         e["style"] = vec3 || r.below(2) == 0 ? "penner" : "blender"; // Blender's is scalar only
+        if (e["style"] == "blender" && r.below(3) == 0) {            // Blender's amplitude in value units
+            e.erase("amplitude");
+            e["swing"] = r.uniform(0, 4000);
+        }
     }
     return e;
 }
@@ -192,8 +200,9 @@ random_show random_channel(kr::test::test_rng& r, const std::string& interp, boo
             key["in"] = {-r.uniform(0, 2), r.uniform(-8000, 8000)};
         }
         ch["keys"].push_back(key);
+        const bool hold = interp == "ease" && r.below(6) == 0; // equal keys: a swing's segment
         for (double& x : v) {
-            x = next_value(r, walk, x);
+            x = hold ? x : next_value(r, walk, x);
         }
         t += uneven ? (r.below(2) == 0 ? r.uniform(0.001, 0.02) : r.uniform(0.02, 5)) : r.uniform(0.3, 3);
     }

@@ -83,22 +83,23 @@ for ipo in ["SINE", "QUAD", "CUBIC", "QUART", "QUINT", "EXPO", "CIRC", "BOUNCE",
             kp.period = [4.1, 3.0, 2.0, 6.0, 5.0][i]
 # Blender's wider easing ranges (the exporter once refused them): overshoots beyond 3 and
 # negative, amplitudes many times the change, negative and long periods, the default period.
-wide = wave + [(60, 2.0)]  # changes 10, −14, 10, 0.5, −4.5
+wide = wave + [(60, 2.0), (72, 2.0), (80, 1.0)]  # changes 10, −14, 10, 0.5, −4.5, 0 (a hold), −1
 obj["ease_back_wide"] = 0.0
 fc = keyed('["ease_back_wide"]', 0, wide)
 for i, kp in enumerate(fc.keyframe_points):
     kp.interpolation = "BACK"
-    kp.easing = ["EASE_IN", "EASE_OUT", "EASE_IN_OUT", "EASE_IN", "EASE_IN_OUT", "AUTO"][i]
-    kp.back = [3.5, -2.0, 8.0, 25.0, -0.5, 1.0][i]
+    kp.easing = ["EASE_IN", "EASE_OUT", "EASE_IN_OUT", "EASE_IN", "EASE_IN_OUT", "AUTO", "EASE_IN", "AUTO"][i]
+    kp.back = [3.5, -2.0, 8.0, 25.0, -0.5, 1.0, 4.0, 1.0][i]
 obj["ease_elastic_wide"] = 0.0
 fc = keyed('["ease_elastic_wide"]', 0, wide)
 for i, kp in enumerate(fc.keyframe_points):
     kp.interpolation = "ELASTIC"
-    kp.easing = ["EASE_OUT", "EASE_IN", "EASE_IN_OUT", "EASE_OUT", "EASE_IN_OUT", "AUTO"][i]
+    kp.easing = ["EASE_OUT", "EASE_IN", "EASE_IN_OUT", "EASE_OUT", "EASE_IN_OUT", "AUTO", "EASE_IN_OUT", "AUTO"][i]
     # 40× the change with a negative period; 5× with a period 6× the segment; 0.2× (blended)
-    # with a negative period; 60× with the default period; 22× with a long negative one.
-    kp.amplitude = [400.0, 70.0, 2.0, 30.0, 100.0, 0.0][i]
-    kp.period = [-3.0, 40.0, -2.5, 0.0, -60.0, 0.0][i]
+    # with a negative period; 60× with the default period; 22× with a long negative one; a
+    # swing of 3 about a held value (no change to be relative to).
+    kp.amplitude = [400.0, 70.0, 2.0, 30.0, 100.0, 3.0, 0.0, 0.0][i]
+    kp.period = [-3.0, 40.0, -2.5, 0.0, -60.0, 2.0, 0.0, 0.0][i]
 # Location with linear extrapolation: a Bézier end, a linear end; Euler rotation (radians).
 fc = keyed("location", 0, [(1, 0.0), (10, 2.0), (30, -1.0)])
 fc.extrapolation = "LINEAR"
@@ -167,7 +168,7 @@ for ch in auto_channels:
         k["t"] = (k["t"] - origin) / 25
 with open(os.path.join(out_dir, "auto.json"), "w") as f:
     json.dump({"keyrig": 1, "name": "automatic handles", "channels": auto_channels}, f)
-frames = [1 - 10 + 0.25 * i for i in range(4 * 70)]  # frames −9 … 60.75
+frames = [1 - 10 + 0.25 * i for i in range(4 * 95)]  # frames −9 … 85.75
 expected = {"fps": 25, "frame_start": 1, "origin": origin, "frames": frames, "curves": {}}
 for fc in obj.animation_data.action.fcurves:
     expected["curves"][keyrig_export.channel_name(fc)] = [fc.evaluate(f) for f in frames]

@@ -204,7 +204,7 @@ template <typename V>
 unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<V> r, bool falling, int k) {
     using U = unit_t<V>;
     const U one(1), zero(0);
-    const U unit_k = one_over_2_to<U>(k); // the change, in the scaled progress
+    const U unit_k = one_over_2_to<U>(k); // 1, in the scaled progress
     const U a = spec.amplitude;           // ÷ 2^k
     U x = -r;                             // the phase τ ∈ (−1, 0) (in, out) or (−1, 1) (in_out)
     if (spec.mode == ease_mode::out) {
@@ -215,7 +215,14 @@ unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<
     U f = one;                                  // Blender's f: the swing's scale
     U amp = unit_k;                             // the swing's amplitude over the change (signed), ÷ 2^k
     U phi = from_double<U>(1.5707963267948966); // the phase lag ω·shift: shift = p/4
-    if (a < unit_k) {
+    U change = unit_k;                          // the change, in the scaled progress
+    if (spec.style == elastic_style::blender_swing) {
+        // No change: Blender's amplitude ≥ |change| branch, asin(0) = 0; the swing is in value
+        // units and the progress is the offset from the key.
+        amp = a;
+        phi = zero;
+        change = zero;
+    } else if (a < unit_k) {
         // elastic_blend: the amplitude's share of the change, blended to 1 at the key, where
         // |τ| < |p|/4. The period is p′·2^m (|p′| ≤ 2, and > 1 when m > 0).
         f = grow(a, k);
@@ -243,12 +250,12 @@ unit_t<V> blender_elastic(const ease_spec<unit_t<V>>& spec, unit_t<V> s, unit_t<
     };
     switch (spec.mode) {
     case ease_mode::in: return -(f * swing(x));
-    case ease_mode::out: return unit_k + f * swing(x);
+    case ease_mode::out: return change + f * swing(x);
     case ease_mode::in_out:
         if (x < zero) {
             return -(f * from_double<U>(0.5)) * swing(x);
         }
-        return unit_k + f * from_double<U>(0.5) * swing(-x);
+        return change + f * from_double<U>(0.5) * swing(-x);
     }
     return s;
 }
@@ -260,13 +267,14 @@ unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span
     if (elapsed <= 0) {
         return U(0);
     }
+    const bool swings = spec.style == elastic_style::blender_swing;
     const U one = one_over_2_to<U>(k);
     if (elapsed >= span) {
-        return one;
+        return swings ? U(0) : one; // a swing's progress is its offset from the key
     }
     const U s = unit_ratio<U>(elapsed, span);
     const U r = unit_ratio<U>(span - elapsed, span); // 1 − s, formed directly
-    if (spec.type == ease_type::elastic && spec.style == elastic_style::blender) {
+    if (spec.type == ease_type::elastic && (spec.style == elastic_style::blender || swings)) {
         return blender_elastic<V>(spec, s, r, falling, k);
     }
     switch (spec.mode) {

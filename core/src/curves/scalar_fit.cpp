@@ -64,7 +64,7 @@ struct exact_segment {
         const auto sp = static_cast<double>(span);
         switch (mode) {
         case interp::bezier: return sample_bezier(bez, e / sp);
-        case interp::ease: return v0 + (v1 - v0) * ease_progress<double>(ease, scaled(e), scaled(sp), falling);
+        case interp::ease: return ease_between<double>(v0, v1, ease, scaled(e), scaled(sp), falling);
         case interp::monotone: { // monotone_cubic's Hermite form, at a real time
             const double u = e / sp, u2 = u * u, u3 = u2 * u;
             return v0 + (v1 - v0) * (3 * u2 - 2 * u3) + tangent1 * (u3 - 2 * u2 + u) + tangent2 * (u3 - u2);

@@ -23,7 +23,10 @@ namespace kr::core {
 
 enum class ease_type : std::uint8_t { sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic };
 enum class ease_mode : std::uint8_t { in, out, in_out };
-enum class elastic_style : std::uint8_t { penner, blender };
+/// blender_swing: Blender's elastic on a segment without change, which swings about the key
+/// with Blender's amplitude in value units: the spec's amplitude is that swing (÷ 2^scale_log2)
+/// and the progress is the offset from the key's value (÷ 2^scale_log2), as ease_between adds.
+enum class elastic_style : std::uint8_t { penner, blender, blender_swing };
 
 /// An ease's parameters in the unit type U. back is any overshoot (negative too), amplitude any
 /// relative amplitude ≥ 0, period any non-zero fraction of the segment (negative too, as
@@ -66,7 +69,11 @@ template <typename V>
 template <typename V>
 [[nodiscard]] V ease_between(V a, V b, const ease_spec<unit_t<V>>& spec, micros elapsed, micros span,
                              bool falling = false) noexcept {
-    return lerp_scaled(a, b, ease_progress<V>(spec, elapsed, span, falling), spec.scale_log2);
+    const unit_t<V> p = ease_progress<V>(spec, elapsed, span, falling);
+    if (spec.style == elastic_style::blender_swing) {
+        return add_scaled(a, p, spec.scale_log2);
+    }
+    return lerp_scaled(a, b, p, spec.scale_log2);
 }
 
 } // namespace kr::core

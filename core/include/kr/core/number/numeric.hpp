@@ -159,4 +159,15 @@ template <typename V>
     }
 }
 
+/// a + s·2^log2 for a unit-type s stored ÷ 2^log2 (an offset in value units), rounded once.
+template <typename V>
+[[nodiscard]] constexpr V add_scaled(V a, unit_t<V> s, int log2) noexcept {
+    if constexpr (is_fixed_v<V>) {
+        return V::from_raw(
+            detail::add_wide(a.raw(), detail::shift_round(s.raw(), unit_t<V>::frac_bits - V::frac_bits - log2)));
+    } else {
+        return a + s * static_cast<V>(std::int64_t{1} << log2);
+    }
+}
+
 } // namespace kr::core
