@@ -20,10 +20,19 @@ add_custom_command(OUTPUT ${kr_compiled_clip}
             --namespace animatronic_head
     DEPENDS keyrig ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
     COMMENT "keyrig compile examples/animatronic-head.json")
-add_executable(clip_tables_test clip_tables_test.cpp ${kr_compiled_clip})
+# …and a show of the widest eases (scaled in fixed point, Blender's swing).
+set(kr_compiled_wide ${CMAKE_CURRENT_BINARY_DIR}/generated/wide_eases_clip.hpp)
+add_custom_command(OUTPUT ${kr_compiled_wide}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND keyrig compile ${CMAKE_CURRENT_SOURCE_DIR}/shows/wide_eases.json -o ${kr_compiled_wide}
+            --namespace wide_eases
+    DEPENDS keyrig ${CMAKE_CURRENT_SOURCE_DIR}/shows/wide_eases.json
+    COMMENT "keyrig compile tests/formats/shows/wide_eases.json")
+add_executable(clip_tables_test clip_tables_test.cpp ${kr_compiled_clip} ${kr_compiled_wide})
 target_include_directories(clip_tables_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(clip_tables_test PRIVATE kr::formats GTest::gtest_main)
-target_compile_definitions(clip_tables_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_compile_definitions(clip_tables_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                                                   KR_TEST_SHOWS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shows")
 kr_target_flags(clip_tables_test)
 gtest_discover_tests(clip_tables_test TEST_PREFIX "show." DISCOVERY_TIMEOUT 30)
 
