@@ -46,17 +46,9 @@ struct exact_segment {
         if (mode == interp::monotone) {
             // monotone_cubic's tangents, from the whole-µs key times as the sampler has them
             // (scaled times would overflow its products of spans).
-            const double delta = v1 - v0, before = v0 - p0, after = p3 - v1;
-            tangent1 = tangent2 = delta;
-            if (has_before || has_after) {
-                const micros h = span;
-                const micros g = has_before ? keys[i].t - keys[i - 1].t : 1,
-                             f = has_after ? keys[i + 2].t - keys[i + 1].t : 1;
-                tangent1 =
-                    has_before ? detail::pchip_inner(before, g, delta, h, h) : detail::pchip_end(delta, after, h, f);
-                tangent2 =
-                    has_after ? detail::pchip_inner(delta, h, after, f, h) : detail::pchip_end(delta, before, h, g);
-            }
+            const micros g = has_before ? keys[i].t - keys[i - 1].t : 1,
+                         f = has_after ? keys[i + 2].t - keys[i + 1].t : 1;
+            monotone_tangents(v0 - p0, v1 - v0, p3 - v1, g, span, f, has_before, has_after, tangent1, tangent2);
         }
     }
 

@@ -98,22 +98,28 @@ template <typename V>
 
 } // namespace detail
 
+/// The Hermite tangents T1, T2 of a segment of span h and change `delta` (as changes over h),
+/// from the changes of its neighbouring segments: `before` over g (when has_before) and `after`
+/// over f (when has_after). Two keys alone: the straight line. The fitter (scalar_fit.cpp) calls
+/// this in double for the very tangents the sampler uses.
+template <typename V>
+constexpr void monotone_tangents(V before, V delta, V after, micros g, micros h, micros f, bool has_before,
+                                 bool has_after, V& tangent1, V& tangent2) noexcept {
+    tangent1 = tangent2 = delta;
+    if (has_before || has_after) {
+        tangent1 = has_before ? detail::pchip_inner(before, g, delta, h, h) : detail::pchip_end(delta, after, h, f);
+        tangent2 = has_after ? detail::pchip_inner(delta, h, after, f, h)
+                             : detail::pchip_end(delta, before, h, g); // the first key's rule, mirrored
+    }
+}
+
 /// The monotone cubic on segment [t1, t2] between p1 and p2, with the neighbouring keys
 /// (t0, p0) before and (t3, p3) after when they exist (has_before / has_after).
 template <typename V>
 [[nodiscard]] constexpr V monotone_cubic(V p0, V p1, V p2, V p3, micros t0, micros t1, micros t2, micros t3,
                                          bool has_before, bool has_after, micros t) noexcept {
     const micros h = t2 - t1;
-    // The tangents from the three changes around the segment (as changes over its span).
-    auto tangents = [&](V before, V delta, V after, V& tangent1, V& tangent2) {
-        tangent1 = tangent2 = delta; // two keys: the straight line
-        if (has_before || has_after) {
-            const micros g = t1 - t0, f = t3 - t2; // the neighbouring segments' spans
-            tangent1 = has_before ? detail::pchip_inner(before, g, delta, h, h) : detail::pchip_end(delta, after, h, f);
-            tangent2 = has_after ? detail::pchip_inner(delta, h, after, f, h)
-                                 : detail::pchip_end(delta, before, h, g); // the first key's rule, mirrored
-        }
-    };
+    const micros g = t1 - t0, f = t3 - t2; // the neighbouring segments' spans (where they exist)
     const unit_t<V> s = time_ratio<V>(t - t1, h);
     const unit_t<V> s2 = s * s, s3 = s2 * s;
     const unit_t<V> h01 = s2 + s2 + s2 - (s3 + s3); // 3s² − 2s³
@@ -131,8 +137,9 @@ template <typename V>
         };
         const std::int64_t delta = detail::wide_difference(p2.raw(), p1.raw());
         V tangent1{}, tangent2{};
-        tangents(eighth(detail::wide_difference(p1.raw(), p0.raw())), eighth(delta),
-                 eighth(detail::wide_difference(p3.raw(), p2.raw())), tangent1, tangent2);
+        monotone_tangents(eighth(detail::wide_difference(p1.raw(), p0.raw())), eighth(delta),
+                          eighth(detail::wide_difference(p3.raw(), p2.raw())), g, h, f, has_before, has_after, tangent1,
+                          tangent2);
         // |delta| < 2^32 times h01 ≤ 2^29; tangents < 2^31 times |h10|, |h11| < 2^27, times 8: < 2^63.
         const std::int64_t sum = delta * h01.raw() + ((static_cast<std::int64_t>(tangent1.raw()) * h10.raw() +
                                                        static_cast<std::int64_t>(tangent2.raw()) * h11.raw())
@@ -141,7 +148,7 @@ template <typename V>
     } else {
         const V delta = p2 - p1;
         V tangent1{}, tangent2{};
-        tangents(p1 - p0, delta, p3 - p2, tangent1, tangent2);
+        monotone_tangents(p1 - p0, delta, p3 - p2, g, h, f, has_before, has_after, tangent1, tangent2);
         return p1 + scale(delta, h01) + scale(tangent1, h10) + scale(tangent2, h11);
     }
 }
