@@ -321,13 +321,12 @@ template <typename V>
     sample_channel(*g.clip, static_cast<std::size_t>(cursor - g.cursors), g.t, *cursor, g.samples);
 }
 
-// A fixed-point key's fast path with a marker (keys.hpp): a nearest segment, a fitted one, or
-// a line too long to prepare. False: the general path samples it (a fitted piece that is not
+// A fixed-point key's fast path with a marker (keys.hpp) other than nearest: a fitted segment,
+// or a line too long to prepare. False: the general path samples it (a fitted piece that is not
 // certified).
 template <typename V>
 [[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
     switch (k->slope_shift) {
-    case fixed_nearest: out = 2 * elapsed >= k->linear_span ? k[1].v : k->v; return true;
     case fixed_fitted: {
         if (elapsed == 0) {
             out = k->v; // exactly the key's value at its time
@@ -349,10 +348,14 @@ template <typename V>
 // floating point; in fixed point the prepared line, or what the key's marker says. False: take
 // the general path.
 template <typename V>
-inline bool fast_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
+[[gnu::always_inline]] inline bool fast_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
     if constexpr (is_fixed_v<V>) {
         if (k->slope_shift < fixed_marker_first) [[likely]] {
             out = V::from_raw(detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, elapsed));
+            return true;
+        }
+        if (k->slope_shift == fixed_nearest) { // the key's value, then the next key's from half the span
+            out = 2 * elapsed >= k->linear_span ? k[1].v : k->v;
             return true;
         }
         return marked_from_key(k, elapsed, out);
@@ -386,46 +389,50 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
         if (offset < byte_total) [[likely]] {
             const auto* k = reinterpret_cast<const scalar_key<V>*>(key_bytes + offset);
             std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
-            if (elapsed < static_cast<std::uint64_t>(k->linear_span)) [[likely]] {
-                if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
-                    continue;
-                }
-                sample_channel_at(general, cursor);
-                continue;
-            }
-            // Not its track's last key (INT64_MAX), so the next key belongs to the same
-            // track: use it if t is in its linear span. (t before this key cannot be in
-            // the next one's; the first test only saves looking.)
-            if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX && byte_total - offset > key_size) {
-                ++k;
-                elapsed = now - static_cast<std::uint64_t>(k->t);
-                if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
-                    cursor->fast_offset = offset + key_size;
-                    ++cursor->segment;
-                    if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
-                        continue;
+            // One sample of the key's span below, however the key was found: a single copy of
+            // the fast sample keeps the loop small (a Cortex-M0 inlines it only once).
+            if (elapsed >= static_cast<std::uint64_t>(k->linear_span)) [[unlikely]] {
+                // Not its track's last key (INT64_MAX), so the next key belongs to the same
+                // track: use it if t is in its linear span. (t before this key cannot be in
+                // the next one's; the first test only saves looking.)
+                bool found = false;
+                if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX &&
+                    byte_total - offset > key_size) {
+                    ++k;
+                    elapsed = now - static_cast<std::uint64_t>(k->t);
+                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                        cursor->fast_offset = offset + key_size;
+                        ++cursor->segment;
+                        found = true;
                     }
+                }
+#if !(defined(KR_CORE_COMPACT) && KR_CORE_COMPACT)
+                // A seek (t left the segment by more than one): found among the track's own
+                // keys here, with the licence kept, rather than through the general path's
+                // dispatch (half the time of a random seek on a PC; not on small
+                // microcontrollers, where the larger loop costs every forward sample a few
+                // instructions and seeks are rare).
+                if (!found) {
+                    const track_desc& d = clip.tracks[static_cast<std::size_t>(cursor - cursors.data())];
+                    const scalar_key<V>* keys = clip.scalar_keys.data() + d.first_key;
+                    const std::uint32_t i =
+                        find_segment(d.key_count, t, *cursor, [&](std::uint32_t j) { return keys[j].t; });
+                    k = keys + i;
+                    elapsed = now - static_cast<std::uint64_t>(k->t);
+                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                        cursor->fast_offset = static_cast<std::uint32_t>((d.first_key + i) * key_size);
+                        found = true;
+                    }
+                }
+#endif
+                if (!found) {
                     sample_channel_at(general, cursor);
                     continue;
                 }
             }
-#if !(defined(KR_CORE_COMPACT) && KR_CORE_COMPACT)
-            // A seek (t left the segment by more than one): found among the track's own keys
-            // here, with the licence kept, rather than through the general path's dispatch
-            // (half the time of a random seek on a PC; not on small microcontrollers, where the
-            // larger loop costs every forward sample a few instructions and seeks are rare).
-            const track_desc& d = clip.tracks[static_cast<std::size_t>(cursor - cursors.data())];
-            const scalar_key<V>* keys = clip.scalar_keys.data() + d.first_key;
-            const std::uint32_t i = find_segment(d.key_count, t, *cursor, [&](std::uint32_t j) { return keys[j].t; });
-            k = keys + i;
-            elapsed = now - static_cast<std::uint64_t>(k->t);
-            if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
-                cursor->fast_offset = static_cast<std::uint32_t>((d.first_key + i) * key_size);
-                if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
-                    continue;
-                }
+            if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+                continue;
             }
-#endif
         }
         sample_channel_at(general, cursor);
     }

@@ -90,12 +90,28 @@ KR_TEST(wide_products_match_the_compilers) {
     // corners.
     using kr::core::detail::mul32x32;
     using kr::core::detail::umul32x32;
+    using kr::core::detail::umul32x32_high_rounded;
+    // round(a·b / 2^32), ties up, by the compiler's 64-bit product.
+    auto high_rounded = [](std::uint32_t a, std::uint32_t b) {
+        return static_cast<std::uint32_t>((static_cast<std::uint64_t>(a) * b + (std::uint64_t{1} << 31)) >> 32);
+    };
     const std::int32_t corners[] = {0, 1, -1, INT32_MAX, INT32_MIN, 0xFFFF, -0x10000, 0x7FFF8000};
     for (const std::int32_t a : corners) {
         for (const std::int32_t b : corners) {
             KR_CHECK(mul32x32(a, b) == static_cast<std::int64_t>(a) * b);
             const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
             KR_CHECK(umul32x32(ua, ub) == static_cast<std::uint64_t>(ua) * ub);
+            KR_CHECK(umul32x32_high_rounded(ua, ub) == high_rounded(ua, ub));
+        }
+    }
+    // The rounding's edge: low words just below and at 2^31 (a·b with b = 2^k ± 1 puts a's bits
+    // there), and the largest operands, where every partial sum is at its bound.
+    for (std::uint32_t k = 0; k < 32; ++k) {
+        for (const std::uint32_t a : {0xFFFFFFFFu, 0x80000000u, 0x7FFFFFFFu, 0xFFFF0001u, 0x10001u}) {
+            const std::uint32_t b = std::uint32_t{1} << k;
+            KR_CHECK(umul32x32_high_rounded(a, b) == high_rounded(a, b));
+            KR_CHECK(umul32x32_high_rounded(a, b - 1) == high_rounded(a, b - 1));
+            KR_CHECK(umul32x32_high_rounded(a, b + 1) == high_rounded(a, b + 1));
         }
     }
     kr::test::test_rng rng(31);
@@ -105,6 +121,7 @@ KR_TEST(wide_products_match_the_compilers) {
         KR_CHECK(mul32x32(a, b) == static_cast<std::int64_t>(a) * b);
         const auto ua = static_cast<std::uint32_t>(rng.next_u64()), ub = static_cast<std::uint32_t>(rng.next_u64());
         KR_CHECK(umul32x32(ua, ub) == static_cast<std::uint64_t>(ua) * ub);
+        KR_CHECK(umul32x32_high_rounded(ua, ub) == high_rounded(ua, ub));
     }
 }
 

@@ -28,6 +28,22 @@ namespace kr::core::detail {
 #endif
 }
 
+/// round(a·b / 2³²) (ties up): the high word of the product, rounded by the low word's top
+/// bit. On ARMv6-M the four 16-bit partial products are summed so that no sum can carry out of
+/// 32 bits (lh + ⌊ll/2¹⁶⌋ and hl + that sum's low half are both below 2³²), so no carry tests
+/// are needed: about half the instructions of the full product.
+[[gnu::always_inline]] constexpr std::uint32_t umul32x32_high_rounded(std::uint32_t a, std::uint32_t b) noexcept {
+#if defined(__ARM_ARCH_6M__)
+    const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+    const std::uint32_t t = al * bh + ((al * bl) >> 16);
+    const std::uint32_t u = ah * bl + (t & 0xFFFFu);
+    // The low word is (u mod 2¹⁶)·2¹⁶ + (ll mod 2¹⁶): its top bit is u's bit 15.
+    return ah * bh + (t >> 16) + (u >> 16) + ((u >> 15) & 1u);
+#else
+    return static_cast<std::uint32_t>((std::uint64_t{a} * b + (std::uint64_t{1} << 31)) >> 32);
+#endif
+}
+
 /// a·b, 32 × 32 → 64 bits signed (two's complement correction of the unsigned product).
 constexpr std::int64_t mul32x32(std::int32_t a, std::int32_t b) noexcept {
 #if defined(__ARM_ARCH_6M__)

@@ -86,8 +86,8 @@ constexpr fixed_slope fixed_line_slope(std::int64_t dv, micros span) noexcept {
         return v; // a hold (a step, or a line that does not change): no product
     }
     const std::uint32_t mag = slope < 0 ? 0u - static_cast<std::uint32_t>(slope) : static_cast<std::uint32_t>(slope);
-    const std::uint64_t p = umul32x32(static_cast<std::uint32_t>(elapsed) << shift, mag) + (std::uint64_t{1} << 31);
-    const auto delta = static_cast<std::int32_t>(static_cast<std::uint32_t>(p >> 32)); // < 2^30
+    const auto delta =
+        static_cast<std::int32_t>(umul32x32_high_rounded(static_cast<std::uint32_t>(elapsed) << shift, mag)); // < 2^30
     return add_saturated(v, slope < 0 ? -delta : delta);
 }
 
