@@ -111,7 +111,7 @@ struct bench_clip {
     // The quaternion Catmull–Rom fits (the rotation keys point here) and the scalar fits'
     // pieces share their memory: the M0's 16 KiB hold the stack the deepest path needs only so,
     // and no variant uses both.
-    static constexpr unsigned piece_room = 88;
+    static constexpr unsigned piece_room = 150;
     static constexpr std::size_t arena_bytes = sizeof(quat_fit<U>) * key_count > sizeof(scalar_fit_piece) * piece_room
                                                    ? sizeof(quat_fit<U>) * key_count
                                                    : sizeof(scalar_fit_piece) * piece_room;

@@ -62,8 +62,12 @@ private:
     bool accept(role_state& r, const hal::edge_event& e) noexcept;
 
     std::array<role_state, trigger_role_count> m_roles{};
-    std::array<hal::edge_event, 64> m_edges{};
-    std::array<bool, 1024> m_levels{};
+    // Sized for a small microcontroller's RAM (the player holds one set): edges are taken 16 at
+    // a time (poll() takes them until the bank has no more), and the e-stop's level is read
+    // from banks of up to 64 lines — a gpiod bank's most (hal/gpiod/gpiod_lines.hpp); on a
+    // larger bank the e-stop follows its debounced edges instead.
+    std::array<hal::edge_event, 16> m_edges{};
+    std::array<bool, 64> m_levels{};
     bool m_commands = false;
     // Plain loads and stores (lock-free on a Cortex-M0 too): a command that lands between the
     // poll's load and its store merges into the event that poll reports.

@@ -183,6 +183,23 @@ TEST(Player, WaitsForTheStartInputDebouncedAndStopsOnTheStopInput) {
     EXPECT_EQ(r.the_player->state(), player_state::done) << "the duration ended it";
 }
 
+// The player takes a bank's edges 16 at a time: a start press behind 40 edges of another line,
+// all pending at one poll, still starts the show on the tick after it.
+TEST(Player, AStartBehindABurstOfEdgesIsNotDelayed) {
+    const std::string inputs = R"(, "inputs": {"start": {"device": "bench", "line": 0},
+                                               "stop": {"device": "bench", "line": 1}})";
+    sim_rig r(show_text, rig_text(R"("safe": 0,)", inputs));
+    for (int i = 0; i < 40; ++i) { // line 2 (no role) chatters just before the press
+        r.inputs.script(1'499'000 + i * 20, 2, i % 2 == 0);
+    }
+    r.inputs.press(1'499'900, 0, 50'000);
+    r.run(3'000'000);
+    const auto s = r.series(10);
+    ASSERT_FALSE(s.empty());
+    EXPECT_GE(s.front().at, 1'499'900);
+    EXPECT_LE(s.front().at, 1'500'000) << "homing starts on the tick after the press";
+}
+
 TEST(Player, EStopActsWithinOneTickIsLatchedAndNeedsAReset) {
     const std::string inputs = R"(, "inputs": {"estop": {"device": "bench", "line": 2, "debounce_ms": 0},
                                                "reset": {"device": "bench", "line": 3}})";
