@@ -37,6 +37,7 @@ void add_compile_command(CLI::App& app, std::function<int()>& run) {
         std::string rig;
         std::string output;
         std::string name = "keyrig_clip";
+        bool no_fits = false;
     };
     auto o = std::make_shared<options>();
     CLI::App* cmd = app.add_subcommand(
@@ -45,6 +46,9 @@ void add_compile_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--rig", o->rig, "Rig file (JSON): also write the player's rig tables");
     cmd->add_option("-o,--output", o->output, "Header to write, e.g. clip.hpp")->required();
     cmd->add_option("--namespace", o->name, "C++ namespace of the arrays (default keyrig_clip)");
+    cmd->add_flag("--no-fits", o->no_fits,
+                  "Leave out the certified fits: smaller tables for a flash-tight part, every segment sampled "
+                  "exactly (slower); match it with `keyrig sim --no-fits`");
     cmd->callback([&run, o] {
         run = [o] {
             if (!tables::valid_identifier(o->name)) {
@@ -58,7 +62,7 @@ void add_compile_command(CLI::App& app, std::function<int()>& run) {
             const rig::rig_model* rig = loaded.rig.rig ? &*loaded.rig.rig : nullptr;
             const std::string sources = o->show + (rig != nullptr ? " and " + o->rig : std::string());
             const tables::firmware_header header =
-                tables::write_firmware_header(*loaded.show.show, rig, o->name, sources);
+                tables::write_firmware_header(*loaded.show.show, rig, o->name, sources, {!o->no_fits});
             if (report_problems(fixed_point_diagnostics(header.problems, loaded.rig.text, o->rig),
                                 "nothing was written")) {
                 return exit_bad_input;

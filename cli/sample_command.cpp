@@ -1,8 +1,8 @@
 // keyrig sample: the show's channels at chosen times, as CSV.
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -26,6 +26,7 @@ struct sample_options {
     std::string numeric = "double";
     std::string channels;
     bool raw = false;
+    bool no_fits = false;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -61,8 +62,8 @@ void append_number(std::string& out, T v, bool raw) {
 /// Returns false when stdout refuses the output (a full disk, a closed pipe).
 template <typename V>
 bool render(const show::show_model& show, const std::vector<std::size_t>& selected, const sample_schedule& times,
-            bool raw = false) {
-    const show::clip_storage<V> clip = show::build_clip<V>(show);
+            const show::clip_options& clip_options, bool raw = false) {
+    const show::clip_storage<V> clip = show::build_clip<V>(show, clip_options);
     const core::clip_view<V> view = clip.view();
     std::vector<core::track_cursor> cursors(clip.tracks.size());
     std::vector<core::channel_sample<V>> values(clip.tracks.size());
@@ -148,12 +149,13 @@ int run_sample(const sample_options& o) {
         }
     }
     bool written = false;
+    const show::clip_options clip_options{!o.no_fits};
     if (o.numeric == "fixed") {
-        written = render<core::q16_16>(*r.show, selected, *times.schedule, o.raw);
+        written = render<core::q16_16>(*r.show, selected, *times.schedule, clip_options, o.raw);
     } else if (o.numeric == "float") {
-        written = render<float>(*r.show, selected, *times.schedule);
+        written = render<float>(*r.show, selected, *times.schedule, clip_options);
     } else {
-        written = render<double>(*r.show, selected, *times.schedule);
+        written = render<double>(*r.show, selected, *times.schedule, clip_options);
     }
     if (!written) {
         std::cerr << "keyrig sample: cannot write the CSV to stdout: " << std::strerror(errno) << "\n";
@@ -177,6 +179,9 @@ void add_sample_command(CLI::App& app, std::function<int()>& run) {
                     "(Q16.16 values, Q3.29 rotations, as on a microcontroller)");
     cmd->add_flag("--raw", o->raw, "With --numeric fixed: the raw words (Q16.16 values, Q3.29 quaternion components)");
     cmd->add_option("--channels", o->channels, "Comma-separated channel names (default: all, in show order)");
+    cmd->add_flag(
+        "--no-fits", o->no_fits,
+        "Sample every segment exactly, without the certified fits (as firmware from `keyrig compile --no-fits` does)");
     cmd->callback([&run, o] { run = [o] { return run_sample(*o); }; });
 }
 

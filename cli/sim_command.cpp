@@ -1,8 +1,8 @@
 // keyrig sim: the show through the rig on simulated devices in virtual time, with a report.
 #include <unistd.h>
 
-#include <cerrno>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -37,6 +37,7 @@ struct sim_cli_options {
     int loops = 1;
     std::string numeric = "double";
     bool no_audio = false;
+    bool no_fits = false;
     double audio_rate_ppm = 0;
     std::string trace = "auto";
 };
@@ -95,9 +96,10 @@ int run_sim_command(const sim_cli_options& o) {
     }
 
     const sim::trace_detail detail =
-        o.trace == "none"                                                         ? sim::trace_detail::none
-        : o.trace == "full" || (o.trace == "auto" && show_s * o.loops / o.speed <= full_trace_up_to_s) ? sim::trace_detail::full
-                                                                                  : sim::trace_detail::decimated;
+        o.trace == "none" ? sim::trace_detail::none
+        : o.trace == "full" || (o.trace == "auto" && show_s * o.loops / o.speed <= full_trace_up_to_s)
+            ? sim::trace_detail::full
+            : sim::trace_detail::decimated;
 
     // Where the results go is checked before any work: a run of hours must not end in "cannot write".
     if (const auto why = output_folder_problem(o.out)) {
@@ -148,6 +150,7 @@ int run_sim_command(const sim_cli_options& o) {
 #endif
     }
     so.play.fixed_point = fixed;
+    so.play.fits = !o.no_fits;
     so.play.from_s = o.from_s;
     so.play.speed = o.speed;
     so.play.loops = o.loops;
@@ -219,8 +222,8 @@ int run_sim_command(const sim_cli_options& o) {
     const std::vector<std::string> files =
         sim::write_report(r, *shown.show, shown.show->name.empty() ? o.show_file : shown.show->name, o.out,
                           envelope ? &*envelope : nullptr);
-    std::cout << "keyrig sim: " << r.ticks << " ticks (" << r.end_time << " s of virtual time), " << player::to_string(r.final_state) << " (" << player::to_string(r.reason)
-              << ")\n";
+    std::cout << "keyrig sim: " << r.ticks << " ticks (" << r.end_time << " s of virtual time), "
+              << player::to_string(r.final_state) << " (" << player::to_string(r.reason) << ")\n";
     if (r.followed_audio) {
         std::cout << "  clock: a simulated sound card playing " << shown.show->audio->file << " ("
                   << formats::number_text(o.audio_rate_ppm) << " ppm), " << r.audio_clock.jumps
@@ -242,8 +245,7 @@ int run_sim_command(const sim_cli_options& o) {
                   : detail == sim::trace_detail::full
                       ? trace
                       : trace + " (decimated: about " + std::to_string(so.max_trace_points) + " rows per output)")
-              << "\n  plots:  " << o.out << "/plots/ ("
-              << files.size() - 1 << " SVG files)\n";
+              << "\n  plots:  " << o.out << "/plots/ (" << files.size() - 1 << " SVG files)\n";
     if (log_bus) {
         std::cout << "  Modbus: " << bus_log << " (every request the simulated slaves received)\n";
     }
@@ -275,6 +277,9 @@ void add_sim_command(CLI::App& app, std::function<int()>& run) {
                     "(the words of `keyrig compile --rig`'s firmware)")
         ->check(CLI::IsMember({"double", "fixed"}));
     cmd->add_flag("--no-audio", o->no_audio, "Ignore the show's audio: show time follows the tick clock");
+    cmd->add_flag(
+        "--no-fits", o->no_fits,
+        "Sample every segment exactly, without the certified fits (as firmware from `keyrig compile --no-fits` does)");
     cmd->add_option("--audio-rate-ppm", o->audio_rate_ppm,
                     "The simulated sound card's clock error (+ runs fast), as a cheap card's might be (default 0)")
         ->check(CLI::Range(-10000.0, 10000.0));

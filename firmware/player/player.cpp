@@ -32,7 +32,7 @@ struct player_engine {
 
     player_engine(const show::show_model& show, const rig::rig_model& rig_model, std::vector<output_sink*> sinks_in,
                   triggers& inputs, const player_options& options, int rate_hz)
-        : clip(show::build_clip<T>(show)), rig(build_rig_tables<T>(rig_model, clip.names, rate_hz)),
+        : clip(show::build_clip<T>(show, {options.fits})), rig(build_rig_tables<T>(rig_model, clip.names, rate_hz)),
           cursors(clip.tracks.size()), samples(clip.tracks.size()), axes(rig.axes.size()), outputs(rig.outputs.size()),
           devices(rig.devices.size()), rings(rig.axes.size() + rig.outputs.size()),
           ring_storage(lookahead_slots(rig.view())), sinks(one_per_device(std::move(sinks_in), rig)),

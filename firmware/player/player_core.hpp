@@ -46,6 +46,9 @@ struct player_options {
     /// Run the player in Q16.16 fixed point (Q3.29 rotations), as a microcontroller without an
     /// FPU does: the words are those the bare-metal image sends (PC players only).
     bool fixed_point = false;
+    /// Sample the show through its certified fits (false: the exact paths only, as firmware
+    /// built from `keyrig compile --no-fits` tables does).
+    bool fits = true;
 };
 
 /// One actuator axis, as the tick leaves it.

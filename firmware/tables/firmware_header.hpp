@@ -8,6 +8,7 @@
 
 #include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/formats/rig/rig_model.hpp"
+#include "kr/formats/show/clip_builder.hpp"
 #include "kr/formats/show/show_model.hpp"
 
 namespace kr::tables {
@@ -19,8 +20,9 @@ struct firmware_header {
 };
 
 /// The header for `show` (and `rig`, or null) in C++ namespace `ns`; `sources` names the files
-/// in its opening comment.
+/// in its opening comment; `clip` says whether the fits go in (show/clip_builder.hpp).
 [[nodiscard]] firmware_header write_firmware_header(const show::show_model& show, const rig::rig_model* rig,
-                                                    const std::string& ns, const std::string& sources);
+                                                    const std::string& ns, const std::string& sources,
+                                                    const show::clip_options& clip = {});
 
 } // namespace kr::tables

@@ -96,7 +96,7 @@ void control_points_beyond_handles(const channel_model& ch, Shape* shapes) {
 } // namespace
 
 template <typename V>
-clip_storage<V> build_clip(const show_model& show) {
+clip_storage<V> build_clip(const show_model& show, const clip_options& options) {
     using U = core::unit_t<V>;
     using core::from_double;
     using core::micros_from_seconds;
@@ -133,6 +133,9 @@ clip_storage<V> build_clip(const show_model& show) {
     clip.quat_keys.reserve(counts[2]);
     if constexpr (core::bezier_has_tables<V>) {
         clip.bezier_tables.resize(std::min(bezier_segments, max_bezier_tables));
+    }
+    if (!options.fits) {
+        catmull_rom_segments = fit_candidates = 0; // no room for fits: every segment samples exactly
     }
     if constexpr (core::quat_fit_traits<U>::enabled) {
         clip.quat_fits.resize(std::min(catmull_rom_segments, max_quat_fits));
@@ -224,8 +227,8 @@ clip_storage<V> build_clip(const show_model& show) {
     return clip;
 }
 
-template clip_storage<float> build_clip<float>(const show_model&);
-template clip_storage<double> build_clip<double>(const show_model&);
-template clip_storage<core::q16_16> build_clip<core::q16_16>(const show_model&);
+template clip_storage<float> build_clip<float>(const show_model&, const clip_options&);
+template clip_storage<double> build_clip<double>(const show_model&, const clip_options&);
+template clip_storage<core::q16_16> build_clip<core::q16_16>(const show_model&, const clip_options&);
 
 } // namespace kr::show

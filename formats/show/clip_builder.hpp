@@ -48,7 +48,16 @@ struct clip_storage {
     [[nodiscard]] core::clip_view<V> view() const { return {tracks, scalar_keys, scalar_shapes, vec3_keys, quat_keys}; }
 };
 
+/// How build_clip prepares a clip.
+struct clip_options {
+    /// Certified fits (docs/math.md): fixed point's scalar segments and rotations, the
+    /// quaternion Catmull–Rom segments in floating point. false: every segment samples its
+    /// exact path — slower, but a microcontroller's flash holds no fits (`keyrig compile
+    /// --no-fits`, and `--no-fits` on `keyrig sim`, `sample` and `play` to match it).
+    bool fits = true;
+};
+
 template <typename V>
-[[nodiscard]] clip_storage<V> build_clip(const show_model& show);
+[[nodiscard]] clip_storage<V> build_clip(const show_model& show, const clip_options& options = {});
 
 } // namespace kr::show

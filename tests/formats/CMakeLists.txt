@@ -28,7 +28,15 @@ add_custom_command(OUTPUT ${kr_compiled_wide}
             --namespace wide_eases
     DEPENDS keyrig ${CMAKE_CURRENT_SOURCE_DIR}/shows/wide_eases.json
     COMMENT "keyrig compile tests/formats/shows/wide_eases.json")
-add_executable(clip_tables_test clip_tables_test.cpp ${kr_compiled_clip} ${kr_compiled_wide})
+# …and the example show without its fits (`--no-fits`, for a flash-tight part).
+set(kr_compiled_exact ${CMAKE_CURRENT_BINARY_DIR}/generated/animatronic_head_exact_clip.hpp)
+add_custom_command(OUTPUT ${kr_compiled_exact}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND keyrig compile ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json -o ${kr_compiled_exact}
+            --namespace animatronic_head_exact --no-fits
+    DEPENDS keyrig ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
+    COMMENT "keyrig compile examples/animatronic-head.json --no-fits")
+add_executable(clip_tables_test clip_tables_test.cpp ${kr_compiled_clip} ${kr_compiled_wide} ${kr_compiled_exact})
 target_include_directories(clip_tables_test PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(clip_tables_test PRIVATE kr::formats GTest::gtest_main)
 target_compile_definitions(clip_tables_test PRIVATE KR_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"

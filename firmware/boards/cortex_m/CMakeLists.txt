@@ -78,4 +78,17 @@ if(KR_HOST_KEYRIG)
     kr_baremetal_image(keyrig_player)
     add_custom_target(kr_show_tables DEPENDS ${kr_tables})
     set(KR_SHOW_TABLES ${kr_tables} CACHE INTERNAL "the example show's tables, for bench/cortex_m")
+    # The same player on tables without fits (`keyrig compile --no-fits`, for a flash-tight
+    # part): slower, smaller; tested against `keyrig sim --no-fits`.
+    set(kr_exact_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/exact)
+    set(kr_exact_tables ${kr_exact_dir}/show_tables.hpp)
+    add_custom_command(OUTPUT ${kr_exact_tables}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${kr_exact_dir}
+        COMMAND ${KR_HOST_KEYRIG} compile ${kr_show} --rig ${kr_rig} -o ${kr_exact_tables} --namespace show_tables
+                --no-fits
+        DEPENDS ${KR_HOST_KEYRIG} ${kr_show} ${kr_rig}
+        COMMENT "keyrig compile examples/animatronic-head.json --rig … --no-fits (for ${KR_BAREMETAL_BOARD})")
+    add_executable(keyrig_player_no_fits player/player_main.cpp ${kr_exact_tables})
+    target_include_directories(keyrig_player_no_fits PRIVATE ${kr_exact_dir})
+    kr_baremetal_image(keyrig_player_no_fits)
 endif()

@@ -11,5 +11,12 @@ add_test(NAME firmware.player.matches_keyrig_sim
                  ${PROJECT_SOURCE_DIR}/examples/animatronic-head.rig.json
                  -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:keyrig_player>)
 set_tests_properties(firmware.player.matches_keyrig_sim PROPERTIES TIMEOUT 300)
+# Tables without fits (`keyrig compile --no-fits`) against `keyrig sim --no-fits`.
+add_test(NAME firmware.player.no_fits_matches_keyrig_sim
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_with_sim.py --no-fits
+                 ${KR_HOST_KEYRIG} ${PROJECT_SOURCE_DIR}/examples/animatronic-head.json
+                 ${PROJECT_SOURCE_DIR}/examples/animatronic-head.rig.json
+                 -- ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:keyrig_player_no_fits>)
+set_tests_properties(firmware.player.no_fits_matches_keyrig_sim PROPERTIES TIMEOUT 300)
 add_test(NAME firmware.player.no_heap
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DFILE=$<TARGET_FILE:keyrig_player> -P ${KR_NO_HEAP_CHECK})

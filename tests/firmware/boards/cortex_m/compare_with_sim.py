@@ -16,7 +16,7 @@ The image plays a show through its rig from `keyrig compile --rig` tables, in Q1
    register word is the rig's map of the envelope's output (RGB: of output^gamma), within the
    rounding of fixed point.
 
-  compare_with_sim.py KEYRIG SHOW RIG -- EMULATOR... IMAGE
+  compare_with_sim.py [--no-fits] KEYRIG SHOW RIG -- EMULATOR... IMAGE
 """
 import csv
 import json
@@ -27,7 +27,10 @@ import tempfile
 from pathlib import Path
 
 sep = sys.argv.index("--")
-keyrig, show, rig = sys.argv[1:sep]
+args = sys.argv[1:sep]
+# --no-fits: the image's tables were compiled without fits; the host samples without them too.
+no_fits = ["--no-fits"] if "--no-fits" in args else []
+keyrig, show, rig = [a for a in args if a != "--no-fits"]
 emulator = sys.argv[sep + 1:]
 failures = 0
 ONE = 65536.0
@@ -62,7 +65,7 @@ image = {int(t[1]): {"state": t[2], "show_us": int(t[3]), "values": [int(x) for 
 
 # 1. keyrig sim --numeric fixed, tick by tick.
 with tempfile.TemporaryDirectory() as out_dir:
-    sim = subprocess.run([keyrig, "sim", show, "--rig", rig, "--numeric", "fixed", "--out", out_dir],
+    sim = subprocess.run([keyrig, "sim", show, "--rig", rig, "--numeric", "fixed", "--out", out_dir] + no_fits,
                          capture_output=True, text=True)
     if sim.returncode != 0:
         print("FAIL: keyrig sim:", sim.stdout, sim.stderr)
@@ -123,8 +126,8 @@ for name, counts in limits.items():
 
 # 2. Samples, word for word.
 times = [int(s[0]) for s in samples]
-host = subprocess.run([keyrig, "sample", show, "--numeric", "fixed", "--raw", "--at",
-                       ",".join(f"{t / 1e6:.6f}" for t in times)], capture_output=True, text=True, check=True)
+host = subprocess.run([keyrig, "sample", show, "--numeric", "fixed", "--raw"] + no_fits +
+                      ["--at", ",".join(f"{t / 1e6:.6f}" for t in times)], capture_output=True, text=True, check=True)
 host_rows = [l.split(",") for l in host.stdout.splitlines()[1:]]
 if len(host_rows) != len(samples):
     fail(f"{len(samples)} sample rows from the image, {len(host_rows)} from keyrig sample")
