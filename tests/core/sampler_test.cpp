@@ -89,9 +89,9 @@ struct fast_path_clip {
     std::vector<track_desc> tracks;
     // Fixed point fits its Bézier, ease and Catmull–Rom segments (scalar_fit.hpp); the fast path
     // samples them too, and leaves the cells that did not certify to the general path.
-    std::vector<scalar_fit<V>> fits = std::vector<scalar_fit<V>>(64);
-    std::vector<scalar_fit_piece> pieces = std::vector<scalar_fit_piece>(64 * scalar_fit_max_pieces);
-    scalar_fit_pool<V> pool{fits.data(), 64, pieces.data(), 64 * scalar_fit_max_pieces};
+    std::vector<scalar_fit<V>> fits = std::vector<scalar_fit<V>>(96);
+    std::vector<scalar_fit_piece> pieces = std::vector<scalar_fit_piece>(96 * scalar_fit_max_pieces);
+    scalar_fit_pool<V> pool{fits.data(), 96, pieces.data(), 96 * scalar_fit_max_pieces};
 
     fast_path_clip() {
         add({0, 120, 250, 400, 610, 800}, interp::linear, {});
@@ -106,6 +106,22 @@ struct fast_path_clip {
         vec3s.push_back({0, {V(0), V(1), V(2)}, interp::linear, {}});
         vec3s.push_back({500000, {V(4), V(-1), V(2)}, interp::linear, {}});
         tracks.insert(tracks.begin() + 2, {channel_type::vec3, interp::linear, 0, 2}); // a vec3 between them
+        // A vec3 track of fitted segments (fixed point's vec3 fast path): Catmull–Rom, an ease,
+        // and a bounce, whose kinks leave cells to the general path.
+        const std::vector<int> ms = {20, 180, 390, 560, 610, 830, 990};
+        const interp modes[] = {interp::catmull_rom, interp::catmull_rom, interp::ease,  interp::catmull_rom,
+                                interp::ease,        interp::catmull_rom, interp::linear};
+        for (std::size_t i = 0; i < ms.size(); ++i) {
+            vec3_key<V> k;
+            k.t = micros{ms[i]} * 1000;
+            const double a = 0.61 * static_cast<double>(i);
+            k.v = {from_double<V>(30 * std::sin(a)), from_double<V>(-20 * std::cos(a)), from_double<V>(5.0 * a)};
+            k.mode = modes[i];
+            k.ease.type = i == 2 ? ease_type::bounce : ease_type::cubic;
+            vec3s.push_back(k);
+        }
+        fit_vec3_keys(vec3s.data() + 2, static_cast<unsigned>(ms.size()), pool);
+        tracks.push_back({channel_type::vec3, interp::catmull_rom, 2, static_cast<std::uint32_t>(ms.size())});
     }
 
     void add(std::vector<int> ms, interp channel_mode, std::vector<interp> modes,
@@ -167,14 +183,18 @@ TEST(Sampler, FastPathAgreesWithTheGeneralPathFixed) { fast_path_agrees_with_the
 // test of the fast path says nothing of them.
 TEST(Sampler, FixedClipHasFitsWithExactCells) {
     const fast_path_clip<q16_16> clip;
-    EXPECT_EQ(clip.pool.fits_used, 5u); // track 1's Bézier; the last track's Bézier, eases, Catmull–Rom
-    int exact = 0;
+    // Track 1's Bézier; the last scalar track's Bézier, eases, Catmull–Rom; then the vec3 track's
+    // six segments, three fits each.
+    EXPECT_EQ(clip.pool.fits_used, 5u + 18u);
+    int exact = 0, vec3_exact = 0;
     for (unsigned f = 0; f < clip.pool.fits_used; ++f) {
         for (const std::uint8_t c : clip.fits[f].cell_piece) {
             exact += c == scalar_fit<q16_16>::exact_cell ? 1 : 0;
+            vec3_exact += f >= 5 && c == scalar_fit<q16_16>::exact_cell ? 1 : 0;
         }
     }
-    EXPECT_GT(exact, 0);
+    EXPECT_GT(exact, vec3_exact);
+    EXPECT_GT(vec3_exact, 0) << "the bounce segment leaves cells to the general path";
 }
 
 // Fitted vec3 segments (fit_vec3_keys: three component fits) against the same curves in

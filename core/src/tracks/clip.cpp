@@ -262,9 +262,14 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
 
 namespace {
 
-// The keys whose byte offsets fit a cursor's 32 bits (beyond, tracks take the general path).
+// fast_offset at or above this (but not no_fast_path): a fitted vec3 segment, whose key's index
+// in the clip's vec3 keys is the rest (fixed point only).
+inline constexpr std::uint32_t vec3_licence = 0x80000000u;
+
+// The keys whose byte offsets fit a cursor's lower 31 bits (beyond, tracks take the general
+// path): the upper half of fast_offset's values licenses fitted vec3 segments instead.
 template <typename V>
-inline constexpr std::uint64_t fast_path_key_limit = (UINT32_MAX - 1) / sizeof(scalar_key<V>);
+inline constexpr std::uint64_t fast_path_key_limit = (vec3_licence - 1) / sizeof(scalar_key<V>);
 
 // One channel of any type and mode: sample_clip's general path.
 template <typename V>
@@ -289,6 +294,16 @@ void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cur
         break;
     case channel_type::vec3:
         sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t, cursor);
+        // A fitted segment (not the last key's, not bezier_n) licenses the fast path for its key.
+        cursor.fast_offset = track_cursor::no_fast_path;
+        if constexpr (scalar_fit_traits<V>::enabled) {
+            const std::uint64_t key = std::uint64_t{d.first_key} + cursor.segment;
+            if (d.channel_mode != interp::bezier_n && cursor.segment + 1 < d.key_count &&
+                key < track_cursor::no_fast_path - vec3_licence &&
+                clip.vec3_keys[static_cast<std::size_t>(key)].fit.fit != nullptr) {
+                cursor.fast_offset = vec3_licence + static_cast<std::uint32_t>(key);
+            }
+        }
         break;
     case channel_type::quat:
         if (d.channel_mode == interp::components) {
@@ -367,6 +382,29 @@ template <typename V>
 
 } // namespace
 
+// A licensed vec3 key's fitted segment at `now`, if t is inside it and all three pieces are
+// certified; false: the general path. Out of line, so the scalar loop keeps its registers.
+template <typename V>
+[[gnu::noinline]] bool fitted_vec3_fast(const vec3_key<V>* k, std::uint64_t now, vec3<V>& out) noexcept {
+    const std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
+    if (elapsed >= static_cast<std::uint64_t>(k[1].t - k->t)) {
+        return false;
+    }
+    if (elapsed == 0) {
+        out = k->v; // the key's own value at its time
+        return true;
+    }
+    const scalar_fit<V>* f = k->fit.fit;
+    const std::uint32_t x = scalar_fit_ratio(f[0], static_cast<std::uint32_t>(elapsed));
+    std::int32_t a = 0, b = 0, c = 0;
+    if (sample_scalar_fit_at(f[0], k->v.x.raw(), x, a) && sample_scalar_fit_at(f[1], k->v.y.raw(), x, b) &&
+        sample_scalar_fit_at(f[2], k->v.z.raw(), x, c)) {
+        out = {V::from_raw(a), V::from_raw(b), V::from_raw(c)};
+        return true;
+    }
+    return false;
+}
+
 template <typename V>
 void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cursors,
                  std::span<channel_sample<V>> out) noexcept {
@@ -380,7 +418,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     const char* const key_bytes = reinterpret_cast<const char*>(clip.scalar_keys.data());
     constexpr std::uint32_t key_size = sizeof(scalar_key<V>);
     const std::uint64_t all_bytes = clip.scalar_keys.size() * std::uint64_t{key_size};
-    const auto byte_total = static_cast<std::uint32_t>(all_bytes < UINT32_MAX ? all_bytes : UINT32_MAX);
+    const auto byte_total = static_cast<std::uint32_t>(all_bytes < vec3_licence ? all_bytes : vec3_licence);
     const auto now = static_cast<std::uint64_t>(t);
     channel_sample<V>* sample = out.data();
 #pragma GCC unroll 4
@@ -431,6 +469,16 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                 }
             }
             if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+                continue;
+            }
+        } else if constexpr (scalar_fit_traits<V>::enabled) {
+            // A licensed vec3 segment: its three fits share the time ratio, as the general path
+            // samples them (the key's own value at its time, the next key through the general
+            // path, which licenses that one).
+            // One unsigned comparison for vec3_licence ≤ offset < no_fast_path.
+            const std::uint32_t key = offset - vec3_licence;
+            if (key < track_cursor::no_fast_path - vec3_licence &&
+                fitted_vec3_fast(clip.vec3_keys.data() + key, now, sample->vec)) {
                 continue;
             }
         }
