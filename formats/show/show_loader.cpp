@@ -470,7 +470,7 @@ private:
             }
         }
         if (ch.type == core::channel_type::scalar) {
-            resolve_swings(ch, ptr);
+            resolve_swings(ch);
         }
         compute_auto_handles(ch);
         return ch;
@@ -479,23 +479,23 @@ private:
     // A "swing" is Blender's amplitude in value units: relative to its segment's change it is
     // keyrig's amplitude; on a segment without change it makes the curve swing about the key
     // (style blender_swing, easing.hpp).
-    void resolve_swings(channel_model& ch, const std::string& ptr) {
+    static void resolve_swings(channel_model& ch) {
         for (std::size_t k = 0; k + 1 < ch.keys.size(); ++k) { // the last key starts no segment
             ease_model& e = ch.keys[k].ease;
             if (e.swing < 0 || ch.keys[k].mode != core::interp::ease) {
                 continue;
             }
-            resolve_swing(e, std::abs(ch.keys[k + 1].v[0] - ch.keys[k].v[0]), ptr + "/keys/" + std::to_string(k));
+            resolve_swing(e, std::abs(ch.keys[k + 1].v[0] - ch.keys[k].v[0]));
         }
     }
-    void resolve_swing(ease_model& e, double change, const std::string& key_ptr) {
-        if (change == 0) {
+    static void resolve_swing(ease_model& e, double change) {
+        if (change == 0 || e.swing / change > ease_parameter_limit) {
+            // No change, or one under a millionth of the swing (two keys Blender keyed a float's
+            // rounding apart): the swing about the key, off Blender's curve by at most twice the
+            // change — a millionth of the swing's size — where an amplitude relative to the change
+            // would leave keyrig's range.
             e.style = core::elastic_style::blender_swing;
             e.amplitude = e.swing;
-        } else if (e.swing / change > ease_parameter_limit) {
-            error(key_ptr + "/ease/swing",
-                  "\"swing\" " + formats::exact_number_text(e.swing) + " is " + number_text(e.swing / change) +
-                      "× the segment's change (keyrig allows up to " + number_text(ease_parameter_limit) + "×)");
         } else {
             e.amplitude = e.swing / change;
         }

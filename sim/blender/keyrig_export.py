@@ -103,9 +103,6 @@ def export_fcurve(fcurve, fps, origin):
                     change = nxt.co[1] - value
                     length = nxt.co[0] - frame
                     relative = kp.amplitude / abs(change) if change else 0.0
-                    if relative > EASE_PARAMETER_LIMIT:
-                        raise ExportError(f"{where}: its amplitude is {relative:.3g}× the change "
-                                          f"(keyrig allows up to {EASE_PARAMETER_LIMIT:g}×)")
                     # Blender's default for a zero period: 0.3 of the segment (0.45 for in_out).
                     # Any other period, negative too, is used as it is.
                     default = 0.45 if ease["mode"] == "in_out" else 0.3
@@ -113,9 +110,10 @@ def export_fcurve(fcurve, fps, origin):
                     if not MIN_EASE_PERIOD <= abs(period) <= EASE_PARAMETER_LIMIT:
                         raise ExportError(f"{where}: its period is {period:.3g} of the segment (keyrig allows "
                                           f"{MIN_EASE_PERIOD:g} … {EASE_PARAMETER_LIMIT:g} either way)")
-                    if change == 0:
-                        # No change to be relative to: Blender's amplitude as it is, in value
-                        # units (the curve swings about the key and comes back to it).
+                    if change == 0 or relative > EASE_PARAMETER_LIMIT:
+                        # No change to be relative to (or one under a millionth of the swing):
+                        # Blender's amplitude as it is, in value units (the curve swings about
+                        # the key and comes back to it).
                         ease.update({"style": "blender", "swing": kp.amplitude, "period": period})
                     else:
                         ease.update({"style": "blender", "amplitude": relative, "period": period})

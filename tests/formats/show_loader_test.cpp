@@ -187,6 +187,13 @@ TEST(ShowFiles, EaseParametersAsWideAsBlenders) {
     EXPECT_EQ(swings.show->channels[0].keys[0].ease.amplitude, 3);
     EXPECT_EQ(swings.show->channels[0].keys[1].ease.style, kr::core::elastic_style::blender);
     EXPECT_EQ(swings.show->channels[0].keys[1].ease.amplitude, 0.5); // 3 over the change of 6
+    // A change under a millionth of the swing (keys a float's rounding apart) counts as none.
+    const auto nearly =
+        load(show_with(R"("type": "scalar", "interp": "ease")",
+                       R"([{"t": 0, "v": 2, "ease": {"type": "elastic", "style": "blender", "swing": 3}},
+                                           {"t": 1, "v": 2.000001, "interp": "step"}])"));
+    ASSERT_TRUE(nearly.show.has_value()) << (nearly.problems.empty() ? "" : nearly.problems[0].to_string());
+    EXPECT_EQ(nearly.show->channels[0].keys[0].ease.style, kr::core::elastic_style::blender_swing);
     expect_problem(
         load(show_with(
             R"("type": "scalar", "interp": "ease")",
