@@ -45,6 +45,11 @@ const char* channel_type_name(core::channel_type t) {
 std::string v16(q16_16 v) { return "V::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string u29(q3_29 v) { return "U::from_raw(" + std::to_string(v.raw()) + ")"; }
 std::string us(core::micros t) { return t == INT64_MAX ? std::string("INT64_MAX") : std::to_string(t) + "LL"; }
+// A key's fast span, as the target's width takes it (keys.hpp: 32 bits on a 32-bit target).
+std::string fast_span(core::fast_time span) {
+    return span == core::fast_span_end ? std::string("::kr::core::fast_span_end")
+                                       : "::kr::core::fast_span_of(" + std::to_string(span) + "LL)";
+}
 // A Catmull–Rom segment's certified fit (raw Q3.29 coefficients).
 void write_quat_fit(std::ostream& o, const core::quat_fit<q3_29>& fit) {
     o << "{{";
@@ -143,7 +148,7 @@ void write_clip(std::ostream& o, const show::clip_storage<q16_16>& clip, core::m
     }
     o << "};\ninline constexpr ::kr::core::scalar_key<V> scalar_keys[] = {\n";
     for (const auto& k : clip.scalar_keys) {
-        o << "    {" << us(k.t) << ", " << us(k.linear_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
+        o << "    {" << us(k.t) << ", " << fast_span(k.fast_span) << ", " << v16(k.v) << ", " << v16(k.slope) << ", "
           << mode(k.mode) << ", " << static_cast<int>(k.slope_shift) << ", {";
         if (k.fit.fit != nullptr) {
             o << "&scalar_fits[" << (k.fit.fit - clip.scalar_fits.data()) << "]";

@@ -161,6 +161,20 @@ bool within(const Curve& curve, const scalar_fit<q16_16>& fit, std::int32_t v0_r
     return error <= tolerance && -error <= tolerance;
 }
 
+// Whether a piece whose coefficients sum to `sum` (in magnitude: |p(u)| ≤ sum for |u| ≤ 1) can
+// be sampled from the key's value v0 (raw) without saturation: v0 + round(p / 2^shift) inside
+// 32 bits, with room for the Horner steps' truncation (10 LSB each, scalar_fit.hpp) and the
+// coefficients' rounding. A shift of 0 or less takes the wide, saturating sum instead.
+bool fits_in_32_bits(double sum, std::int32_t v0_raw, int shift) {
+    if (shift <= 0) {
+        return true;
+    }
+    const double p = sum * 536870912.0 + 128.0;
+    const double delta = p / static_cast<double>(std::uint64_t{1} << shift) + 1.0;
+    const double v = v0_raw < 0 ? -static_cast<double>(v0_raw) : static_cast<double>(v0_raw);
+    return v + delta < 2147483647.0;
+}
+
 // Fits one segment of `span` µs starting at value v0 (raw) into `fit` and `pieces` (room for
 // `room`) by pieces of `degree` (3 or 5), as described in scalar_fit.hpp; returns how many
 // pieces it used, 0 for no fit.
@@ -242,7 +256,7 @@ unsigned fit_segment_of_degree(const Curve& curve, std::int32_t v0_raw, micros s
         for (int k = 0; k < nodes; ++k) {
             sum += mono[k] < 0 ? -mono[k] : mono[k];
         }
-        bool passed = sum < 3.5; // Q3.29 holds ±4
+        bool passed = sum < 3.5 && fits_in_32_bits(sum, v0_raw, fit.reach_shift); // Q3.29 holds ±4
         for (int k = 0; k <= traits::degree; ++k) {
             piece.c[k] =
                 passed && k < nodes ? static_cast<std::int32_t>(mono[k] * 536870912.0 + (mono[k] < 0 ? -0.5 : 0.5)) : 0;
@@ -326,7 +340,7 @@ void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigne
                 ++pool.fits_used;
                 k.fit.fit = &fit;
                 k.slope_shift = fixed_fitted;
-                k.linear_span = curve.span;
+                k.fast_span = fast_span_of(curve.span);
             }
         }
     } else {

@@ -160,7 +160,8 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
         if (k.mode == interp::linear) {
             if constexpr (is_fixed_v<V>) {
                 if (k.slope_shift != fixed_line_unprepared) {
-                    return V::from_raw(detail::fixed_line_at(k.v.raw(), k.slope.raw(), k.slope_shift, elapsed));
+                    return V::from_raw(detail::fixed_line_at(k.v.raw(), k.slope.raw(), k.slope_shift,
+                                                             static_cast<std::uint32_t>(elapsed))); // < span < 2^31
                 }
             } else {
                 return k.v + static_cast<V>(elapsed) * k.slope;
@@ -271,6 +272,21 @@ inline constexpr std::uint32_t vec3_licence = 0x80000000u;
 template <typename V>
 inline constexpr std::uint64_t fast_path_key_limit = (vec3_licence - 1) / sizeof(scalar_key<V>);
 
+// A key time the fast path can take: with 32-bit fast times, in [0, fast_time_window) (the
+// keys of a track between its first and its last then are too).
+constexpr bool in_fast_window(micros t) noexcept { return !fast_time_is_narrow || (t >= 0 && t < fast_time_window); }
+
+// The sample time as the fast path compares it: with 32-bit fast times, clamped into the window.
+// A licensed track's keys all lie inside it, and it holds its end values, so its value at a time
+// before the window is its value at 0, and after the window its value at the window's last µs.
+constexpr fast_time fast_now(micros t) noexcept {
+    if constexpr (fast_time_is_narrow) {
+        return static_cast<fast_time>(t < 0 ? 0 : (t < fast_time_window ? t : fast_time_window - 1));
+    } else {
+        return static_cast<fast_time>(t);
+    }
+}
+
 // One channel of any type and mode: sample_clip's general path.
 template <typename V>
 void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cursor& cursor,
@@ -282,25 +298,30 @@ void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cur
                                                clip.scalar_shapes.subspan(d.first_key, d.key_count), d.channel_mode, t,
                                                cursor, d.extend);
         // The licence for the fast path: a track whose segments all start at a key (not
-        // bezier_n), that holds its last value, and whose keys were prepared as one range (its
-        // last key marks the end, so the fast path never steps past it). Whether the current
-        // segment is linear, the key's linear_span says.
+        // bezier_n), that holds its end values, whose keys were prepared as one range (its
+        // last key marks the end, so the fast path never steps past it) and lie in the window
+        // of fast times (keys.hpp). Whether the current segment has a fast span, its key says.
         cursor.fast_offset = d.key_count > 0 && d.channel_mode != interp::bezier_n &&
                                      d.extend == extrapolation::constant && cursor.segment < d.key_count &&
-                                     clip.scalar_keys[d.first_key + d.key_count - 1].linear_span == INT64_MAX &&
+                                     clip.scalar_keys[d.first_key + d.key_count - 1].fast_span == fast_span_end &&
+                                     in_fast_window(clip.scalar_keys[d.first_key].t) &&
+                                     in_fast_window(clip.scalar_keys[d.first_key + d.key_count - 1].t) &&
                                      std::uint64_t{d.first_key} + d.key_count <= fast_path_key_limit<V>
                                  ? static_cast<std::uint32_t>((d.first_key + cursor.segment) * sizeof(scalar_key<V>))
                                  : track_cursor::no_fast_path;
         break;
     case channel_type::vec3:
         sample[c].vec = sample_vec3_track(clip.vec3_keys.subspan(d.first_key, d.key_count), d.channel_mode, t, cursor);
-        // A fitted segment (not the last key's, not bezier_n) licenses the fast path for its key.
+        // A fitted segment (not the last key's, not bezier_n) of a track in the window of fast
+        // times (keys.hpp) licenses the fast path for its key.
         cursor.fast_offset = track_cursor::no_fast_path;
         if constexpr (scalar_fit_traits<V>::enabled) {
             const std::uint64_t key = std::uint64_t{d.first_key} + cursor.segment;
             if (d.channel_mode != interp::bezier_n && cursor.segment + 1 < d.key_count &&
                 key < track_cursor::no_fast_path - vec3_licence &&
-                clip.vec3_keys[static_cast<std::size_t>(key)].fit.fit != nullptr) {
+                clip.vec3_keys[static_cast<std::size_t>(key)].fit.fit != nullptr &&
+                in_fast_window(clip.vec3_keys[d.first_key].t) &&
+                in_fast_window(clip.vec3_keys[d.first_key + d.key_count - 1].t)) {
                 cursor.fast_offset = vec3_licence + static_cast<std::uint32_t>(key);
             }
         }
@@ -340,7 +361,7 @@ template <typename V>
 // or a line too long to prepare. False: the general path samples it (a fitted piece that is not
 // certified).
 template <typename V>
-[[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
+[[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, fast_time elapsed, V& out) {
     switch (k->slope_shift) {
     case fixed_fitted: {
         if (elapsed == 0) {
@@ -354,23 +375,27 @@ template <typename V>
         out = V::from_raw(raw);
         return true;
     }
-    default: out = k->linear_span == INT64_MAX ? k->v : lerp_time(k->v, k[1].v, elapsed, k->linear_span); return true;
+    default: // a line too long to prepare (never the last key, which holds with slope 0)
+        out = lerp_time(k->v, k[1].v, static_cast<micros>(elapsed), k[1].t - k->t);
+        return true;
     }
 }
 
-// The value elapsed µs into the fast span of key k (t ≥ k.t, elapsed < k.linear_span) — what
+// The value elapsed µs into the fast span of key k (t ≥ k.t, elapsed < k.fast_span) — what
 // the general path computes there, bit for bit: v + elapsed·slope (a step's slope is 0) in
 // floating point; in fixed point the prepared line, or what the key's marker says. False: take
 // the general path.
 template <typename V>
-[[gnu::always_inline]] inline bool fast_from_key(const scalar_key<V>* k, micros elapsed, V& out) {
+[[gnu::always_inline]] inline bool fast_from_key(const scalar_key<V>* k, fast_time elapsed, V& out) {
     if constexpr (is_fixed_v<V>) {
         if (k->slope_shift < fixed_marker_first) [[likely]] {
-            out = V::from_raw(detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, elapsed));
+            // A prepared line's span is below 2^31 µs (keys.hpp), and so is elapsed.
+            out = V::from_raw(
+                detail::fixed_line_at(k->v.raw(), k->slope.raw(), k->slope_shift, static_cast<std::uint32_t>(elapsed)));
             return true;
         }
         if (k->slope_shift == fixed_nearest) { // the key's value, then the next key's from half the span
-            out = 2 * elapsed >= k->linear_span ? k[1].v : k->v;
+            out = 2 * elapsed >= k->fast_span ? k[1].v : k->v; // elapsed < span < 2^31: no overflow
             return true;
         }
         return marked_from_key(k, elapsed, out);
@@ -385,9 +410,10 @@ template <typename V>
 // A licensed vec3 key's fitted segment at `now`, if t is inside it and all three pieces are
 // certified; false: the general path. Out of line, so the scalar loop keeps its registers.
 template <typename V>
-[[gnu::noinline]] bool fitted_vec3_fast(const vec3_key<V>* k, std::uint64_t now, vec3<V>& out) noexcept {
-    const std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
-    if (elapsed >= static_cast<std::uint64_t>(k[1].t - k->t)) {
+[[gnu::noinline]] bool fitted_vec3_fast(const vec3_key<V>* k, fast_time now, vec3<V>& out) noexcept {
+    // Both keys lie in the window of fast times (the licence), so their difference is exact.
+    const fast_time elapsed = now - static_cast<fast_time>(k->t);
+    if (elapsed >= static_cast<fast_time>(k[1].t) - static_cast<fast_time>(k->t)) {
         return false;
     }
     if (elapsed == 0) {
@@ -419,26 +445,26 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
     constexpr std::uint32_t key_size = sizeof(scalar_key<V>);
     const std::uint64_t all_bytes = clip.scalar_keys.size() * std::uint64_t{key_size};
     const auto byte_total = static_cast<std::uint32_t>(all_bytes < vec3_licence ? all_bytes : vec3_licence);
-    const auto now = static_cast<std::uint64_t>(t);
+    const fast_time now = fast_now(t);
     channel_sample<V>* sample = out.data();
 #pragma GCC unroll 4
     for (track_cursor* cursor = cursors.data(); cursor != end; ++cursor, ++sample) {
         const std::uint32_t offset = cursor->fast_offset;
         if (offset < byte_total) [[likely]] {
             const auto* k = reinterpret_cast<const scalar_key<V>*>(key_bytes + offset);
-            std::uint64_t elapsed = now - static_cast<std::uint64_t>(k->t);
+            fast_time elapsed = now - static_cast<fast_time>(k->t);
             // One sample of the key's span below, however the key was found: a single copy of
             // the fast sample keeps the loop small (a Cortex-M0 inlines it only once).
-            if (elapsed >= static_cast<std::uint64_t>(k->linear_span)) [[unlikely]] {
-                // Not its track's last key (INT64_MAX), so the next key belongs to the same
-                // track: use it if t is in its linear span. (t before this key cannot be in
-                // the next one's; the first test only saves looking.)
+            if (elapsed >= k->fast_span) [[unlikely]] {
+                // Not its track's last key (fast_span_end), so the next key belongs to the same
+                // track: use it if t is in its fast span. (t before this key cannot be in the
+                // next one's; the first test only saves looking.)
                 bool found = false;
-                if (static_cast<micros>(elapsed) >= 0 && k->linear_span != INT64_MAX &&
+                if (static_cast<std::make_signed_t<fast_time>>(elapsed) >= 0 && k->fast_span != fast_span_end &&
                     byte_total - offset > key_size) {
                     ++k;
-                    elapsed = now - static_cast<std::uint64_t>(k->t);
-                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                    elapsed = now - static_cast<fast_time>(k->t);
+                    if (elapsed < k->fast_span) {
                         cursor->fast_offset = offset + key_size;
                         ++cursor->segment;
                         found = true;
@@ -456,8 +482,8 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                     const std::uint32_t i =
                         find_segment(d.key_count, t, *cursor, [&](std::uint32_t j) { return keys[j].t; });
                     k = keys + i;
-                    elapsed = now - static_cast<std::uint64_t>(k->t);
-                    if (elapsed < static_cast<std::uint64_t>(k->linear_span)) {
+                    elapsed = now - static_cast<fast_time>(k->t);
+                    if (elapsed < k->fast_span) {
                         cursor->fast_offset = static_cast<std::uint32_t>((d.first_key + i) * key_size);
                         found = true;
                     }
@@ -468,7 +494,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                     continue;
                 }
             }
-            if (fast_from_key(k, static_cast<micros>(elapsed), sample->scalar)) [[likely]] {
+            if (fast_from_key(k, elapsed, sample->scalar)) [[likely]] {
                 continue;
             }
         } else if constexpr (scalar_fit_traits<V>::enabled) {

@@ -125,6 +125,43 @@ KR_TEST(wide_products_match_the_compilers) {
     }
 }
 
+KR_TEST(signed_rounded_products_match_the_compilers) {
+    // detail::add_mul_high_rounded (Thumb assembly on the M0: the linear fast path's product)
+    // against the compiler's signed 64-bit product: v + ⌊(x·s + 2^31) / 2^32⌋ modulo 2^32.
+    using kr::core::detail::add_mul_high_rounded;
+    auto reference = [](std::int32_t v, std::uint32_t x, std::int32_t s) {
+        const std::int64_t high = (static_cast<std::int64_t>(x) * s + (std::int64_t{1} << 31)) >> 32;
+        return static_cast<std::int32_t>(static_cast<std::uint32_t>(v) + static_cast<std::uint32_t>(high));
+    };
+    const std::int32_t values[] = {0, 1, -1, INT32_MAX, INT32_MIN, 0x12345678, -0x4000};
+    const std::uint32_t times[] = {0, 1, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu, 0xFFFF0001u, 0x10001u, 0x8000u};
+    const std::int32_t slopes[] = {0, 1, -1, INT32_MAX, INT32_MIN, 0x7FFF8000, -0x7FFF8000, 0xFFFF, -0x10000};
+    for (const std::int32_t v : values) {
+        for (const std::uint32_t x : times) {
+            for (const std::int32_t s : slopes) {
+                KR_CHECK(add_mul_high_rounded(v, x, s) == reference(v, x, s));
+            }
+        }
+    }
+    // The rounding's edge, either sign: products whose low word is just below, at and above 2^31.
+    for (std::uint32_t k = 0; k < 31; ++k) {
+        for (const std::uint32_t x : {0xFFFFFFFFu, 0x80000000u, 0x7FFFFFFFu, 0x10001u}) {
+            for (const std::int32_t s : {std::int32_t{1} << k, -(std::int32_t{1} << k)}) {
+                KR_CHECK(add_mul_high_rounded(7, x, s) == reference(7, x, s));
+                KR_CHECK(add_mul_high_rounded(7, x, s - 1) == reference(7, x, s - 1));
+                KR_CHECK(add_mul_high_rounded(7, x, s + 1) == reference(7, x, s + 1));
+            }
+        }
+    }
+    kr::test::test_rng rng(59);
+    for (int n = 0; n < 4000; ++n) {
+        const std::int32_t v = rng.next_i32();
+        const auto x = static_cast<std::uint32_t>(rng.next_u64()) >> (rng.next_u64() & 31u);
+        const std::int32_t s = rng.next_i32() >> (rng.next_u64() & 31u);
+        KR_CHECK(add_mul_high_rounded(v, x, s) == reference(v, x, s));
+    }
+}
+
 KR_TEST(wide_division_and_root_match_the_compilers) {
     // detail::udiv64_32 (Thumb assembly on Cortex-M) against the compiler's own 64-bit division
     // (__aeabi_uldivmod there), and isqrt64 (a 32-bit loop below 2^32) against the definition,

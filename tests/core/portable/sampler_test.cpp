@@ -4,6 +4,7 @@
 #include "kr/core/tracks/clip.hpp"
 #include "kr_test.hpp"
 #include "support/mixed_clip.hpp"
+#include "support/test_rng.hpp"
 
 namespace {
 using namespace kr::core;
@@ -92,8 +93,159 @@ void playback_equals_seek() {
     KR_CHECK(same);
 }
 
+// Scalar tracks placed around the fast path's window of 32-bit times (keys.hpp: [0, 2^31 µs)
+// on a 32-bit target): inside it, ending at its last µs, straddling its end, beyond it and
+// before 0, in every fast mode. sample_clip (the fast path where it licenses a track) must
+// return what each track samples alone, bit for bit, at times inside, before and after the
+// window — among them times 2^32 µs and more past a key, which 32-bit differences alias to
+// times inside its span, and jumps either way that move the cursors far.
+template <typename V>
+void fast_path_window_agrees_with_track_sampling() {
+    constexpr micros window = micros{1} << 31;
+    struct placed {
+        micros first, step;
+        interp mode;
+    };
+    const placed placements[] = {
+        {0, 400'000, interp::linear},                             // inside, from 0
+        {window - 7 * 300'000 - 1, 300'000, interp::linear},      // inside, its last key at the window's last µs
+        {window - 4 * 250'000, 250'000, interp::linear},          // straddling the window's end
+        {window + 1'000, 500'000, interp::step},                  // beyond it
+        {-1'000'000, 300'000, interp::nearest},                   // from before 0
+        {123'456, 700'000, interp::nearest},                      // inside
+        {window - 3 * 1'000'000, 1'000'000, interp::step},        // straddling
+        {(micros{1} << 32) - 2'000'000, 500'000, interp::linear}, // past 2^32: aliases to 0 in 32 bits
+    };
+    constexpr unsigned tracks = sizeof(placements) / sizeof(placements[0]);
+    constexpr unsigned keys_each = 8;
+    scalar_key<V> keys[tracks * keys_each]{};
+    scalar_shape<V> shapes[tracks * keys_each]{};
+    track_desc descs[tracks]{};
+    for (unsigned c = 0; c < tracks; ++c) {
+        for (unsigned i = 0; i < keys_each; ++i) {
+            auto& k = keys[c * keys_each + i];
+            k.t = placements[c].first + placements[c].step * i;
+            k.v = from_double<V>(((i * 7 + c * 3) % 11) * 9.5 - 40.0);
+            k.mode = placements[c].mode;
+        }
+        prepare_scalar_keys(keys + c * keys_each, shapes + c * keys_each, keys_each);
+        descs[c] = {channel_type::scalar, interp::linear, c * keys_each, keys_each};
+    }
+    const clip_view<V> clip{descs, keys, shapes, {}, {}};
+    track_cursor cursors[tracks]{};
+    channel_sample<V> out[tracks]{};
+    kr::test::test_rng rng(71);
+    bool same = true;
+    std::int64_t mismatches = 0;
+    auto check_at = [&](micros t) {
+        sample_clip(clip, t, std::span<track_cursor>(cursors), std::span<channel_sample<V>>(out));
+        for (unsigned c = 0; c < tracks; ++c) {
+            track_cursor alone{};
+            const V v = sample_scalar_track<V>(std::span(keys + c * keys_each, keys_each),
+                                               std::span(shapes + c * keys_each, keys_each), interp::linear, t, alone);
+            if (!(v == out[c].scalar)) {
+                same = false;
+                ++mismatches;
+            }
+        }
+    };
+    // Forward through each placement's keys, as playback does, then seeks to the places that
+    // matter and random jumps across the whole range.
+    for (const placed& p : placements) {
+        for (micros t = p.first - 200'000; t < p.first + p.step * keys_each + 200'000; t += 37'003) {
+            check_at(t);
+        }
+    }
+    const micros edges[] = {-1,
+                            0,
+                            1,
+                            window - 1,
+                            window,
+                            window + 1,
+                            (micros{1} << 32),
+                            (micros{1} << 32) + 500,
+                            (micros{1} << 32) + 400'123,
+                            (micros{1} << 33) + 5,
+                            -(micros{1} << 32) + 9,
+                            INT64_MAX / 2};
+    for (const micros t : edges) {
+        check_at(t);
+        check_at(300'001); // back inside, far from t
+    }
+    for (int n = 0; n < 400; ++n) {
+        const auto r = static_cast<std::int64_t>(rng.next_u64() % (std::uint64_t{6} << 31)) - (std::int64_t{1} << 31);
+        check_at(r);
+    }
+    KR_CHECK(same);
+    if (!same) {
+        kr::test::write_text("fast path mismatches: ");
+        kr::test::write_integer(mismatches);
+        kr::test::write_text("\n");
+    }
+}
+
+// The same for fitted vec3 Catmull–Rom tracks (fixed point: their fast path samples the fits).
+void fitted_vec3_window_agrees_with_track_sampling() {
+    using V = q16_16;
+    constexpr micros window = micros{1} << 31;
+    constexpr unsigned tracks = 4, keys_each = 5, fit_room = 3 * (keys_each - 1) * tracks;
+    const micros firsts[tracks] = {200'000, window - 5 * 400'000 - 1, window - 2 * 400'000,
+                                   (micros{1} << 32) - 900'000};
+    // On the stack, not static: the M0's RAM holds the deepest test's frame only once.
+    vec3_key<V> keys[tracks * keys_each]{};
+    scalar_fit<V> fits[fit_room]{};
+    scalar_fit_piece pieces[fit_room]{};
+    track_desc descs[tracks]{};
+    scalar_fit_pool<V> pool{fits, fit_room, pieces, fit_room};
+    for (unsigned c = 0; c < tracks; ++c) {
+        for (unsigned i = 0; i < keys_each; ++i) {
+            auto& k = keys[c * keys_each + i];
+            k = {};
+            k.t = firsts[c] + 400'000 * static_cast<micros>(i);
+            k.v = {from_double<V>(((i * 5 + c) % 7) * 3.0 - 9.0), from_double<V>(i * 1.5), from_double<V>(c - i * 0.7)};
+            k.mode = interp::catmull_rom;
+        }
+        fit_vec3_keys(keys + c * keys_each, keys_each, pool);
+        descs[c] = {channel_type::vec3, interp::linear, c * keys_each, keys_each};
+    }
+    KR_CHECK(pool.fits_used == fit_room); // every segment fitted: the fast path is taken
+    const clip_view<V> clip{descs, {}, {}, keys, {}};
+    track_cursor cursors[tracks]{};
+    channel_sample<V> out[tracks]{};
+    std::int64_t mismatches = 0;
+    auto check_at = [&](micros t) {
+        sample_clip(clip, t, std::span<track_cursor>(cursors), std::span<channel_sample<V>>(out));
+        for (unsigned c = 0; c < tracks; ++c) {
+            track_cursor alone{};
+            const vec3<V> v =
+                sample_vec3_track<V>(std::span(keys + c * keys_each, keys_each), interp::linear, t, alone);
+            mismatches += v == out[c].vec ? 0 : 1;
+        }
+    };
+    for (const micros first : firsts) {
+        for (micros t = first - 100'000; t < first + 400'000 * keys_each + 100'000; t += 29'011) {
+            check_at(t);
+        }
+    }
+    for (const micros t : {micros{-5}, micros{0}, window - 1, window, (micros{1} << 32) + 200'000,
+                           (micros{1} << 32) + 700'000, micros{300'000}}) {
+        check_at(t);
+    }
+    KR_CHECK(mismatches == 0);
+    if (mismatches != 0) {
+        kr::test::write_text("fitted vec3 fast path mismatches: ");
+        kr::test::write_integer(mismatches);
+        kr::test::write_text("\n");
+    }
+}
+
 } // namespace
 
+KR_TEST(sampler_fast_path_window_agrees_with_track_sampling) {
+    fast_path_window_agrees_with_track_sampling<q16_16>();
+    fast_path_window_agrees_with_track_sampling<float>();
+    fitted_vec3_window_agrees_with_track_sampling();
+}
 KR_TEST(sampler_fixed_within_bounds_of_double) { compare_with_double<q16_16>(2e-5, 1e-4); }
 KR_TEST(sampler_float_within_bounds_of_double) { compare_with_double<float>(1e-6, 1e-5); }
 KR_TEST(sampler_exact_at_keys) {

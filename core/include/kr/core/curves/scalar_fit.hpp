@@ -138,8 +138,10 @@ inline constexpr unsigned scalar_fit_max_pieces = 1u << scalar_fit_traits<q16_16
     // reach = 2^(29 − reach_shift): the value is v + p / 2^reach_shift, rounded.
     const int shift = fit.reach_shift;
     if (shift > 0) {
-        // |p| < 2^31 − 2^28 (Horner stays within ±3.5): the rounding term cannot overflow.
-        out = detail::add_saturated(v_raw, (p + (std::int32_t{1} << (shift - 1))) >> shift);
+        // |p| < 2^31 − 2^28 (Horner stays within ±3.5): the rounding term cannot overflow, and
+        // the sum cannot either — the fit took only pieces where |v| + |p|/2^shift stays inside
+        // 32 bits (scalar_fit.cpp: fits_in_32_bits).
+        out = v_raw + ((p + (std::int32_t{1} << (shift - 1))) >> shift);
     } else {
         out = detail::add_wide(v_raw, static_cast<std::int64_t>(p) * (std::int64_t{1} << -shift)); // p may be < 0
     }

@@ -44,6 +44,52 @@ namespace kr::core::detail {
 #endif
 }
 
+/// v + ⌊(x·s + 2³¹) / 2³²⌋ — v plus the signed product x·s (x unsigned, s signed) divided by 2³²,
+/// rounded half up — modulo 2³², as the caller proves no overflow (keys.hpp: fixed_line_at).
+/// The signed product's high word is the unsigned one less x where s < 0 (two's complement).
+[[gnu::always_inline]] constexpr std::int32_t add_mul_high_rounded(std::int32_t v, std::uint32_t x,
+                                                                   std::int32_t s) noexcept {
+#if defined(__ARM_ARCH_6M__)
+    if (!std::is_constant_evaluated()) {
+        // umul32x32_high_rounded's sums and the sign's correction in 21 instructions and six
+        // registers: the compiler's version spills three on the M0, in the loop every linear
+        // sample takes. u's bit 15 (the rounding bit) is what the shift of u by 16 leaves in the
+        // carry flag.
+        auto vv = static_cast<std::uint32_t>(v), b = static_cast<std::uint32_t>(s);
+        std::uint32_t al = 0, bl = 0, t = 0;
+        asm(".syntax unified\n\t" // GCC hands Thumb-1 inline assembly over in divided syntax
+            "asrs %[t], %[b], #31\n\t"
+            "ands %[t], %[a]\n\t"
+            "subs %[v], %[v], %[t]\n\t" // v −= (s < 0 ? x : 0)
+            "uxth %[al], %[a]\n\t"
+            "lsrs %[a], %[a], #16\n\t" // a = ah
+            "uxth %[bl], %[b]\n\t"
+            "lsrs %[b], %[b], #16\n\t" // b = bh
+            "movs %[t], %[al]\n\t"
+            "muls %[t], %[bl]\n\t" // al·bl
+            "lsrs %[t], %[t], #16\n\t"
+            "muls %[al], %[b]\n\t"       // al·bh
+            "adds %[t], %[t], %[al]\n\t" // t = al·bh + ⌊al·bl / 2¹⁶⌋
+            "muls %[bl], %[a]\n\t"       // ah·bl
+            "uxth %[al], %[t]\n\t"
+            "adds %[bl], %[bl], %[al]\n\t" // u = ah·bl + (t mod 2¹⁶)
+            "lsrs %[t], %[t], #16\n\t"
+            "muls %[b], %[a]\n\t" // ah·bh
+            "adds %[b], %[b], %[t]\n\t"
+            "lsrs %[al], %[bl], #16\n\t" // carry: u's bit 15
+            "adcs %[b], %[al]\n\t"       // the rounded high word
+            "adds %[v], %[v], %[b]"
+            : [v] "+l"(vv), [a] "+l"(x), [b] "+l"(b), [al] "=&l"(al), [bl] "=&l"(bl), [t] "=&l"(t)
+            :
+            : "cc");
+        return static_cast<std::int32_t>(vv);
+    }
+#endif
+    std::uint32_t high = umul32x32_high_rounded(x, static_cast<std::uint32_t>(s));
+    high -= s < 0 ? x : 0u;
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(v) + high);
+}
+
 /// a·b, 32 × 32 → 64 bits signed (two's complement correction of the unsigned product).
 constexpr std::int64_t mul32x32(std::int32_t a, std::int32_t b) noexcept {
 #if defined(__ARM_ARCH_6M__)

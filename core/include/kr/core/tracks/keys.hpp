@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "kr/core/curves/bezier.hpp"
 #include "kr/core/curves/easing.hpp"
@@ -16,6 +17,27 @@
 
 namespace kr::core {
 
+/// The width of sample_clip's fast-path times: 64 bits where registers are that wide, 32 bits on
+/// a 32-bit processor, where a 64-bit subtraction and comparison per sample cost the registers
+/// the loop needs (two spill on a Cortex-M0). 32-bit fast times are exact only while a key and
+/// the sample time are less than 2^31 µs apart, so there the fast path takes only tracks whose
+/// keys all lie in [0, fast_time_window) — the first 35 min 47 s of show time — and samples
+/// them at the time clamped into that window, which changes nothing for a track that holds its
+/// end values (clip.cpp). Other tracks take the general path, at full 64-bit time.
+using fast_time = std::conditional_t<(sizeof(void*) >= 8), std::uint64_t, std::uint32_t>;
+inline constexpr bool fast_time_is_narrow = sizeof(fast_time) < sizeof(micros);
+inline constexpr micros fast_time_window = fast_time_is_narrow ? micros{1} << 31 : INT64_MAX;
+/// fast_span of a track's last key: its value holds from its time on. With 32-bit times every
+/// elapsed time of a key in the window is below 2^31, and every time before the key wraps to
+/// 2^31 or more, so 2^31 is the span that holds.
+inline constexpr fast_time fast_span_end = fast_time_is_narrow ? fast_time{1} << 31 : static_cast<fast_time>(INT64_MAX);
+/// A segment's span (next.t − t > 0) as a fast_span: below fast_span_end, so that it never
+/// reads as a last key. Clamping changes nothing where the fast path runs (its spans are
+/// shorter); beyond it marks only that the time lies past the span.
+[[nodiscard]] constexpr fast_time fast_span_of(micros span) noexcept {
+    return span < static_cast<micros>(fast_span_end) ? static_cast<fast_time>(span) : fast_span_end - 1;
+}
+
 /// A scalar key: what every sample reads (40 bytes for double, 32 for float, so forward playback
 /// touches few cache lines). How a non-linear segment is shaped lives beside it in a scalar_shape.
 template <typename V>
@@ -23,9 +45,9 @@ struct scalar_key {
     micros t = 0;
     /// How long after t the value is v + (t − t_key)·slope — the fast path of forward playback,
     /// filled by prepare_scalar_keys: the segment's length for a linear or a step segment (a
-    /// step's slope is 0), 0 for every other mode (no fast path), and INT64_MAX for the last key
-    /// (it holds: slope 0).
-    micros linear_span = 0;
+    /// step's slope is 0; fast_span_of clamps it), 0 for every other mode (no fast path), and
+    /// fast_span_end for the last key (it holds: slope 0).
+    fast_time fast_span = 0;
     V v{};
     /// (v_next − v)/(t_next − t) per µs for a linear segment, filled by prepare_scalar_keys: one
     /// key read, no division. Fixed point keeps it scaled, as the raw dv·2^32/(span·2^slope_shift),
@@ -39,7 +61,7 @@ struct scalar_key {
     [[no_unique_address]] scalar_fit_link<V> fit{};
 };
 
-/// slope_shift markers of fixed-point keys, for the fast path (its span is linear_span):
+/// slope_shift markers of fixed-point keys, for the fast path (its span is fast_span):
 /// A line too long for a prepared slope (a span beyond 2^31 µs): interpolated exactly per sample.
 inline constexpr std::uint8_t fixed_line_unprepared = 255;
 /// A nearest segment: the key's value, then the next key's from half the span on.
@@ -77,18 +99,20 @@ constexpr fixed_slope fixed_line_slope(std::int64_t dv, micros span) noexcept {
     return {dv < 0 ? -m : m, shift};
 }
 
-/// v + round(elapsed·dv/span) for a prepared line (0 ≤ elapsed < span), saturated: the high word
-/// of (elapsed << shift)·|slope|, rounded — one 32 × 32 → 64-bit product (four 16-bit ones on the
-/// M0), within 1 LSB of the exact line.
+/// v + round(elapsed·dv/span) for a prepared line (0 ≤ elapsed < span): the high word of
+/// (elapsed << shift)·slope, rounded half up — one 32 × 32 → 64-bit product (four 16-bit ones on
+/// the M0), within 1 LSB of the exact line. The product is signed (add_mul_high_rounded), which
+/// is cheaper than taking the slope's magnitude and negating.
+///
+/// It needs no saturation: the slope m = round(|dv|·2^32/den), den = span << shift ≥ 2^31, and
+/// x = elapsed << shift < den give x·m/2^32 < |dv|·(den − 1)/den + 1/2 ≤ |dv| + 1/2, so the
+/// rounded delta is at most |dv| either way and v + delta lies between the two keys' values.
 [[gnu::always_inline]] constexpr std::int32_t fixed_line_at(std::int32_t v, std::int32_t slope, std::uint8_t shift,
-                                                            micros elapsed) noexcept {
+                                                            std::uint32_t elapsed) noexcept {
     if (slope == 0) {
         return v; // a hold (a step, or a line that does not change): no product
     }
-    const std::uint32_t mag = slope < 0 ? 0u - static_cast<std::uint32_t>(slope) : static_cast<std::uint32_t>(slope);
-    const auto delta =
-        static_cast<std::int32_t>(umul32x32_high_rounded(static_cast<std::uint32_t>(elapsed) << shift, mag)); // < 2^30
-    return add_saturated(v, slope < 0 ? -delta : delta);
+    return add_mul_high_rounded(v, elapsed << shift, slope);
 }
 
 } // namespace detail
@@ -128,21 +152,21 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
                              bezier_inverse_table<unit_t<V>>* tables = nullptr, unsigned table_count = 0) noexcept {
     unsigned tables_used = 0;
     if (count > 0) {
-        keys[count - 1].linear_span = INT64_MAX;
+        keys[count - 1].fast_span = fast_span_end;
         keys[count - 1].slope = V{};
         keys[count - 1].slope_shift = 0;
     }
     for (unsigned i = 0; i + 1 < count; ++i) {
         scalar_key<V>& k = keys[i];
         const scalar_key<V>& next = keys[i + 1];
-        // Below INT64_MAX, which marks the last key (the sampler never steps past it).
+        // Below INT64_MAX (the exact path's spans).
         const micros span = next.t - k.t < INT64_MAX ? next.t - k.t : INT64_MAX - 1;
-        k.linear_span = 0;
+        k.fast_span = 0;
         k.slope = V{};
         k.slope_shift = 0;
         k.fit = {};
         if (k.mode == interp::linear) {
-            k.linear_span = span;
+            k.fast_span = fast_span_of(span);
             if constexpr (is_fixed_v<V>) {
                 const detail::fixed_slope line =
                     detail::fixed_line_slope(detail::wide_difference(next.v.raw(), k.v.raw()), span);
@@ -154,11 +178,11 @@ unsigned prepare_scalar_keys(scalar_key<V>* keys, scalar_shape<V>* shapes, unsig
             }
         }
         if (k.mode == interp::step) {
-            k.linear_span = span; // the fast path holds the key's value: slope 0
+            k.fast_span = fast_span_of(span); // the fast path holds the key's value: slope 0
         }
         if constexpr (is_fixed_v<V>) {
             if (k.mode == interp::nearest) {
-                k.linear_span = span;
+                k.fast_span = fast_span_of(span);
                 k.slope_shift = fixed_nearest;
             }
         }
