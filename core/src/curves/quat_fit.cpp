@@ -57,9 +57,12 @@ quat<U> evaluate_quat_fit(const quat_fit<U>& fit, int piece, U u) noexcept {
         static_assert(U::frac_bits == 29, "the fixed-point fit is written for Q3.29");
         std::int32_t c[4];
         const q29_halves uh = halves(u.raw());
+        // Unrolled: the loops' own counting and indexing cost a Cortex-M0 a sixth of the sample.
+#pragma GCC unroll 4
         for (int k = 0; k < 4; ++k) {
             const U* a = fit.coef[piece][k];
             std::int32_t r = a[d].raw();
+#pragma GCC unroll 4
             for (int j = d - 1; j >= 0; --j) {
                 r = mul_q29(halves(r), uh) + a[j].raw();
             }
@@ -93,11 +96,10 @@ quat<U> sample_quat_fit(const quat_fit<U>& fit, micros elapsed, micros span) noe
         // x = pieces·elapsed/span in Q29, below pieces·2^29 = 2^31: the piece is its whole part,
         // u = 2·frac − 1.
         static_assert(pieces == 4, "x's whole part is its top two bits");
-        const std::uint32_t x =
-            fit.ratio_scale != 0
-                ? static_cast<std::uint32_t>(detail::umul32x32(static_cast<std::uint32_t>(elapsed), fit.ratio_scale) >>
-                                             fit.ratio_shift)
-                : static_cast<std::uint32_t>(detail::muldiv_round(U::one_raw, elapsed * pieces, span));
+        if (fit.ratio_scale != 0) {
+            return sample_quat_fit_prepared(fit, static_cast<std::uint32_t>(elapsed)); // span < 2^31 µs
+        }
+        const auto x = static_cast<std::uint32_t>(detail::muldiv_round(U::one_raw, elapsed * pieces, span));
         const int piece = static_cast<int>(x >> 29) < pieces ? static_cast<int>(x >> 29) : pieces - 1;
         const std::uint32_t frac = x - (static_cast<std::uint32_t>(piece) << 29);
         return evaluate_quat_fit(fit, piece, U::from_raw(static_cast<std::int32_t>(frac << 1) - U::one_raw));
@@ -166,17 +168,18 @@ quat_fit<U> fit_quat_curve(const Curve& curve, quat<U> q1, micros t1, micros t2)
         }
     }
     if constexpr (is_fixed_v<U>) {
-        // The largest shift whose scale, round(pieces·2^(29 + shift)/span), fits 32 bits
-        // (udiv64_32 says when it no longer does; no 64-bit division on the M0).
+        // The time ratio (quat_fit.hpp), as fit_segment prepares a scalar fit's: span·2^shift in
+        // (2^31, 2^32], scale = ⌊2^(63 − shift)/span⌋ < 2^32 (udiv64_32: no 64-bit division).
+        static_assert(pieces == 4, "elapsed/span in Q31 is the piece's ratio in Q29");
         const auto span_us = static_cast<std::uint64_t>(t2 - t1);
-        if (span_us < (std::uint64_t{1} << 31)) {
-            const auto den = static_cast<std::uint32_t>(span_us);
-            for (int shift = 0; shift < 32; ++shift) {
-                const std::uint64_t num = (std::uint64_t{pieces} << (29 + shift)) + den / 2;
-                const detail::udiv_result q = detail::udiv64_32(num, den);
-                if (q.overflow) {
-                    break;
-                }
+        if (span_us >= 2 && span_us < (std::uint64_t{1} << 31)) {
+            int shift = 0;
+            while ((span_us << (shift + 1)) <= (std::uint64_t{1} << 32)) {
+                ++shift;
+            }
+            const detail::udiv_result q =
+                detail::udiv64_32(std::uint64_t{1} << (63 - shift), static_cast<std::uint32_t>(span_us));
+            if (!q.overflow) {
                 fit.ratio_shift = static_cast<std::uint8_t>(shift);
                 fit.ratio_scale = q.quotient;
             }

@@ -351,6 +351,11 @@ void fit_scalar_keys(scalar_key<V>* keys, const scalar_shape<V>* shapes, unsigne
 template <typename V>
 void fit_vec3_keys(vec3_key<V>* keys, unsigned count, scalar_fit_pool<V>& pool) noexcept {
     if constexpr (scalar_fit_traits<V>::enabled) {
+        // Every key's link is set here: the last key has none (which the fast path relies on:
+        // a key with a fit is never its track's last, clip.cpp).
+        for (unsigned i = 0; i < count; ++i) {
+            keys[i].fit = {};
+        }
         for (unsigned i = 0; i + 1 < count; ++i) {
             vec3_key<V>& k = keys[i];
             if (k.mode != interp::ease && k.mode != interp::catmull_rom && k.mode != interp::monotone) {

@@ -263,9 +263,11 @@ quat<U> sample_quat_track(std::span<const quat_key<U>> keys, micros t, track_cur
 
 namespace {
 
-// fast_offset at or above this (but not no_fast_path): a fitted vec3 segment, whose key's index
-// in the clip's vec3 keys is the rest (fixed point only).
+// fast_offset in [vec3_licence, quat_licence): a fitted vec3 segment, whose key's index in the
+// clip's vec3 keys is the rest; in [quat_licence, no_fast_path): a fitted rotation segment (slerp
+// or Catmull–Rom), likewise in the quat keys (fixed point only).
 inline constexpr std::uint32_t vec3_licence = 0x80000000u;
+inline constexpr std::uint32_t quat_licence = 0xC0000000u;
 
 // The keys whose byte offsets fit a cursor's lower 31 bits (beyond, tracks take the general
 // path): the upper half of fast_offset's values licenses fitted vec3 segments instead.
@@ -318,8 +320,7 @@ void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cur
         if constexpr (scalar_fit_traits<V>::enabled) {
             const std::uint64_t key = std::uint64_t{d.first_key} + cursor.segment;
             if (d.channel_mode != interp::bezier_n && cursor.segment + 1 < d.key_count &&
-                key < track_cursor::no_fast_path - vec3_licence &&
-                clip.vec3_keys[static_cast<std::size_t>(key)].fit.fit != nullptr &&
+                key < quat_licence - vec3_licence && clip.vec3_keys[static_cast<std::size_t>(key)].fit.fit != nullptr &&
                 in_fast_window(clip.vec3_keys[d.first_key].t) &&
                 in_fast_window(clip.vec3_keys[d.first_key + d.key_count - 1].t)) {
                 cursor.fast_offset = vec3_licence + static_cast<std::uint32_t>(key);
@@ -337,6 +338,20 @@ void sample_channel(const clip_view<V>& clip, std::size_t c, micros t, track_cur
             break;
         }
         sample[c].rot = sample_quat_track(clip.quat_keys.subspan(d.first_key, d.key_count), t, cursor);
+        // A fitted segment (not the last key's) of a track in the window of fast times, whose
+        // keys were prepared as one range (its last key has no fit, so a key with a fit is never
+        // the track's last: the fast path may step on to it), licenses the fast path for its key.
+        cursor.fast_offset = track_cursor::no_fast_path;
+        if constexpr (scalar_fit_traits<V>::enabled) {
+            const std::uint64_t key = std::uint64_t{d.first_key} + cursor.segment;
+            if (cursor.segment + 1 < d.key_count && key < track_cursor::no_fast_path - quat_licence &&
+                clip.quat_keys[static_cast<std::size_t>(key)].fit != nullptr &&
+                clip.quat_keys[d.first_key + d.key_count - 1].fit == nullptr && // prepared as one range
+                in_fast_window(clip.quat_keys[d.first_key].t) &&
+                in_fast_window(clip.quat_keys[d.first_key + d.key_count - 1].t)) {
+                cursor.fast_offset = quat_licence + static_cast<std::uint32_t>(key);
+            }
+        }
         break;
     }
 }
@@ -431,6 +446,39 @@ template <typename V>
     return false;
 }
 
+// The licensed rotation key's fitted segment at `now` — or the next key's, if t has moved on
+// into it and it is fitted too (then it is not its track's last key: the licence) — if t is
+// inside it; false: the general path. What sample_quat_track computes there, bit for bit (the
+// same fit, and the key's own rotation at its time).
+template <typename U>
+[[gnu::noinline]] bool fitted_quat_fast(const quat_key<U>* keys, track_cursor& cursor, fast_time now,
+                                        quat<U>& out) noexcept {
+    const quat_key<U>* k = keys + (cursor.fast_offset - quat_licence);
+    fast_time elapsed = now - static_cast<fast_time>(k->t);
+    fast_time span = static_cast<fast_time>(k[1].t) - static_cast<fast_time>(k->t);
+    if (elapsed >= span) {
+        if (static_cast<std::make_signed_t<fast_time>>(elapsed) < 0 || k[1].fit == nullptr) {
+            return false;
+        }
+        ++k;
+        elapsed = now - static_cast<fast_time>(k->t);
+        span = static_cast<fast_time>(k[1].t) - static_cast<fast_time>(k->t);
+        if (elapsed >= span) {
+            return false;
+        }
+        ++cursor.fast_offset;
+        ++cursor.segment;
+    }
+    if (elapsed == 0) {
+        out = k->q;
+    } else if (k->fit->ratio_scale != 0) {
+        out = sample_quat_fit_prepared(*k->fit, static_cast<std::uint32_t>(elapsed));
+    } else {
+        out = sample_quat_fit(*k->fit, static_cast<micros>(elapsed), static_cast<micros>(span));
+    }
+    return true;
+}
+
 template <typename V>
 void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cursors,
                  std::span<channel_sample<V>> out) noexcept {
@@ -500,12 +548,17 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
         } else if constexpr (scalar_fit_traits<V>::enabled) {
             // A licensed vec3 segment: its three fits share the time ratio, as the general path
             // samples them (the key's own value at its time, the next key through the general
-            // path, which licenses that one).
-            // One unsigned comparison for vec3_licence ≤ offset < no_fast_path.
+            // path, which licenses that one). A licensed rotation segment: its fit. One unsigned
+            // comparison each for the two ranges of licences.
             const std::uint32_t key = offset - vec3_licence;
-            if (key < track_cursor::no_fast_path - vec3_licence &&
-                fitted_vec3_fast(clip.vec3_keys.data() + key, now, sample->vec)) {
-                continue;
+            if (key < quat_licence - vec3_licence) {
+                if (fitted_vec3_fast(clip.vec3_keys.data() + key, now, sample->vec)) {
+                    continue;
+                }
+            } else if (offset - quat_licence < track_cursor::no_fast_path - quat_licence) {
+                if (fitted_quat_fast(clip.quat_keys.data(), *cursor, now, sample->rot)) {
+                    continue;
+                }
             }
         }
         sample_channel_at(general, cursor);

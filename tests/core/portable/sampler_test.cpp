@@ -239,12 +239,71 @@ void fitted_vec3_window_agrees_with_track_sampling() {
     }
 }
 
+// The same for fitted rotation tracks (fixed point: slerp and Catmull–Rom segments sample their
+// fits on the fast path, which steps on from one fitted segment to the next), and for a track
+// over a sub-range of another's keys, whose last key has a fit — the fast path must not step
+// past it.
+void fitted_quat_window_agrees_with_track_sampling() {
+    using U = q3_29;
+    constexpr micros window = micros{1} << 31;
+    constexpr unsigned placed = 3, keys_each = 4, tracks = placed + 1;
+    const micros firsts[placed] = {100'000, window - 2 * 500'000, (micros{1} << 32) - 700'000};
+    const double turns[keys_each][4] = {
+        {1, 0, 0, 0}, {0.95, 0.1, 0.28, 0}, {0.9, -0.2, 0.35, 0.1}, {0.97, -0.05, -0.2, 0.1}};
+    // On the stack, not static: the M0's RAM holds the deepest test's frame only once.
+    quat_key<U> keys[placed * keys_each]{};
+    quat_fit<U> fits[placed * keys_each]{};
+    track_desc descs[tracks]{};
+    unsigned fitted = 0;
+    for (unsigned c = 0; c < placed; ++c) {
+        for (unsigned i = 0; i < keys_each; ++i) {
+            auto& k = keys[c * keys_each + i];
+            k.t = firsts[c] + 500'000 * static_cast<micros>(i);
+            k.q = normalized(quat<U>{from_double<U>(turns[i][0]), from_double<U>(turns[i][c % 2 + 1]),
+                                     from_double<U>(turns[i][2 - c % 2]), from_double<U>(turns[i][3])});
+            k.mode = (i + c) % 2 == 0 ? interp::slerp : interp::catmull_rom;
+        }
+        fitted += prepare_quat_keys(keys + c * keys_each, keys_each, fits + c * keys_each, keys_each);
+        descs[c] = {channel_type::quat, interp::slerp, c * keys_each, keys_each};
+    }
+    KR_CHECK(fitted == placed * (keys_each - 1));              // every segment fitted: the fast path is taken
+    descs[placed] = {channel_type::quat, interp::slerp, 1, 2}; // keys 1 and 2 of the first track
+    const clip_view<q16_16> clip{descs, {}, {}, {}, keys};
+    track_cursor cursors[tracks]{};
+    channel_sample<q16_16> out[tracks]{};
+    std::int64_t mismatches = 0;
+    auto check_at = [&](micros t) {
+        sample_clip(clip, t, std::span<track_cursor>(cursors), std::span<channel_sample<q16_16>>(out));
+        for (unsigned c = 0; c < tracks; ++c) {
+            track_cursor alone{};
+            const quat<U> q = sample_quat_track<U>(std::span(keys + descs[c].first_key, descs[c].key_count), t, alone);
+            mismatches += q == out[c].rot ? 0 : 1;
+        }
+    };
+    for (const micros first : firsts) {
+        for (micros t = first - 100'000; t < first + 500'000 * keys_each + 100'000; t += 31'013) {
+            check_at(t);
+        }
+    }
+    for (const micros t : {micros{-5}, micros{0}, window - 1, window, (micros{1} << 32) + 100'000,
+                           (micros{1} << 32) + 600'000, micros{700'000}, micros{1'300'000}}) {
+        check_at(t);
+    }
+    KR_CHECK(mismatches == 0);
+    if (mismatches != 0) {
+        kr::test::write_text("fitted rotation fast path mismatches: ");
+        kr::test::write_integer(mismatches);
+        kr::test::write_text("\n");
+    }
+}
+
 } // namespace
 
 KR_TEST(sampler_fast_path_window_agrees_with_track_sampling) {
     fast_path_window_agrees_with_track_sampling<q16_16>();
     fast_path_window_agrees_with_track_sampling<float>();
     fitted_vec3_window_agrees_with_track_sampling();
+    fitted_quat_window_agrees_with_track_sampling();
 }
 KR_TEST(sampler_fixed_within_bounds_of_double) { compare_with_double<q16_16>(2e-5, 1e-4); }
 KR_TEST(sampler_float_within_bounds_of_double) { compare_with_double<float>(1e-6, 1e-5); }

@@ -53,9 +53,11 @@ struct quat_fit_traits<double> {
 };
 
 /// One segment's fit: coef[piece][component][k] multiplies u^k, components w, x, y, z.
-/// Fixed point also keeps the segment's time ratio as a multiply: pieces·elapsed/span in Q29 is
-/// (elapsed · ratio_scale) >> ratio_shift, to within 1 LSB, without a 64-bit division per sample
-/// (ratio_scale 0: a span beyond 2^31 µs, divided instead).
+/// Fixed point also keeps the segment's time ratio as a multiply, as a scalar fit does
+/// (scalar_fit.hpp): elapsed/span in Q31 — which is pieces·elapsed/span in Q29 for the 4 pieces
+/// — is the high word of (elapsed << ratio_shift)·ratio_scale from three 16-bit partial
+/// products, within 2^−30 of the span below the exact ratio, with no 64-bit product, shift or
+/// division per sample (ratio_scale 0: a span of 2^31 µs or more, divided instead).
 template <typename U>
 struct quat_fit {
     static constexpr int degree = quat_fit_traits<U>::degree;
@@ -84,9 +86,24 @@ template <typename U>
 [[nodiscard]] quat<U> sample_quat_fit(const quat_fit<U>& fit, micros elapsed, micros span) noexcept;
 
 /// The fitted curve on `piece` at local time u ∈ [−1, 1] (what sample_quat_fit evaluates). In
-/// fixed point every multiply is round(a·b / 2^29) on 32-bit raw values (detail::mul32x32), the
-/// same on every target, so the certification at load holds bit for bit on the device.
+/// fixed point every multiply is detail::mul_q29 on 32-bit raw values, the same on every
+/// target, so the certification at load holds bit for bit on the device.
 template <typename U>
 [[nodiscard]] quat<U> evaluate_quat_fit(const quat_fit<U>& fit, int piece, U u) noexcept;
+
+/// The fitted curve `elapsed` µs into its segment (0 ≤ elapsed ≤ span), for a fixed-point fit
+/// with a prepared ratio (ratio_scale ≠ 0): what sample_quat_fit computes there, bit for bit,
+/// from 32-bit time. Inline, so the fast path (clip.cpp) takes one call, not two.
+[[nodiscard]] inline quat<q3_29> sample_quat_fit_prepared(const quat_fit<q3_29>& fit, std::uint32_t elapsed) noexcept {
+    // x = elapsed/span in Q31 = pieces·elapsed/span in Q29 (4 pieces): the piece is its top two
+    // bits, u = 2·frac − 1. Three 16-bit partial products, as scalar_fit_ratio takes them.
+    static_assert(quat_fit<q3_29>::pieces == 4);
+    const std::uint32_t a = elapsed << fit.ratio_shift, b = fit.ratio_scale;
+    const std::uint32_t ah = a >> 16, al = a & 0xFFFFu, bh = b >> 16, bl = b & 0xFFFFu;
+    const std::uint32_t x = ah * bh + ((ah * bl) >> 16) + ((al * bh) >> 16);         // ≤ 2^31 (elapsed ≤ span)
+    const int piece = static_cast<int>(x >> 29) < 4 ? static_cast<int>(x >> 29) : 3; // elapsed = span: u = 1
+    const std::uint32_t frac = x - (static_cast<std::uint32_t>(piece) << 29);
+    return evaluate_quat_fit(fit, piece, q3_29::from_raw(static_cast<std::int32_t>(frac << 1) - q3_29::one_raw));
+}
 
 } // namespace kr::core

@@ -270,6 +270,9 @@ template <typename U>
 unsigned prepare_quat_keys(quat_key<U>* keys, unsigned count, quat_fit<U>* fits = nullptr,
                            unsigned fit_count = 0) noexcept {
     unsigned fits_used = 0;
+    if (count > 0) {
+        keys[count - 1].fit = nullptr; // the last key starts no segment (the fast path relies on it)
+    }
     for (unsigned i = 0; i + 1 < count; ++i) {
         quat_key<U>& k1 = keys[i];
         const quat_key<U>& k2 = keys[i + 1];
