@@ -118,7 +118,15 @@ unit_t<V> bounce_out(unit_t<V> s) {
     // Penner's 7.5625·(s − c)² + k, with 7.5625 = 2.75² (beyond Q3.29's range) written as
     // (2.75·(s − c))² + k; on each piece |2.75·(s − c)| ≤ 1.
     auto piece = [&](U offset, U add) {
-        const U x = (s - offset) * from_double<U>(2.75);
+        U x{};
+        if constexpr (is_fixed_v<U>) {
+            // · 2.75 without the multiply: ⌊2.75·a + 1/2⌋ = 2a + ⌊(3a + 2)/4⌋ — operator*'s
+            // rounding (half up) exactly; |a| ≤ 2^29 raw here (s and the offset in [0, 1]).
+            const std::int32_t a = (s - offset).raw();
+            x = U::from_raw(2 * a + ((3 * a + 2) >> 2));
+        } else {
+            x = (s - offset) * from_double<U>(2.75);
+        }
         return x * x + add;
     };
     if (s < from_double<U>(1 / 2.75)) {
@@ -272,8 +280,8 @@ unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span
     if (elapsed >= span) {
         return swings ? U(0) : one; // a swing's progress is its offset from the key
     }
-    const U s = unit_ratio<U>(elapsed, span);
-    const U r = unit_ratio<U>(span - elapsed, span); // 1 − s, formed directly
+    U s{}, r{}; // r = 1 − s, formed directly
+    unit_ratio_and_rest(elapsed, span, s, r);
     if (spec.type == ease_type::elastic && (spec.style == elastic_style::blender || swings)) {
         return blender_elastic<V>(spec, s, r, falling, k);
     }
@@ -281,11 +289,18 @@ unit_t<V> progress(const ease_spec<unit_t<V>>& spec, micros elapsed, micros span
     case ease_mode::in: return ease_in<V>(spec, s, -r, false, k);
     case ease_mode::out: return one - ease_in<V>(spec, r, -s, false, k);
     case ease_mode::in_out: {
-        const U half = from_double<U>(0.5);
+        // ·½ as operator* rounds it (half up), without the multiply: ⌊(a + 1)/2⌋.
+        auto half = [](U x) {
+            if constexpr (is_fixed_v<U>) {
+                return U::from_raw((x.raw() >> 1) + (x.raw() & 1));
+            } else {
+                return x * from_double<U>(0.5);
+            }
+        };
         if (2 * elapsed < span) {
-            return ease_in<V>(spec, s + s, s - r, true, k) * half;
+            return half(ease_in<V>(spec, s + s, s - r, true, k));
         }
-        return one - ease_in<V>(spec, r + r, r - s, true, k) * half;
+        return one - half(ease_in<V>(spec, r + r, r - s, true, k));
     }
     }
     return s;

@@ -373,10 +373,13 @@ template <typename V>
 }
 
 // A fixed-point key's fast path with a marker (keys.hpp) other than nearest: a fitted segment,
-// or a line too long to prepare. False: the general path samples it (a fitted piece that is not
-// certified).
+// or a line too long to prepare. An ease's cell without a certified piece is eased exactly here,
+// as the general path would (the key's shape is in the clip's array parallel to its keys): for
+// eases with kinks (bounce) such cells are a fifth of the segment, and the general path's
+// dispatch would cost more than the ease itself. False: the general path samples it (another
+// mode's cell without a certified piece).
 template <typename V>
-[[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, fast_time elapsed, V& out) {
+[[gnu::noinline]] bool marked_from_key(const scalar_key<V>* k, fast_time elapsed, const clip_view<V>& clip, V& out) {
     switch (k->slope_shift) {
     case fixed_fitted: {
         if (elapsed == 0) {
@@ -384,10 +387,16 @@ template <typename V>
             return true;
         }
         std::int32_t raw = 0;
-        if (!sample_scalar_fit(*k->fit.fit, k->v.raw(), static_cast<std::uint32_t>(elapsed), raw)) {
+        if (sample_scalar_fit(*k->fit.fit, k->v.raw(), static_cast<std::uint32_t>(elapsed), raw)) {
+            out = V::from_raw(raw);
+            return true;
+        }
+        if (k->mode != interp::ease) {
             return false;
         }
-        out = V::from_raw(raw);
+        // A key with a fit is never its track's last: k[1] is the segment's end.
+        const scalar_shape<V>& shape = clip.scalar_shapes[static_cast<std::size_t>(k - clip.scalar_keys.data())];
+        out = ease_between(k->v, k[1].v, shape.ease, static_cast<micros>(elapsed), k[1].t - k->t, k[1].v < k->v);
         return true;
     }
     default: // a line too long to prepare (never the last key, which holds with slope 0)
@@ -401,7 +410,8 @@ template <typename V>
 // floating point; in fixed point the prepared line, or what the key's marker says. False: take
 // the general path.
 template <typename V>
-[[gnu::always_inline]] inline bool fast_from_key(const scalar_key<V>* k, fast_time elapsed, V& out) {
+[[gnu::always_inline]] inline bool fast_from_key(const scalar_key<V>* k, fast_time elapsed, const clip_view<V>& clip,
+                                                 V& out) {
     if constexpr (is_fixed_v<V>) {
         if (k->slope_shift < fixed_marker_first) [[likely]] {
             // A prepared line's span is below 2^31 µs (keys.hpp), and so is elapsed.
@@ -413,8 +423,9 @@ template <typename V>
             out = 2 * elapsed >= k->fast_span ? k[1].v : k->v; // elapsed < span < 2^31: no overflow
             return true;
         }
-        return marked_from_key(k, elapsed, out);
+        return marked_from_key(k, elapsed, clip, out);
     } else {
+        (void)clip;
         out = k->v + static_cast<V>(elapsed) * k->slope;
         return true;
     }
@@ -542,7 +553,7 @@ void sample_clip(const clip_view<V>& clip, micros t, std::span<track_cursor> cur
                     continue;
                 }
             }
-            if (fast_from_key(k, elapsed, sample->scalar)) [[likely]] {
+            if (fast_from_key(k, elapsed, clip, sample->scalar)) [[likely]] {
                 continue;
             }
         } else if constexpr (scalar_fit_traits<V>::enabled) {

@@ -3,6 +3,7 @@
 #include <initializer_list>
 
 #include "kr/core/number/fixed.hpp"
+#include "kr/core/number/numeric.hpp"
 #include "kr_test.hpp"
 
 #include "support/test_rng.hpp"
@@ -207,5 +208,49 @@ KR_TEST(wide_division_and_root_match_the_compilers) {
     }
     for (int i = 0; i < 4000; ++i) {
         check_root(rng.next_u64() >> (rng.next_u64() & 63u));
+    }
+}
+
+KR_TEST(complementary_ratios_round_as_two_divisions) {
+    // unit_ratio_and_rest (one division: the easing's s and 1 − s) against two unit_ratio calls,
+    // bit for bit, at the remainders' edges (exact quotients, halves) and at random.
+    using kr::core::micros;
+    auto check = [](micros num, micros den) {
+        q3_29 s{}, r{};
+        kr::core::unit_ratio_and_rest(num, den, s, r);
+        KR_CHECK(s == kr::core::unit_ratio<q3_29>(num, den));
+        KR_CHECK(r == kr::core::unit_ratio<q3_29>(den - num, den));
+    };
+    for (const micros den : {micros{2}, micros{3}, micros{1024}, micros{1'000'000}, micros{999'999}, micros{INT32_MAX},
+                             micros{INT32_MAX} + 1, micros{1} << 40}) {
+        for (const micros num : {micros{1}, den / 2, den / 2 + 1, den - 1, den / 3, den / 4}) {
+            if (num > 0 && num < den) {
+                check(num, den);
+            }
+        }
+    }
+    kr::test::test_rng rng(67);
+    for (int n = 0; n < 3000; ++n) {
+        const auto den = static_cast<micros>(rng.next_u64() >> (33 + (rng.next_u64() % 30))) + 2;
+        const auto num = static_cast<micros>(rng.next_u64() % static_cast<std::uint64_t>(den - 1)) + 1;
+        check(num, den);
+    }
+}
+
+KR_TEST(easing_shortcuts_round_as_the_multiply) {
+    // easing.cpp's bounce multiplies by 2.75 and halves in_out's curve without operator*; the
+    // shortcuts must round exactly as it does (half up) over the range they see (|a| ≤ 2^29).
+    kr::test::test_rng rng(73);
+    const q3_29 two_and_three_quarters = q3_29::from_double(2.75), half = q3_29::from_double(0.5);
+    auto check = [&](std::int32_t a) {
+        const q3_29 x = q3_29::from_raw(a);
+        KR_CHECK(q3_29::from_raw(2 * a + ((3 * a + 2) >> 2)) == x * two_and_three_quarters);
+        KR_CHECK(q3_29::from_raw((a >> 1) + (a & 1)) == x * half);
+    };
+    for (const std::int32_t a : {0, 1, -1, 2, -2, 3, -3, 1 << 29, -(1 << 29), (1 << 29) - 1, -(1 << 29) + 1}) {
+        check(a);
+    }
+    for (int n = 0; n < 4000; ++n) {
+        check(rng.next_i32() >> 2); // within ±2^29
     }
 }

@@ -83,7 +83,7 @@ public:
         return from_raw(detail::saturate32(-static_cast<std::int64_t>(a.m_raw)));
     }
     friend constexpr fixed operator*(fixed a, fixed b) noexcept {
-        const std::int64_t p = static_cast<std::int64_t>(a.m_raw) * b.m_raw;
+        const std::int64_t p = detail::mul32x32(a.m_raw, b.m_raw); // no 64-bit multiply call on the M0
         return from_raw(detail::saturate32(detail::shift_round(p, Frac)));
     }
     friend constexpr fixed operator/(fixed a, fixed b) noexcept {

@@ -34,7 +34,7 @@ using unit_t = typename numeric_family<V>::unit;
 template <typename V>
 [[nodiscard]] constexpr V scale(V v, unit_t<V> w) noexcept {
     if constexpr (is_fixed_v<V>) {
-        const std::int64_t p = static_cast<std::int64_t>(v.raw()) * w.raw();
+        const std::int64_t p = detail::mul32x32(v.raw(), w.raw());
         return V::from_raw(detail::saturate32(detail::shift_round(p, unit_t<V>::frac_bits)));
     } else {
         return v * w;
@@ -109,6 +109,31 @@ template <typename U>
     }
 }
 
+/// num/den and (den − num)/den in the unit type U (0 < num < den), each exactly as unit_ratio
+/// rounds it; in fixed point with one division where den < 2^31 (a Cortex-M0 divides 64 by 32
+/// bits in software): the complement's quotient and remainder follow from the first's.
+template <typename U>
+constexpr void unit_ratio_and_rest(micros num, micros den, U& ratio, U& rest) noexcept {
+    if constexpr (is_fixed_v<U>) {
+        if (num > 0 && num < den && den <= INT32_MAX) {
+            // Q = one·num = q·den + m, so one·(den − num) = (one − q − 1)·den + (den − m) when
+            // m > 0, and (one − q)·den when m = 0. Each rounds half up on its remainder, as
+            // muldiv_round does for positive quotients.
+            const auto d = static_cast<std::uint32_t>(den);
+            const detail::udiv_result q =
+                detail::udiv64_32(static_cast<std::uint64_t>(num) << U::frac_bits, d); // < d·2^32: no overflow
+            const std::uint32_t one = std::uint32_t{1} << U::frac_bits;
+            const std::uint32_t q_rest = q.remainder > 0 ? one - q.quotient - 1 : one - q.quotient;
+            const std::uint32_t m_rest = q.remainder > 0 ? d - q.remainder : 0;
+            ratio = U::from_raw(static_cast<std::int32_t>(q.quotient + (std::uint64_t{q.remainder} * 2 >= d ? 1 : 0)));
+            rest = U::from_raw(static_cast<std::int32_t>(q_rest + (std::uint64_t{m_rest} * 2 >= d ? 1 : 0)));
+            return;
+        }
+    }
+    ratio = unit_ratio<U>(num, den);
+    rest = unit_ratio<U>(den - num, den);
+}
+
 /// num / den as the parameter type of value family V.
 template <typename V>
 [[nodiscard]] constexpr unit_t<V> time_ratio(micros num, micros den) noexcept {
@@ -136,7 +161,7 @@ template <typename V>
 [[nodiscard]] constexpr V lerp(V a, V b, unit_t<V> s) noexcept {
     if constexpr (is_fixed_v<V>) {
         // |b − a| < 2^32 and |s| ≤ 2^31 raw: the product stays within 63 bits.
-        const std::int64_t p = detail::wide_difference(b.raw(), a.raw()) * s.raw();
+        const std::int64_t p = detail::mul_wide32(detail::wide_difference(b.raw(), a.raw()), s.raw());
         return V::from_raw(detail::add_wide(a.raw(), detail::shift_round(p, unit_t<V>::frac_bits)));
     } else {
         return (V(1) - s) * a + s * b;
@@ -149,7 +174,7 @@ template <typename V>
 template <typename V>
 [[nodiscard]] constexpr V lerp_scaled(V a, V b, unit_t<V> s, int log2) noexcept {
     if constexpr (is_fixed_v<V>) {
-        const std::int64_t p = detail::wide_difference(b.raw(), a.raw()) * s.raw();
+        const std::int64_t p = detail::mul_wide32(detail::wide_difference(b.raw(), a.raw()), s.raw());
         return V::from_raw(detail::add_wide(a.raw(), detail::shift_round(p, unit_t<V>::frac_bits - log2)));
     } else {
         if (log2 == 0) {

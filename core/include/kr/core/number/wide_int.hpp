@@ -104,6 +104,18 @@ constexpr std::int64_t mul32x32(std::int32_t a, std::int32_t b) noexcept {
 #endif
 }
 
+/// d·s exactly for a wide d (|d| < 2^32: the difference of two 32-bit values) and a 32-bit s.
+/// A d that fits 32 bits (nearly always) takes mul32x32's four 16-bit products on the M0, not
+/// the compiler's 64 × 64-bit product call.
+constexpr std::int64_t mul_wide32(std::int64_t d, std::int32_t s) noexcept {
+#if defined(__ARM_ARCH_6M__)
+    if (d >= INT32_MIN && d <= INT32_MAX) {
+        return mul32x32(static_cast<std::int32_t>(d), s);
+    }
+#endif
+    return d * s;
+}
+
 /// Quotient and remainder of a 64-by-32-bit unsigned division.
 struct udiv_result {
     std::uint32_t quotient;
