@@ -50,7 +50,11 @@ constexpr U certified_slope_agreement() {
 template <typename U>
 constexpr U solve_tolerance() {
     if constexpr (is_fixed_v<U>) {
-        return U::from_raw(1);
+        // x(u) is computed with eight rounded Q3.29 products, a few LSB of noise: a tolerance of
+        // 1 LSB is often never met, and the solve then spends its 48 iterations (each with a
+        // division, about 600 instructions on a Cortex-M0) bisecting rounding noise. 8 LSB is
+        // 1.5·10⁻⁸ of the segment's time: a fraction of a microsecond on any segment.
+        return U::from_raw(8);
     } else if constexpr (sizeof(U) == sizeof(float)) {
         return U(1e-7f);
     } else {
