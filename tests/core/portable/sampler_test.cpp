@@ -93,6 +93,17 @@ void playback_equals_seek() {
     KR_CHECK(same);
 }
 
+// Fails the case when any sample differed from its track sampled alone, and says how many.
+void expect_no_mismatches(const char* what, std::int64_t mismatches) {
+    KR_CHECK(mismatches == 0);
+    if (mismatches != 0) {
+        kr::test::write_text(what);
+        kr::test::write_text(" fast path mismatches: ");
+        kr::test::write_integer(mismatches);
+        kr::test::write_text("\n");
+    }
+}
+
 // Scalar tracks placed around the fast path's window of 32-bit times (keys.hpp: [0, 2^31 µs)
 // on a 32-bit target): inside it, ending at its last µs, straddling its end, beyond it and
 // before 0, in every fast mode. sample_clip (the fast path where it licenses a track) must
@@ -135,7 +146,6 @@ void fast_path_window_agrees_with_track_sampling() {
     track_cursor cursors[tracks]{};
     channel_sample<V> out[tracks]{};
     kr::test::test_rng rng(71);
-    bool same = true;
     std::int64_t mismatches = 0;
     auto check_at = [&](micros t) {
         sample_clip(clip, t, std::span<track_cursor>(cursors), std::span<channel_sample<V>>(out));
@@ -143,10 +153,7 @@ void fast_path_window_agrees_with_track_sampling() {
             track_cursor alone{};
             const V v = sample_scalar_track<V>(std::span(keys + c * keys_each, keys_each),
                                                std::span(shapes + c * keys_each, keys_each), interp::linear, t, alone);
-            if (!(v == out[c].scalar)) {
-                same = false;
-                ++mismatches;
-            }
+            mismatches += v == out[c].scalar ? 0 : 1;
         }
     };
     // Forward through each placement's keys, as playback does, then seeks to the places that
@@ -176,12 +183,7 @@ void fast_path_window_agrees_with_track_sampling() {
         const auto r = static_cast<std::int64_t>(rng.next_u64() % (std::uint64_t{6} << 31)) - (std::int64_t{1} << 31);
         check_at(r);
     }
-    KR_CHECK(same);
-    if (!same) {
-        kr::test::write_text("fast path mismatches: ");
-        kr::test::write_integer(mismatches);
-        kr::test::write_text("\n");
-    }
+    expect_no_mismatches("scalar", mismatches);
 }
 
 // The same for fitted vec3 Catmull–Rom tracks (fixed point: their fast path samples the fits).
@@ -231,12 +233,7 @@ void fitted_vec3_window_agrees_with_track_sampling() {
                            (micros{1} << 32) + 700'000, micros{300'000}}) {
         check_at(t);
     }
-    KR_CHECK(mismatches == 0);
-    if (mismatches != 0) {
-        kr::test::write_text("fitted vec3 fast path mismatches: ");
-        kr::test::write_integer(mismatches);
-        kr::test::write_text("\n");
-    }
+    expect_no_mismatches("fitted vec3", mismatches);
 }
 
 // The same for fitted rotation tracks (fixed point: slerp and Catmull–Rom segments sample their
@@ -289,12 +286,7 @@ void fitted_quat_window_agrees_with_track_sampling() {
                            (micros{1} << 32) + 600'000, micros{700'000}, micros{1'300'000}}) {
         check_at(t);
     }
-    KR_CHECK(mismatches == 0);
-    if (mismatches != 0) {
-        kr::test::write_text("fitted rotation fast path mismatches: ");
-        kr::test::write_integer(mismatches);
-        kr::test::write_text("\n");
-    }
+    expect_no_mismatches("fitted rotation", mismatches);
 }
 
 } // namespace
