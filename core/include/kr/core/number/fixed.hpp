@@ -73,16 +73,27 @@ public:
     [[nodiscard]] static constexpr fixed lowest() noexcept { return from_raw(INT32_MIN); }
     [[nodiscard]] static constexpr fixed epsilon() noexcept { return from_raw(1); }
 
-    friend constexpr fixed operator+(fixed a, fixed b) noexcept {
-        return from_raw(detail::saturate32(static_cast<std::int64_t>(a.m_raw) + b.m_raw));
+    // Inline always: with -Os a Cortex-M0 build otherwise calls each of these out of line, and
+    // the call costs more than the operation. The sums saturate by the overflow flag, without
+    // 64-bit arithmetic.
+    [[gnu::always_inline]] friend constexpr fixed operator+(fixed a, fixed b) noexcept {
+        std::int32_t sum = 0;
+        if (__builtin_add_overflow(a.m_raw, b.m_raw, &sum)) {
+            return b.m_raw > 0 ? max() : lowest();
+        }
+        return from_raw(sum);
     }
-    friend constexpr fixed operator-(fixed a, fixed b) noexcept {
-        return from_raw(detail::saturate32(static_cast<std::int64_t>(a.m_raw) - b.m_raw));
+    [[gnu::always_inline]] friend constexpr fixed operator-(fixed a, fixed b) noexcept {
+        std::int32_t difference = 0;
+        if (__builtin_sub_overflow(a.m_raw, b.m_raw, &difference)) {
+            return b.m_raw < 0 ? max() : lowest();
+        }
+        return from_raw(difference);
     }
-    friend constexpr fixed operator-(fixed a) noexcept {
-        return from_raw(detail::saturate32(-static_cast<std::int64_t>(a.m_raw)));
+    [[gnu::always_inline]] friend constexpr fixed operator-(fixed a) noexcept {
+        return a.m_raw == INT32_MIN ? max() : from_raw(-a.m_raw);
     }
-    friend constexpr fixed operator*(fixed a, fixed b) noexcept {
+    [[gnu::always_inline]] friend constexpr fixed operator*(fixed a, fixed b) noexcept {
         const std::int64_t p = detail::mul32x32(a.m_raw, b.m_raw); // no 64-bit multiply call on the M0
         return from_raw(detail::saturate32(detail::shift_round(p, Frac)));
     }
@@ -111,8 +122,10 @@ public:
     constexpr fixed& operator*=(fixed b) noexcept { return *this = *this * b; }
     constexpr fixed& operator/=(fixed b) noexcept { return *this = *this / b; }
 
-    friend constexpr auto operator<=>(fixed, fixed) noexcept = default;
-    friend constexpr bool operator==(fixed, fixed) noexcept = default;
+    [[gnu::always_inline]] friend constexpr std::strong_ordering operator<=>(fixed a, fixed b) noexcept {
+        return a.m_raw <=> b.m_raw;
+    }
+    [[gnu::always_inline]] friend constexpr bool operator==(fixed a, fixed b) noexcept { return a.m_raw == b.m_raw; }
 
 private:
     static constexpr std::uint32_t magnitude(std::int32_t v) noexcept {
