@@ -189,7 +189,11 @@ TEST(Bezier, FixedMatchesReference) { with_and_without_fits<q16_16>(bezier_match
 template <typename V>
 void solver_finds_the_root(bool with_table) {
     using U = unit_t<V>;
-    const long double tolerance = sizeof(U) == sizeof(float) ? 5e-7L : 2e-14L;
+    const auto wide = [](U v) { return static_cast<long double>(scalar_traits<U>::to_double(v)); };
+    // Fixed point: 12 LSB of Q3.29 (the solve stops within 8 of its own x, computed with a few
+    // LSB of rounding).
+    const long double tolerance =
+        is_fixed_v<U> ? 12.0L / (1 << 29) : (sizeof(U) == sizeof(float) ? 5e-7L : 2e-14L);
     test_rng rng(303);
     const double corners[] = {0.0, 1.0};
     for (int n = 0; n < 240; ++n) {
@@ -205,13 +209,13 @@ void solver_finds_the_root(bool with_table) {
         if (with_table) {
             attach_bezier_inverse(seg, table);
         }
-        const long double lx1 = static_cast<long double>(seg.x1), lx2 = static_cast<long double>(seg.x2);
+        const long double lx1 = wide(seg.x1), lx2 = wide(seg.x2);
         for (int i = 0; i < 4000; ++i) {
-            const U s = static_cast<U>(rng.uniform(0, 1));
-            const long double u = static_cast<long double>(solve_bezier_u(seg, s));
+            const U s = scalar_traits<U>::from_double(rng.uniform(0, 1));
+            const long double u = wide(solve_bezier_u(seg, s));
             const long double x = 3 * (1 - u) * (1 - u) * u * lx1 + 3 * (1 - u) * u * u * lx2 + u * u * u;
-            ASSERT_LE(std::fabs(static_cast<double>(x - static_cast<long double>(s))), static_cast<double>(tolerance))
-                << "x1 " << x1 << " x2 " << x2 << " s " << static_cast<double>(s) << " u " << static_cast<double>(u);
+            ASSERT_LE(std::fabs(static_cast<double>(x - wide(s))), static_cast<double>(tolerance))
+                << "x1 " << x1 << " x2 " << x2 << " s " << static_cast<double>(wide(s)) << " u " << static_cast<double>(u);
         }
     }
 }
@@ -226,6 +230,7 @@ void solver_finds_the_root() {
 
 TEST(Bezier, DoubleSolverFindsTheRootEverywhere) { solver_finds_the_root<double>(); }
 TEST(Bezier, FloatSolverFindsTheRootEverywhere) { solver_finds_the_root<float>(); }
+TEST(Bezier, FixedSolverFindsTheRootEverywhere) { solver_finds_the_root<q16_16>(); }
 
 template <typename V>
 void css_cases() {

@@ -1,25 +1,46 @@
 #include "kr/core/curves/bezier.hpp"
 
+#include "kr/core/number/wide_int.hpp"
+
 #include <cfloat>
 #include <type_traits>
 
 namespace kr::core {
 namespace {
 
-template <typename U>
-struct x_curve {
-    U x1;
-    U x2;
-    // Bernstein form (fixed point), whose terms all stay within Q3.29's range.
-    U value(U u) const {
-        const U one(1), three(3);
-        const U v = one - u;
-        return three * (v * v * u * x1 + v * u * u * x2) + u * u * u;
+// x(u) of a fixed-point segment for the solve, in 32-bit integers: x(u)/2 in power form,
+// ((a·u + b)·u + c)·u, and x′(u)/4 = ((3a/2)·u + b)·u + c/2 — halved and quartered because
+// x's own power-form coefficients reach −6 (x1 = 1, x2 = 0) where Q3.29 holds ±4. With
+// 0 ≤ x1, x2 ≤ 1 (make_bezier_segment clamps the handles) x′ ≥ 0, and every coefficient and
+// Horner partial sum stays within [−3, 3] (raw Q3.29). A Horner step is one signed × unsigned
+// product (add_mul_high_rounded: u·8 is u in units of 2⁻³²), 3 for x and 2 for x′, against
+// the Bernstein form's 16 rounded products.
+struct fixed_x_curve {
+    std::int32_t a, b, c;   // x(u)/2
+    std::int32_t a3_2, c_2; // x′(u)/4: 3a/2 and c/2
+    static constexpr std::int32_t one = std::int32_t{1} << 29;
+
+    fixed_x_curve(std::int32_t x1, std::int32_t x2) noexcept {
+        const std::int64_t cc = (3 * std::int64_t{x1} + 1) >> 1;                          // 3·x1 / 2
+        const std::int64_t bb = (3 * (std::int64_t{x2} - 2 * std::int64_t{x1}) + 1) >> 1; // 3·(x2 − 2·x1) / 2
+        const std::int64_t aa = (one >> 1) - bb - cc; // a + b + c = x(1)/2 = ½ exactly
+        a = static_cast<std::int32_t>(aa);
+        b = static_cast<std::int32_t>(bb);
+        c = static_cast<std::int32_t>(cc);
+        a3_2 = static_cast<std::int32_t>((3 * aa) >> 1);
+        c_2 = static_cast<std::int32_t>(cc >> 1);
     }
-    U slope(U u) const {
-        const U one(1), three(3);
-        const U v = one - u;
-        return three * (v * v * x1 + (v * u + v * u) * (x2 - x1) + u * u * (one - x2));
+    /// x(u) − s, raw Q3.29, for 0 ≤ u < 1 (u8 = u·8: u's raw value in units of 2⁻³²).
+    [[nodiscard]] std::int32_t error(std::uint32_t u8, std::int32_t s) const noexcept {
+        std::int32_t h = detail::add_mul_high_rounded(b, u8, a);
+        h = detail::add_mul_high_rounded(c, u8, h);
+        h = detail::add_mul_high_rounded(0, u8, h);
+        return 2 * h - s;
+    }
+    /// x′(u)/4, raw Q3.29.
+    [[nodiscard]] std::int32_t quarter_slope(std::uint32_t u8) const noexcept {
+        const std::int32_t d = detail::add_mul_high_rounded(b, u8, a3_2);
+        return detail::add_mul_high_rounded(c_2, u8, d);
     }
 };
 
@@ -50,10 +71,10 @@ constexpr U certified_slope_agreement() {
 template <typename U>
 constexpr U solve_tolerance() {
     if constexpr (is_fixed_v<U>) {
-        // x(u) is computed with eight rounded Q3.29 products, a few LSB of noise: a tolerance of
-        // 1 LSB is often never met, and the solve then spends its 48 iterations (each with a
-        // division, about 600 instructions on a Cortex-M0) bisecting rounding noise. 8 LSB is
-        // 1.5·10⁻⁸ of the segment's time: a fraction of a microsecond on any segment.
+        // x(u) is computed with three rounded products from rounded coefficients, a few LSB of
+        // noise: a tolerance of 1 LSB is often never met, and the solve then spends its 48
+        // iterations bisecting rounding noise. 8 LSB of the computed x (within 12 of the exact
+        // one) is 2·10⁻⁸ of the segment's time: a fraction of a microsecond on any segment.
         return U::from_raw(8);
     } else if constexpr (sizeof(U) == sizeof(float)) {
         return U(1e-7f);
@@ -284,34 +305,45 @@ unit_t<V> solve_bezier_u(const bezier_segment<V>& seg, unit_t<V> s) noexcept {
         return solve_fast(
             seg.fast, s, [](const inverse_guess<U>& g) { return g.u - g.err * g.inv_slope; }, [](U u) { return u; });
     } else {
-        const U tol = solve_tolerance<U>();
-        const x_curve<U> x{seg.x1, seg.x2};
-        U lo = zero, hi = one;
-        U u = s; // x(u) ≈ u for the default one-third handles: a good first guess
+        // Newton's method safeguarded by bisection on the bracket [lo, hi], in 32-bit integers;
+        // each step's quotient err/x′ is one 64-by-32-bit division (about 200 instructions on
+        // a Cortex-M0, which divides nothing in hardware).
+        const std::int32_t tol = solve_tolerance<U>().raw();
+        constexpr std::int32_t one_raw = fixed_x_curve::one;
+        const fixed_x_curve x(seg.x1.raw(), seg.x2.raw());
+        const std::int32_t target = s.raw();
+        std::int32_t lo = 0, hi = one_raw;
+        std::int32_t u = target; // x(u) ≈ u for the default one-third handles: a good first guess
         for (int iteration = 0; iteration < 48; ++iteration) {
-            const U err = x.value(u) - s;
-            if (abs(err) <= tol) {
-                return u;
+            // u < 1 here (lo < u < hi ≤ 1), so u·8 fits 32 bits.
+            const auto u8 = static_cast<std::uint32_t>(u) << 3;
+            const std::int32_t err = x.error(u8, target);
+            if ((err < 0 ? -err : err) <= tol) {
+                break;
             }
-            if (err < zero) {
-                lo = u;
-            } else {
-                hi = u;
+            (err < 0 ? lo : hi) = u;
+            if (hi - lo <= 1) {
+                break;
             }
-            const U d = x.slope(u);
-            U next = (lo + hi) * from_double<U>(0.5);
-            if (d > zero) {
-                const U newton = u - err / d;
-                if (newton > lo && newton < hi) {
-                    next = newton;
+            std::int32_t next = lo + ((hi - lo) >> 1);
+            const std::int32_t d = x.quarter_slope(u8);
+            if (d > 0) {
+                // Δu = err / x′ = err / (4·d): raw, |err|·2²⁹ / (4·d). A quotient of 1 or more
+                // (or one that overflows) leaves the bracket: bisect instead.
+                const std::uint32_t magnitude = static_cast<std::uint32_t>(err < 0 ? -err : err);
+                const detail::udiv_result q =
+                    detail::udiv64_32(static_cast<std::uint64_t>(magnitude) << 27, static_cast<std::uint32_t>(d));
+                if (!q.overflow && q.quotient < static_cast<std::uint32_t>(one_raw)) {
+                    const std::int32_t step = static_cast<std::int32_t>(q.quotient);
+                    const std::int32_t newton = err < 0 ? u + step : u - step;
+                    if (newton > lo && newton < hi) {
+                        next = newton;
+                    }
                 }
-            }
-            if (!(hi > lo)) {
-                return u;
             }
             u = next;
         }
-        return u;
+        return U::from_raw(u);
     }
 }
 

@@ -107,6 +107,15 @@ V along_segment(const Key& k, const Key& other, micros elapsed) {
     }
 }
 
+// A fitted Bézier segment's value `elapsed` µs in (0 < elapsed < span), where its cell has no
+// certified piece — the same on the fast path and the general one. The time ratio is the fit's
+// own (one prepared multiply, within 2⁻³⁰ of the span below the exact one), not a division.
+template <typename V>
+V exact_fitted_bezier(const scalar_fit<V>& fit, const bezier_segment<V>& bez, std::uint32_t elapsed) {
+    const std::uint32_t x = scalar_fit_ratio(fit, elapsed); // Q31, < 2³¹
+    return sample_bezier(bez, unit_t<V>::from_raw(static_cast<std::int32_t>((x + 2) >> 2)));
+}
+
 template <typename V, typename P, typename Key, typename Shape>
 P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp channel_mode, micros t,
                      track_cursor& cursor, extrapolation extend = extrapolation::constant) {
@@ -172,9 +181,13 @@ P sample_point_track(std::span<const Key> keys, const Shape* shapes, interp chan
         // A fitted segment (Bézier, ease, Catmull–Rom), where its piece is certified: what the
         // fast path computes, bit for bit.
         std::int32_t fitted = 0;
-        if (k.slope_shift == fixed_fitted &&
-            sample_scalar_fit(*k.fit.fit, k.v.raw(), static_cast<std::uint32_t>(elapsed), fitted)) {
-            return V::from_raw(fitted);
+        if (k.slope_shift == fixed_fitted) {
+            if (sample_scalar_fit(*k.fit.fit, k.v.raw(), static_cast<std::uint32_t>(elapsed), fitted)) {
+                return V::from_raw(fitted);
+            }
+            if (k.mode == interp::bezier) {
+                return exact_fitted_bezier(*k.fit.fit, shapes[i].bez, static_cast<std::uint32_t>(elapsed));
+            }
         }
     }
     if constexpr (!is_scalar && scalar_fit_traits<V>::enabled) {
@@ -391,11 +404,15 @@ template <typename V>
             out = V::from_raw(raw);
             return true;
         }
+        // A key with a fit is never its track's last: k[1] is the segment's end.
+        const scalar_shape<V>& shape = clip.scalar_shapes[static_cast<std::size_t>(k - clip.scalar_keys.data())];
+        if (k->mode == interp::bezier) {
+            out = exact_fitted_bezier(*k->fit.fit, shape.bez, static_cast<std::uint32_t>(elapsed));
+            return true;
+        }
         if (k->mode != interp::ease) {
             return false;
         }
-        // A key with a fit is never its track's last: k[1] is the segment's end.
-        const scalar_shape<V>& shape = clip.scalar_shapes[static_cast<std::size_t>(k - clip.scalar_keys.data())];
         out = ease_between(k->v, k[1].v, shape.ease, static_cast<micros>(elapsed), k[1].t - k->t, k[1].v < k->v);
         return true;
     }
