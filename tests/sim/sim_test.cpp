@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "kr/core/motion/lookahead_ring.hpp"
+#include "kr/core/motion/motion_limiter.hpp"
 #include "kr/firmware/player/rig_tables_builder.hpp"
 #include "kr/formats/rig/rig_loader.hpp"
 #include "kr/formats/show/show_loader.hpp"
@@ -454,14 +455,14 @@ void random_player_property(bool fixed, std::uint64_t seed, int shows) {
         }
         ASSERT_TRUE(p.finished()) << "state " << player::to_string(p.state()) << " target " << ax.target.back()
                                   << " position " << ax.position.back() << " before "
-                                  << ax.position[ax.position.size() - 2] << " loops " << o.loops << " from "
-                                  << o.from_s << " speed " << o.speed << "\n"
+                                  << ax.position[ax.position.size() - 2] << " loops " << o.loops << " from " << o.from_s
+                                  << " speed " << o.speed << "\n"
                                   << show.str() << "\n"
                                   << rig.str();
         const double dt = fixed ? core::q16_16::from_double(1.0 / rate).to_double() : 1.0 / rate;
         // The top speed the rig builder gives the axis (docs/player.md, "The look-ahead").
-        const double top = vmax > 0 ? (a > 0 ? std::min(vmax, a * player::max_lookahead_s) : vmax)
-                                    : a * player::default_lookahead_s;
+        const double top =
+            vmax > 0 ? (a > 0 ? std::min(vmax, a * player::max_lookahead_s) : vmax) : a * player::default_lookahead_s;
         const int horizon = core::lookahead_ticks(top, a, rate);
         const double lsb = fixed ? 1.0 / 65536 : 1e-9;
         const double pos_slack = 64 * lsb, v_slack = 16 * lsb / dt;
@@ -540,6 +541,96 @@ TEST(PlayerLookahead, RandomShowsKeepTheLimitsInQ16WhereTheyBrakeLong) {
         random_player_property(true, seed, 1000);
     }
 }
+
+// The player's look-ahead through the whole player, against its definition: each playing tick
+// the envelope brakes for the lowest and highest target over the next N ticks, N from the
+// rig's limits (docs/player.md), and for the target itself while homing and stopping. The
+// reference is the envelope stepped here with those bounds, on the targets the player
+// reported; random shows that start moving at once, at every rate, in double and Q16.16, tick
+// for tick. A look-ahead that is shorter at the start of a play (sampling fewer ticks on the
+// first one) or stale brakes differently and fails it.
+template <typename T>
+void lookahead_moves_as_defined(std::uint64_t seed, int shows) {
+    kr::test::test_rng r(seed);
+    static const int rates[] = {50, 100, 250, 500, 1000};
+    const bool fixed = core::is_fixed_v<T>;
+    const auto as_t = [](double v) { return core::scalar_traits<T>::from_double(v); };
+    for (int n = 0; n < shows; ++n) {
+        std::ostringstream show;
+        show.precision(17);
+        // The first segment is steep and short: the axis leaves at once, at its limits.
+        show << R"({"keyrig": 1, "channels": [{"name": "a", "type": "scalar", "keys": [)";
+        show << R"({"t": 0, "v": 0, "interp": "linear"}, {"t": )" << r.uniform(0.05, 0.3) << R"(, "v": )"
+             << (r.below(2) ? 80 : -80) << R"(, "interp": "linear"})";
+        double t = 0.4;
+        for (int k = 0; k < 2 + r.below(4); ++k) {
+            show << R"(, {"t": )" << t << R"(, "v": )" << r.uniform(-90, 90) << R"(, "interp": "linear"})";
+            t += r.uniform(0.05, 0.5);
+        }
+        show << "]}]}";
+        const double vmax = r.below(2) ? r.uniform(50, 600) : 0;
+        const double a = r.uniform(200, 5000);
+        const int rate = rates[r.below(5)];
+        std::ostringstream rig;
+        rig.precision(17);
+        rig << R"({"keyrig_rig": 1, "rate_hz": )" << rate
+            << R"(, "devices": [{"name": "b", "type": "sim"}], "outputs": [{"channel": "a", "device": "b", "register": 1, "format": "f32", "limits": {"min": -100, "max": 100}, "max_acceleration": )"
+            << a;
+        if (vmax > 0) {
+            rig << R"(, "max_speed": )" << vmax;
+        }
+        rig << "}]}";
+        auto s = show::load_show_text(show.str(), "ahead.json");
+        auto rg = rig::load_rig_text(rig.str(), "ahead.rig.json");
+        ASSERT_TRUE(s.show && rg.rig) << show.str() << "\n" << rig.str();
+        player::player_options o;
+        o.fixed_point = fixed;
+        player::triggers no_inputs;
+        player::player p(*s.show, *rg.rig, {}, no_inputs, o, rate);
+        enum class branch { hold, playing };
+        std::vector<double> target, position;
+        std::vector<branch> branches;
+        for (std::int64_t k = 0; !p.finished() && k < 100'000; ++k) {
+            const player::player_state before = p.state();
+            p.tick(k, core::tick_time(k, rate));
+            const player::player_state after = p.state();
+            // The tick ran the state it began in — or homing, if it began the play.
+            const player::player_state ran =
+                before == player::player_state::idle && after != before ? player::player_state::homing : before;
+            if (ran != player::player_state::homing && ran != player::player_state::playing &&
+                ran != player::player_state::stopping) {
+                continue;
+            }
+            branches.push_back(ran == player::player_state::playing ? branch::playing : branch::hold);
+            target.push_back(p.detail(0).target);
+            position.push_back(p.detail(0).position);
+        }
+        ASSERT_TRUE(p.finished());
+        ASSERT_GT(target.size(), 10u);
+        const double top = vmax > 0 ? std::min(vmax, a * player::max_lookahead_s) : a * player::default_lookahead_s;
+        const std::size_t horizon = static_cast<std::size_t>(core::lookahead_ticks(top, a, rate));
+        const T dt = as_t(1.0 / rate);
+        core::motion_limiter<T> envelope({as_t(-100), as_t(100), as_t(top), as_t(a)}, as_t(target[0]));
+        for (std::size_t k = 0; k < target.size(); ++k) {
+            T lo = as_t(target[k]), hi = lo;
+            if (branches[k] == branch::playing) {
+                for (std::size_t j = k; j <= k + horizon; ++j) {
+                    const T v = as_t(target[std::min(j, target.size() - 1)]);
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                }
+            }
+            const T x = envelope.step(as_t(target[k]), dt, lo, hi);
+            ASSERT_EQ(core::scalar_traits<T>::to_double(x), position[k])
+                << "show " << n << " tick " << k << " of " << target.size() << ", horizon " << horizon << "\n"
+                << show.str() << "\n"
+                << rig.str();
+        }
+    }
+}
+
+TEST(PlayerLookahead, TheAxisBrakesForTheNextNTicksTargetsInDouble) { lookahead_moves_as_defined<double>(31, 300); }
+TEST(PlayerLookahead, TheAxisBrakesForTheNextNTicksTargetsInQ16) { lookahead_moves_as_defined<core::q16_16>(32, 300); }
 
 // Issue 16's jaw: 0 → 30° in 0.3 s, held, with only max_acceleration 500: at most 30.05°.
 TEST(SimLookahead, TheJawThatOvershotByHalfNowStopsAtTheShowsPeak) {
