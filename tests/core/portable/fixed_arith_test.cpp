@@ -3,6 +3,7 @@
 #include <initializer_list>
 
 #include "kr/core/number/fixed.hpp"
+#include "kr/core/number/fixed_divisor.hpp"
 #include "kr/core/number/numeric.hpp"
 #include "kr_test.hpp"
 
@@ -160,6 +161,63 @@ KR_TEST(signed_rounded_products_match_the_compilers) {
         const auto x = static_cast<std::uint32_t>(rng.next_u64()) >> (rng.next_u64() & 31u);
         const std::int32_t s = rng.next_i32() >> (rng.next_u64() & 31u);
         KR_CHECK(add_mul_high_rounded(v, x, s) == reference(v, x, s));
+    }
+}
+
+KR_TEST(prepared_divisors_divide_as_fixed_does) {
+    // fixed_divisor (the envelope's division by dt) against fixed's own `/`, bit for bit, and
+    // against the compiler's 64-bit division: round half away from zero, saturated. Divisors
+    // of every magnitude — 1, powers of two and their neighbours, the tick lengths of 50 Hz to
+    // 10 kHz in Q16.16, the largest — and numerators at the corners, around the rounding edges
+    // and at random.
+    using kr::core::fixed_divisor;
+    auto reference = [](std::int32_t a, std::int32_t d) {
+        const std::int64_t m = a < 0 ? -static_cast<std::int64_t>(a) : a;
+        const std::uint64_t num = static_cast<std::uint64_t>(m) << 16;
+        std::uint64_t q = num / static_cast<std::uint64_t>(d);
+        q += (num % static_cast<std::uint64_t>(d)) * 2 >= static_cast<std::uint64_t>(d) ? 1 : 0;
+        const std::int64_t s = a < 0 ? -static_cast<std::int64_t>(q) : static_cast<std::int64_t>(q);
+        return static_cast<std::int32_t>(s > INT32_MAX ? INT32_MAX : (s < INT32_MIN ? INT32_MIN : s));
+    };
+    kr::test::test_rng rng(61);
+    auto check = [&](std::int32_t a, std::int32_t d) {
+        const fixed_divisor<q16_16> div(q16_16::from_raw(d));
+        const q16_16 got = div.divide(q16_16::from_raw(a));
+        KR_CHECK(got == q16_16::from_raw(a) / q16_16::from_raw(d));
+        KR_CHECK(got.raw() == reference(a, d));
+    };
+    std::int32_t divisors[64] = {1,          2,          3,          655,   656,       66,
+                                 1311,       262,        131,        7,     INT32_MAX, INT32_MAX - 1,
+                                 0x40000000, 0x3FFFFFFF, 0x40000001, 65536, 65535,     65537};
+    int count = 18;
+    for (int k = 1; k < 31 && count + 2 <= 64; k += 2) {
+        divisors[count++] = (std::int32_t{1} << k) + 1;
+        divisors[count++] = (std::int32_t{1} << k) - 1;
+    }
+    for (int j = 0; j < count; ++j) {
+        const std::int32_t d = divisors[j];
+        const std::int32_t corners[] = {0,      1, -1, INT32_MAX, INT32_MIN, INT32_MIN + 1, 65536,
+                                        -65536, d, -d, d / 2,     -(d / 2),  d / 2 + 1,     -(d / 2 + 1)};
+        for (const std::int32_t a : corners) {
+            check(a, d);
+        }
+        // Numerators whose quotient sits at a rounding edge: q·d/2^16 ± a little.
+        for (int n = 0; n < 40; ++n) {
+            const std::int64_t q = static_cast<std::int64_t>(rng.next_u64() % 0x7FFFFFFFu) >> (rng.next_u64() % 31u);
+            const std::int64_t edge = (q * d * 2 + d) >> 17; // near (q + ½)·d / 2^16
+            for (std::int64_t delta = -1; delta <= 1; ++delta) {
+                const std::int64_t a = edge + delta;
+                if (a >= INT32_MIN && a <= INT32_MAX) {
+                    check(static_cast<std::int32_t>(a), d);
+                    check(static_cast<std::int32_t>(-a), d);
+                }
+            }
+        }
+    }
+    for (int n = 0; n < 20000; ++n) {
+        const std::int32_t a = rng.next_i32() >> (rng.next_u64() % 32u);
+        std::int32_t d = static_cast<std::int32_t>(rng.next_u64() & 0x7FFFFFFFu) >> (rng.next_u64() % 31u);
+        check(a, d == 0 ? 1 : d);
     }
 }
 

@@ -28,8 +28,10 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "kr/core/number/fixed.hpp"
+#include "kr/core/number/fixed_divisor.hpp"
 #include "kr/core/number/scalar.hpp"
 #include "kr/core/number/wide_int.hpp"
 
@@ -87,9 +89,9 @@ public:
             ++m_counters.clamped;
             target = target < m_limits.min ? m_limits.min : m_limits.max;
         }
-        const T u = (m_have_target && dt > zero) ? (target - m_previous_target) / dt : zero;
+        const T u = (m_have_target && dt > zero) ? per_second(target - m_previous_target, dt) : zero;
         // The target's own acceleration, which the output must follow on top of closing in.
-        const T target_acceleration = (m_have_speed && dt > zero) ? (u - m_previous_speed) / dt : zero;
+        const T target_acceleration = (m_have_speed && dt > zero) ? per_second(u - m_previous_speed, dt) : zero;
         m_have_speed = m_have_target;
         m_previous_target = target;
         m_previous_speed = u;
@@ -104,7 +106,7 @@ public:
         const T direction = relative < zero ? T(-1) : T(1);
 
         // 1–2. The wanted velocity: the target's, plus closing at the braking speed.
-        T closing = dt > zero ? distance / dt : distance; // unlimited acceleration: close this tick
+        T closing = dt > zero ? per_second(distance, dt) : distance; // unlimited acceleration: close this tick
         if (a > zero && dt > zero) {
             // Brake with what the target's own acceleration leaves of the limit (at least a
             // quarter of it), so that arriving never needs more than the limit.
@@ -173,7 +175,7 @@ public:
         if (reaches) {
             // Land exactly on the target; the velocity is the distance actually moved this tick
             // (the target's own speed while tracking it, at most a·dt at the end of a braking).
-            const T landed = dt > zero ? e / dt : zero;
+            const T landed = dt > zero ? per_second(e, dt) : zero;
             const bool forced = a > zero && abs(landed - m_v) > a * dt * from_double<T>(1.000001);
             if (!forced || !bounded) {
                 if (forced) {
@@ -201,7 +203,7 @@ public:
         if (is_fixed_v<T> && moved == zero && e != zero && abs(e) <= from_double<T>(16.0 / 65536)) {
             // Fixed point: a few steps of the number type away and moving less than one a tick
             // (the rounding of v·dt): arrive, or it would wait there for ever.
-            m_v = dt > zero ? e / dt : zero;
+            m_v = dt > zero ? per_second(e, dt) : zero;
             m_x = target;
             return m_x;
         }
@@ -212,7 +214,7 @@ public:
             moved = x - m_x;
         }
         m_x = x;
-        m_v = moved == step ? v : (dt > zero ? moved / dt : zero);
+        m_v = moved == step ? v : (dt > zero ? per_second(moved, dt) : zero);
         return m_x;
     }
 
@@ -238,6 +240,19 @@ public:
     [[nodiscard]] const motion_limits<T>& limits() const noexcept { return m_limits; }
 
 private:
+    // x / dt (dt > 0). dt is the same every tick: in fixed point its prepared reciprocal gives
+    // the same quotient as the division, without a Cortex-M0's software division loop.
+    T per_second(T x, T dt) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            if (m_dt_divisor.den() != dt) {
+                m_dt_divisor = fixed_divisor<T>(dt);
+            }
+            return m_dt_divisor.divide(x);
+        } else {
+            return x / dt;
+        }
+    }
+
     static T highest_value() noexcept {
         if constexpr (is_fixed_v<T>) {
             return T::max();
@@ -353,6 +368,8 @@ private:
     bool m_have_target = false;
     bool m_have_speed = false;
     limit_counters m_counters{};
+    struct no_divisor {};
+    [[no_unique_address]] std::conditional_t<is_fixed_v<T>, fixed_divisor<T>, no_divisor> m_dt_divisor{};
 };
 
 } // namespace kr::core
