@@ -202,6 +202,9 @@ std::int64_t player::play_first_tick() const noexcept {
 std::uint32_t player::plays_completed() const noexcept {
     return std::visit([](const auto& e) { return e->core.plays_completed(); }, m_engine);
 }
+std::uint32_t player::lookahead_primes() const noexcept {
+    return std::visit([](const auto& e) { return e->core.lookahead_primes(); }, m_engine);
+}
 bool player::estop_tripped() const noexcept {
     return std::visit([](const auto& e) { return e->core.estop_tripped(); }, m_engine);
 }

@@ -131,6 +131,8 @@ public:
     /// The tick (the player's numbering) at which the current play showed its first frame.
     [[nodiscard]] std::int64_t play_first_tick() const noexcept;
     [[nodiscard]] std::uint32_t plays_completed() const noexcept;
+    /// player_core::lookahead_primes(): playing ticks that sampled the whole look-ahead at once.
+    [[nodiscard]] std::uint32_t lookahead_primes() const noexcept;
     [[nodiscard]] bool estop_tripped() const noexcept;
     /// The words written last to axis `axis` (what its device was sent).
     [[nodiscard]] hal::modbus::encoded_words words(std::size_t axis) const noexcept;

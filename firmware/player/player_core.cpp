@@ -142,6 +142,30 @@ void player_core<T>::prime_lookahead(std::int64_t k) noexcept {
     m_primed = true;
 }
 
+// The coming play's first look-ahead targets, while homing: a few a tick, so that the first
+// playing tick does not sample the whole horizon at once (28 samples of every track in the
+// example show — the worst tick on a Cortex-M0 by far). Without a timebase a tick's show time
+// depends only on its distance from the play's first tick, so the targets of the play's ticks
+// 0 … horizon are known before that first tick is. With a timebase they are not (its clock
+// decides), and the first playing tick samples them all as before.
+template <typename T>
+void player_core<T>::prefill_lookahead() noexcept {
+    const std::size_t full = static_cast<std::size_t>(m_rig.horizon) + 1;
+    if (m_timebase != nullptr || m_memory.lookahead.empty() || m_memory.lookahead[0].size() == 0) {
+        return;
+    }
+    m_play_k0 = 0; // provisional: only distances from it count (playing_time)
+    for (std::size_t n = 0; n < prefill_per_tick && m_prefilled < full; ++n, ++m_prefilled) {
+        future_targets(static_cast<std::int64_t>(m_prefilled), m_prefilled, false);
+    }
+}
+
+template <typename T>
+bool player_core<T>::prefill_complete() const noexcept {
+    return m_timebase != nullptr || m_memory.lookahead.empty() || m_memory.lookahead[0].size() == 0 ||
+           m_prefilled >= static_cast<std::size_t>(m_rig.horizon) + 1;
+}
+
 template <typename T>
 void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
     handle_inputs(now);
@@ -164,14 +188,35 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         move_axes();
         write_outputs(now, true);
         publish_all();
-        // Uncued, the next tick shows the first frame, where homing ended. Cued, the first
-        // frame is the cue's tick: homing holds the first frame until the tick before it, and
-        // a cue it has not made by then starts the show on time all the same.
-        if (m_cued ? k + 1 >= m_cue_k : axes_settled()) {
+        prefill_lookahead();
+        // Uncued, the next tick shows the first frame, where homing ended (and the look-ahead
+        // is filled: at most horizon / prefill_per_tick ticks). Cued, the first frame is the
+        // cue's tick: homing holds the first frame until the tick before it, and a cue it has
+        // not made by then starts the show on time all the same.
+        if (m_cued ? k + 1 >= m_cue_k : axes_settled() && prefill_complete()) {
             m_state = player_state::playing;
             m_play_k0 = m_cued ? m_cue_k : k + 1;
             m_cued = false;
             m_primed = false;
+            if (m_timebase == nullptr && m_prefilled > 0) {
+                // The first entry's pan continued from where the axis was when it was sampled:
+                // sampled again from where homing left it, a different turn of the pan would
+                // change every entry after it — then the look-ahead is sampled afresh.
+                std::size_t same = 0;
+                const std::size_t slots = m_memory.lookahead.size();
+                T kept[max_prefill_check_slots];
+                for (std::size_t i = 0; i < slots && i < max_prefill_check_slots; ++i) {
+                    kept[i] = m_memory.lookahead[i].at(0);
+                }
+                future_targets(m_play_k0, 0, false);
+                for (std::size_t i = 0; i < slots && i < max_prefill_check_slots; ++i) {
+                    same += kept[i] == m_memory.lookahead[i].at(0) ? 1 : 0;
+                }
+                if (same == slots && prefill_complete()) {
+                    m_primed = true;
+                }
+            }
+            m_prefilled = 0;
         }
         return;
     case player_state::playing: {
@@ -181,6 +226,7 @@ void player_core<T>::tick(std::int64_t k, core::micros now) noexcept {
         }
         if (!m_primed) {
             prime_lookahead(k);
+            ++m_lookahead_primes;
         }
         const show_timing now_t = playing_time(k);
         m_show_us = now_t.show_us;
@@ -332,6 +378,7 @@ void player_core<T>::enter_homing(core::micros now) noexcept {
     sample_at(m_from_us);
     targets_from_samples();
     m_primed = false;
+    m_prefilled = 0;
     for (axis_state<T>& a : m_memory.axes) {
         if (!a.known) {
             // Where an axis is at power-up is unknown without a safe pose: it starts at the

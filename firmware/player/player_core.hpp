@@ -165,6 +165,10 @@ public:
     [[nodiscard]] core::micros sampled_us() const noexcept { return m_sampled_us; }
     [[nodiscard]] std::span<const core::channel_sample<T>> samples() const noexcept { return m_memory.samples; }
     [[nodiscard]] std::uint32_t plays_completed() const noexcept { return m_plays; }
+    /// Playing ticks that sampled the whole look-ahead at once (a play under an outside clock,
+    /// or after the clock jumped): every other playing tick samples one tick ahead, the play's
+    /// first look-ahead having been sampled while homing.
+    [[nodiscard]] std::uint32_t lookahead_primes() const noexcept { return m_lookahead_primes; }
     [[nodiscard]] bool estop_tripped() const noexcept { return m_estop_trips > 0; }
 
     [[nodiscard]] const rig_tables<T>& rig() const noexcept { return m_rig; }
@@ -189,6 +193,12 @@ private:
     /// now (push: as the ring's newest entry, advancing it).
     void future_targets(std::int64_t j, std::size_t ahead, bool push) noexcept;
     void prime_lookahead(std::int64_t k) noexcept;
+    void prefill_lookahead() noexcept;
+    [[nodiscard]] bool prefill_complete() const noexcept;
+    /// Look-ahead entries sampled a homing tick: the first playing tick then samples nothing
+    /// ahead of time, and an uncued play waits at most horizon / 4 ticks for them.
+    static constexpr std::size_t prefill_per_tick = 4;
+    static constexpr std::size_t max_prefill_check_slots = 64;
     void hold_targets() noexcept; ///< the target stays: floor = ceiling = target
     void handle_inputs(core::micros now) noexcept;
     void watch_devices(core::micros now) noexcept;
@@ -234,7 +244,9 @@ private:
     bool m_start_requested = false;
     bool m_stop_requested = false;
     bool m_started_once = false;
-    bool m_primed = false;               ///< the look-ahead holds this play's coming targets
+    bool m_primed = false;       ///< the look-ahead holds this play's coming targets
+    std::size_t m_prefilled = 0; ///< while homing: the coming play's entries sampled
+    std::uint32_t m_lookahead_primes = 0;
     bool m_stop_targets_pending = false; ///< the show ended last tick: the stop ramp's targets next
     std::int64_t m_play_k0 = 0;
     std::int64_t m_cue_k = 0; ///< with m_cued: the tick of the next play's first frame

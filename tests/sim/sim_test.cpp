@@ -548,7 +548,8 @@ TEST(PlayerLookahead, RandomShowsKeepTheLimitsInQ16WhereTheyBrakeLong) {
 // reference is the envelope stepped here with those bounds, on the targets the player
 // reported; random shows that start moving at once, at every rate, in double and Q16.16, tick
 // for tick. A look-ahead that is shorter at the start of a play (sampling fewer ticks on the
-// first one) or stale brakes differently and fails it.
+// first one) or stale brakes differently and fails it; and homing, not the first playing tick,
+// samples the play's first look-ahead (player_core.cpp: prefill_lookahead).
 template <typename T>
 void lookahead_moves_as_defined(std::uint64_t seed, int shows) {
     kr::test::test_rng r(seed);
@@ -607,6 +608,8 @@ void lookahead_moves_as_defined(std::uint64_t seed, int shows) {
         }
         ASSERT_TRUE(p.finished());
         ASSERT_GT(target.size(), 10u);
+        // Homing sampled the play's first look-ahead: no playing tick sampled it all at once.
+        EXPECT_EQ(p.lookahead_primes(), 0u) << "show " << n;
         const double top = vmax > 0 ? std::min(vmax, a * player::max_lookahead_s) : a * player::default_lookahead_s;
         const std::size_t horizon = static_cast<std::size_t>(core::lookahead_ticks(top, a, rate));
         const T dt = as_t(1.0 / rate);

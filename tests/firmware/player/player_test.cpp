@@ -138,9 +138,15 @@ TEST(Player, StartOffsetAndSpeedScale) {
     ASSERT_GE(s.size(), 50u);
     EXPECT_EQ(s.front().value, 8000) << "the show at 1 s";
     // 1 s of show at 1.2× speed: 0.833 s of ticks (after the envelope's start-up lag), counted
-    // from the first play tick (the homing tick before it also shows the first frame).
+    // from the first play tick: the last of the leading frames at the show's 1 s (the homing
+    // ticks before it, which also sample the play's first look-ahead, show the first frame too).
     ASSERT_EQ(s[1].value, 8000);
-    const micros t0 = s[1].at;
+    std::size_t first_play = 1;
+    while (first_play + 1 < s.size() && s[first_play + 1].value == 8000) {
+        ++first_play;
+    }
+    ASSERT_LE(first_play, 10u) << "homing holds the first frame for at most horizon / 4 ticks";
+    const micros t0 = s[first_play].at;
     for (const sample_point& p : s) {
         const double show_t = 1.0 + 1.2 * static_cast<double>(p.at - t0) * 1e-6;
         // Up to the corner at 2 s, where the look-ahead brakes in time: 72/s stops within
