@@ -440,7 +440,7 @@ void bench_tick() {
 
 // What the example show's tick is made of: each track's sample alone (mean over the play, one
 // sample a tick, as the look-ahead takes them), printed as `part sample TRACK N`.
-void bench_tick_parts() {
+[[maybe_unused]] void bench_tick_parts() {
     const clip_view<q16_16> clip = tables::view();
     const std::int64_t ticks = tables::show_end * tables::rig().rate_hz / 1'000'000;
     static track_cursor cursor[1];
@@ -570,11 +570,13 @@ int main() {
     hello.put("calibrated: ").put(static_cast<long long>(instruction_counter::milli_instructions_per_count()));
     hello.put(" milli-instructions per SysTick count on ").put(target_name);
     write(hello);
+#if !defined(KR_INSNS_TICK_ONLY) // the profiling image (profile.py) runs the tick alone
     bench_kinds(g_fixed);
 #if defined(__ARM_FP)
     bench_kinds(g_float);
 #endif
     bench_tick_parts();
+#endif
     bench_tick();
     check_stack();
     return 0;

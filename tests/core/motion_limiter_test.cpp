@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "kr/core/motion/motion_limiter.hpp"
 #include "kr/core/number/fixed.hpp"
@@ -152,3 +153,56 @@ TEST(MotionLimiter, FixedPointReachesItsTargetExactly) {
 }
 
 } // namespace
+
+// The look-ahead skips its braking speed where braking from v surely stops short of the bound
+// (stops_within). That shortcut may never say so where braking_speed is below v: checked at and
+// around braking_speed's own answer (where the bound it uses is tight, v/b near k + 1/2) and
+// against the discrete braking simulated exactly in long double. And it must say so for most
+// speeds well below it, or it saves nothing.
+TEST(MotionLimiter, TheLookaheadShortcutNeverSkipsABrakingThatBinds) {
+    using fx = q16_16;
+    using lim = motion_limiter<fx>;
+    kr::test::test_rng rng(0x5109);
+    long taken = 0, checked = 0, slow_cases = 0, slow_taken = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const double rate = i % 3 == 0 ? 1000 : (i % 3 == 1 ? 100 : rng.uniform(20, 2000));
+        const fx dt = from_double<fx>(1 / rate);
+        const fx a = from_double<fx>(std::exp(rng.uniform(std::log(1.0), std::log(50000.0))));
+        const fx adt = a * dt;
+        const fx d =
+            fx::from_raw(1 + static_cast<std::int32_t>(rng.next_u64() % (i % 2 == 0 ? 65536u * 4 : 65536u * 400)));
+        const fx c = lim::braking_speed(d, adt, dt);
+        // Just around braking_speed's answer: the shortcut must not claim a speed above it.
+        for (int k = -6; k <= 6; ++k) {
+            const fx v = fx::from_raw(c.raw() + k);
+            if (v.raw() <= 0) {
+                continue;
+            }
+            ++checked;
+            if (lim::stops_within(v, d, adt, dt)) {
+                ++taken;
+                ASSERT_LE(v.raw(), c.raw()) << "d " << d.raw() << " adt " << adt.raw() << " dt " << dt.raw();
+                // And braking from v at b (the 63/64 braking_speed plans for) really stops within d.
+                const long double b = static_cast<long double>(adt.raw() - (adt.raw() >> 6)) / 65536;
+                long double w = static_cast<long double>(v.raw()) / 65536, covered = 0;
+                while (w > 0) {
+                    covered += w * (static_cast<long double>(dt.raw()) / 65536);
+                    w -= b;
+                }
+                ASSERT_LE(covered, static_cast<long double>(d.raw()) / 65536 * (1 + 1e-12L));
+            }
+        }
+        // Well below it (under 90 %), and the bound is then usually far: the shortcut is taken.
+        const fx slow = fx::from_raw(static_cast<std::int32_t>(c.raw() * rng.uniform(0.0, 0.9)));
+        if (slow.raw() > 0 && c.raw() > 1000) {
+            ++slow_cases;
+            slow_taken += lim::stops_within(slow, d, adt, dt) ? 1 : 0;
+        }
+    }
+    std::printf("  %ld speeds within 6 steps of braking_speed, %ld taken (all at or below it); "
+                "%ld of %ld speeds under 90 %% of it taken\n",
+                checked, taken, slow_taken, slow_cases);
+    EXPECT_GT(checked, 1000000);
+    EXPECT_GT(taken, 0);
+    EXPECT_GT(slow_taken, slow_cases * 9 / 10); // it saves the braking speed on most ticks
+}

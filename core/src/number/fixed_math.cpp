@@ -26,11 +26,9 @@ constexpr int64_t pi_over_4_q31 = static_cast<int64_t>((pi_over_2_q62 + (1ull <<
 constexpr int64_t pi_over_2_q31 = static_cast<int64_t>((pi_over_2_q62 + (1ull << 30)) >> 31);
 constexpr int64_t pi_q31 = static_cast<int64_t>((pi_over_2_q62 + (1ull << 29)) >> 30);
 
-// Taylor coefficients in Q31: 1/3!, 1/5!, … 1/11! and 1/2!, 1/4!, … 1/12!, and 1/3, 1/5, … 1/25.
+// Taylor coefficients in Q31: 1/3!, 1/5!, … 1/11! and 1/2!, 1/4!, … 1/12!.
 constexpr int64_t sin_c[] = {357913941, 17895697, 426088, 5918, 54};
 constexpr int64_t cos_c[] = {1073741824, 89478485, 2982616, 53261, 592, 4};
-constexpr int64_t atan_c[] = {715827883, 429496730, 306783378, 238609294, 195225786, 165191050,
-                              143165577, 126322568, 113025455, 102261126, 93368854,  85899346};
 
 constexpr int64_t mul_q31(int64_t a, int64_t b) { return shift_round(a * b, 31); }
 
@@ -73,16 +71,24 @@ sin_cos_q31 sin_cos_of_raw(int32_t raw, int frac) {
     }
 }
 
-// atan(z) for z in Q31, |z| ≤ tan(π/8) (a little beyond is fine); result in Q31 radians.
+// 1/3, 1/5, … 1/25 in unsigned Q32: the arctangent's series without its first term.
+constexpr uint32_t atan_c_q32[] = {1431655765, 858993459, 613566757, 477218588, 390451572, 330382100,
+                                   286331153,  252645135, 226050910, 204522252, 186737709, 171798692};
+
+// atan(z) for z in Q31, 0 <= z <= tan(π/8) (a little beyond is fine); result in Q31 radians.
+// atan z = z − z·w·H(w), with w = z² and H(w) = 1/3 − w/5 + w²/7 − …: for w < tan²(π/8) < 0.18
+// every partial sum of H's Horner scheme, 1/(2k+3) − w·H_{k+1}, lies in (0, 1) (H_{k+1} is at
+// most 1/(2k+5)), so the whole scheme runs in unsigned Q32 with one 32×32-bit product a term —
+// on a Cortex-M0, a few 16-bit multiplies instead of a 64-bit multiply's library call.
 int64_t atan_poly_q31(int64_t z) {
-    const int64_t w = mul_q31(z, z);
-    int64_t h = atan_c[11];
+    const uint32_t z32 = static_cast<uint32_t>(z) << 1; // Q32
+    const uint32_t w = detail::umul32x32_high_rounded(z32, z32);
+    uint32_t h = atan_c_q32[11];
     for (int k = 10; k >= 0; --k) {
-        // coefficient of z^(2k+3) is (−1)^(k+1) / (2k+3)
-        const int64_t c = (k % 2 == 0) ? -atan_c[k] : atan_c[k];
-        h = c + mul_q31(w, h);
+        h = atan_c_q32[k] - detail::umul32x32_high_rounded(w, h);
     }
-    return z + mul_q31(mul_q31(z, w), h);
+    const uint32_t zwh = detail::umul32x32_high_rounded(z32, detail::umul32x32_high_rounded(w, h)); // Q32
+    return z - static_cast<int64_t>((static_cast<uint64_t>(zwh) + 1) >> 1);
 }
 
 // num/den in Q31 rounded to nearest, for num <= den (so the quotient is at most 2^31).
@@ -102,7 +108,7 @@ int64_t ratio_q31(uint64_t num, uint64_t den) {
 
 // atan(num/den) for 0 <= num <= den, den > 0: result in Q31, [0, π/4].
 int64_t atan_first_octant_q31(uint32_t num, uint32_t den) {
-    if ((static_cast<uint64_t>(num) << 32) <= static_cast<uint64_t>(den) * tan_pi_8_q32) {
+    if ((static_cast<uint64_t>(num) << 32) <= detail::umul32x32(den, static_cast<uint32_t>(tan_pi_8_q32))) {
         return atan_poly_q31(ratio_q31(num, den));
     }
     // atan(n/d) = π/4 − atan((d − n)/(d + n)), and (d − n)/(d + n) <= tan(π/8) here.

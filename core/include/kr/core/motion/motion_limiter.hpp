@@ -89,15 +89,17 @@ public:
             ++m_counters.clamped;
             target = target < m_limits.min ? m_limits.min : m_limits.max;
         }
+        const T vmax = m_limits.max_speed;
+        const T a = m_limits.max_acceleration;
         const T u = (m_have_target && dt > zero) ? per_second(target - m_previous_target, dt) : zero;
-        // The target's own acceleration, which the output must follow on top of closing in.
-        const T target_acceleration = (m_have_speed && dt > zero) ? per_second(u - m_previous_speed, dt) : zero;
+        // The target's own acceleration, which the output must follow on top of closing in (only
+        // the acceleration limit's braking uses it: a division a tick saved on the other axes).
+        const T target_acceleration =
+            (a > zero && m_have_speed && dt > zero) ? per_second(u - m_previous_speed, dt) : zero;
         m_have_speed = m_have_target;
         m_previous_target = target;
         m_previous_speed = u;
         m_have_target = true;
-        const T vmax = m_limits.max_speed;
-        const T a = m_limits.max_acceleration;
         const T e = target - m_x;
         // Close in on where the target would be had it kept last tick's position: the error in
         // the target's frame. (e itself already contains this tick's target motion u·dt.)
@@ -106,14 +108,16 @@ public:
         const T direction = relative < zero ? T(-1) : T(1);
 
         // 1–2. The wanted velocity: the target's, plus closing at the braking speed.
-        T closing = dt > zero ? per_second(distance, dt) : distance; // unlimited acceleration: close this tick
-        if (a > zero && dt > zero) {
+        T closing = distance;
+        if (dt > zero && a > zero) {
             // Brake with what the target's own acceleration leaves of the limit (at least a
             // quarter of it), so that arriving never needs more than the limit.
             T budget = a - abs(target_acceleration);
             const T quarter = quarter_of(a);
             budget = budget < quarter ? quarter : budget;
             closing = braking_speed(distance, budget * dt, dt);
+        } else if (dt > zero) {
+            closing = per_second(distance, dt); // unlimited acceleration: close this tick
         }
         T wanted = u + direction * closing;
         bool speed_limited = false;
@@ -146,9 +150,15 @@ public:
         if (bounded && a > zero && dt > zero) {
             const T adt = a * dt;
             // Only the bound it moves toward can be too close (both braking speeds are >= 0):
-            // the other one's is not computed.
-            const T up = v > zero && ceiling > m_x ? braking_speed(ceiling - m_x, adt, dt) : zero;
-            const T down = v < zero && m_x > floor ? braking_speed(m_x - floor, adt, dt) : zero;
+            // the other one's is not computed, nor is this one's where braking from v surely
+            // stops short of it (most ticks: the bound is far) — v then stands for it.
+            T up = zero;
+            T down = zero;
+            if (v > zero && ceiling > m_x) {
+                up = stops_within(v, ceiling - m_x, adt, dt) ? v : braking_speed(ceiling - m_x, adt, dt);
+            } else if (v < zero && m_x > floor) {
+                down = stops_within(v, m_x - floor, adt, dt) ? zero - v : braking_speed(m_x - floor, adt, dt);
+            }
             if (v > up) {
                 const T slowest = m_v - adt; // braking harder than a is not allowed
                 v = up > slowest ? up : slowest;
@@ -239,6 +249,72 @@ public:
     [[nodiscard]] const limit_counters& counters() const noexcept { return m_counters; }
     [[nodiscard]] const motion_limits<T>& limits() const noexcept { return m_limits; }
 
+    /// The discrete braking speed for distance d ≥ 0 at a speed change of at most adt a tick:
+    /// the fastest speed from which braking stops within d (step 1 above; in fixed point
+    /// planned for 1/64 less than adt, see inside).
+    static T braking_speed(T d, T adt, T dt) noexcept {
+        const T half = from_double<T>(0.5);
+        if constexpr (is_fixed_v<T>) {
+            // Fixed point rounds every tick's v·dt, so the output rides the braking curve only
+            // to within a step, and a braking at the full limit cannot make up for being a hair
+            // above it: the excess grows by 1/(m + 1) a tick (the curve falls faster than a·dt
+            // where it was passed) and ends as a landing beyond the limit, or an overshoot. The
+            // curve is planned for 1/64 less than the limit: a·dt is then always enough to get
+            // back on it.
+            adt = adt - T::from_raw(adt.raw() >> 6);
+        }
+        int m = braking_ticks(d, adt, dt);
+        for (int attempt = 0; attempt < 3; ++attempt) {
+            const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
+            const int fits = compare_ticks(v, adt, m); // the m that v really has, against m
+            if (fits == 0) {
+                return v;
+            }
+            m = fits < 0 ? m - 1 : m + 1;
+        }
+        return d / (T(m + 1) * dt) + adt * T(m) * half;
+    }
+
+    /// Whether moving at |v| now surely leaves braking_speed(d, adt, dt) at or above |v|, found
+    /// with a few products where braking_speed takes a division and a square root (fixed point;
+    /// floating point answers false: it computes the speed). Braking from w by b = adt·63/64 a
+    /// tick covers S(w) = dt·(m + 1)·(w − m·b/2), m = ⌊w/b⌋, and (m + 1)(x − m/2) ≤ (x + 1/2)²/2
+    /// for x = w/b, so S(w) ≤ dt·(w + b/2)²/(2b). braking_speed(d) is within one step of the
+    /// smallest d/((m + 1)·dt) + m·b/2 over m, which is the w with S(w) = d. So when S(|v| + 2
+    /// steps) ≤ d by that bound, braking_speed(d) ≥ |v|: in raw units dt·(2|v| + 4 + b)² ≤
+    /// 2^(frac+3)·b·d, compared in 96 bits. Ranges where braking_speed's products could
+    /// saturate (m·b beyond Q16.16) answer false.
+    static bool stops_within(T v, T d, T adt, T dt) noexcept {
+        if constexpr (is_fixed_v<T>) {
+            constexpr int frac = T::frac_bits;
+            static_assert(frac + 3 < 32);
+            const std::int32_t b = adt.raw() - (adt.raw() >> 6);
+            const std::uint32_t speed =
+                v.raw() < 0 ? 0u - static_cast<std::uint32_t>(v.raw()) : static_cast<std::uint32_t>(v.raw());
+            if (speed >= (1u << 29) || b <= 0 || b >= (1 << 29) || d.raw() <= 0 || dt.raw() <= 0 ||
+                dt.raw() >= (1 << 19)) {
+                return false;
+            }
+            const auto t = static_cast<std::uint32_t>(dt.raw());
+            const std::uint64_t bd =
+                detail::umul32x32(static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(d.raw()));
+            // m(m + 1) ≈ 2^(frac+1)·d/(b·dt) stays below (2^31/b)²/2: m·b cannot saturate.
+            if (bd > (static_cast<std::uint64_t>(t) << (61 - frac - 1))) {
+                return false;
+            }
+            const std::uint32_t x = 2u * speed + 4u + static_cast<std::uint32_t>(b); // < 2^31
+            const std::uint64_t x2 = detail::umul32x32(x, x);
+            const std::uint64_t low = detail::umul32x32(static_cast<std::uint32_t>(x2), t);
+            const std::uint64_t high = detail::umul32x32(static_cast<std::uint32_t>(x2 >> 32), t) + (low >> 32);
+            const std::uint64_t rhs_high = bd >> (32 - (frac + 3));
+            const auto rhs_low = static_cast<std::uint32_t>(bd << (frac + 3));
+            return high < rhs_high || (high == rhs_high && static_cast<std::uint32_t>(low) <= rhs_low);
+        } else {
+            (void)v, (void)d, (void)adt, (void)dt;
+            return false;
+        }
+    }
+
 private:
     // x / dt (dt > 0). dt is the same every tick: in fixed point its prepared reciprocal gives
     // the same quotient as the division, without a Cortex-M0's software division loop.
@@ -314,29 +390,6 @@ private:
             const int m = whole_part(sqrt(from_double<T>(0.25) + T(2) * d / (adt * dt)) - from_double<T>(0.5));
             return m < 0 ? 0 : m;
         }
-    }
-
-    static T braking_speed(T d, T adt, T dt) noexcept {
-        const T half = from_double<T>(0.5);
-        if constexpr (is_fixed_v<T>) {
-            // Fixed point rounds every tick's v·dt, so the output rides the braking curve only
-            // to within a step, and a braking at the full limit cannot make up for being a hair
-            // above it: the excess grows by 1/(m + 1) a tick (the curve falls faster than a·dt
-            // where it was passed) and ends as a landing beyond the limit, or an overshoot. The
-            // curve is planned for 1/64 less than the limit: a·dt is then always enough to get
-            // back on it.
-            adt = adt - T::from_raw(adt.raw() >> 6);
-        }
-        int m = braking_ticks(d, adt, dt);
-        for (int attempt = 0; attempt < 3; ++attempt) {
-            const T v = d / (T(m + 1) * dt) + adt * T(m) * half;
-            const int fits = compare_ticks(v, adt, m); // the m that v really has, against m
-            if (fits == 0) {
-                return v;
-            }
-            m = fits < 0 ? m - 1 : m + 1;
-        }
-        return d / (T(m + 1) * dt) + adt * T(m) * half;
     }
 
     // The sign of whole_part(v / adt) − m, for v >= 0 and m >= 0. In fixed point without the

@@ -240,8 +240,12 @@ constexpr std::int64_t mul_q32_round(std::int64_t a, std::int64_t b) noexcept {
     const bool negative = (a < 0) != (b < 0);
     const std::uint64_t ua = a < 0 ? 0 - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
     const std::uint64_t ub = b < 0 ? 0 - static_cast<std::uint64_t>(b) : static_cast<std::uint64_t>(b);
-    const std::uint64_t a0 = ua & 0xFFFFFFFFu, a1 = ua >> 32, b0 = ub & 0xFFFFFFFFu, b1 = ub >> 32;
-    const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    const auto a0 = static_cast<std::uint32_t>(ua), a1 = static_cast<std::uint32_t>(ua >> 32);
+    const auto b0 = static_cast<std::uint32_t>(ub), b1 = static_cast<std::uint32_t>(ub >> 32);
+    // A 32-bit a (a channel value's distance, every tick of every output) has no a1 products:
+    // skipping them halves the multiplies a Cortex-M0 does in software.
+    const std::uint64_t p00 = umul32x32(a0, b0), p01 = b1 == 0 ? 0 : umul32x32(a0, b1);
+    const std::uint64_t p10 = a1 == 0 ? 0 : umul32x32(a1, b0), p11 = a1 == 0 || b1 == 0 ? 0 : umul32x32(a1, b1);
     // Bits 32…63 of the product, with their carries into bit 64 and up.
     const std::uint64_t middle = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
     const std::uint64_t high = p11 + (p01 >> 32) + (p10 >> 32) + (middle >> 32); // bits 64…127
