@@ -40,7 +40,8 @@ public:
     }
     /// The target `ahead` ticks from now (0 = now; below size()).
     void set(std::size_t ahead, T v) noexcept { m_slots[index(ahead)] = v; }
-    [[nodiscard]] T at(std::size_t ahead) const noexcept { return m_slots[index(ahead)]; }
+    // Inlined: the look-ahead reads dozens of entries a tick, and a call costs more than the read.
+    [[gnu::always_inline]] [[nodiscard]] T at(std::size_t ahead) const noexcept { return m_slots[index(ahead)]; }
     [[nodiscard]] T now() const noexcept { return m_slots[m_head]; }
     [[nodiscard]] T newest() const noexcept { return at(m_slots.size() - 1); }
     /// The next tick: now's entry is dropped and `newest` becomes the last one.
@@ -60,7 +61,7 @@ public:
 
 private:
     // No division: a Cortex-M0 has no divide instruction.
-    [[nodiscard]] std::size_t index(std::size_t ahead) const noexcept {
+    [[gnu::always_inline]] [[nodiscard]] std::size_t index(std::size_t ahead) const noexcept {
         const std::size_t i = m_head + ahead;
         return i >= m_slots.size() ? i - m_slots.size() : i;
     }

@@ -128,7 +128,7 @@ public:
         // 3. Toward it by at most a·dt.
         T v = wanted;
         if (a > zero && dt > zero) {
-            const T dv_max = a * dt;
+            const T dv_max = speed_step(dt);
             const T dv = wanted - m_v;
             if (abs(dv) > dv_max) {
                 v = m_v + (dv > zero ? dv_max : -dv_max);
@@ -148,7 +148,7 @@ public:
             ceiling = within(ceiling);
         }
         if (bounded && a > zero && dt > zero) {
-            const T adt = a * dt;
+            const T adt = speed_step(dt);
             // Only the bound it moves toward can be too close (both braking speeds are >= 0):
             // the other one's is not computed, nor is this one's where braking from v surely
             // stops short of it (most ticks: the bound is far) — v then stands for it.
@@ -186,7 +186,7 @@ public:
             // Land exactly on the target; the velocity is the distance actually moved this tick
             // (the target's own speed while tracking it, at most a·dt at the end of a braking).
             const T landed = dt > zero ? per_second(e, dt) : zero;
-            const bool forced = a > zero && abs(landed - m_v) > a * dt * from_double<T>(1.000001);
+            const bool forced = a > zero && abs(landed - m_v) > speed_step(dt) * from_double<T>(1.000001);
             if (!forced || !bounded) {
                 if (forced) {
                     ++m_counters.forced_stop; // the target came closer than the output could brake for
@@ -316,6 +316,16 @@ public:
     }
 
 private:
+    // a·dt, the most the speed may change in a tick, for the tick's dt (the same every tick):
+    // computed once, not three times a tick.
+    T speed_step(T dt) noexcept {
+        if (m_speed_step_dt != dt) {
+            m_speed_step_dt = dt;
+            m_speed_step = m_limits.max_acceleration * dt;
+        }
+        return m_speed_step;
+    }
+
     // x / dt (dt > 0). dt is the same every tick: in fixed point its prepared reciprocal gives
     // the same quotient as the division, without a Cortex-M0's software division loop.
     T per_second(T x, T dt) noexcept {
@@ -421,6 +431,8 @@ private:
     bool m_have_target = false;
     bool m_have_speed = false;
     limit_counters m_counters{};
+    T m_speed_step{};    // a·dt for m_speed_step_dt
+    T m_speed_step_dt{}; // (a·0 = 0: right before the first tick too)
     struct no_divisor {};
     [[no_unique_address]] std::conditional_t<is_fixed_v<T>, fixed_divisor<T>, no_divisor> m_dt_divisor{};
 };
