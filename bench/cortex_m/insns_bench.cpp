@@ -509,22 +509,17 @@ void bench_tick() {
         text_line& line = new_line();
         line.put("part pan_tilt_targets mean ").put(static_cast<long long>(total / static_cast<std::uint64_t>(ticks)));
         write(line);
-        // Its parts, on the last orientation.
+        // Its parts, on the last orientation: the forward vector's two arctangents and its
+        // hypotenuse (pan_tilt_from); the rest is its products and the degrees.
         const quat<q3_29> q = out[0].rot;
-        mat3<q3_29> m{};
-        const std::uint64_t matrix = instruction_counter::measure([&] { m = to_matrix(q); });
-        euler_leading<q3_29> e{};
-        const std::uint64_t angles =
-            instruction_counter::measure([&] { e = leading_euler_angles(m, euler_order::zyx); });
         q3_29 h{};
-        const std::uint64_t hyp = instruction_counter::measure([&] { h = hypot(m.m[0][0], m.m[0][1]); });
+        const std::uint64_t hyp = instruction_counter::measure([&] { h = hypot(q.x, q.y); });
         q3_29 a{};
-        const std::uint64_t at2 = instruction_counter::measure([&] { a = atan2(m.m[1][2], m.m[2][2]); });
-        asm volatile("" : : "r"(&m), "r"(&e), "r"(&h), "r"(&a) : "memory");
+        const std::uint64_t at2 = instruction_counter::measure([&] { a = atan2(q.z, q.w); });
+        asm volatile("" : : "r"(&h), "r"(&a) : "memory");
         text_line& parts = new_line();
-        parts.put("part pan_tilt: to_matrix ").put(static_cast<long long>(matrix)).put(" leading_angles ");
-        parts.put(static_cast<long long>(angles)).put(" (hypot ").put(static_cast<long long>(hyp)).put(", atan2 ");
-        parts.put(static_cast<long long>(at2)).put(")");
+        parts.put("part pan_tilt: hypot ").put(static_cast<long long>(hyp)).put(", atan2 ");
+        parts.put(static_cast<long long>(at2)).put(" (twice)");
         write(parts);
     }
     {

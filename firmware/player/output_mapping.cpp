@@ -115,7 +115,8 @@ pan_tilt_degrees<T> pan_tilt_targets(const output_entry<T>& o, core::quat<core::
                                      T reference_pan_deg) noexcept {
     const auto a = core::pan_tilt_from(q, o.pan_axis, o.tilt_axis);
     const T per_radian = core::from_double<T>(degrees_per_radian);
-    return {core::continuous_angle(reference_pan_deg / per_radian, as_value<T>(a.pan)) * per_radian,
+    // Continued in degrees, where the reference is: no division by the degrees a radian.
+    return {core::continuous_angle(reference_pan_deg, as_value<T>(a.pan) * per_radian, T(180)),
             as_value<T>(a.tilt) * per_radian};
 }
 

@@ -71,9 +71,11 @@ sin_cos_q31 sin_cos_of_raw(int32_t raw, int frac) {
     }
 }
 
-// 1/3, 1/5, … 1/25 in unsigned Q32: the arctangent's series without its first term.
-constexpr uint32_t atan_c_q32[] = {1431655765, 858993459, 613566757, 477218588, 390451572, 330382100,
-                                   286331153,  252645135, 226050910, 204522252, 186737709, 171798692};
+// 1/3, 1/5, … 1/21 in unsigned Q32: the arctangent's series without its first term, up to
+// z^21 — the first term left out, z^23/23, is below 7.5·10^−11 (a sixth of Q31's step) for
+// z ≤ tan(π/8), and the series alternates, so its sum is off by less than that.
+constexpr uint32_t atan_c_q32[] = {1431655765, 858993459, 613566757, 477218588, 390451572,
+                                   330382100,  286331153, 252645135, 226050910, 204522252};
 
 // atan(z) for z in Q31, 0 <= z <= tan(π/8) (a little beyond is fine); result in Q31 radians.
 // atan z = z − z·w·H(w), with w = z² and H(w) = 1/3 − w/5 + w²/7 − …: for w < tan²(π/8) < 0.18
@@ -83,8 +85,8 @@ constexpr uint32_t atan_c_q32[] = {1431655765, 858993459, 613566757, 477218588, 
 int64_t atan_poly_q31(int64_t z) {
     const uint32_t z32 = static_cast<uint32_t>(z) << 1; // Q32
     const uint32_t w = detail::umul32x32_high_rounded(z32, z32);
-    uint32_t h = atan_c_q32[11];
-    for (int k = 10; k >= 0; --k) {
+    uint32_t h = atan_c_q32[9];
+    for (int k = 8; k >= 0; --k) {
         h = atan_c_q32[k] - detail::umul32x32_high_rounded(w, h);
     }
     const uint32_t zwh = detail::umul32x32_high_rounded(z32, detail::umul32x32_high_rounded(w, h)); // Q32
