@@ -56,8 +56,8 @@ struct target_source {
         --left;
         const double s = 1.0 - static_cast<double>(left) / length;
         switch (kind) {
-        case 1: value = to; break;                                     // jump (step keys)
-        case 2: value = from + (to - from) * s; break;                 // ramp (linear keys)
+        case 1: value = to; break;                                       // jump (step keys)
+        case 2: value = from + (to - from) * s; break;                   // ramp (linear keys)
         case 3: value = from + (to - from) * s * s * (3 - 2 * s); break; // smooth (eased)
         default: break;
         }
@@ -108,7 +108,8 @@ void run_case(rng& r, int mode, case_stats& stats) {
     }
     auto clamped = [&](T v) {
         const double d = to_double(v);
-        return d < to_double(limits.min) ? to_double(limits.min) : (d > to_double(limits.max) ? to_double(limits.max) : d);
+        return d < to_double(limits.min) ? to_double(limits.min)
+                                         : (d > to_double(limits.max) ? to_double(limits.max) : d);
     };
     motion_limiter<T> m(limits, from_double<T>(clamped(ahead.now())));
     // The limits as the number type holds them (what the envelope was given).
@@ -230,3 +231,48 @@ KR_TEST(lookahead_jaw_of_issue_16_peaks_at_the_shows_peak) {
     KR_CHECK(jaw_peak<q16_16>() <= 30.05 + 8.0 / 65536);
     KR_CHECK(jaw_peak<q16_16>() > 29.9);
 }
+
+namespace {
+// The ring's bounds are kept from tick to tick (advance updates them, a scan only when an
+// extreme leaves the window or an entry is overwritten): against a scan of the window every
+// time, over random advances (many equal values, so extremes leave often), overwrites, refills
+// and windows of every length.
+void ring_bounds_match_a_scan(std::uint64_t seed) {
+    rng r(seed);
+    for (int c = 0; c < 40; ++c) {
+        q16_16 storage[48];
+        const std::size_t size = 1 + static_cast<std::size_t>(r.below(48));
+        lookahead_ring<q16_16> ring(std::span<q16_16>(storage, size));
+        const int spread = 1 + r.below(8); // few distinct values: ties with the extremes
+        auto value = [&] { return q16_16(r.below(spread) - spread / 2); };
+        ring.fill(value());
+        for (std::size_t i = 0; i < size; ++i) {
+            ring.set(i, value());
+        }
+        std::size_t n = static_cast<std::size_t>(r.below(static_cast<int>(size)));
+        for (int t = 0; t < 400; ++t) {
+            const int what = r.below(40);
+            if (what == 0) {
+                ring.set(static_cast<std::size_t>(r.below(static_cast<int>(size))), value());
+            } else if (what == 1) {
+                n = static_cast<std::size_t>(r.below(static_cast<int>(size)));
+            } else if (what == 2) {
+                ring.fill(value());
+            } else {
+                ring.advance(value());
+            }
+            q16_16 lowest{}, highest{};
+            ring.bounds(n, lowest, highest);
+            q16_16 lo = ring.at(0), hi = ring.at(0);
+            for (std::size_t i = 1; i <= n; ++i) {
+                lo = ring.at(i) < lo ? ring.at(i) : lo;
+                hi = hi < ring.at(i) ? ring.at(i) : hi;
+            }
+            KR_CHECK(lowest == lo);
+            KR_CHECK(highest == hi);
+        }
+    }
+}
+} // namespace
+
+KR_TEST(lookahead_ring_bounds_kept_between_ticks_match_a_scan) { ring_bounds_match_a_scan(0x72696e67ull); }

@@ -49,14 +49,24 @@ public:
         m_slots[m_head] = newest;
         m_head = m_head + 1 == m_slots.size() ? 0 : m_head + 1;
     }
-    /// The lowest and highest target over now … now + n (n below size()).
+    /// The lowest and highest target over now … now + n (n below size()). By pointer, into
+    /// locals: the player calls it for every axis every tick, and an index with its wrap test
+    /// and stores through the references made it a Cortex-M0's largest part of the tick's own
+    /// code.
     void bounds(std::size_t n, T& lowest, T& highest) const noexcept {
-        lowest = highest = now();
-        for (std::size_t i = 1; i <= n; ++i) {
-            const T v = at(i);
-            lowest = v < lowest ? v : lowest;
-            highest = highest < v ? v : highest;
+        const T* p = m_slots.data() + m_head;
+        const T* const first = m_slots.data();
+        const T* const end = first + m_slots.size();
+        T lo = *p;
+        T hi = lo;
+        for (std::size_t i = 0; i < n; ++i) {
+            p = p + 1 == end ? first : p + 1;
+            const T v = *p;
+            lo = v < lo ? v : lo;
+            hi = hi < v ? v : hi;
         }
+        lowest = lo;
+        highest = hi;
     }
 
 private:

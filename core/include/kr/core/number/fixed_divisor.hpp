@@ -16,6 +16,7 @@ namespace kr::core {
 template <typename F>
 class fixed_divisor {
     static constexpr int frac = F::frac_bits;
+    static_assert(frac >= 1 && frac <= 30, "the estimate's shift, 31 + ⌈log2 den⌉ − frac, must be at least 1");
 
 public:
     constexpr fixed_divisor() noexcept = default;
@@ -35,18 +36,32 @@ public:
         const bool negative = a.raw() < 0;
         const std::uint32_t m =
             negative ? 0u - static_cast<std::uint32_t>(a.raw()) : static_cast<std::uint32_t>(a.raw());
-        // ⌊m·2^frac·R / 2^s⌋ = ⌊m·R / 2^(s − frac)⌋ ≤ ⌊m·2^frac / den⌋.
-        std::uint64_t q = detail::umul32x32(m, m_reciprocal) >> (m_shift - frac);
-        if (q >= (std::uint64_t{1} << 31)) {
+        // ⌊m·2^frac·R / 2^s⌋ = ⌊m·R / 2^(s − frac)⌋ ≤ ⌊m·2^frac / den⌋, the shift taken on the
+        // product's two words (a 64-bit shift by a variable amount is a library call on the M0).
+        const std::uint64_t p = detail::umul32x32(m, m_reciprocal);
+        const auto low = static_cast<std::uint32_t>(p);
+        const auto high = static_cast<std::uint32_t>(p >> 32);
+        const int shift = m_shift - frac; // 31 + ⌈log2 den⌉ − frac: 15 … 46 in Q16.16
+        std::uint32_t q = 0;
+        if (shift < 32) {
+            if ((high >> shift) != 0) {
+                return negative ? F::lowest() : F::max(); // the quotient is at least 2^32
+            }
+            q = (high << (32 - shift)) | (low >> shift);
+        } else {
+            q = high >> (shift - 32);
+        }
+        if (q >= (std::uint32_t{1} << 31)) {
             return negative ? F::lowest() : F::max(); // the true quotient is at least as large
         }
-        std::uint64_t rest =
-            (static_cast<std::uint64_t>(m) << frac) - detail::umul32x32(static_cast<std::uint32_t>(q), m_den);
-        if (rest >= m_den) { // short by less than 2 (q < 2^31): one correction at most
+        // The remainder m·2^frac − q·den lies in [0, 2·den) (q is short by less than 2), below
+        // 2^32: its value modulo 2^32 is the value, so 32-bit products and differences give it.
+        std::uint32_t rest = (m << frac) - q * m_den;
+        if (rest >= m_den) { // one correction at most
             ++q;
             rest -= m_den;
         }
-        if (rest * 2 >= m_den) { // half away from zero
+        if (rest * 2 >= m_den) { // half away from zero (rest < den < 2^31)
             ++q;
         }
         const auto s = static_cast<std::int64_t>(q);
