@@ -59,26 +59,24 @@ T as_value(core::unit_t<T> u) noexcept {
 
 } // namespace
 
+// Built whole, not default-built and then filled: that is a memset call on the M0, every
+// output every tick.
 template <typename T>
 mapped_register<T> map_register(const axis_entry<T>& a, T v) noexcept {
-    mapped_register<T> out;
     v = v + a.trim;
+    bool limited = false;
     if (a.has_limits) {
         const T clamped = clamp_to(v, a.trimmed_min, a.trimmed_max);
-        out.limited = clamped != v;
+        limited = clamped != v;
         v = clamped;
     }
-    out.device_value = apply_map(a.map, v, a.reverse);
-    out.words = encode_device<T>(out.device_value, a.format, a.order);
-    return out;
+    const device_number<T> device_value = apply_map(a.map, v, a.reverse);
+    return {device_value, encode_device<T>(device_value, a.format, a.order), limited};
 }
 
 template <typename T>
 mapped_register<T> off_words(const axis_entry<T>& a) noexcept {
-    mapped_register<T> out;
-    out.device_value = a.off_value;
-    out.words = encode_device<T>(a.off_value, a.format, a.order);
-    return out;
+    return {a.off_value, encode_device<T>(a.off_value, a.format, a.order), false};
 }
 
 template <typename T>

@@ -49,14 +49,10 @@ inline double round_saturate(double v, double lo, double hi, bool& saturated) no
 
 /// Two words of a 32-bit pattern in the device's word order.
 [[nodiscard]] constexpr encoded_words pack32(std::uint32_t bits, word_order order, bool saturated) noexcept {
-    encoded_words out;
-    out.count = 2;
-    out.saturated = saturated;
     const auto high = static_cast<std::uint16_t>(bits >> 16);
     const auto low = static_cast<std::uint16_t>(bits & 0xFFFFu);
-    out.word[0] = order == word_order::high_first ? high : low;
-    out.word[1] = order == word_order::high_first ? low : high;
-    return out;
+    const bool high_first = order == word_order::high_first;
+    return {{high_first ? high : low, high_first ? low : high}, 2, saturated};
 }
 
 /// An f32 register pair holding `f`.
@@ -72,26 +68,27 @@ inline double round_saturate(double v, double lo, double hi, bool& saturated) no
         saturated = v < lo || v > hi;
         return v < lo ? lo : (v > hi ? hi : v);
     };
-    encoded_words out;
+    // Each case builds its words whole (a default-built one first is a memset call on the M0,
+    // every output every tick).
     bool saturated = false;
     switch (format) {
-    case register_format::u16:
-        out.word[0] = static_cast<std::uint16_t>(clamp(value, 0, 65535, saturated));
-        out.saturated = saturated;
-        return out;
-    case register_format::s16:
-        out.word[0] = static_cast<std::uint16_t>(static_cast<std::int16_t>(clamp(value, -32768, 32767, saturated)));
-        out.saturated = saturated;
-        return out;
+    case register_format::u16: {
+        const auto word = static_cast<std::uint16_t>(clamp(value, 0, 65535, saturated));
+        return {{word, 0}, 1, saturated};
+    }
+    case register_format::s16: {
+        const auto word = static_cast<std::uint16_t>(static_cast<std::int16_t>(clamp(value, -32768, 32767, saturated)));
+        return {{word, 0}, 1, saturated};
+    }
     case register_format::u32:
         return pack32(static_cast<std::uint32_t>(clamp(value, 0, 4294967295LL, saturated)), order, saturated);
     case register_format::s32:
-        return pack32(static_cast<std::uint32_t>(static_cast<std::int32_t>(
-                          clamp(value, -2147483648LL, 2147483647LL, saturated))),
-                      order, saturated);
+        return pack32(
+            static_cast<std::uint32_t>(static_cast<std::int32_t>(clamp(value, -2147483648LL, 2147483647LL, saturated))),
+            order, saturated);
     case register_format::f32: return encode_float(static_cast<float>(value), order, false);
     }
-    return out;
+    return {};
 }
 
 /// The register words of `value` (already in register units).
