@@ -5,8 +5,8 @@
 // forward vector R·e_F — and drops roll.
 //
 // With the Euler convention of euler.hpp this is the first two angles of order P,T,F. Tilt is
-// in [−π/2, π/2]; pan in (−π, π]; looking straight along ±P (tilt = ±π/2) pan is undefined and
-// is returned as 0 (continuous_angle then keeps the previous pan).
+// in [−π/2, π/2]; pan in (−π, π]; looking straight along ±P (tilt = ±π/2) the aim leaves pan
+// undefined, and it is taken from the head's roll there, as leading_euler_angles does.
 #pragma once
 
 #include "kr/core/geometry/euler.hpp"
