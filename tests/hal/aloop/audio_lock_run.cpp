@@ -7,7 +7,8 @@
 // card's position at that moment on the line through all of the run's readings (the card's
 // steady clock, known only after the fact). Prints, exactly:
 //   audio-lock: shift_ppm=+1000 p99_ms=P max_ms=M underruns=U
-// and exits 1 if p99 ≥ 1 ms or max ≥ 2 ms (after the first lock; the worst is never hidden).
+// and exits 1 if p99 ≥ 1 ms or max ≥ 2 ms (after the first lock; the worst is never hidden),
+// or if the card's rate or the show clock's rate over the run is 100 ppm or more off.
 //   audio_lock_run SHIFT_PPM SECONDS [dump]      (dump: every reading and tick, for a closer look)
 #include <algorithm>
 #include <cmath>
@@ -142,15 +143,33 @@ int main(int argc, char** argv) {
                 scatter[static_cast<std::size_t>(0.99 * static_cast<double>(scatter.size() - 1))], scatter.back());
     std::fflush(stdout);
     // The card's clock did run at the shift asked (else the test proves nothing), and the show
-    // clock found that rate: a tick-index clock would end tick_clock_end_ms off.
+    // clock ran at that rate: a tick-index clock would end tick_clock_end_ms off. The show
+    // clock's rate is the slope of its show time over the locked ticks of the whole run — what
+    // the show did. The reference line's own rate at the end (its last 4 s window) is printed
+    // beside it but not judged: it only carries the show time across one card period (10 ms,
+    // where 100 ppm is 1 µs), and on a busy machine a window of late readings tilts it by
+    // ~100 ppm while the show time stays within the p99 above.
+    double show_ppm = 0;
+    {
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+        const double x0 = static_cast<double>(ticks.front().at);
+        for (const tick_record& t : ticks) {
+            if (t.locked && t.at >= readings.front().at) {
+                const double x = static_cast<double>(t.at) - x0;
+                n += 1, sx += x, sy += t.show_us, sxx += x * x, sxy += x * t.show_us;
+            }
+        }
+        show_ppm = n > 2 ? ((n * sxy - sx * sy) / (n * sxx - sx * sx) - 1) * 1e6 : 1e9;
+    }
     const double card_ppm = (b / 0.048 - 1) * 1e6;
     const double tick_clock_end_ms = std::abs(
         static_cast<double>(ticks.back().at - ticks.front().at) / 1000 -
         (card_frame(static_cast<double>(ticks.back().at)) - card_frame(static_cast<double>(ticks.front().at))) / 48.0);
-    std::printf("audio-lock rates: card_ppm=%.1f clock_ppm=%.1f tick_clock_end_ms=%.1f\n", card_ppm,
-                (s.rate_ratio - 1) * 1e6, tick_clock_end_ms);
+    std::printf("audio-lock rates: card_ppm=%.1f show_clock_ppm=%.1f line_last_window_ppm=%.1f "
+                "tick_clock_end_ms=%.1f\n",
+                card_ppm, show_ppm, (s.rate_ratio - 1) * 1e6, tick_clock_end_ms);
     std::fflush(stdout);
-    const bool rates_right = std::abs(card_ppm - shift) < 100 && std::abs((s.rate_ratio - 1) * 1e6 - card_ppm) < 100;
+    const bool rates_right = std::abs(card_ppm - shift) < 100 && std::abs(show_ppm - card_ppm) < 100;
     const bool good = p99 < 1.0 && max < 2.0 && errors.size() > ticks.size() * 9 / 10 && rates_right;
     return good ? 0 : 1;
 }
