@@ -1,6 +1,7 @@
 #include "kr/firmware/player/player_core.hpp"
 
 #include <cmath>
+#include <new>
 
 namespace kr::player {
 
@@ -588,7 +589,11 @@ void player_core<T>::write_frame(LevelOf level_of, AxisWords axis_words) noexcep
 template <typename T>
 void player_core<T>::write_outputs(core::micros now, bool digital_safe) noexcept {
     for (std::size_t i = 0; i < m_memory.axes.size(); ++i) {
-        m_memory.axes[i].written = map_axis(i); // every axis, also one whose device is not open
+        // Every axis, also one whose device is not open. Built where it is kept (a prvalue
+        // initialises the placement directly): an assignment copies it through a memcpy call
+        // on the M0, every output every tick. mapped_register is trivially destructible.
+        static_assert(std::is_trivially_destructible_v<mapped_register<T>>);
+        ::new (&m_memory.axes[i].written) mapped_register<T>(map_axis(i));
     }
     write_frame(
         [&](std::size_t i, const output_entry<T>& o) {

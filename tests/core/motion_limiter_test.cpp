@@ -206,3 +206,22 @@ TEST(MotionLimiter, TheLookaheadShortcutNeverSkipsABrakingThatBinds) {
     EXPECT_GT(taken, 0);
     EXPECT_GT(slow_taken, slow_cases * 9 / 10); // it saves the braking speed on most ticks
 }
+
+// The envelope skips braking_speed (and the prepared division by dt) when the output is exactly
+// on the target's path, taking 0 for the closing speed: that holds only because braking_speed
+// gives 0 for no distance, at every a·dt and dt, in both number types.
+TEST(MotionLimiter, NoDistanceNeedsNoClosingSpeed) {
+    using fx = q16_16;
+    kr::test::test_rng rng(0x2512);
+    for (int i = 0; i < 20000; ++i) {
+        const double rate = rng.uniform(20, 4000);
+        const double adt = i % 10 == 0 ? 0.0 : std::exp(rng.uniform(std::log(1e-4), std::log(2000.0)));
+        ASSERT_EQ(motion_limiter<fx>::braking_speed(fx(0), from_double<fx>(adt), from_double<fx>(1 / rate)).raw(), 0)
+            << "adt " << adt << " rate " << rate;
+        if (adt > 0) {
+            const double v = motion_limiter<double>::braking_speed(0.0, adt, 1 / rate);
+            ASSERT_EQ(v, 0.0) << "adt " << adt << " rate " << rate;
+            ASSERT_FALSE(std::signbit(v));
+        }
+    }
+}
