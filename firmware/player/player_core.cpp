@@ -41,6 +41,7 @@ player_core<T>::player_core(core::clip_view<T> clip, core::micros show_end, cons
     const core::micros from = core::micros_from_seconds(options.from_s);
     m_from_us = from < 0 ? 0 : (from > m_end_us ? m_end_us : from);
     m_options.speed = options.speed > 0 ? options.speed : 1.0;
+    m_unit_speed = m_options.speed == 1.0;
     for (std::size_t i = 0; i < m_rig.axes.size(); ++i) {
         const axis_entry<T>& a = m_rig.axes[i];
         axis_state<T>& s = m_memory.axes[i];
@@ -79,8 +80,9 @@ typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j
         const std::int64_t ticks = j - m_play_k0;
         const core::micros offset =
             m_whole_us_per_tick > 0 ? ticks * m_whole_us_per_tick : core::tick_time(ticks, m_rate_hz);
-        // Speed 1 stays in integers (no floating point on a microcontroller's tick).
-        e = m_options.speed == 1.0
+        // Speed 1 stays in integers (no floating point on a microcontroller's tick, not even
+        // the comparison: a soft-float call on a Cortex-M0).
+        e = m_unit_speed
                 ? offset
                 : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
     }

@@ -236,6 +236,7 @@ private:
     std::int64_t m_rate_hz;
     T m_dt;
     std::int64_t m_whole_us_per_tick; ///< 10^6 / rate when that is whole, else 0
+    bool m_unit_speed = true;         ///< m_options.speed == 1
     core::micros m_from_us = 0;
     core::micros m_end_us = 0;
 

@@ -64,17 +64,30 @@ private:
         }
         return nullptr;
     }
+    // Every frame sets the same values in the same order: the slot after the last one set is
+    // tried first, so a frame costs one comparison a value rather than a search (the search
+    // remains for a value out of that order, or new).
     void put(std::uint8_t unit, std::uint16_t address, bool coil, std::uint16_t value) noexcept {
-        if (const slot* s = find(unit, address, coil)) {
-            m_slots[s - m_slots].value = value;
+        slot* next = m_next < m_used ? &m_slots[m_next] : nullptr;
+        if (next == nullptr || next->unit != unit || next->address != address || next->coil != coil) {
+            const slot* s = find(unit, address, coil);
+            next = s != nullptr ? &m_slots[s - m_slots] : nullptr;
+        }
+        if (next != nullptr) {
+            next->value = value;
+            m_next = static_cast<std::size_t>(next - m_slots) + 1;
         } else if (m_used < register_capacity) {
             m_slots[m_used++] = {unit, coil, address, value};
+            m_next = m_used;
         } else {
             m_frame_truncated = true;
         }
     }
 
-    void do_begin_frame() noexcept override { m_frame_truncated = false; }
+    void do_begin_frame() noexcept override {
+        m_frame_truncated = false;
+        m_next = 0;
+    }
     void do_set_register(std::uint8_t unit, std::uint16_t address, std::uint16_t word) noexcept override {
         put(unit, address, false, word);
     }
@@ -103,6 +116,7 @@ private:
 
     slot m_slots[register_capacity]{};
     std::size_t m_used = 0;
+    std::size_t m_next = 0; ///< the slot the frame's next value most likely goes to
     unsigned m_offsets[line_capacity]{};
     bool m_levels[line_capacity]{};
     std::size_t m_lines = 0;
