@@ -82,9 +82,8 @@ typename player_core<T>::show_timing player_core<T>::playing_time(std::int64_t j
             m_whole_us_per_tick > 0 ? ticks * m_whole_us_per_tick : core::tick_time(ticks, m_rate_hz);
         // Speed 1 stays in integers (no floating point on a microcontroller's tick, not even
         // the comparison: a soft-float call on a Cortex-M0).
-        e = m_unit_speed
-                ? offset
-                : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
+        e = m_unit_speed ? offset
+                         : static_cast<core::micros>(std::llround(m_options.speed * static_cast<double>(offset)));
     }
     const core::micros length = m_end_us - m_from_us;
     if (length <= 0) {
